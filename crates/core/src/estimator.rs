@@ -1,0 +1,264 @@
+//! The per-wheel streaming estimator: slip → force → load → μ → window → identification.
+//!
+//! Contract:
+//! - [`WheelEstimator::push`] takes one sample and returns this wheel's estimate at
+//!   that sample. Memory is O(window); the work is O(roads) per sample.
+//! - Sign conventions: wheel torque traction positive, braking negative; `fx_n`
+//!   follows the same sign; slip ≥ 0 in both modes; μ is compared with the
+//!   curves by magnitude.
+//! - Force at sample k is the RLS estimate over the interval (k−1, k], from Eq. (4)
+//!   with sample k−1's torque. The first valid sample has no force yet.
+//! - A sample with a non-finite value, or a time not after the last accepted one,
+//!   is skipped: it changes no state, is counted in [`WheelEstimator::skipped`], and
+//!   its estimate carries only the held identification.
+//! - Below `min_speed_m_s` there is no slip, hence no window sample and no new
+//!   identification (the RLS keeps tracking). A normal load below
+//!   [`MIN_LOAD_FRACTION`] of the static load gives no μ (lifted wheel).
+//! - The identification is updated only when the sample's slip is ≥ `min_slip`
+//!   and the window's confidence is ≥ `min_confidence`; otherwise the last one is held.
+//!   Before the first, `identification` is `None` and `target_slip` is the
+//!   grippiest road's s_op (dry asphalt in the paper's table), as the paper says.
+
+use crate::config::{Config, EstimatorParams, VehicleParams};
+use crate::load::{normal_load, GRAVITY_M_S2};
+use crate::rls::{wheel_model_regression, ForceRls, WheelInterval};
+use crate::road::{grippiest_road, Road, RoadPeak};
+use crate::slip::slip_ratio;
+use crate::window::RecognitionWindow;
+
+/// A load below this share of the wheel's static load gives no μ.
+pub const MIN_LOAD_FRACTION: f64 = 0.05;
+
+/// The four wheels, in log order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Wheel {
+    FrontLeft,
+    FrontRight,
+    RearLeft,
+    RearRight,
+}
+
+impl Wheel {
+    pub const ALL: [Wheel; 4] = [Wheel::FrontLeft, Wheel::FrontRight, Wheel::RearLeft, Wheel::RearRight];
+
+    /// `fl`, `fr`, `rl` or `rr`, as in the CLI's `wheel` column and the log's channel names.
+    pub fn code(self) -> &'static str {
+        match self {
+            Wheel::FrontLeft => "fl",
+            Wheel::FrontRight => "fr",
+            Wheel::RearLeft => "rl",
+            Wheel::RearRight => "rr",
+        }
+    }
+
+    pub fn is_front(self) -> bool {
+        matches!(self, Wheel::FrontLeft | Wheel::FrontRight)
+    }
+}
+
+/// What one wheel's estimator needs of one log sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelSample {
+    pub time_s: f64,
+    pub vehicle_speed_m_s: f64,
+    pub longitudinal_accel_m_s2: f64,
+    pub wheel_speed_rad_s: f64,
+    pub torque_nm: f64,
+}
+
+/// The identified road and its characteristics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Identification {
+    /// Index into the road table.
+    pub road: usize,
+    /// The configured best estimate: the table's μmax, or `scale · mu_max_table`.
+    pub mu_max: f64,
+    pub optimal_slip: f64,
+    pub mu_max_table: f64,
+    pub confidence: f64,
+    pub scale: f64,
+    pub scale_std: f64,
+}
+
+/// One wheel's estimate at one sample. `None` means "not available at this sample".
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelEstimate {
+    pub slip: Option<f64>,
+    pub fx_n: Option<f64>,
+    pub fz_n: Option<f64>,
+    pub mu: Option<f64>,
+    /// The held identification; `None` before the first.
+    pub identification: Option<Identification>,
+    /// The slip a controller should aim at: the identified s_op, or the default.
+    pub target_slip: f64,
+    /// True when the identification was (re)computed at this sample.
+    pub updated: bool,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Previous {
+    time_s: f64,
+    wheel_speed_rad_s: f64,
+    torque_nm: f64,
+    rolling_torque_nm: f64,
+}
+
+/// Streaming estimator of one wheel. Build it from a validated [`Config`].
+#[derive(Debug, Clone)]
+pub struct WheelEstimator {
+    wheel: Wheel,
+    vehicle: VehicleParams,
+    params: EstimatorParams,
+    peaks: Vec<RoadPeak>,
+    default_target_slip: f64,
+    static_load_n: f64,
+    rls: ForceRls,
+    window: RecognitionWindow,
+    previous: Option<Previous>,
+    identification: Option<Identification>,
+    skipped: u64,
+}
+
+impl WheelEstimator {
+    /// `config` must have passed [`Config::validate`]; [`crate::Estimator::new`] checks it.
+    pub(crate) fn new(wheel: Wheel, config: &Config) -> Self {
+        let p = &config.estimator;
+        let peaks: Vec<RoadPeak> = config.roads.iter().map(Road::peak).collect();
+        let default_target_slip = grippiest_road(&config.roads).map_or(0.0, |j| peaks[j].optimal_slip);
+        Self {
+            wheel,
+            vehicle: config.vehicle.clone(),
+            params: p.clone(),
+            peaks,
+            default_target_slip,
+            static_load_n: axle_load(wheel, &config.vehicle, 0.0),
+            rls: ForceRls::new(p.initial_force_n, p.initial_gain, p.forgetting_factor, p.max_gain),
+            window: RecognitionWindow::new(&config.roads, p.window_s),
+            previous: None,
+            identification: None,
+            skipped: 0,
+        }
+    }
+
+    pub fn wheel(&self) -> Wheel {
+        self.wheel
+    }
+
+    /// Samples skipped so far (non-finite values, time not increasing).
+    pub fn skipped(&self) -> u64 {
+        self.skipped
+    }
+
+    pub fn identification(&self) -> Option<Identification> {
+        self.identification
+    }
+
+    fn held(&self) -> WheelEstimate {
+        WheelEstimate {
+            slip: None,
+            fx_n: None,
+            fz_n: None,
+            mu: None,
+            identification: self.identification,
+            target_slip: self.target_slip(),
+            updated: false,
+        }
+    }
+
+    fn target_slip(&self) -> f64 {
+        self.identification.map_or(self.default_target_slip, |id| id.optimal_slip)
+    }
+
+    fn accepts(&self, s: &WheelSample) -> bool {
+        let finite = [s.time_s, s.vehicle_speed_m_s, s.longitudinal_accel_m_s2, s.wheel_speed_rad_s, s.torque_nm]
+            .iter()
+            .all(|v| v.is_finite());
+        finite && self.previous.is_none_or(|p| s.time_s > p.time_s)
+    }
+
+    /// Consumes one sample; see the module docs for what is returned when.
+    pub fn push(&mut self, sample: &WheelSample) -> WheelEstimate {
+        if !self.accepts(sample) {
+            self.skipped += 1;
+            return self.held();
+        }
+        let radius = self.vehicle.wheel_radius_m;
+        let fz_n = axle_load(self.wheel, &self.vehicle, sample.longitudinal_accel_m_s2);
+        let rolling_torque_nm =
+            self.vehicle.rolling_resistance_coeff * fz_n.max(0.0) * radius * sample.wheel_speed_rad_s.signum();
+        let fx_n = self.previous.map(|prev| self.update_force(&prev, sample));
+        self.previous = Some(Previous {
+            time_s: sample.time_s,
+            wheel_speed_rad_s: sample.wheel_speed_rad_s,
+            torque_nm: sample.torque_nm,
+            rolling_torque_nm,
+        });
+        let slip = slip_ratio(sample.wheel_speed_rad_s, sample.vehicle_speed_m_s, radius, self.params.min_speed_m_s)
+            .map(|s| s.ratio);
+        let mu = fx_n.filter(|_| fz_n > MIN_LOAD_FRACTION * self.static_load_n).map(|fx| fx / fz_n);
+        let updated = self.recognise(sample.time_s, slip, mu);
+        WheelEstimate {
+            slip,
+            fx_n,
+            fz_n: Some(fz_n),
+            mu,
+            identification: self.identification,
+            target_slip: self.target_slip(),
+            updated,
+        }
+    }
+
+    fn update_force(&mut self, prev: &Previous, sample: &WheelSample) -> f64 {
+        let interval = WheelInterval {
+            wheel_speed_start_rad_s: prev.wheel_speed_rad_s,
+            wheel_speed_end_rad_s: sample.wheel_speed_rad_s,
+            dt_s: sample.time_s - prev.time_s,
+            torque_nm: prev.torque_nm,
+            rolling_torque_nm: prev.rolling_torque_nm,
+        };
+        let (phi, y) = wheel_model_regression(&interval, self.vehicle.wheel_radius_m, self.vehicle.wheel_inertia_kg_m2);
+        self.rls.update(phi, y)
+    }
+
+    /// Window bookkeeping and the identification update; true when it was updated.
+    fn recognise(&mut self, time_s: f64, slip: Option<f64>, mu: Option<f64>) -> bool {
+        match (slip, mu) {
+            (Some(s), Some(m)) => self.window.push(time_s, s, m.abs()),
+            _ => self.window.evict_before(time_s),
+        }
+        if slip.is_none_or(|s| s < self.params.min_slip) || mu.is_none() {
+            return false;
+        }
+        let Some(fit) = self.window.fit() else { return false };
+        if fit.confidence < self.params.min_confidence {
+            return false;
+        }
+        let peak = self.peaks[fit.best_road];
+        let mu_max = if self.params.continuous_mu_max { fit.scale * peak.mu_max } else { peak.mu_max };
+        self.identification = Some(Identification {
+            road: fit.best_road,
+            mu_max,
+            optimal_slip: peak.optimal_slip,
+            mu_max_table: peak.mu_max,
+            confidence: fit.confidence,
+            scale: fit.scale,
+            scale_std: fit.scale_std,
+        });
+        true
+    }
+}
+
+fn axle_load(wheel: Wheel, vehicle: &VehicleParams, accel: f64) -> f64 {
+    let loads = normal_load(vehicle, accel);
+    if wheel.is_front() {
+        loads.front_n
+    } else {
+        loads.rear_n
+    }
+}
+
+/// The static normal load of one wheel [N], for reference in reports.
+pub fn static_wheel_load(wheel: Wheel, vehicle: &VehicleParams) -> f64 {
+    debug_assert!(GRAVITY_M_S2 > 0.0);
+    axle_load(wheel, vehicle, 0.0)
+}

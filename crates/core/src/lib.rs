@@ -1,0 +1,31 @@
+//! roadid's estimator core: the paper's identification of μmax and s_op by road type
+//! recognition, as pure functions and small state machines.
+//!
+//! Data flow, per wheel and per sample (see `ARCHITECTURE.md`):
+//! [`slip`] (Eqs. 1–2) → [`rls`] force (Eqs. 4–9) → [`load`] normal load (Eqs. 10–11,
+//! corrected) → μ = Fx/Fz (Eq. 12) → [`window`] errors (Eq. 14) → recognised road
+//! (Eq. 15) → μmax and s_op from [`road`]'s closed form.
+//!
+//! Conventions, stated once for the whole workspace:
+//! - SI units; the unit is in the name (`wheel_speed_rad_s`, `torque_nm`).
+//! - Wheel torque: traction positive, braking negative. Longitudinal acceleration:
+//!   positive forwards. Slip ≥ 0 in both modes, as in Eqs. (1)–(2).
+//! - Nothing here panics on any sample; the configuration is validated once, when an
+//!   [`Estimator`] is built.
+//! - No I/O, no clocks, no web: the same code runs natively and in wasm.
+
+pub mod config;
+pub mod error;
+pub mod estimator;
+pub mod load;
+pub mod rls;
+pub mod road;
+pub mod slip;
+pub mod vehicle;
+pub mod window;
+
+pub use config::{Config, EstimatorParams, VehicleParams};
+pub use error::ConfigError;
+pub use estimator::{Identification, Wheel, WheelEstimate, WheelEstimator, WheelSample};
+pub use road::{paper_road_table, Road, RoadPeak};
+pub use vehicle::{identify_log, Estimator, Log, VehicleSample};

@@ -1,0 +1,137 @@
+//! Tyre longitudinal force by scalar recursive least squares with forgetting, Eqs. (4)–(9).
+//!
+//! Contract:
+//! - The single-wheel model `J·ω̇ = T − Fx·R − T_f` (Eq. 3) is discretised as in Eq. (4):
+//!   `y(k) = (ω(k+1) − ω(k))/Δt(k) − T(k)/J + T_f(k)/J = φ·Fx(k)`, with `φ = −R/J`.
+//!   Δt is each interval's own; torque and rolling resistance are held over the interval.
+//! - The update is the paper's form, Eqs. (7)–(9): `Ψ = 1/(1 + φ·Γ·φ)`,
+//!   `F̂ += Ψ·Γ·φ·(y − φ·F̂)`, `Γ ← (Γ − Ψ·Γ·φ·φ·Γ)/λ`. This is standard RLS with
+//!   exponential forgetting written for Γ = P/λ; with a constant φ it is exactly the
+//!   exponentially weighted mean of `y/φ` with a prior of weight `λ^(k−1)/Γ(0)` on F̂(0).
+//! - Γ is bounded by `max_gain`, so it cannot wind up when there is no excitation.
+//! - Non-finite `y` or `φ` leave the state untouched.
+
+/// State of one wheel's force estimator.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForceRls {
+    force_n: f64,
+    gain: f64,
+    forgetting_factor: f64,
+    max_gain: f64,
+}
+
+impl ForceRls {
+    pub fn new(initial_force_n: f64, initial_gain: f64, forgetting_factor: f64, max_gain: f64) -> Self {
+        Self { force_n: initial_force_n, gain: initial_gain, forgetting_factor, max_gain }
+    }
+
+    /// The current estimate F̂x [N].
+    pub fn force_n(&self) -> f64 {
+        self.force_n
+    }
+
+    /// The current gain Γ.
+    pub fn gain(&self) -> f64 {
+        self.gain
+    }
+
+    /// One RLS step with regressor `phi` and output `y`; returns the new F̂x.
+    pub fn update(&mut self, phi: f64, y: f64) -> f64 {
+        if !(phi.is_finite() && y.is_finite()) {
+            return self.force_n;
+        }
+        let psi = 1.0 / (1.0 + phi * self.gain * phi);
+        self.force_n += psi * self.gain * phi * (y - phi * self.force_n);
+        let gain = (self.gain - psi * self.gain * phi * phi * self.gain) / self.forgetting_factor;
+        self.gain = gain.min(self.max_gain);
+        self.force_n
+    }
+}
+
+/// Inputs of Eq. (4) for one interval from sample k to k+1.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelInterval {
+    pub wheel_speed_start_rad_s: f64,
+    pub wheel_speed_end_rad_s: f64,
+    pub dt_s: f64,
+    /// T(k): drive torque, traction positive, braking negative.
+    pub torque_nm: f64,
+    /// T_f(k): rolling-resistance torque, opposing the wheel's rotation.
+    pub rolling_torque_nm: f64,
+}
+
+/// The regressor φ = −R/J and output y of Eqs. (5)–(6).
+pub fn wheel_model_regression(interval: &WheelInterval, wheel_radius_m: f64, inertia_kg_m2: f64) -> (f64, f64) {
+    let accel = (interval.wheel_speed_end_rad_s - interval.wheel_speed_start_rad_s) / interval.dt_s;
+    let y = accel - interval.torque_nm / inertia_kg_m2 + interval.rolling_torque_nm / inertia_kg_m2;
+    (-wheel_radius_m / inertia_kg_m2, y)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The closed form the recursion must equal (module docs).
+    fn weighted_mean(y: &[f64], phi: f64, force0: f64, gain0: f64, lambda: f64) -> f64 {
+        let k = y.len() as i32;
+        let prior = lambda.powi(k - 1) / gain0;
+        let mut num = prior * force0;
+        let mut den = prior;
+        for (i, yi) in y.iter().enumerate() {
+            let w = lambda.powi(k - 1 - i as i32);
+            num += w * phi * yi;
+            den += w * phi * phi;
+        }
+        num / den
+    }
+
+    #[test]
+    fn constant_excitation_converges_to_the_true_force() {
+        // A wheel of R = 0.3 m, J = 1 kg·m², braking torque −900 N·m, Fx = −2500 N, no rolling resistance:
+        // ω̇ = (T − Fx·R)/J = −900 + 750 = −150 rad/s².
+        let interval = WheelInterval {
+            wheel_speed_start_rad_s: 100.0,
+            wheel_speed_end_rad_s: 100.0 - 150.0 * 1e-3,
+            dt_s: 1e-3,
+            torque_nm: -900.0,
+            rolling_torque_nm: 0.0,
+        };
+        let (phi, y) = wheel_model_regression(&interval, 0.3, 1.0);
+        assert!((phi + 0.3).abs() < 1e-15);
+        let mut rls = ForceRls::new(0.0, 1e3, 0.95, 1e12);
+        for _ in 0..1000 {
+            rls.update(phi, y);
+        }
+        assert!((rls.force_n() + 2500.0).abs() < 1e-6, "{}", rls.force_n());
+        // Γ settles at (1 − λ)/(λ·φ²) for a constant regressor: 1/Γ approaches it as λ^k.
+        let steady = (1.0 - 0.95) / (0.95 * phi * phi);
+        assert!((rls.gain() - steady).abs() < 1e-9 * steady, "{} vs {steady}", rls.gain());
+    }
+
+    #[test]
+    fn recursion_equals_exponentially_weighted_mean() {
+        let phi = -0.3 / 0.9;
+        let y: Vec<f64> = (0..300).map(|i| ((i * 37 % 101) as f64 - 50.0) * 3.0 + (i as f64 * 0.05).sin() * 40.0).collect();
+        for &(lambda, gain0, force0) in &[(0.9, 10.0, 100.0), (0.98, 1e3, -50.0), (1.0, 0.5, 10.0)] {
+            let mut rls = ForceRls::new(force0, gain0, lambda, 1e12);
+            for k in 1..=y.len() {
+                let got = rls.update(phi, y[k - 1]);
+                let want = weighted_mean(&y[..k], phi, force0, gain0, lambda);
+                assert!((got - want).abs() <= 1e-9 * want.abs().max(1.0), "λ={lambda} k={k}: {got} vs {want}");
+            }
+        }
+    }
+
+    #[test]
+    fn gain_is_bounded_and_nan_is_ignored() {
+        let mut rls = ForceRls::new(0.0, 1.0, 0.5, 2.0);
+        for _ in 0..10 {
+            rls.update(1e-9, 0.0); // almost no excitation: Γ would double each step
+        }
+        assert_eq!(rls.gain(), 2.0);
+        let before = rls.clone();
+        rls.update(-0.3, f64::NAN);
+        rls.update(f64::INFINITY, 1.0);
+        assert_eq!(rls, before);
+    }
+}

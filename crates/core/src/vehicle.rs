@@ -1,0 +1,126 @@
+//! The four-wheel streaming estimator and the batch API over a whole log.
+//!
+//! Contract:
+//! - [`Estimator::new`] validates the configuration: the only fallible step.
+//! - [`Estimator::push`] feeds one log sample to the four wheel estimators.
+//! - [`identify_log`] is the batch API: it drives the same streaming estimator
+//!   over every sample, so batch and streaming give identical results by construction
+//!   (and a test checks it). Results go to a caller's sink, so the caller chooses
+//!   how to store them (CSV rows, plot columns) and the core allocates nothing per sample.
+
+use crate::config::Config;
+use crate::error::ConfigError;
+use crate::estimator::{Wheel, WheelEstimate, WheelEstimator, WheelSample};
+
+/// One log sample for the whole vehicle; wheels in [`Wheel::ALL`] order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VehicleSample {
+    pub time_s: f64,
+    pub vehicle_speed_m_s: f64,
+    pub longitudinal_accel_m_s2: f64,
+    pub wheel_speed_rad_s: [f64; 4],
+    pub wheel_torque_nm: [f64; 4],
+}
+
+impl VehicleSample {
+    pub fn wheel(&self, index: usize) -> WheelSample {
+        WheelSample {
+            time_s: self.time_s,
+            vehicle_speed_m_s: self.vehicle_speed_m_s,
+            longitudinal_accel_m_s2: self.longitudinal_accel_m_s2,
+            wheel_speed_rad_s: self.wheel_speed_rad_s[index],
+            torque_nm: self.wheel_torque_nm[index],
+        }
+    }
+}
+
+/// A log in columns, as the estimator reads it. All columns have [`Log::len`] values.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Log {
+    pub time_s: Vec<f64>,
+    pub vehicle_speed_m_s: Vec<f64>,
+    pub longitudinal_accel_m_s2: Vec<f64>,
+    pub wheel_speed_rad_s: [Vec<f64>; 4],
+    pub wheel_torque_nm: [Vec<f64>; 4],
+}
+
+impl Log {
+    /// The number of samples: the shortest column's length, so a ragged log cannot index out of bounds.
+    pub fn len(&self) -> usize {
+        let wheels = self.wheel_speed_rad_s.iter().chain(&self.wheel_torque_nm).map(Vec::len);
+        [self.time_s.len(), self.vehicle_speed_m_s.len(), self.longitudinal_accel_m_s2.len()]
+            .into_iter()
+            .chain(wheels)
+            .min()
+            .unwrap_or(0)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Sample `i`, or `None` past the end.
+    pub fn sample(&self, i: usize) -> Option<VehicleSample> {
+        if i >= self.len() {
+            return None;
+        }
+        Some(VehicleSample {
+            time_s: self.time_s[i],
+            vehicle_speed_m_s: self.vehicle_speed_m_s[i],
+            longitudinal_accel_m_s2: self.longitudinal_accel_m_s2[i],
+            wheel_speed_rad_s: std::array::from_fn(|w| self.wheel_speed_rad_s[w][i]),
+            wheel_torque_nm: std::array::from_fn(|w| self.wheel_torque_nm[w][i]),
+        })
+    }
+
+    pub fn push(&mut self, s: &VehicleSample) {
+        self.time_s.push(s.time_s);
+        self.vehicle_speed_m_s.push(s.vehicle_speed_m_s);
+        self.longitudinal_accel_m_s2.push(s.longitudinal_accel_m_s2);
+        for w in 0..4 {
+            self.wheel_speed_rad_s[w].push(s.wheel_speed_rad_s[w]);
+            self.wheel_torque_nm[w].push(s.wheel_torque_nm[w]);
+        }
+    }
+}
+
+/// The four wheels' streaming estimators.
+#[derive(Debug, Clone)]
+pub struct Estimator {
+    wheels: [WheelEstimator; 4],
+}
+
+impl Estimator {
+    pub fn new(config: &Config) -> Result<Self, ConfigError> {
+        config.validate()?;
+        Ok(Self { wheels: Wheel::ALL.map(|w| WheelEstimator::new(w, config)) })
+    }
+
+    pub fn push(&mut self, sample: &VehicleSample) -> [WheelEstimate; 4] {
+        std::array::from_fn(|w| self.wheels[w].push(&sample.wheel(w)))
+    }
+
+    pub fn wheel(&self, wheel: Wheel) -> &WheelEstimator {
+        &self.wheels[wheel as usize]
+    }
+
+    /// Skipped samples per wheel.
+    pub fn skipped(&self) -> [u64; 4] {
+        self.wheels.each_ref().map(WheelEstimator::skipped)
+    }
+}
+
+/// Runs the estimator over a whole log, calling `sink(i, estimates)` for each sample.
+pub fn identify_log(
+    log: &Log,
+    config: &Config,
+    mut sink: impl FnMut(usize, &[WheelEstimate; 4]),
+) -> Result<Estimator, ConfigError> {
+    let mut estimator = Estimator::new(config)?;
+    for i in 0..log.len() {
+        if let Some(sample) = log.sample(i) {
+            sink(i, &estimator.push(&sample));
+        }
+    }
+    Ok(estimator)
+}
