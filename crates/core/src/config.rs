@@ -94,7 +94,11 @@ impl Default for EstimatorParams {
 impl EstimatorParams {
     /// The paper's method and nothing more.
     pub fn paper() -> Self {
-        Self { min_confidence: 0.0, continuous_mu_max: false, ..Self::default() }
+        Self {
+            min_confidence: 0.0,
+            continuous_mu_max: false,
+            ..Self::default()
+        }
     }
 }
 
@@ -111,14 +115,21 @@ pub struct Config {
 
 impl Default for Config {
     fn default() -> Self {
-        Self { vehicle: VehicleParams::default(), estimator: EstimatorParams::default(), roads: paper_road_table() }
+        Self {
+            vehicle: VehicleParams::default(),
+            estimator: EstimatorParams::default(),
+            roads: paper_road_table(),
+        }
     }
 }
 
 impl Config {
     /// Exactly the paper's method, on the default vehicle.
     pub fn paper() -> Self {
-        Self { estimator: EstimatorParams::paper(), ..Self::default() }
+        Self {
+            estimator: EstimatorParams::paper(),
+            ..Self::default()
+        }
     }
 
     pub fn validate(&self) -> Result<(), ConfigError> {
@@ -138,13 +149,26 @@ fn check(
     if value.is_finite() && ok(value) {
         Ok(())
     } else {
-        Err(ConfigError::Parameter { section, field, value, rule })
+        Err(ConfigError::Parameter {
+            section,
+            field,
+            value,
+            rule,
+        })
     }
 }
 
 impl VehicleParams {
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let positive = |field, value| check("vehicle", field, value, |v| v > 0.0, "must be finite and > 0");
+        let positive = |field, value| {
+            check(
+                "vehicle",
+                field,
+                value,
+                |v| v > 0.0,
+                "must be finite and > 0",
+            )
+        };
         positive("mass_kg", self.mass_kg)?;
         positive("wheelbase_m", self.wheelbase_m)?;
         positive("cg_to_front_axle_m", self.cg_to_front_axle_m)?;
@@ -161,7 +185,10 @@ impl VehicleParams {
         )?;
         let sum = self.cg_to_front_axle_m + self.cg_to_rear_axle_m;
         if (sum - self.wheelbase_m).abs() > 1e-3 {
-            return Err(ConfigError::Wheelbase { sum, wheelbase: self.wheelbase_m });
+            return Err(ConfigError::Wheelbase {
+                sum,
+                wheelbase: self.wheelbase_m,
+            });
         }
         Ok(())
     }
@@ -170,14 +197,62 @@ impl VehicleParams {
 impl EstimatorParams {
     pub fn validate(&self) -> Result<(), ConfigError> {
         let e = "estimator";
-        check(e, "forgetting_factor", self.forgetting_factor, |v| v > 0.0 && v <= 1.0, "must be in (0, 1]")?;
-        check(e, "window_s", self.window_s, |v| v > 0.0, "must be finite and > 0")?;
-        check(e, "min_slip", self.min_slip, |v| (0.0..1.0).contains(&v), "must be in [0, 1)")?;
-        check(e, "min_speed_m_s", self.min_speed_m_s, |v| v > 0.0, "must be finite and > 0")?;
-        check(e, "initial_force_n", self.initial_force_n, |_| true, "must be finite")?;
-        check(e, "initial_gain", self.initial_gain, |v| v > 0.0, "must be finite and > 0")?;
-        check(e, "max_gain", self.max_gain, |v| v >= self.initial_gain, "must be finite and >= initial_gain")?;
-        check(e, "min_confidence", self.min_confidence, |v| (0.0..=1.0).contains(&v), "must be in [0, 1]")?;
+        check(
+            e,
+            "forgetting_factor",
+            self.forgetting_factor,
+            |v| v > 0.0 && v <= 1.0,
+            "must be in (0, 1]",
+        )?;
+        check(
+            e,
+            "window_s",
+            self.window_s,
+            |v| v > 0.0,
+            "must be finite and > 0",
+        )?;
+        check(
+            e,
+            "min_slip",
+            self.min_slip,
+            |v| (0.0..1.0).contains(&v),
+            "must be in [0, 1)",
+        )?;
+        check(
+            e,
+            "min_speed_m_s",
+            self.min_speed_m_s,
+            |v| v > 0.0,
+            "must be finite and > 0",
+        )?;
+        check(
+            e,
+            "initial_force_n",
+            self.initial_force_n,
+            |_| true,
+            "must be finite",
+        )?;
+        check(
+            e,
+            "initial_gain",
+            self.initial_gain,
+            |v| v > 0.0,
+            "must be finite and > 0",
+        )?;
+        check(
+            e,
+            "max_gain",
+            self.max_gain,
+            |v| v >= self.initial_gain,
+            "must be finite and >= initial_gain",
+        )?;
+        check(
+            e,
+            "min_confidence",
+            self.min_confidence,
+            |v| (0.0..=1.0).contains(&v),
+            "must be in [0, 1]",
+        )?;
         Ok(())
     }
 }
@@ -189,7 +264,11 @@ fn validate_roads(roads: &[Road]) -> Result<(), ConfigError> {
     for (index, road) in roads.iter().enumerate() {
         road.validate(index)?;
         if let Some(first) = roads[..index].iter().position(|r| r.name == road.name) {
-            return Err(ConfigError::DuplicateRoad { name: road.name.clone(), first, second: index });
+            return Err(ConfigError::DuplicateRoad {
+                name: road.name.clone(),
+                first,
+                second: index,
+            });
         }
     }
     Ok(())
@@ -208,13 +287,22 @@ mod tests {
     #[test]
     fn each_nonsense_parameter_is_named() {
         let cases: Vec<(Box<dyn Fn(&mut Config)>, &str)> = vec![
-            (Box::new(|c| c.estimator.forgetting_factor = 0.0), "forgetting_factor"),
-            (Box::new(|c| c.estimator.forgetting_factor = 1.01), "forgetting_factor"),
+            (
+                Box::new(|c| c.estimator.forgetting_factor = 0.0),
+                "forgetting_factor",
+            ),
+            (
+                Box::new(|c| c.estimator.forgetting_factor = 1.01),
+                "forgetting_factor",
+            ),
             (Box::new(|c| c.estimator.window_s = 0.0), "window_s"),
             (Box::new(|c| c.estimator.min_slip = -0.1), "min_slip"),
             (Box::new(|c| c.estimator.max_gain = 1.0), "max_gain"),
             (Box::new(|c| c.vehicle.mass_kg = f64::NAN), "mass_kg"),
-            (Box::new(|c| c.vehicle.wheel_radius_m = -0.3), "wheel_radius_m"),
+            (
+                Box::new(|c| c.vehicle.wheel_radius_m = -0.3),
+                "wheel_radius_m",
+            ),
             (Box::new(|c| c.vehicle.cg_height_m = 0.0), "cg_height_m"),
         ];
         for (mutate, field) in cases {
@@ -231,7 +319,10 @@ mod tests {
     fn wheelbase_must_match_cg_distances() {
         let mut config = Config::default();
         config.vehicle.wheelbase_m = 2.7;
-        assert!(matches!(config.validate(), Err(ConfigError::Wheelbase { .. })));
+        assert!(matches!(
+            config.validate(),
+            Err(ConfigError::Wheelbase { .. })
+        ));
     }
 
     #[test]
@@ -241,7 +332,14 @@ mod tests {
         assert_eq!(config.validate(), Err(ConfigError::NoRoads));
         let mut config = Config::default();
         config.roads[4].name = "ice".into();
-        assert!(matches!(config.validate(), Err(ConfigError::DuplicateRoad { first: 0, second: 4, .. })));
+        assert!(matches!(
+            config.validate(),
+            Err(ConfigError::DuplicateRoad {
+                first: 0,
+                second: 4,
+                ..
+            })
+        ));
     }
 
     #[test]
@@ -250,7 +348,9 @@ mod tests {
         let json = serde_json::to_string(&config).unwrap();
         assert_eq!(serde_json::from_str::<Config>(&json).unwrap(), config);
         let bad = json.replace("\"window_s\"", "\"window_seconds\"");
-        let err = serde_json::from_str::<Config>(&bad).unwrap_err().to_string();
+        let err = serde_json::from_str::<Config>(&bad)
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("window_seconds"), "{err}");
     }
 }

@@ -25,7 +25,11 @@ pub enum ConfigError {
     #[error("roads[{index}]: the name is empty")]
     RoadName { index: usize },
     #[error("roads: the name {name:?} is used twice (roads[{first}] and roads[{second}])")]
-    DuplicateRoad { name: String, first: usize, second: usize },
+    DuplicateRoad {
+        name: String,
+        first: usize,
+        second: usize,
+    },
     #[error("roads: the road table is empty; at least one road is needed")]
     NoRoads,
     #[error(

@@ -39,7 +39,12 @@ pub enum Wheel {
 }
 
 impl Wheel {
-    pub const ALL: [Wheel; 4] = [Wheel::FrontLeft, Wheel::FrontRight, Wheel::RearLeft, Wheel::RearRight];
+    pub const ALL: [Wheel; 4] = [
+        Wheel::FrontLeft,
+        Wheel::FrontRight,
+        Wheel::RearLeft,
+        Wheel::RearRight,
+    ];
 
     /// `fl`, `fr`, `rl` or `rr`, as in the CLI's `wheel` column and the log's channel names.
     pub fn code(self) -> &'static str {
@@ -124,7 +129,8 @@ impl WheelEstimator {
     pub(crate) fn new(wheel: Wheel, config: &Config) -> Self {
         let p = &config.estimator;
         let peaks: Vec<RoadPeak> = config.roads.iter().map(Road::peak).collect();
-        let default_target_slip = grippiest_road(&config.roads).map_or(0.0, |j| peaks[j].optimal_slip);
+        let default_target_slip =
+            grippiest_road(&config.roads).map_or(0.0, |j| peaks[j].optimal_slip);
         Self {
             wheel,
             vehicle: config.vehicle.clone(),
@@ -132,7 +138,12 @@ impl WheelEstimator {
             peaks,
             default_target_slip,
             static_load_n: axle_load(wheel, &config.vehicle, 0.0),
-            rls: ForceRls::new(p.initial_force_n, p.initial_gain, p.forgetting_factor, p.max_gain),
+            rls: ForceRls::new(
+                p.initial_force_n,
+                p.initial_gain,
+                p.forgetting_factor,
+                p.max_gain,
+            ),
             window: RecognitionWindow::new(&config.roads, p.window_s),
             previous: None,
             identification: None,
@@ -166,13 +177,20 @@ impl WheelEstimator {
     }
 
     fn target_slip(&self) -> f64 {
-        self.identification.map_or(self.default_target_slip, |id| id.optimal_slip)
+        self.identification
+            .map_or(self.default_target_slip, |id| id.optimal_slip)
     }
 
     fn accepts(&self, s: &WheelSample) -> bool {
-        let finite = [s.time_s, s.vehicle_speed_m_s, s.longitudinal_accel_m_s2, s.wheel_speed_rad_s, s.torque_nm]
-            .iter()
-            .all(|v| v.is_finite());
+        let finite = [
+            s.time_s,
+            s.vehicle_speed_m_s,
+            s.longitudinal_accel_m_s2,
+            s.wheel_speed_rad_s,
+            s.torque_nm,
+        ]
+        .iter()
+        .all(|v| v.is_finite());
         finite && self.previous.is_none_or(|p| s.time_s > p.time_s)
     }
 
@@ -184,8 +202,10 @@ impl WheelEstimator {
         }
         let radius = self.vehicle.wheel_radius_m;
         let fz_n = axle_load(self.wheel, &self.vehicle, sample.longitudinal_accel_m_s2);
-        let rolling_torque_nm =
-            self.vehicle.rolling_resistance_coeff * fz_n.max(0.0) * radius * sample.wheel_speed_rad_s.signum();
+        let rolling_torque_nm = self.vehicle.rolling_resistance_coeff
+            * fz_n.max(0.0)
+            * radius
+            * sample.wheel_speed_rad_s.signum();
         let fx_n = self.previous.map(|prev| self.update_force(&prev, sample));
         self.previous = Some(Previous {
             time_s: sample.time_s,
@@ -193,9 +213,16 @@ impl WheelEstimator {
             torque_nm: sample.torque_nm,
             rolling_torque_nm,
         });
-        let slip = slip_ratio(sample.wheel_speed_rad_s, sample.vehicle_speed_m_s, radius, self.params.min_speed_m_s)
-            .map(|s| s.ratio);
-        let mu = fx_n.filter(|_| fz_n > MIN_LOAD_FRACTION * self.static_load_n).map(|fx| fx / fz_n);
+        let slip = slip_ratio(
+            sample.wheel_speed_rad_s,
+            sample.vehicle_speed_m_s,
+            radius,
+            self.params.min_speed_m_s,
+        )
+        .map(|s| s.ratio);
+        let mu = fx_n
+            .filter(|_| fz_n > MIN_LOAD_FRACTION * self.static_load_n)
+            .map(|fx| fx / fz_n);
         let updated = self.recognise(sample.time_s, slip, mu);
         WheelEstimate {
             slip,
@@ -216,7 +243,11 @@ impl WheelEstimator {
             torque_nm: prev.torque_nm,
             rolling_torque_nm: prev.rolling_torque_nm,
         };
-        let (phi, y) = wheel_model_regression(&interval, self.vehicle.wheel_radius_m, self.vehicle.wheel_inertia_kg_m2);
+        let (phi, y) = wheel_model_regression(
+            &interval,
+            self.vehicle.wheel_radius_m,
+            self.vehicle.wheel_inertia_kg_m2,
+        );
         self.rls.update(phi, y)
     }
 
@@ -229,12 +260,18 @@ impl WheelEstimator {
         if slip.is_none_or(|s| s < self.params.min_slip) || mu.is_none() {
             return false;
         }
-        let Some(fit) = self.window.fit() else { return false };
+        let Some(fit) = self.window.fit() else {
+            return false;
+        };
         if fit.confidence < self.params.min_confidence {
             return false;
         }
         let peak = self.peaks[fit.best_road];
-        let mu_max = if self.params.continuous_mu_max { fit.scale * peak.mu_max } else { peak.mu_max };
+        let mu_max = if self.params.continuous_mu_max {
+            fit.scale * peak.mu_max
+        } else {
+            peak.mu_max
+        };
         self.identification = Some(Identification {
             road: fit.best_road,
             mu_max,

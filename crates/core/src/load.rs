@@ -54,8 +54,14 @@ mod tests {
         // Static: front wheel 1200·9.80665·1.5/5 = 3530.394 N, rear 1200·9.80665·1.0/5 = 2353.596 N.
         // a_x = −0.8 g = −7.84532 m/s²: transfer 1200·7.84532·0.5/5 = 941.4384 N per wheel.
         let loads = normal_load(&vehicle(), -0.8 * GRAVITY_M_S2);
-        assert!((loads.front_n - (3530.394 + 941.4384)).abs() < 1e-3, "{loads:?}");
-        assert!((loads.rear_n - (2353.596 - 941.4384)).abs() < 1e-3, "{loads:?}");
+        assert!(
+            (loads.front_n - (3530.394 + 941.4384)).abs() < 1e-3,
+            "{loads:?}"
+        );
+        assert!(
+            (loads.rear_n - (2353.596 - 941.4384)).abs() < 1e-3,
+            "{loads:?}"
+        );
     }
 
     #[test]

@@ -21,8 +21,18 @@ pub struct ForceRls {
 }
 
 impl ForceRls {
-    pub fn new(initial_force_n: f64, initial_gain: f64, forgetting_factor: f64, max_gain: f64) -> Self {
-        Self { force_n: initial_force_n, gain: initial_gain, forgetting_factor, max_gain }
+    pub fn new(
+        initial_force_n: f64,
+        initial_gain: f64,
+        forgetting_factor: f64,
+        max_gain: f64,
+    ) -> Self {
+        Self {
+            force_n: initial_force_n,
+            gain: initial_gain,
+            forgetting_factor,
+            max_gain,
+        }
     }
 
     /// The current estimate F̂x [N].
@@ -61,7 +71,11 @@ pub struct WheelInterval {
 }
 
 /// The regressor φ = −R/J and output y of Eqs. (5)–(6).
-pub fn wheel_model_regression(interval: &WheelInterval, wheel_radius_m: f64, inertia_kg_m2: f64) -> (f64, f64) {
+pub fn wheel_model_regression(
+    interval: &WheelInterval,
+    wheel_radius_m: f64,
+    inertia_kg_m2: f64,
+) -> (f64, f64) {
     let accel = (interval.wheel_speed_end_rad_s - interval.wheel_speed_start_rad_s) / interval.dt_s;
     let y = accel - interval.torque_nm / inertia_kg_m2 + interval.rolling_torque_nm / inertia_kg_m2;
     (-wheel_radius_m / inertia_kg_m2, y)
@@ -105,19 +119,29 @@ mod tests {
         assert!((rls.force_n() + 2500.0).abs() < 1e-6, "{}", rls.force_n());
         // Γ settles at (1 − λ)/(λ·φ²) for a constant regressor: 1/Γ approaches it as λ^k.
         let steady = (1.0 - 0.95) / (0.95 * phi * phi);
-        assert!((rls.gain() - steady).abs() < 1e-9 * steady, "{} vs {steady}", rls.gain());
+        assert!(
+            (rls.gain() - steady).abs() < 1e-9 * steady,
+            "{} vs {steady}",
+            rls.gain()
+        );
     }
 
     #[test]
     fn recursion_equals_exponentially_weighted_mean() {
         let phi = -0.3 / 0.9;
-        let y: Vec<f64> = (0..300).map(|i| ((i * 37 % 101) as f64 - 50.0) * 3.0 + (i as f64 * 0.05).sin() * 40.0).collect();
-        for &(lambda, gain0, force0) in &[(0.9, 10.0, 100.0), (0.98, 1e3, -50.0), (1.0, 0.5, 10.0)] {
+        let y: Vec<f64> = (0..300)
+            .map(|i| ((i * 37 % 101) as f64 - 50.0) * 3.0 + (i as f64 * 0.05).sin() * 40.0)
+            .collect();
+        for &(lambda, gain0, force0) in &[(0.9, 10.0, 100.0), (0.98, 1e3, -50.0), (1.0, 0.5, 10.0)]
+        {
             let mut rls = ForceRls::new(force0, gain0, lambda, 1e12);
             for k in 1..=y.len() {
                 let got = rls.update(phi, y[k - 1]);
                 let want = weighted_mean(&y[..k], phi, force0, gain0, lambda);
-                assert!((got - want).abs() <= 1e-9 * want.abs().max(1.0), "λ={lambda} k={k}: {got} vs {want}");
+                assert!(
+                    (got - want).abs() <= 1e-9 * want.abs().max(1.0),
+                    "λ={lambda} k={k}: {got} vs {want}"
+                );
             }
         }
     }

@@ -40,7 +40,12 @@ pub struct RoadPeak {
 
 impl Road {
     pub fn new(name: impl Into<String>, c1: f64, c2: f64, c3: f64) -> Self {
-        Self { name: name.into(), c1, c2, c3 }
+        Self {
+            name: name.into(),
+            c1,
+            c2,
+            c3,
+        }
     }
 
     /// Friction coefficient of this road's curve at slip `s` (Eq. 13).
@@ -133,7 +138,11 @@ mod tests {
             assert!(peak.interior, "{name}");
             // Table 2 prints s_op to 3 decimals (2 for the dry roads): half a unit of the last digit.
             let s_tol = if s_op >= 0.16 { 0.005 } else { 0.0005 };
-            assert!((peak.optimal_slip - s_op).abs() <= s_tol, "{name}: s_op {}", peak.optimal_slip);
+            assert!(
+                (peak.optimal_slip - s_op).abs() <= s_tol,
+                "{name}: s_op {}",
+                peak.optimal_slip
+            );
             // Table 2 truncates mu_max to 2 figures: the closed form lies in [printed, printed + 0.01).
             assert!(
                 peak.mu_max >= mu_max - 0.005 && peak.mu_max < mu_max + 0.01,
@@ -178,7 +187,17 @@ mod tests {
     #[test]
     fn validation_names_the_field() {
         let err = Road::new("x", 1.0, -2.0, 0.1).validate(3).unwrap_err();
-        assert!(matches!(err, ConfigError::Road { index: 3, field: "c2", .. }), "{err}");
+        assert!(
+            matches!(
+                err,
+                ConfigError::Road {
+                    index: 3,
+                    field: "c2",
+                    ..
+                }
+            ),
+            "{err}"
+        );
         assert!(Road::new("x", f64::NAN, 2.0, 0.1).validate(0).is_err());
         assert!(Road::new(" ", 1.0, 2.0, 0.1).validate(0).is_err());
         assert!(Road::new("x", 1.0, 2.0, -0.1).validate(0).is_err());

@@ -22,18 +22,32 @@ pub struct Slip {
 }
 
 /// Slip ratio of one wheel; `None` below `min_speed_m_s` or on non-finite input.
-pub fn slip_ratio(wheel_speed_rad_s: f64, vehicle_speed_m_s: f64, wheel_radius_m: f64, min_speed_m_s: f64) -> Option<Slip> {
+pub fn slip_ratio(
+    wheel_speed_rad_s: f64,
+    vehicle_speed_m_s: f64,
+    wheel_radius_m: f64,
+    min_speed_m_s: f64,
+) -> Option<Slip> {
     let rim_speed = wheel_speed_rad_s * wheel_radius_m;
     let vx = vehicle_speed_m_s;
     if !(rim_speed.is_finite() && vx.is_finite()) || vx < min_speed_m_s {
         return None;
     }
     let slip = if rim_speed > vx {
-        Slip { ratio: (rim_speed - vx) / rim_speed, mode: SlipMode::Traction }
+        Slip {
+            ratio: (rim_speed - vx) / rim_speed,
+            mode: SlipMode::Traction,
+        }
     } else {
-        Slip { ratio: (vx - rim_speed) / vx, mode: SlipMode::Braking }
+        Slip {
+            ratio: (vx - rim_speed) / vx,
+            mode: SlipMode::Braking,
+        }
     };
-    Some(Slip { ratio: slip.ratio.clamp(0.0, 1.0), ..slip })
+    Some(Slip {
+        ratio: slip.ratio.clamp(0.0, 1.0),
+        ..slip
+    })
 }
 
 #[cfg(test)]

@@ -47,12 +47,20 @@ pub struct Log {
 impl Log {
     /// The number of samples: the shortest column's length, so a ragged log cannot index out of bounds.
     pub fn len(&self) -> usize {
-        let wheels = self.wheel_speed_rad_s.iter().chain(&self.wheel_torque_nm).map(Vec::len);
-        [self.time_s.len(), self.vehicle_speed_m_s.len(), self.longitudinal_accel_m_s2.len()]
-            .into_iter()
-            .chain(wheels)
-            .min()
-            .unwrap_or(0)
+        let wheels = self
+            .wheel_speed_rad_s
+            .iter()
+            .chain(&self.wheel_torque_nm)
+            .map(Vec::len);
+        [
+            self.time_s.len(),
+            self.vehicle_speed_m_s.len(),
+            self.longitudinal_accel_m_s2.len(),
+        ]
+        .into_iter()
+        .chain(wheels)
+        .min()
+        .unwrap_or(0)
     }
 
     pub fn is_empty(&self) -> bool {
@@ -93,7 +101,9 @@ pub struct Estimator {
 impl Estimator {
     pub fn new(config: &Config) -> Result<Self, ConfigError> {
         config.validate()?;
-        Ok(Self { wheels: Wheel::ALL.map(|w| WheelEstimator::new(w, config)) })
+        Ok(Self {
+            wheels: Wheel::ALL.map(|w| WheelEstimator::new(w, config)),
+        })
     }
 
     pub fn push(&mut self, sample: &VehicleSample) -> [WheelEstimate; 4] {

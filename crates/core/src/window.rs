@@ -196,7 +196,13 @@ pub fn brute_force_mse(samples: &[(f64, f64)], roads: &[Road]) -> Vec<f64> {
     let n = samples.len() as f64;
     roads
         .iter()
-        .map(|road| samples.iter().map(|&(s, mu)| (mu - road.mu(s)).powi(2)).sum::<f64>() / n)
+        .map(|road| {
+            samples
+                .iter()
+                .map(|&(s, mu)| (mu - road.mu(s)).powi(2))
+                .sum::<f64>()
+                / n
+        })
         .collect()
 }
 
@@ -255,7 +261,9 @@ mod tests {
         let mut all = Vec::new();
         let mut state = 12345u64;
         for i in 0..2_000_000usize {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             let r = (state >> 11) as f64 / (1u64 << 53) as f64;
             let (s, mu) = (r * 0.3, 0.2 + 1.5 * r * r);
             window.push(i as f64 * 1e-3, s, mu);
@@ -264,7 +272,11 @@ mod tests {
         let kept = &all[all.len() - window.len()..];
         let want = brute_force_mse(kept, &roads);
         for (j, w) in want.iter().enumerate() {
-            assert!((window.mse(j) - w).abs() < 1e-12, "road {j}: {} vs {w}", window.mse(j));
+            assert!(
+                (window.mse(j) - w).abs() < 1e-12,
+                "road {j}: {} vs {w}",
+                window.mse(j)
+            );
         }
     }
 
