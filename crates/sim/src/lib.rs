@@ -11,6 +11,7 @@
 
 pub mod control;
 pub mod model;
+pub mod output;
 pub mod params;
 pub mod run;
 pub mod scenario;

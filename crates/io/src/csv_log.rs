@@ -1,0 +1,264 @@
+//! CSV logs: parse from bytes (no file system, so it runs in wasm) and write back.
+//!
+//! Contract:
+//! - One header row of `name` or `name [unit]`; the delimiter (`,`, `;` or tab) is
+//!   detected from the header. Blank lines and lines starting with `#` are skipped.
+//! - A column whose first data cell is not a number is a text column (such as
+//!   `road_true`); in a numeric column an empty cell is NaN, any other non-number is an
+//!   error naming its line and column. `NaN` and `inf` are read as such: the estimator
+//!   skips and counts those samples.
+//! - A row with more or fewer fields than the header is an error naming its line.
+//! - Inputs over [`MAX_LOG_BYTES`] are refused before parsing.
+//! - [`Table::source_lines`]: each data row's line number in the file, for later errors.
+
+use std::io::Write;
+
+use crate::error::LogError;
+use crate::table::{Channel, Table, Values};
+
+/// The largest log accepted, in bytes.
+pub const MAX_LOG_BYTES: u64 = 512 * 1024 * 1024;
+
+/// A parsed CSV log with each row's line number in the file (1-based).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct CsvTable {
+    pub table: Table,
+    pub source_lines: Vec<u64>,
+}
+
+fn detect_delimiter(bytes: &[u8]) -> u8 {
+    let header = bytes
+        .split(|&b| b == b'\n')
+        .find(|l| !l.iter().all(u8::is_ascii_whitespace) && l.first() != Some(&b'#'))
+        .unwrap_or_default();
+    let count = |d: u8| header.iter().filter(|&&b| b == d).count();
+    [b',', b';', b'\t'].into_iter().max_by_key(|&d| count(d)).unwrap_or(b',')
+}
+
+/// Splits `name [unit]` into its parts.
+pub fn split_header(field: &str) -> (String, String) {
+    let field = field.trim().trim_start_matches('\u{feff}');
+    match (field.find('['), field.ends_with(']')) {
+        (Some(open), true) => (field[..open].trim().to_string(), field[open + 1..field.len() - 1].trim().to_string()),
+        _ => (field.to_string(), String::new()),
+    }
+}
+
+fn parse_number(text: &str) -> Option<f64> {
+    let t = text.trim();
+    if t.is_empty() {
+        return Some(f64::NAN);
+    }
+    t.parse::<f64>().ok()
+}
+
+/// Parses a CSV log. `file` names the source in error messages.
+pub fn read_csv(bytes: &[u8], file: &str) -> Result<CsvTable, LogError> {
+    let file_name = || file.to_string();
+    if bytes.len() as u64 > MAX_LOG_BYTES {
+        return Err(LogError::TooLarge { file: file_name(), size: bytes.len() as u64, limit: MAX_LOG_BYTES });
+    }
+    if bytes.iter().all(u8::is_ascii_whitespace) {
+        return Err(LogError::Empty { file: file_name() });
+    }
+    let mut reader = csv::ReaderBuilder::new()
+        .delimiter(detect_delimiter(bytes))
+        .has_headers(false)
+        .flexible(true)
+        .comment(Some(b'#'))
+        .from_reader(bytes);
+    let mut records = reader.byte_records();
+    let mut header: Option<(Vec<(String, String)>, u64)> = None;
+    let mut columns: Vec<Values> = Vec::new();
+    let mut lines = Vec::new();
+    let mut counter = LineCounter { bytes, offset: 0, line: 1 };
+    for record in records.by_ref() {
+        let record = record.map_err(|e| malformed(file, &e))?;
+        let line = counter.line_at(record.position().map_or(0, |p| p.byte()));
+        if record.iter().all(|f| f.iter().all(u8::is_ascii_whitespace)) {
+            continue;
+        }
+        let fields = utf8_fields(&record, file, line)?;
+        let Some((names, _)) = &header else {
+            header = Some((parse_header(&fields, file, line)?, line));
+            continue;
+        };
+        if fields.len() != names.len() {
+            return Err(LogError::Ragged { file: file_name(), line, expected: names.len(), found: fields.len() });
+        }
+        if columns.is_empty() {
+            columns = fields.iter().map(|f| first_cell(f)).collect();
+        } else {
+            push_row(&mut columns, &fields, names, file, line)?;
+        }
+        lines.push(line);
+    }
+    let Some((names, _)) = header else { return Err(LogError::Empty { file: file_name() }) };
+    if lines.is_empty() {
+        return Err(LogError::HeaderOnly { file: file_name() });
+    }
+    let channels = names.into_iter().zip(columns).map(|((name, unit), values)| Channel { name, unit, values }).collect();
+    Ok(CsvTable { table: Table { channels }, source_lines: lines })
+}
+
+/// Line numbers from byte offsets, counted once over the file as the reader advances.
+struct LineCounter<'a> {
+    bytes: &'a [u8],
+    offset: usize,
+    line: u64,
+}
+
+impl LineCounter<'_> {
+    /// The line of the first non-newline byte at or after `offset` (the reader's record
+    /// positions can point at the blank line before a record).
+    fn line_at(&mut self, offset: u64) -> u64 {
+        let mut start = (offset as usize).min(self.bytes.len());
+        while self.bytes.get(start).is_some_and(|b| *b == b'\n' || *b == b'\r') {
+            start += 1;
+        }
+        if start >= self.offset {
+            self.line += self.bytes[self.offset..start].iter().filter(|&&b| b == b'\n').count() as u64;
+            self.offset = start;
+        }
+        self.line
+    }
+}
+
+fn malformed(file: &str, e: &csv::Error) -> LogError {
+    let line = e.position().map_or(0, |p| p.line());
+    LogError::Malformed { file: file.to_string(), line, message: e.to_string() }
+}
+
+fn utf8_fields<'r>(record: &'r csv::ByteRecord, file: &str, line: u64) -> Result<Vec<&'r str>, LogError> {
+    record
+        .iter()
+        .map(|f| std::str::from_utf8(f).map_err(|_| LogError::NotUtf8 { file: file.to_string(), line }))
+        .collect()
+}
+
+fn parse_header(fields: &[&str], file: &str, line: u64) -> Result<Vec<(String, String)>, LogError> {
+    let names: Vec<(String, String)> = fields.iter().map(|f| split_header(f)).collect();
+    for (i, (name, _)) in names.iter().enumerate() {
+        if let Some(first) = names[..i].iter().position(|(n, _)| n.eq_ignore_ascii_case(name)) {
+            return Err(LogError::DuplicateChannel { file: file.to_string(), line, column: i + 1, first: first + 1, name: name.clone() });
+        }
+    }
+    Ok(names)
+}
+
+fn first_cell(text: &str) -> Values {
+    match parse_number(text) {
+        Some(v) => Values::Number(vec![v]),
+        None => Values::Text(vec![text.trim().to_string()]),
+    }
+}
+
+fn push_row(columns: &mut [Values], fields: &[&str], names: &[(String, String)], file: &str, line: u64) -> Result<(), LogError> {
+    for (i, (column, text)) in columns.iter_mut().zip(fields).enumerate() {
+        match column {
+            Values::Number(v) => v.push(parse_number(text).ok_or_else(|| LogError::NotANumber {
+                file: file.to_string(),
+                line,
+                column: i + 1,
+                channel: names[i].0.clone(),
+                text: text.trim().to_string(),
+            })?),
+            Values::Text(v) => v.push(text.trim().to_string()),
+        }
+    }
+    Ok(())
+}
+
+/// Writes a table as CSV with a `name [unit]` header (plain `name` where there is no unit).
+pub fn write_csv(table: &Table, out: impl Write) -> std::io::Result<()> {
+    let mut writer = csv::Writer::from_writer(out);
+    let header: Vec<String> =
+        table.channels.iter().map(|c| if c.unit.is_empty() { c.name.clone() } else { format!("{} [{}]", c.name, c.unit) }).collect();
+    writer.write_record(&header)?;
+    let mut row: Vec<String> = Vec::with_capacity(table.channels.len());
+    for r in 0..table.rows() {
+        row.clear();
+        for c in &table.channels {
+            row.push(match &c.values {
+                Values::Number(v) => format_number(v.get(r).copied().unwrap_or(f64::NAN)),
+                Values::Text(v) => v.get(r).cloned().unwrap_or_default(),
+            });
+        }
+        writer.write_record(&row)?;
+    }
+    writer.flush()
+}
+
+/// Shortest text that reads back to the same f64; NaN as an empty cell.
+pub fn format_number(v: f64) -> String {
+    if v.is_nan() {
+        String::new()
+    } else {
+        format!("{v}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = "# a comment\ntime [s],vx [km/h],road_true\n0.0,36,dry\n\n0.001,36.5,dry\n0.002,,wet\n";
+
+    #[test]
+    fn reads_units_comments_blank_lines_and_text() {
+        let t = read_csv(GOOD.as_bytes(), "a.csv").unwrap();
+        assert_eq!(t.table.names(), ["time", "vx", "road_true"]);
+        assert_eq!(t.table.channel("vx").unwrap().unit, "km/h");
+        let vx = t.table.channel("vx").unwrap().numbers().unwrap();
+        assert_eq!(&vx[..2], &[36.0, 36.5]);
+        assert!(vx[2].is_nan());
+        assert_eq!(t.table.channel("road_true").unwrap().values, Values::Text(vec!["dry".into(), "dry".into(), "wet".into()]));
+        assert_eq!(t.source_lines, [3, 5, 6]);
+    }
+
+    #[test]
+    fn detects_semicolon_and_tab() {
+        for d in [";", "\t"] {
+            let text = format!("time{d}vx\n0{d}1\n1{d}2\n");
+            let t = read_csv(text.as_bytes(), "d.csv").unwrap();
+            assert_eq!(t.table.channel("vx").unwrap().numbers().unwrap(), &[1.0, 2.0]);
+        }
+    }
+
+    #[test]
+    fn errors_name_their_place() {
+        assert_eq!(read_csv(b"", "e.csv"), Err(LogError::Empty { file: "e.csv".into() }));
+        assert_eq!(read_csv(b"time,vx\n", "h.csv"), Err(LogError::HeaderOnly { file: "h.csv".into() }));
+        assert_eq!(
+            read_csv(b"time,vx\n0,1\n0.1,x1\n", "n.csv"),
+            Err(LogError::NotANumber { file: "n.csv".into(), line: 3, column: 2, channel: "vx".into(), text: "x1".into() })
+        );
+        assert_eq!(read_csv(b"time,vx\n0,1\n0.1,2,3\n", "r.csv"), Err(LogError::Ragged { file: "r.csv".into(), line: 3, expected: 2, found: 3 }));
+        assert!(matches!(read_csv(b"time,TIME\n0,1\n", "d.csv"), Err(LogError::DuplicateChannel { column: 2, first: 1, .. })));
+        assert!(matches!(read_csv(b"time,vx\n0,\xff\n", "u.csv"), Err(LogError::NotUtf8 { line: 2, .. })));
+    }
+
+    #[test]
+    fn write_then_read_round_trips() {
+        let table = Table {
+            channels: vec![
+                Channel::number("time", "s", vec![0.0, 0.1, 1.0 / 3.0]),
+                Channel::number("mu", "", vec![f64::NAN, -0.25, 1e-17]),
+                Channel::text("road", vec!["a".into(), "b, with comma".into(), "".into()]),
+            ],
+        };
+        let mut bytes = Vec::new();
+        write_csv(&table, &mut bytes).unwrap();
+        let back = read_csv(&bytes, "rt.csv").unwrap().table;
+        assert_eq!(back.channel("time").unwrap().numbers().unwrap(), &[0.0, 0.1, 1.0 / 3.0]);
+        assert_eq!(back.channel("road").unwrap().values, table.channels[2].values);
+        assert!(back.channel("mu").unwrap().numbers().unwrap()[0].is_nan());
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn no_input_panics(bytes in proptest::collection::vec(proptest::num::u8::ANY, 0..400)) {
+            let _ = read_csv(&bytes, "fuzz.csv");
+        }
+    }
+}

@@ -1,0 +1,27 @@
+//! Log input errors: each names where the problem is (file, line, column or channel).
+
+use thiserror::Error;
+
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum LogError {
+    #[error("{file}: the file is empty")]
+    Empty { file: String },
+    #[error("{file}: there is a header but no data rows")]
+    HeaderOnly { file: String },
+    #[error("{file}: {size} bytes is over the {limit}-byte limit for one log")]
+    TooLarge { file: String, size: u64, limit: u64 },
+    #[error("{file}:{line}: the text is not valid UTF-8")]
+    NotUtf8 { file: String, line: u64 },
+    #[error("{file}:{line}:{column}: {channel:?} is {text:?}, which is not a number")]
+    NotANumber { file: String, line: u64, column: usize, channel: String, text: String },
+    #[error("{file}:{line}: {found} fields where the header has {expected}")]
+    Ragged { file: String, line: u64, expected: usize, found: usize },
+    #[error("{file}:{line}:{column}: header {name:?} appears twice (also column {first})")]
+    DuplicateChannel { file: String, line: u64, column: usize, first: usize, name: String },
+    #[error("{file}:{line}:{column}: time {value} s does not come after {previous} s")]
+    TimeNotIncreasing { file: String, line: u64, column: usize, previous: f64, value: f64 },
+    #[error("{file}: required channel {channel:?} is missing ({hint}); the log has: {available}")]
+    MissingChannel { file: String, channel: String, hint: String, available: String },
+    #[error("{file}:{line}: {message}")]
+    Malformed { file: String, line: u64, message: String },
+}

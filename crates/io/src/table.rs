@@ -1,0 +1,67 @@
+//! A format-neutral table of named channels: what every log format reads into and writes from.
+//!
+//! Contract: every channel has [`Table::rows`] values; numeric channels keep NaN as
+//! NaN (the estimator skips and counts such samples); text channels hold labels
+//! such as `road_true`.
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Values {
+    Number(Vec<f64>),
+    Text(Vec<String>),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Channel {
+    pub name: String,
+    /// The unit as written in the header (`[km/h]`), empty when none was given.
+    pub unit: String,
+    pub values: Values,
+}
+
+impl Channel {
+    pub fn number(name: impl Into<String>, unit: impl Into<String>, values: Vec<f64>) -> Self {
+        Self { name: name.into(), unit: unit.into(), values: Values::Number(values) }
+    }
+
+    pub fn text(name: impl Into<String>, values: Vec<String>) -> Self {
+        Self { name: name.into(), unit: String::new(), values: Values::Text(values) }
+    }
+
+    pub fn len(&self) -> usize {
+        match &self.values {
+            Values::Number(v) => v.len(),
+            Values::Text(v) => v.len(),
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    pub fn numbers(&self) -> Option<&[f64]> {
+        match &self.values {
+            Values::Number(v) => Some(v),
+            Values::Text(_) => None,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Table {
+    pub channels: Vec<Channel>,
+}
+
+impl Table {
+    pub fn rows(&self) -> usize {
+        self.channels.first().map_or(0, Channel::len)
+    }
+
+    /// The channel of that name, compared without regard to ASCII case.
+    pub fn channel(&self, name: &str) -> Option<&Channel> {
+        self.channels.iter().find(|c| c.name.eq_ignore_ascii_case(name))
+    }
+
+    pub fn names(&self) -> Vec<&str> {
+        self.channels.iter().map(|c| c.name.as_str()).collect()
+    }
+}

@@ -1,0 +1,10 @@
+//! roadid's plots and report data: result series ([`series`]), decimation
+//! ([`downsample`]) and the plotting code ([`plot`]) shared by the web app (canvas),
+//! the CLI and the reports (SVG).
+
+pub mod downsample;
+pub mod plot;
+pub mod series;
+
+pub use plot::{draw_identification, identification_svg};
+pub use series::{analyse, Analysis, WheelSeries, WheelSummary};

@@ -1,0 +1,128 @@
+//! The estimator's results as plot-ready columns, and their summary figures.
+//!
+//! Contract: [`analyse`] runs the core's batch API once over a log and keeps, per wheel,
+//! one value per sample (NaN where the estimator has none: below the speed guard,
+//! before the first identification). `road` holds the road-table index as f64.
+//! [`Analysis::summary`] is pure arithmetic over those columns.
+
+use roadid_core::{identify_log, Config, ConfigError, Log, Wheel};
+use roadid_io::Truth;
+
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct WheelSeries {
+    pub slip: Vec<f64>,
+    pub mu: Vec<f64>,
+    pub mu_max: Vec<f64>,
+    pub optimal_slip: Vec<f64>,
+    pub road: Vec<f64>,
+    pub confidence: Vec<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Analysis {
+    pub time_s: Vec<f64>,
+    pub vehicle_speed_m_s: Vec<f64>,
+    pub wheels: [WheelSeries; 4],
+    pub road_names: Vec<String>,
+    pub truth: Truth,
+    pub skipped: [u64; 4],
+}
+
+/// Summary figures for one wheel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WheelSummary {
+    pub final_road: Option<String>,
+    pub final_mu_max: Option<f64>,
+    pub final_optimal_slip: Option<f64>,
+    /// Share of samples with an identification.
+    pub identified_share: f64,
+    /// Share of samples whose recognised road is the true one (needs `road_true`).
+    pub correct_road_share: Option<f64>,
+    /// Median |μmax − truth| over identified samples (needs `mu_max_true`).
+    pub mu_max_error_median: Option<f64>,
+}
+
+const NONE: f64 = f64::NAN;
+
+/// Runs the estimator over `log` and collects the per-wheel series.
+pub fn analyse(log: &Log, truth: &Truth, config: &Config) -> Result<Analysis, ConfigError> {
+    let mut wheels: [WheelSeries; 4] = Default::default();
+    let estimator = identify_log(log, config, |_, estimates| {
+        for (series, e) in wheels.iter_mut().zip(estimates) {
+            let id = e.identification;
+            series.slip.push(e.slip.unwrap_or(NONE));
+            series.mu.push(e.mu.unwrap_or(NONE));
+            series.mu_max.push(id.map_or(NONE, |d| d.mu_max));
+            series.optimal_slip.push(id.map_or(NONE, |d| d.optimal_slip));
+            series.road.push(id.map_or(NONE, |d| d.road as f64));
+            series.confidence.push(id.map_or(NONE, |d| d.confidence));
+        }
+    })?;
+    Ok(Analysis {
+        time_s: log.time_s[..log.len()].to_vec(),
+        vehicle_speed_m_s: log.vehicle_speed_m_s[..log.len()].to_vec(),
+        wheels,
+        road_names: config.roads.iter().map(|r| r.name.clone()).collect(),
+        truth: truth.clone(),
+        skipped: estimator.skipped(),
+    })
+}
+
+fn median(mut v: Vec<f64>) -> Option<f64> {
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied()
+}
+
+impl Analysis {
+    pub fn summary(&self, wheel: Wheel) -> WheelSummary {
+        let w = wheel as usize;
+        let s = &self.wheels[w];
+        let n = s.road.len().max(1) as f64;
+        let last = s.road.iter().rposition(|r| !r.is_nan());
+        let identified: Vec<usize> = (0..s.road.len()).filter(|&i| !s.road[i].is_nan()).collect();
+        let road_name = |r: f64| self.road_names.get(r as usize).cloned();
+        let correct_road_share = self.truth.road[w].as_ref().map(|truth| {
+            let hits = (0..s.road.len()).filter(|&i| !s.road[i].is_nan() && road_name(s.road[i]).as_ref() == truth.get(i)).count();
+            hits as f64 / n
+        });
+        let mu_max_error_median = self.truth.mu_max[w].as_ref().and_then(|truth| {
+            median(identified.iter().filter_map(|&i| truth.get(i).map(|t| (s.mu_max[i] - t).abs())).collect())
+        });
+        WheelSummary {
+            final_road: last.and_then(|i| road_name(s.road[i])),
+            final_mu_max: last.map(|i| s.mu_max[i]),
+            final_optimal_slip: last.map(|i| s.optimal_slip[i]),
+            identified_share: identified.len() as f64 / n,
+            correct_road_share,
+            mu_max_error_median,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn summary_arithmetic_by_hand() {
+        let mut a = Analysis {
+            time_s: vec![0.0, 1.0, 2.0, 3.0],
+            vehicle_speed_m_s: vec![10.0; 4],
+            wheels: Default::default(),
+            road_names: vec!["ice".into(), "snow".into()],
+            truth: Truth::default(),
+            skipped: [0; 4],
+        };
+        a.wheels[0].road = vec![NONE, 0.0, 1.0, 1.0];
+        a.wheels[0].mu_max = vec![NONE, 0.05, 0.19, 0.19];
+        a.wheels[0].optimal_slip = vec![NONE, 0.031, 0.06, 0.06];
+        a.truth.road[0] = Some(vec!["snow".into(); 4]);
+        a.truth.mu_max[0] = Some(vec![0.2; 4]);
+        let s = a.summary(Wheel::FrontLeft);
+        assert_eq!(s.final_road.as_deref(), Some("snow"));
+        assert_eq!(s.identified_share, 0.75);
+        assert_eq!(s.correct_road_share, Some(0.5));
+        // errors: 0.15, 0.01, 0.01 → median 0.01
+        assert!((s.mu_max_error_median.unwrap() - 0.01).abs() < 1e-12);
+    }
+}
