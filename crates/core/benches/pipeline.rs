@@ -1,1 +1,92 @@
-fn main() {}
+//! Throughput of the full pipeline, and the incremental window beside the naive one.
+//!
+//! - `pipeline/10min_1kHz`: a 10-minute, 1 kHz, four-wheel log (2.4 M wheel-samples),
+//!   0.2 s window, default configuration. Throughput is in wheel-samples.
+//! - `window/incremental` vs `window/naive`: the same 0.2 s window of samples scored
+//!   against the six roads per new sample, by running sums and by recomputing Eq. (14).
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use roadid_core::window::{brute_force_mse, RecognitionWindow};
+use roadid_core::{identify_log, paper_road_table, Config, Log, VehicleSample};
+
+/// A deterministic braking-like log with ABS-like slip oscillation (no simulator dependency).
+fn synthetic_log(seconds: f64, rate_hz: f64) -> Log {
+    let n = (seconds * rate_hz) as usize;
+    let config = Config::default();
+    let r = config.vehicle.wheel_radius_m;
+    let mut log = Log::default();
+    for k in 0..n {
+        let t = k as f64 / rate_hz;
+        let v = 30.0 + 5.0 * (t * 0.01).sin();
+        let slip = 0.08 + 0.06 * (t * 40.0).sin();
+        let omega = (1.0 - slip) * v / r;
+        log.push(&VehicleSample {
+            time_s: t,
+            vehicle_speed_m_s: v,
+            longitudinal_accel_m_s2: -7.0,
+            wheel_speed_rad_s: [omega; 4],
+            wheel_torque_nm: [-1400.0 - 200.0 * (t * 40.0).cos(); 4],
+        });
+    }
+    log
+}
+
+fn pipeline(c: &mut Criterion) {
+    let log = synthetic_log(600.0, 1000.0);
+    let config = Config::default();
+    let mut group = c.benchmark_group("pipeline");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(4 * log.len() as u64));
+    group.bench_function("10min_1kHz", |b| {
+        b.iter(|| {
+            let mut identified = 0usize;
+            identify_log(&log, &config, |_, e| {
+                identified += e.iter().filter(|w| w.identification.is_some()).count()
+            })
+            .ok();
+            identified
+        })
+    });
+    group.finish();
+}
+
+fn window(c: &mut Criterion) {
+    let roads = paper_road_table();
+    let samples: Vec<(f64, f64)> = (0..5000)
+        .map(|i| {
+            (
+                0.02 + 0.15 * ((i as f64) * 0.37).sin().abs(),
+                0.9 + 0.1 * (i as f64 * 0.11).cos(),
+            )
+        })
+        .collect();
+    let window_len = 200; // 0.2 s at 1 kHz
+    let mut group = c.benchmark_group("window");
+    group.throughput(Throughput::Elements(samples.len() as u64));
+    group.bench_function(BenchmarkId::new("incremental", window_len), |b| {
+        b.iter(|| {
+            let mut w = RecognitionWindow::new(&roads, 0.2);
+            let mut acc = 0.0;
+            for (i, &(s, mu)) in samples.iter().enumerate() {
+                w.push(i as f64 * 1e-3, s, mu);
+                acc += w.fit().map_or(0.0, |f| f.best_mse);
+            }
+            acc
+        })
+    });
+    group.bench_function(BenchmarkId::new("naive", window_len), |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for i in 0..samples.len() {
+                let from = (i + 1).saturating_sub(window_len);
+                let mse = brute_force_mse(&samples[from..=i], &roads);
+                acc += mse.iter().cloned().fold(f64::INFINITY, f64::min);
+            }
+            acc
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, pipeline, window);
+criterion_main!(benches);

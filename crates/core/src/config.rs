@@ -277,16 +277,21 @@ fn validate_roads(roads: &[Road]) -> Result<(), ConfigError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test;
 
-    #[test]
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn defaults_and_paper_are_valid() {
         Config::default().validate().unwrap();
         Config::paper().validate().unwrap();
     }
 
-    #[test]
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn each_nonsense_parameter_is_named() {
-        let cases: Vec<(Box<dyn Fn(&mut Config)>, &str)> = vec![
+        type Mutation = Box<dyn Fn(&mut Config)>;
+        let cases: Vec<(Mutation, &str)> = vec![
             (
                 Box::new(|c| c.estimator.forgetting_factor = 0.0),
                 "forgetting_factor",
@@ -315,7 +320,8 @@ mod tests {
         }
     }
 
-    #[test]
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn wheelbase_must_match_cg_distances() {
         let mut config = Config::default();
         config.vehicle.wheelbase_m = 2.7;
@@ -325,7 +331,8 @@ mod tests {
         ));
     }
 
-    #[test]
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn road_table_errors() {
         let mut config = Config::default();
         config.roads.clear();
@@ -342,7 +349,8 @@ mod tests {
         ));
     }
 
-    #[test]
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn json_round_trip_and_unknown_keys() {
         let config = Config::default();
         let json = serde_json::to_string(&config).unwrap();

@@ -20,7 +20,7 @@
 //!   grippiest road's s_op (dry asphalt in the paper's table), as the paper says.
 
 use crate::config::{Config, EstimatorParams, VehicleParams};
-use crate::load::{normal_load, GRAVITY_M_S2};
+use crate::load::normal_load;
 use crate::rls::{wheel_model_regression, ForceRls, WheelInterval};
 use crate::road::{grippiest_road, Road, RoadPeak};
 use crate::slip::slip_ratio;
@@ -296,6 +296,5 @@ fn axle_load(wheel: Wheel, vehicle: &VehicleParams, accel: f64) -> f64 {
 
 /// The static normal load of one wheel [N], for reference in reports.
 pub fn static_wheel_load(wheel: Wheel, vehicle: &VehicleParams) -> f64 {
-    debug_assert!(GRAVITY_M_S2 > 0.0);
     axle_load(wheel, vehicle, 0.0)
 }

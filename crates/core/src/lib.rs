@@ -29,3 +29,6 @@ pub use error::ConfigError;
 pub use estimator::{Identification, Wheel, WheelEstimate, WheelEstimator, WheelSample};
 pub use road::{paper_road_table, Road, RoadPeak};
 pub use vehicle::{identify_log, Estimator, Log, VehicleSample};
+
+#[cfg(all(test, target_arch = "wasm32"))]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);

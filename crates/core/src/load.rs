@@ -37,6 +37,8 @@ pub fn normal_load(vehicle: &VehicleParams, longitudinal_accel_m_s2: f64) -> Axl
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test;
 
     fn vehicle() -> VehicleParams {
         VehicleParams {
@@ -49,7 +51,8 @@ mod tests {
         }
     }
 
-    #[test]
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn braking_at_0_8_g_by_hand() {
         // Static: front wheel 1200·9.80665·1.5/5 = 3530.394 N, rear 1200·9.80665·1.0/5 = 2353.596 N.
         // a_x = −0.8 g = −7.84532 m/s²: transfer 1200·7.84532·0.5/5 = 941.4384 N per wheel.
@@ -64,12 +67,14 @@ mod tests {
         );
     }
 
-    #[test]
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn static_split_follows_cg_position() {
         let loads = normal_load(&vehicle(), 0.0);
         assert!((loads.front_n / loads.rear_n - 1.5).abs() < 1e-12);
     }
 
+    #[cfg(not(target_arch = "wasm32"))]
     proptest::proptest! {
         #[test]
         fn total_load_is_conserved(ax in -15.0f64..15.0) {

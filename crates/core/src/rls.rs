@@ -84,6 +84,8 @@ pub fn wheel_model_regression(
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test;
 
     /// The closed form the recursion must equal (module docs).
     fn weighted_mean(y: &[f64], phi: f64, force0: f64, gain0: f64, lambda: f64) -> f64 {
@@ -99,7 +101,8 @@ mod tests {
         num / den
     }
 
-    #[test]
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn constant_excitation_converges_to_the_true_force() {
         // A wheel of R = 0.3 m, J = 1 kg·m², braking torque −900 N·m, Fx = −2500 N, no rolling resistance:
         // ω̇ = (T − Fx·R)/J = −900 + 750 = −150 rad/s².
@@ -126,7 +129,8 @@ mod tests {
         );
     }
 
-    #[test]
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn recursion_equals_exponentially_weighted_mean() {
         let phi = -0.3 / 0.9;
         let y: Vec<f64> = (0..300)
@@ -146,7 +150,8 @@ mod tests {
         }
     }
 
-    #[test]
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn gain_is_bounded_and_nan_is_ignored() {
         let mut rls = ForceRls::new(0.0, 1.0, 0.5, 2.0);
         for _ in 0..10 {

@@ -53,8 +53,11 @@ pub fn slip_ratio(
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test;
 
-    #[test]
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn braking_and_traction_by_hand() {
         // Braking: Vx = 20 m/s, ωR = 60 · 0.3 = 18 m/s: s = 2/20 = 0.1.
         let s = slip_ratio(60.0, 20.0, 0.3, 1.0).unwrap();
@@ -66,14 +69,16 @@ mod tests {
         assert!((s.ratio - 4.0 / 24.0).abs() < 1e-12);
     }
 
-    #[test]
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn free_rolling_is_zero_and_locked_is_one() {
         assert_eq!(slip_ratio(100.0, 30.0, 0.3, 1.0).unwrap().ratio, 0.0);
         assert_eq!(slip_ratio(0.0, 30.0, 0.3, 1.0).unwrap().ratio, 1.0);
         assert_eq!(slip_ratio(-5.0, 30.0, 0.3, 1.0).unwrap().ratio, 1.0);
     }
 
-    #[test]
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn low_speed_and_nan_give_none() {
         assert!(slip_ratio(0.0, 0.0, 0.3, 1.0).is_none());
         assert!(slip_ratio(3.0, 0.99, 0.3, 1.0).is_none());
@@ -81,6 +86,7 @@ mod tests {
         assert!(slip_ratio(60.0, f64::INFINITY, 0.3, 1.0).is_none());
     }
 
+    #[cfg(not(target_arch = "wasm32"))]
     proptest::proptest! {
         #[test]
         fn slip_is_in_unit_interval(w in -1e4f64..1e4, v in -100.0f64..100.0) {

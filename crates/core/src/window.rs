@@ -210,8 +210,11 @@ pub fn brute_force_mse(samples: &[(f64, f64)], roads: &[Road]) -> Vec<f64> {
 mod tests {
     use super::*;
     use crate::road::paper_road_table;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test;
 
-    #[test]
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn noise_free_samples_of_each_road_recognise_it() {
         let roads = paper_road_table();
         for (j, road) in roads.iter().enumerate() {
@@ -228,7 +231,8 @@ mod tests {
         }
     }
 
-    #[test]
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn scale_is_recovered_for_a_scaled_curve() {
         let roads = paper_road_table();
         let mut window = RecognitionWindow::new(&roads, 1.0);
@@ -243,7 +247,8 @@ mod tests {
         assert!(fit.scale_std < 1e-6, "{}", fit.scale_std);
     }
 
-    #[test]
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn window_holds_exactly_the_last_t_seconds() {
         let roads = paper_road_table();
         let mut window = RecognitionWindow::new(&roads, 0.05);
@@ -254,7 +259,8 @@ mod tests {
         assert!((5..=6).contains(&window.len()), "{}", window.len());
     }
 
-    #[test]
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn drift_stays_bounded_over_a_long_run() {
         let roads = paper_road_table();
         let mut window = RecognitionWindow::new(&roads, 0.2);
@@ -280,13 +286,15 @@ mod tests {
         }
     }
 
-    #[test]
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn confidence_edges() {
         assert_eq!(confidence(0.0, f64::INFINITY), 1.0);
         assert_eq!(confidence(0.0, 0.0), 0.0);
         assert!((confidence(1.0, 4.0) - 0.75).abs() < 1e-15);
     }
 
+    #[cfg(not(target_arch = "wasm32"))]
     proptest::proptest! {
         #[test]
         fn incremental_window_equals_brute_force(

@@ -32,14 +32,20 @@ fn detect_delimiter(bytes: &[u8]) -> u8 {
         .find(|l| !l.iter().all(u8::is_ascii_whitespace) && l.first() != Some(&b'#'))
         .unwrap_or_default();
     let count = |d: u8| header.iter().filter(|&&b| b == d).count();
-    [b',', b';', b'\t'].into_iter().max_by_key(|&d| count(d)).unwrap_or(b',')
+    [b',', b';', b'\t']
+        .into_iter()
+        .max_by_key(|&d| count(d))
+        .unwrap_or(b',')
 }
 
 /// Splits `name [unit]` into its parts.
 pub fn split_header(field: &str) -> (String, String) {
     let field = field.trim().trim_start_matches('\u{feff}');
     match (field.find('['), field.ends_with(']')) {
-        (Some(open), true) => (field[..open].trim().to_string(), field[open + 1..field.len() - 1].trim().to_string()),
+        (Some(open), true) => (
+            field[..open].trim().to_string(),
+            field[open + 1..field.len() - 1].trim().to_string(),
+        ),
         _ => (field.to_string(), String::new()),
     }
 }
@@ -56,7 +62,11 @@ fn parse_number(text: &str) -> Option<f64> {
 pub fn read_csv(bytes: &[u8], file: &str) -> Result<CsvTable, LogError> {
     let file_name = || file.to_string();
     if bytes.len() as u64 > MAX_LOG_BYTES {
-        return Err(LogError::TooLarge { file: file_name(), size: bytes.len() as u64, limit: MAX_LOG_BYTES });
+        return Err(LogError::TooLarge {
+            file: file_name(),
+            size: bytes.len() as u64,
+            limit: MAX_LOG_BYTES,
+        });
     }
     if bytes.iter().all(u8::is_ascii_whitespace) {
         return Err(LogError::Empty { file: file_name() });
@@ -71,7 +81,11 @@ pub fn read_csv(bytes: &[u8], file: &str) -> Result<CsvTable, LogError> {
     let mut header: Option<(Vec<(String, String)>, u64)> = None;
     let mut columns: Vec<Values> = Vec::new();
     let mut lines = Vec::new();
-    let mut counter = LineCounter { bytes, offset: 0, line: 1 };
+    let mut counter = LineCounter {
+        bytes,
+        offset: 0,
+        line: 1,
+    };
     for record in records.by_ref() {
         let record = record.map_err(|e| malformed(file, &e))?;
         let line = counter.line_at(record.position().map_or(0, |p| p.byte()));
@@ -84,7 +98,12 @@ pub fn read_csv(bytes: &[u8], file: &str) -> Result<CsvTable, LogError> {
             continue;
         };
         if fields.len() != names.len() {
-            return Err(LogError::Ragged { file: file_name(), line, expected: names.len(), found: fields.len() });
+            return Err(LogError::Ragged {
+                file: file_name(),
+                line,
+                expected: names.len(),
+                found: fields.len(),
+            });
         }
         if columns.is_empty() {
             columns = fields.iter().map(|f| first_cell(f)).collect();
@@ -93,12 +112,21 @@ pub fn read_csv(bytes: &[u8], file: &str) -> Result<CsvTable, LogError> {
         }
         lines.push(line);
     }
-    let Some((names, _)) = header else { return Err(LogError::Empty { file: file_name() }) };
+    let Some((names, _)) = header else {
+        return Err(LogError::Empty { file: file_name() });
+    };
     if lines.is_empty() {
         return Err(LogError::HeaderOnly { file: file_name() });
     }
-    let channels = names.into_iter().zip(columns).map(|((name, unit), values)| Channel { name, unit, values }).collect();
-    Ok(CsvTable { table: Table { channels }, source_lines: lines })
+    let channels = names
+        .into_iter()
+        .zip(columns)
+        .map(|((name, unit), values)| Channel { name, unit, values })
+        .collect();
+    Ok(CsvTable {
+        table: Table { channels },
+        source_lines: lines,
+    })
 }
 
 /// Line numbers from byte offsets, counted once over the file as the reader advances.
@@ -113,11 +141,18 @@ impl LineCounter<'_> {
     /// positions can point at the blank line before a record).
     fn line_at(&mut self, offset: u64) -> u64 {
         let mut start = (offset as usize).min(self.bytes.len());
-        while self.bytes.get(start).is_some_and(|b| *b == b'\n' || *b == b'\r') {
+        while self
+            .bytes
+            .get(start)
+            .is_some_and(|b| *b == b'\n' || *b == b'\r')
+        {
             start += 1;
         }
         if start >= self.offset {
-            self.line += self.bytes[self.offset..start].iter().filter(|&&b| b == b'\n').count() as u64;
+            self.line += self.bytes[self.offset..start]
+                .iter()
+                .filter(|&&b| b == b'\n')
+                .count() as u64;
             self.offset = start;
         }
         self.line
@@ -126,21 +161,43 @@ impl LineCounter<'_> {
 
 fn malformed(file: &str, e: &csv::Error) -> LogError {
     let line = e.position().map_or(0, |p| p.line());
-    LogError::Malformed { file: file.to_string(), line, message: e.to_string() }
+    LogError::Malformed {
+        file: file.to_string(),
+        line,
+        message: e.to_string(),
+    }
 }
 
-fn utf8_fields<'r>(record: &'r csv::ByteRecord, file: &str, line: u64) -> Result<Vec<&'r str>, LogError> {
+fn utf8_fields<'r>(
+    record: &'r csv::ByteRecord,
+    file: &str,
+    line: u64,
+) -> Result<Vec<&'r str>, LogError> {
     record
         .iter()
-        .map(|f| std::str::from_utf8(f).map_err(|_| LogError::NotUtf8 { file: file.to_string(), line }))
+        .map(|f| {
+            std::str::from_utf8(f).map_err(|_| LogError::NotUtf8 {
+                file: file.to_string(),
+                line,
+            })
+        })
         .collect()
 }
 
 fn parse_header(fields: &[&str], file: &str, line: u64) -> Result<Vec<(String, String)>, LogError> {
     let names: Vec<(String, String)> = fields.iter().map(|f| split_header(f)).collect();
     for (i, (name, _)) in names.iter().enumerate() {
-        if let Some(first) = names[..i].iter().position(|(n, _)| n.eq_ignore_ascii_case(name)) {
-            return Err(LogError::DuplicateChannel { file: file.to_string(), line, column: i + 1, first: first + 1, name: name.clone() });
+        if let Some(first) = names[..i]
+            .iter()
+            .position(|(n, _)| n.eq_ignore_ascii_case(name))
+        {
+            return Err(LogError::DuplicateChannel {
+                file: file.to_string(),
+                line,
+                column: i + 1,
+                first: first + 1,
+                name: name.clone(),
+            });
         }
     }
     Ok(names)
@@ -153,16 +210,24 @@ fn first_cell(text: &str) -> Values {
     }
 }
 
-fn push_row(columns: &mut [Values], fields: &[&str], names: &[(String, String)], file: &str, line: u64) -> Result<(), LogError> {
+fn push_row(
+    columns: &mut [Values],
+    fields: &[&str],
+    names: &[(String, String)],
+    file: &str,
+    line: u64,
+) -> Result<(), LogError> {
     for (i, (column, text)) in columns.iter_mut().zip(fields).enumerate() {
         match column {
-            Values::Number(v) => v.push(parse_number(text).ok_or_else(|| LogError::NotANumber {
-                file: file.to_string(),
-                line,
-                column: i + 1,
-                channel: names[i].0.clone(),
-                text: text.trim().to_string(),
-            })?),
+            Values::Number(v) => {
+                v.push(parse_number(text).ok_or_else(|| LogError::NotANumber {
+                    file: file.to_string(),
+                    line,
+                    column: i + 1,
+                    channel: names[i].0.clone(),
+                    text: text.trim().to_string(),
+                })?)
+            }
             Values::Text(v) => v.push(text.trim().to_string()),
         }
     }
@@ -172,8 +237,17 @@ fn push_row(columns: &mut [Values], fields: &[&str], names: &[(String, String)],
 /// Writes a table as CSV with a `name [unit]` header (plain `name` where there is no unit).
 pub fn write_csv(table: &Table, out: impl Write) -> std::io::Result<()> {
     let mut writer = csv::Writer::from_writer(out);
-    let header: Vec<String> =
-        table.channels.iter().map(|c| if c.unit.is_empty() { c.name.clone() } else { format!("{} [{}]", c.name, c.unit) }).collect();
+    let header: Vec<String> = table
+        .channels
+        .iter()
+        .map(|c| {
+            if c.unit.is_empty() {
+                c.name.clone()
+            } else {
+                format!("{} [{}]", c.name, c.unit)
+            }
+        })
+        .collect();
     writer.write_record(&header)?;
     let mut row: Vec<String> = Vec::with_capacity(table.channels.len());
     for r in 0..table.rows() {
@@ -202,7 +276,8 @@ pub fn format_number(v: f64) -> String {
 mod tests {
     use super::*;
 
-    const GOOD: &str = "# a comment\ntime [s],vx [km/h],road_true\n0.0,36,dry\n\n0.001,36.5,dry\n0.002,,wet\n";
+    const GOOD: &str =
+        "# a comment\ntime [s],vx [km/h],road_true\n0.0,36,dry\n\n0.001,36.5,dry\n0.002,,wet\n";
 
     #[test]
     fn reads_units_comments_blank_lines_and_text() {
@@ -212,7 +287,10 @@ mod tests {
         let vx = t.table.channel("vx").unwrap().numbers().unwrap();
         assert_eq!(&vx[..2], &[36.0, 36.5]);
         assert!(vx[2].is_nan());
-        assert_eq!(t.table.channel("road_true").unwrap().values, Values::Text(vec!["dry".into(), "dry".into(), "wet".into()]));
+        assert_eq!(
+            t.table.channel("road_true").unwrap().values,
+            Values::Text(vec!["dry".into(), "dry".into(), "wet".into()])
+        );
         assert_eq!(t.source_lines, [3, 5, 6]);
     }
 
@@ -221,21 +299,58 @@ mod tests {
         for d in [";", "\t"] {
             let text = format!("time{d}vx\n0{d}1\n1{d}2\n");
             let t = read_csv(text.as_bytes(), "d.csv").unwrap();
-            assert_eq!(t.table.channel("vx").unwrap().numbers().unwrap(), &[1.0, 2.0]);
+            assert_eq!(
+                t.table.channel("vx").unwrap().numbers().unwrap(),
+                &[1.0, 2.0]
+            );
         }
     }
 
     #[test]
     fn errors_name_their_place() {
-        assert_eq!(read_csv(b"", "e.csv"), Err(LogError::Empty { file: "e.csv".into() }));
-        assert_eq!(read_csv(b"time,vx\n", "h.csv"), Err(LogError::HeaderOnly { file: "h.csv".into() }));
+        assert_eq!(
+            read_csv(b"", "e.csv"),
+            Err(LogError::Empty {
+                file: "e.csv".into()
+            })
+        );
+        assert_eq!(
+            read_csv(b"time,vx\n", "h.csv"),
+            Err(LogError::HeaderOnly {
+                file: "h.csv".into()
+            })
+        );
         assert_eq!(
             read_csv(b"time,vx\n0,1\n0.1,x1\n", "n.csv"),
-            Err(LogError::NotANumber { file: "n.csv".into(), line: 3, column: 2, channel: "vx".into(), text: "x1".into() })
+            Err(LogError::NotANumber {
+                file: "n.csv".into(),
+                line: 3,
+                column: 2,
+                channel: "vx".into(),
+                text: "x1".into()
+            })
         );
-        assert_eq!(read_csv(b"time,vx\n0,1\n0.1,2,3\n", "r.csv"), Err(LogError::Ragged { file: "r.csv".into(), line: 3, expected: 2, found: 3 }));
-        assert!(matches!(read_csv(b"time,TIME\n0,1\n", "d.csv"), Err(LogError::DuplicateChannel { column: 2, first: 1, .. })));
-        assert!(matches!(read_csv(b"time,vx\n0,\xff\n", "u.csv"), Err(LogError::NotUtf8 { line: 2, .. })));
+        assert_eq!(
+            read_csv(b"time,vx\n0,1\n0.1,2,3\n", "r.csv"),
+            Err(LogError::Ragged {
+                file: "r.csv".into(),
+                line: 3,
+                expected: 2,
+                found: 3
+            })
+        );
+        assert!(matches!(
+            read_csv(b"time,TIME\n0,1\n", "d.csv"),
+            Err(LogError::DuplicateChannel {
+                column: 2,
+                first: 1,
+                ..
+            })
+        ));
+        assert!(matches!(
+            read_csv(b"time,vx\n0,\xff\n", "u.csv"),
+            Err(LogError::NotUtf8 { line: 2, .. })
+        ));
     }
 
     #[test]
@@ -250,8 +365,14 @@ mod tests {
         let mut bytes = Vec::new();
         write_csv(&table, &mut bytes).unwrap();
         let back = read_csv(&bytes, "rt.csv").unwrap().table;
-        assert_eq!(back.channel("time").unwrap().numbers().unwrap(), &[0.0, 0.1, 1.0 / 3.0]);
-        assert_eq!(back.channel("road").unwrap().values, table.channels[2].values);
+        assert_eq!(
+            back.channel("time").unwrap().numbers().unwrap(),
+            &[0.0, 0.1, 1.0 / 3.0]
+        );
+        assert_eq!(
+            back.channel("road").unwrap().values,
+            table.channels[2].values
+        );
         assert!(back.channel("mu").unwrap().numbers().unwrap()[0].is_nan());
     }
 

@@ -13,15 +13,47 @@ pub enum LogError {
     #[error("{file}:{line}: the text is not valid UTF-8")]
     NotUtf8 { file: String, line: u64 },
     #[error("{file}:{line}:{column}: {channel:?} is {text:?}, which is not a number")]
-    NotANumber { file: String, line: u64, column: usize, channel: String, text: String },
+    NotANumber {
+        file: String,
+        line: u64,
+        column: usize,
+        channel: String,
+        text: String,
+    },
     #[error("{file}:{line}: {found} fields where the header has {expected}")]
-    Ragged { file: String, line: u64, expected: usize, found: usize },
+    Ragged {
+        file: String,
+        line: u64,
+        expected: usize,
+        found: usize,
+    },
     #[error("{file}:{line}:{column}: header {name:?} appears twice (also column {first})")]
-    DuplicateChannel { file: String, line: u64, column: usize, first: usize, name: String },
+    DuplicateChannel {
+        file: String,
+        line: u64,
+        column: usize,
+        first: usize,
+        name: String,
+    },
     #[error("{file}:{line}:{column}: time {value} s does not come after {previous} s")]
-    TimeNotIncreasing { file: String, line: u64, column: usize, previous: f64, value: f64 },
+    TimeNotIncreasing {
+        file: String,
+        line: u64,
+        column: usize,
+        previous: f64,
+        value: f64,
+    },
     #[error("{file}: required channel {channel:?} is missing ({hint}); the log has: {available}")]
-    MissingChannel { file: String, channel: String, hint: String, available: String },
+    MissingChannel {
+        file: String,
+        channel: String,
+        hint: String,
+        available: String,
+    },
     #[error("{file}:{line}: {message}")]
-    Malformed { file: String, line: u64, message: String },
+    Malformed {
+        file: String,
+        line: u64,
+        message: String,
+    },
 }

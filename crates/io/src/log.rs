@@ -79,17 +79,23 @@ struct Mapper<'a> {
 
 impl Mapper<'_> {
     fn required(&self, name: &str, quantity: &str, hint: &str) -> Result<Vec<f64>, LogError> {
-        let channel = self.table.channel(name).ok_or_else(|| LogError::MissingChannel {
-            file: self.file.to_string(),
-            channel: name.to_string(),
-            hint: hint.to_string(),
-            available: self.table.names().join(", "),
-        })?;
+        let channel = self
+            .table
+            .channel(name)
+            .ok_or_else(|| LogError::MissingChannel {
+                file: self.file.to_string(),
+                channel: name.to_string(),
+                hint: hint.to_string(),
+                available: self.table.names().join(", "),
+            })?;
         let values = self.numeric(channel)?;
         let scale = scale_for(quantity, &channel.unit).ok_or_else(|| LogError::Malformed {
             file: self.file.to_string(),
             line: 1,
-            message: format!("channel {name:?} has unit [{}], which is not a known {quantity} unit", channel.unit),
+            message: format!(
+                "channel {name:?} has unit [{}], which is not a known {quantity} unit",
+                channel.unit
+            ),
         })?;
         Ok(values.iter().map(|v| v * scale).collect())
     }
@@ -100,7 +106,12 @@ impl Mapper<'_> {
             Values::Text(v) => Err(LogError::NotANumber {
                 file: self.file.to_string(),
                 line: self.lines.first().copied().unwrap_or(0),
-                column: self.table.channels.iter().position(|c| c.name == channel.name).map_or(0, |i| i + 1),
+                column: self
+                    .table
+                    .channels
+                    .iter()
+                    .position(|c| c.name == channel.name)
+                    .map_or(0, |i| i + 1),
                 channel: channel.name.clone(),
                 text: v.first().cloned().unwrap_or_default(),
             }),
@@ -108,9 +119,15 @@ impl Mapper<'_> {
     }
 
     fn check_time(&self, time: &[f64]) -> Result<(), LogError> {
-        let column = self.table.channels.iter().position(|c| c.name.eq_ignore_ascii_case("time")).map_or(0, |i| i + 1);
+        let column = self
+            .table
+            .channels
+            .iter()
+            .position(|c| c.name.eq_ignore_ascii_case("time"))
+            .map_or(0, |i| i + 1);
         for (i, pair) in time.windows(2).enumerate() {
-            if !(pair[1] > pair[0]) {
+            // Written so that a NaN time fails too.
+            if pair[1].partial_cmp(&pair[0]) != Some(std::cmp::Ordering::Greater) {
                 return Err(LogError::TimeNotIncreasing {
                     file: self.file.to_string(),
                     line: self.lines.get(i + 1).copied().unwrap_or(0),
@@ -124,37 +141,58 @@ impl Mapper<'_> {
     }
 
     fn truth(&self) -> Truth {
-        let numbers = |name: &str| self.table.channel(name).and_then(Channel::numbers).map(<[f64]>::to_vec);
+        let numbers = |name: &str| {
+            self.table
+                .channel(name)
+                .and_then(Channel::numbers)
+                .map(<[f64]>::to_vec)
+        };
         let texts = |name: &str| match self.table.channel(name).map(|c| &c.values) {
             Some(Values::Text(v)) => Some(v.clone()),
             Some(Values::Number(v)) => Some(v.iter().map(|x| format!("{x}")).collect()),
             None => None,
         };
         Truth {
-            mu_max: Wheel::ALL.map(|w| numbers(&format!("mu_max_true_{}", w.code())).or_else(|| numbers("mu_max_true"))),
-            road: Wheel::ALL.map(|w| texts(&format!("road_true_{}", w.code())).or_else(|| texts("road_true"))),
+            mu_max: Wheel::ALL.map(|w| {
+                numbers(&format!("mu_max_true_{}", w.code())).or_else(|| numbers("mu_max_true"))
+            }),
+            road: Wheel::ALL
+                .map(|w| texts(&format!("road_true_{}", w.code())).or_else(|| texts("road_true"))),
         }
     }
 }
 
 /// Maps a parsed CSV to the estimator's log, its truth and its summary.
 pub fn log_from_csv(csv: &CsvTable, file: &str) -> Result<LoadedLog, LogError> {
-    let m = Mapper { table: &csv.table, file, lines: &csv.source_lines };
+    let m = Mapper {
+        table: &csv.table,
+        file,
+        lines: &csv.source_lines,
+    };
     let wheels = |prefix: &str, quantity: &str, hint: &str| -> Result<[Vec<f64>; 4], LogError> {
-        let [a, b, c, d] = Wheel::ALL.map(|w| m.required(&format!("{prefix}_{}", w.code()), quantity, hint));
+        let [a, b, c, d] =
+            Wheel::ALL.map(|w| m.required(&format!("{prefix}_{}", w.code()), quantity, hint));
         Ok([a?, b?, c?, d?])
     };
     let time_s = m.required("time", "time", "time in s")?;
     m.check_time(&time_s)?;
     let log = Log {
         vehicle_speed_m_s: m.required("vx", "speed", "vehicle speed in m/s or km/h")?,
-        longitudinal_accel_m_s2: m.required("ax", "accel", "longitudinal acceleration in m/s² or g")?,
+        longitudinal_accel_m_s2: m.required(
+            "ax",
+            "accel",
+            "longitudinal acceleration in m/s² or g",
+        )?,
         wheel_speed_rad_s: wheels("omega", "wheel_speed", "wheel speed in rad/s or rpm")?,
         wheel_torque_nm: wheels("torque", "torque", "wheel torque in N·m, traction positive")?,
         time_s,
     };
     let summary = summarise(&log, &csv.table);
-    Ok(LoadedLog { truth: m.truth(), log, summary })
+    Ok(LoadedLog {
+        truth: m.truth(),
+        log,
+        summary,
+    })
 }
 
 /// Parses CSV bytes all the way to a [`LoadedLog`].
@@ -165,14 +203,24 @@ pub fn load_csv(bytes: &[u8], file: &str) -> Result<LoadedLog, LogError> {
 fn summarise(log: &Log, table: &Table) -> LogSummary {
     let t = &log.time_s;
     let mut dts: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-    let irregular_of = |median: f64, dts: &[f64]| dts.iter().filter(|&&d| d > 1.5 * median || d < 0.5 * median).count();
+    let irregular_of = |median: f64, dts: &[f64]| {
+        dts.iter()
+            .filter(|&&d| d > 1.5 * median || d < 0.5 * median)
+            .count()
+    };
     let unsorted = dts.clone();
     dts.sort_by(f64::total_cmp);
     let median_dt_s = dts.get(dts.len() / 2).copied().unwrap_or(0.0);
     let non_finite_samples = (0..log.len())
-        .filter(|&i| log.sample(i).is_some_and(|s| {
-            ![s.time_s, s.vehicle_speed_m_s, s.longitudinal_accel_m_s2].iter().chain(&s.wheel_speed_rad_s).chain(&s.wheel_torque_nm).all(|v| v.is_finite())
-        }))
+        .filter(|&i| {
+            log.sample(i).is_some_and(|s| {
+                ![s.time_s, s.vehicle_speed_m_s, s.longitudinal_accel_m_s2]
+                    .iter()
+                    .chain(&s.wheel_speed_rad_s)
+                    .chain(&s.wheel_torque_nm)
+                    .all(|v| v.is_finite())
+            })
+        })
         .count();
     LogSummary {
         samples: log.len(),
@@ -198,18 +246,27 @@ mod tests {
         let loaded = load_csv(text.as_bytes(), "m.csv").unwrap();
         assert_eq!(loaded.log.vehicle_speed_m_s[0], 10.0);
         assert!((loaded.log.longitudinal_accel_m_s2[0] + 0.5 * GRAVITY_M_S2).abs() < 1e-12);
-        assert!((loaded.log.wheel_speed_rad_s[2][0] - 600.0 * std::f64::consts::TAU / 60.0).abs() < 1e-12);
+        assert!(
+            (loaded.log.wheel_speed_rad_s[2][0] - 600.0 * std::f64::consts::TAU / 60.0).abs()
+                < 1e-12
+        );
         assert_eq!(loaded.truth.road[3].as_deref().unwrap()[3], "wet");
         assert_eq!(loaded.summary.samples, 4);
         assert_eq!(loaded.summary.non_finite_samples, 1);
-        assert_eq!(loaded.summary.irregular_intervals, 1, "{:?}", loaded.summary);
+        assert_eq!(
+            loaded.summary.irregular_intervals, 1,
+            "{:?}",
+            loaded.summary
+        );
     }
 
     #[test]
     fn missing_channel_says_which_and_what_there_is() {
         let text = "time,vx,ax\n0,1,2\n";
         match load_csv(text.as_bytes(), "x.csv") {
-            Err(LogError::MissingChannel { channel, available, .. }) => {
+            Err(LogError::MissingChannel {
+                channel, available, ..
+            }) => {
                 assert_eq!(channel, "omega_fl");
                 assert_eq!(available, "time, vx, ax");
             }
@@ -221,7 +278,14 @@ mod tests {
     fn time_must_increase() {
         let row = |t: &str| format!("{t},10,0,30,30,30,30,0,0,0,0,a\n");
         let text = format!("{}\n{}{}{}", header(), row("0"), row("0.001"), row("0.001"));
-        assert!(matches!(load_csv(text.as_bytes(), "t.csv"), Err(LogError::TimeNotIncreasing { line: 4, column: 1, .. })));
+        assert!(matches!(
+            load_csv(text.as_bytes(), "t.csv"),
+            Err(LogError::TimeNotIncreasing {
+                line: 4,
+                column: 1,
+                ..
+            })
+        ));
     }
 
     #[test]

@@ -20,11 +20,19 @@ pub struct Channel {
 
 impl Channel {
     pub fn number(name: impl Into<String>, unit: impl Into<String>, values: Vec<f64>) -> Self {
-        Self { name: name.into(), unit: unit.into(), values: Values::Number(values) }
+        Self {
+            name: name.into(),
+            unit: unit.into(),
+            values: Values::Number(values),
+        }
     }
 
     pub fn text(name: impl Into<String>, values: Vec<String>) -> Self {
-        Self { name: name.into(), unit: String::new(), values: Values::Text(values) }
+        Self {
+            name: name.into(),
+            unit: String::new(),
+            values: Values::Text(values),
+        }
     }
 
     pub fn len(&self) -> usize {
@@ -58,7 +66,9 @@ impl Table {
 
     /// The channel of that name, compared without regard to ASCII case.
     pub fn channel(&self, name: &str) -> Option<&Channel> {
-        self.channels.iter().find(|c| c.name.eq_ignore_ascii_case(name))
+        self.channels
+            .iter()
+            .find(|c| c.name.eq_ignore_ascii_case(name))
     }
 
     pub fn names(&self) -> Vec<&str> {

@@ -11,13 +11,14 @@
 pub fn min_max(time: &[f64], value: &[f64], t0: f64, t1: f64, columns: usize) -> Vec<(f64, f64)> {
     let n = time.len().min(value.len());
     let visible = (0..n).filter(|&i| time[i] >= t0 && time[i] <= t1);
-    if n <= 2 * columns.max(1) || !(t1 > t0) {
+    if n <= 2 * columns.max(1) || t1.partial_cmp(&t0) != Some(std::cmp::Ordering::Greater) {
         return visible.map(|i| (time[i], value[i])).collect();
     }
     let width = (t1 - t0) / columns as f64;
     let mut out = Vec::with_capacity(3 * columns);
     let mut bin: Option<(usize, usize, usize, Option<usize>)> = None; // (bin, min, max, gap)
-    let flush = |out: &mut Vec<(f64, f64)>, (_, lo, hi, gap): (usize, usize, usize, Option<usize>)| {
+    let flush = |out: &mut Vec<(f64, f64)>,
+                 (_, lo, hi, gap): (usize, usize, usize, Option<usize>)| {
         let mut idx = vec![lo, hi];
         idx.extend(gap);
         idx.sort_unstable();
@@ -32,10 +33,10 @@ pub fn min_max(time: &[f64], value: &[f64], t0: f64, t1: f64, columns: usize) ->
                 if v.is_nan() {
                     cur.3.get_or_insert(i);
                 } else {
-                    if !(value[cur.1] <= v) {
+                    if value[cur.1].is_nan() || v < value[cur.1] {
                         cur.1 = i;
                     }
-                    if !(value[cur.2] >= v) {
+                    if value[cur.2].is_nan() || v > value[cur.2] {
                         cur.2 = i;
                     }
                 }
@@ -74,7 +75,10 @@ mod tests {
     #[test]
     fn short_series_unchanged_and_gaps_kept() {
         let t = [0.0, 1.0, 2.0];
-        assert_eq!(min_max(&t, &[1.0, 2.0, 3.0], 0.0, 2.0, 10), vec![(0.0, 1.0), (1.0, 2.0), (2.0, 3.0)]);
+        assert_eq!(
+            min_max(&t, &[1.0, 2.0, 3.0], 0.0, 2.0, 10),
+            vec![(0.0, 1.0), (1.0, 2.0), (2.0, 3.0)]
+        );
         let t: Vec<f64> = (0..1000).map(f64::from).collect();
         let mut y = vec![1.0; 1000];
         y[500] = f64::NAN;

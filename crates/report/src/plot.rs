@@ -38,7 +38,9 @@ fn runs(points: Vec<(f64, f64)>) -> Vec<Vec<(f64, f64)>> {
     let mut out = vec![Vec::new()];
     for p in points {
         if p.1.is_finite() {
-            out.last_mut().map(|r| r.push(p));
+            if let Some(run) = out.last_mut() {
+                run.push(p);
+            }
         } else if out.last().is_some_and(|r| !r.is_empty()) {
             out.push(Vec::new());
         }
@@ -67,23 +69,39 @@ pub fn draw_identification<DB: DrawingBackend>(
     let s = &analysis.wheels[wheel.min(3)];
     let t = &analysis.time_s;
     let decimate = |y: &[f64]| runs(min_max(t, y, view.0, view.1, columns));
-    let y_top = s.mu_max.iter().chain(analysis.truth.mu_max[wheel.min(3)].iter().flatten()).copied().filter(|v| v.is_finite()).fold(0.2, f64::max) * 1.15;
+    let y_top = s
+        .mu_max
+        .iter()
+        .chain(analysis.truth.mu_max[wheel.min(3)].iter().flatten())
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.2, f64::max)
+        * 1.15;
 
     let mut chart = ChartBuilder::on(&panels[0])
         .margin(6)
         .x_label_area_size(18)
-        .y_label_area_size(52)
+        .y_label_area_size(110)
         .caption("identified μmax", ("sans-serif", 14))
         .build_cartesian_2d(view.0..view.1, 0.0..y_top)
         .map_err(err)?;
-    chart.configure_mesh().x_labels(8).y_labels(5).draw().map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_labels(8)
+        .y_labels(5)
+        .draw()
+        .map_err(err)?;
     if let Some(truth) = &analysis.truth.mu_max[wheel.min(3)] {
         for run in decimate(truth) {
-            chart.draw_series(LineSeries::new(run, TRUTH.stroke_width(1))).map_err(err)?;
+            chart
+                .draw_series(LineSeries::new(run, TRUTH.stroke_width(1)))
+                .map_err(err)?;
         }
     }
     for run in decimate(&s.mu_max) {
-        chart.draw_series(LineSeries::new(run, ROAD_COLOURS[0].stroke_width(2))).map_err(err)?;
+        chart
+            .draw_series(LineSeries::new(run, ROAD_COLOURS[0].stroke_width(2)))
+            .map_err(err)?;
     }
 
     let names = &analysis.road_names;
@@ -99,34 +117,59 @@ pub fn draw_identification<DB: DrawingBackend>(
         .configure_mesh()
         .x_labels(8)
         .y_labels(n_roads)
-        .y_label_formatter(&|y| names.get(y.round().max(0.0) as usize).cloned().unwrap_or_default())
+        .y_label_formatter(&|y| {
+            names
+                .get(y.round().max(0.0) as usize)
+                .cloned()
+                .unwrap_or_default()
+        })
         .draw()
         .map_err(err)?;
     for run in decimate(&s.road) {
         let colour = ROAD_COLOURS[run[0].1 as usize % ROAD_COLOURS.len()];
-        let steps: Vec<(f64, f64)> = run.windows(2).flat_map(|w| [w[0], (w[1].0, w[0].1)]).chain(run.last().copied()).collect();
-        chart.draw_series(LineSeries::new(steps, colour.stroke_width(3))).map_err(err)?;
+        let steps: Vec<(f64, f64)> = run
+            .windows(2)
+            .flat_map(|w| [w[0], (w[1].0, w[0].1)])
+            .chain(run.last().copied())
+            .collect();
+        chart
+            .draw_series(LineSeries::new(steps, colour.stroke_width(3)))
+            .map_err(err)?;
     }
 
     let mut chart = ChartBuilder::on(&panels[2])
         .margin(6)
         .x_label_area_size(22)
-        .y_label_area_size(52)
+        .y_label_area_size(110)
         .caption("slip ratio and identified s_op", ("sans-serif", 14))
         .build_cartesian_2d(view.0..view.1, 0.0..0.4)
         .map_err(err)?;
-    chart.configure_mesh().x_labels(8).y_labels(5).x_desc("time [s]").draw().map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_labels(8)
+        .y_labels(5)
+        .x_desc("time [s]")
+        .draw()
+        .map_err(err)?;
     for run in decimate(&s.slip) {
-        chart.draw_series(LineSeries::new(run, ROAD_COLOURS[1].stroke_width(1))).map_err(err)?;
+        chart
+            .draw_series(LineSeries::new(run, ROAD_COLOURS[1].stroke_width(1)))
+            .map_err(err)?;
     }
     for run in decimate(&s.optimal_slip) {
-        chart.draw_series(LineSeries::new(run, ROAD_COLOURS[4].stroke_width(2))).map_err(err)?;
+        chart
+            .draw_series(LineSeries::new(run, ROAD_COLOURS[4].stroke_width(2)))
+            .map_err(err)?;
     }
     root.present().map_err(err)
 }
 
 /// The same plot as an SVG document.
-pub fn identification_svg(analysis: &Analysis, wheel: usize, size: (u32, u32)) -> Result<String, PlotError> {
+pub fn identification_svg(
+    analysis: &Analysis,
+    wheel: usize,
+    size: (u32, u32),
+) -> Result<String, PlotError> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
@@ -141,7 +184,13 @@ mod tests {
 
     #[test]
     fn runs_break_at_nan() {
-        let r = runs(vec![(0.0, 1.0), (1.0, f64::NAN), (2.0, 2.0), (3.0, 3.0), (4.0, f64::NAN)]);
+        let r = runs(vec![
+            (0.0, 1.0),
+            (1.0, f64::NAN),
+            (2.0, 2.0),
+            (3.0, 3.0),
+            (4.0, f64::NAN),
+        ]);
         assert_eq!(r, vec![vec![(0.0, 1.0)], vec![(2.0, 2.0), (3.0, 3.0)]]);
     }
 }

@@ -53,7 +53,9 @@ pub fn analyse(log: &Log, truth: &Truth, config: &Config) -> Result<Analysis, Co
             series.slip.push(e.slip.unwrap_or(NONE));
             series.mu.push(e.mu.unwrap_or(NONE));
             series.mu_max.push(id.map_or(NONE, |d| d.mu_max));
-            series.optimal_slip.push(id.map_or(NONE, |d| d.optimal_slip));
+            series
+                .optimal_slip
+                .push(id.map_or(NONE, |d| d.optimal_slip));
             series.road.push(id.map_or(NONE, |d| d.road as f64));
             series.confidence.push(id.map_or(NONE, |d| d.confidence));
         }
@@ -82,11 +84,18 @@ impl Analysis {
         let identified: Vec<usize> = (0..s.road.len()).filter(|&i| !s.road[i].is_nan()).collect();
         let road_name = |r: f64| self.road_names.get(r as usize).cloned();
         let correct_road_share = self.truth.road[w].as_ref().map(|truth| {
-            let hits = (0..s.road.len()).filter(|&i| !s.road[i].is_nan() && road_name(s.road[i]).as_ref() == truth.get(i)).count();
+            let hits = (0..s.road.len())
+                .filter(|&i| !s.road[i].is_nan() && road_name(s.road[i]).as_ref() == truth.get(i))
+                .count();
             hits as f64 / n
         });
         let mu_max_error_median = self.truth.mu_max[w].as_ref().and_then(|truth| {
-            median(identified.iter().filter_map(|&i| truth.get(i).map(|t| (s.mu_max[i] - t).abs())).collect())
+            median(
+                identified
+                    .iter()
+                    .filter_map(|&i| truth.get(i).map(|t| (s.mu_max[i] - t).abs()))
+                    .collect(),
+            )
         });
         WheelSummary {
             final_road: last.and_then(|i| road_name(s.road[i])),

@@ -32,6 +32,8 @@ pub struct State {
     pub wheel_speed_rad_s: [f64; 4],
     pub pressure_bar: [f64; 4],
     pub gear: usize,
+    /// Integration steps taken: time is `steps · step`, so it does not drift.
+    pub steps: u64,
 }
 
 /// What happened to each wheel in the last step: truth for the log.
@@ -90,6 +92,7 @@ impl<'a> Model<'a> {
             wheel_speed_rad_s: [omega; 4],
             pressure_bar: [0.0; 4],
             gear,
+            steps: 0,
         };
         Self {
             vehicle,
@@ -230,7 +233,8 @@ impl<'a> Model<'a> {
         self.state.accel_m_s2 = (total_fx - drag) / b.mass_kg;
         self.state.speed_m_s = (v + dt * self.state.accel_m_s2).max(0.0);
         self.state.position_m += dt * v;
-        self.state.time_s += dt;
+        self.state.steps += 1;
+        self.state.time_s = self.state.steps as f64 * dt;
         (truth, driveline)
     }
 }

@@ -1,0 +1,279 @@
+//! The `roadid` command. Its names are a contract other tools rely on:
+//! - `roadid config default|paper` prints a configuration as JSON;
+//! - `roadid roads [--config FILE]` prints `name,c1,c2,c3,mu_max,s_op`;
+//! - `roadid identify LOG.csv [--config FILE] [--out FILE]` writes one row per sample
+//!   per wheel: `time,wheel,slip,mu,fx,fz,road,mu_max,s_op`, then extra columns;
+//! - `roadid simulate --list` and `roadid simulate NAME [--seed N] [--rate HZ] [--out FILE]`;
+//! - `roadid plot LOG.csv [--config FILE] [--wheel fl] --out FILE.svg`.
+//!
+//! Errors go to stderr, naming the file (and line and column where there is one),
+//! with exit status 2.
+
+use std::fs;
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use roadid_core::{identify_log, Config, Wheel, WheelEstimate};
+
+#[derive(Parser)]
+#[command(
+    name = "roadid",
+    version,
+    about = "Road friction identification by road type recognition"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Print a configuration as JSON: `default` (roadid's) or `paper` (the paper's method).
+    Config { which: ConfigKind },
+    /// Print the road table with the derived mu_max and s_op.
+    Roads {
+        #[arg(long)]
+        config: Option<PathBuf>,
+    },
+    /// Identify mu_max and s_op over a log; CSV, one row per sample per wheel.
+    Identify {
+        log: PathBuf,
+        #[arg(long)]
+        config: Option<PathBuf>,
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Simulate a scenario into a log with truth columns.
+    Simulate {
+        name: Option<String>,
+        #[arg(long)]
+        list: bool,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[arg(long, default_value_t = 1000.0)]
+        rate: f64,
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Draw the identification plot of a log as SVG.
+    Plot {
+        log: PathBuf,
+        #[arg(long)]
+        config: Option<PathBuf>,
+        #[arg(long, default_value = "fl")]
+        wheel: String,
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum ConfigKind {
+    Default,
+    Paper,
+}
+
+type CliResult = Result<(), String>;
+
+fn main() -> ExitCode {
+    match run(Cli::parse().command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("roadid: {message}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(command: Command) -> CliResult {
+    match command {
+        Command::Config { which } => {
+            let config = match which {
+                ConfigKind::Default => Config::default(),
+                ConfigKind::Paper => Config::paper(),
+            };
+            let json = serde_json::to_string_pretty(&config).map_err(|e| e.to_string())?;
+            write_out(None, |w| writeln!(w, "{json}"))
+        }
+        Command::Roads { config } => roads(&load_config(config.as_deref())?),
+        Command::Identify { log, config, out } => {
+            identify(&log, &load_config(config.as_deref())?, out.as_deref())
+        }
+        Command::Simulate { list: true, .. } | Command::Simulate { name: None, .. } => {
+            write_out(None, |w| {
+                for s in roadid_sim::scenarios() {
+                    writeln!(w, "{:<22} {}", s.name, s.description)?;
+                }
+                Ok(())
+            })
+        }
+        Command::Simulate {
+            name: Some(name),
+            seed,
+            rate,
+            out,
+            ..
+        } => simulate(&name, seed, rate, out.as_deref()),
+        Command::Plot {
+            log,
+            config,
+            wheel,
+            out,
+        } => plot(&log, &load_config(config.as_deref())?, &wheel, &out),
+    }
+}
+
+fn load_config(path: Option<&Path>) -> Result<Config, String> {
+    let Some(path) = path else {
+        return Ok(Config::default());
+    };
+    let text = fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let config: Config = serde_json::from_str(&text)
+        .map_err(|e| format!("{}:{}:{}: {e}", path.display(), e.line(), e.column()))?;
+    config
+        .validate()
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(config)
+}
+
+fn load_log(path: &Path) -> Result<roadid_io::LoadedLog, String> {
+    let bytes = fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    roadid_io::load_csv(&bytes, &path.display().to_string()).map_err(|e| e.to_string())
+}
+
+/// Writes to `path`, or to stdout without one; names the file in any error.
+fn write_out(
+    path: Option<&Path>,
+    body: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> CliResult {
+    let name = path.map_or("stdout".to_string(), |p| p.display().to_string());
+    let result = match path {
+        Some(p) => fs::File::create(p).and_then(|f| {
+            let mut w = BufWriter::new(f);
+            body(&mut w)?;
+            w.flush()
+        }),
+        None => {
+            let mut w = BufWriter::new(io::stdout().lock());
+            body(&mut w).and_then(|()| w.flush())
+        }
+    };
+    result.map_err(|e| format!("{name}: {e}"))
+}
+
+fn roads(config: &Config) -> CliResult {
+    write_out(None, |w| {
+        writeln!(w, "name,c1,c2,c3,mu_max,s_op")?;
+        for r in &config.roads {
+            let p = r.peak();
+            writeln!(
+                w,
+                "{},{},{},{},{:.4},{:.4}",
+                csv_text(&r.name),
+                r.c1,
+                r.c2,
+                r.c3,
+                p.mu_max,
+                p.optimal_slip
+            )?;
+        }
+        Ok(())
+    })
+}
+
+fn csv_text(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// The identify columns; the first nine are the contract, the rest are extras.
+pub const IDENTIFY_COLUMNS: &str =
+    "time,wheel,slip,mu,fx,fz,road,mu_max,s_op,confidence,mu_max_table,scale,scale_std,target_slip";
+
+fn identify(path: &Path, config: &Config, out: Option<&Path>) -> CliResult {
+    let loaded = load_log(path)?;
+    let names: Vec<String> = config.roads.iter().map(|r| csv_text(&r.name)).collect();
+    let mut result = Ok(());
+    let mut skipped = [0; 4];
+    write_out(out, |w| {
+        writeln!(w, "{IDENTIFY_COLUMNS}")?;
+        let estimator = identify_log(&loaded.log, config, |i, estimates| {
+            for (wheel, e) in Wheel::ALL.iter().zip(estimates) {
+                if result.is_ok() {
+                    result = write_row(w, loaded.log.time_s[i], *wheel, e, &names);
+                }
+            }
+        })
+        .map_err(|e| io::Error::other(e.to_string()))?;
+        skipped = estimator.skipped();
+        std::mem::replace(&mut result, Ok(()))
+    })?;
+    if skipped.iter().any(|&n| n > 0) {
+        eprintln!("roadid: {}: skipped samples (NaN, inf or time not increasing) per wheel fl fr rl rr: {skipped:?}", path.display());
+    }
+    Ok(())
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map_or(String::new(), |x| format!("{x}"))
+}
+
+fn write_row(
+    w: &mut dyn Write,
+    time: f64,
+    wheel: Wheel,
+    e: &WheelEstimate,
+    names: &[String],
+) -> io::Result<()> {
+    let id = e.identification;
+    writeln!(
+        w,
+        "{time},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+        wheel.code(),
+        opt(e.slip),
+        opt(e.mu),
+        opt(e.fx_n),
+        opt(e.fz_n),
+        id.map_or("", |d| names.get(d.road).map_or("", String::as_str)),
+        opt(id.map(|d| d.mu_max)),
+        opt(id.map(|d| d.optimal_slip)),
+        opt(id.map(|d| d.confidence)),
+        opt(id.map(|d| d.mu_max_table)),
+        opt(id.map(|d| d.scale)),
+        opt(id.map(|d| d.scale_std).filter(|s| s.is_finite())),
+        e.target_slip,
+    )
+}
+
+fn simulate(name: &str, seed: u64, rate: f64, out: Option<&Path>) -> CliResult {
+    let scenario = roadid_sim::scenario(name)
+        .ok_or_else(|| format!("no scenario {name:?}; `roadid simulate --list` lists them"))?;
+    if !(rate.is_finite() && (1.0..=10_000.0).contains(&rate)) {
+        return Err(format!("--rate {rate}: must be between 1 and 10000 Hz"));
+    }
+    let sim = roadid_sim::simulate(
+        &scenario,
+        roadid_sim::SimOptions {
+            seed,
+            rate_hz: rate,
+        },
+    );
+    write_out(out, |w| roadid_io::write_csv(&sim.to_table(), w))
+}
+
+fn plot(path: &Path, config: &Config, wheel: &str, out: &Path) -> CliResult {
+    let index = Wheel::ALL
+        .iter()
+        .position(|w| w.code() == wheel)
+        .ok_or_else(|| format!("--wheel {wheel:?}: must be one of fl, fr, rl, rr"))?;
+    let loaded = load_log(path)?;
+    let analysis =
+        roadid_report::analyse(&loaded.log, &loaded.truth, config).map_err(|e| e.to_string())?;
+    let svg = roadid_report::identification_svg(&analysis, index, (1000, 720))?;
+    write_out(Some(out), |w| w.write_all(svg.as_bytes()))
+}

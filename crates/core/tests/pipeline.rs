@@ -1,0 +1,237 @@
+//! The estimator over whole synthetic logs whose truth is known in closed form.
+//!
+//! The synthetic wheel obeys Eq. (3) exactly: for a chosen slip s(t) on road j, the
+//! tyre force is Fx = −μʲ(s)·Fz (braking), and the torque is chosen so that the wheel
+//! decelerates as ω = (1 − s)·v/R requires. So the RLS must find Fx, and the window
+//! must recognise road j.
+
+#[cfg(target_arch = "wasm32")]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+
+use roadid_core::load::normal_load;
+use roadid_core::{
+    identify_log, paper_road_table, Config, Estimator, Log, VehicleSample, WheelEstimate,
+};
+
+/// A braking log on one table road with slip ramping from `s0` to `s1`.
+fn braking_log(
+    config: &Config,
+    road: usize,
+    s0: f64,
+    s1: f64,
+    n: usize,
+    dt: impl Fn(usize) -> f64,
+) -> Log {
+    let v = &config.vehicle;
+    let curve = &config.roads[road];
+    let (r, j) = (v.wheel_radius_m, v.wheel_inertia_kg_m2);
+    let mut log = Log::default();
+    let (mut t, mut speed) = (0.0, 30.0);
+    let ax = -0.6 * 9.80665;
+    let loads = normal_load(v, ax);
+    let slip_at = |k: usize| s0 + (s1 - s0) * k as f64 / n as f64;
+    let omega_at = |k: usize, speed: f64| (1.0 - slip_at(k)) * speed / r;
+    for k in 0..n {
+        let step = dt(k);
+        let next_speed = speed + ax * step;
+        let omega = omega_at(k, speed);
+        let omega_next = omega_at(k + 1, next_speed);
+        let torque = |fz: f64| {
+            let fx = -curve.mu(slip_at(k)) * fz;
+            let rolling = v.rolling_resistance_coeff * fz * r;
+            j * (omega_next - omega) / step + fx * r + rolling
+        };
+        log.push(&VehicleSample {
+            time_s: t,
+            vehicle_speed_m_s: speed,
+            longitudinal_accel_m_s2: ax,
+            wheel_speed_rad_s: [omega; 4],
+            wheel_torque_nm: [
+                torque(loads.front_n),
+                torque(loads.front_n),
+                torque(loads.rear_n),
+                torque(loads.rear_n),
+            ],
+        });
+        t += step;
+        speed = next_speed;
+    }
+    log
+}
+
+fn run(log: &Log, config: &Config) -> Vec<[WheelEstimate; 4]> {
+    let mut out = Vec::new();
+    identify_log(log, config, |_, e| out.push(*e)).unwrap();
+    out
+}
+
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+fn each_road_is_recognised_and_its_force_found() {
+    let config = Config::default();
+    for road in 0..config.roads.len() {
+        let peak = config.roads[road].peak();
+        let log = braking_log(&config, road, 0.02, peak.optimal_slip * 1.5, 2000, |_| 1e-3);
+        let out = run(&log, &config);
+        let last = out.last().unwrap()[0];
+        let id = last.identification.unwrap();
+        assert_eq!(id.road, road, "{}", config.roads[road].name);
+        assert!((id.mu_max - peak.mu_max).abs() < 1e-12);
+        // The RLS force tracks a slowly varying Fx; its lag at λ = 0.98 is ≈ 50 samples of the ramp.
+        let want = -config.roads[road].mu(last.slip.unwrap()) * last.fz_n.unwrap();
+        assert!(
+            (last.fx_n.unwrap() - want).abs() < 0.02 * want.abs() + 1.0,
+            "{}: {} vs {want}",
+            config.roads[road].name,
+            last.fx_n.unwrap()
+        );
+    }
+}
+
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+fn streaming_and_batch_agree_exactly() {
+    let config = Config::default();
+    let log = braking_log(&config, 4, 0.01, 0.2, 3000, |_| 1e-3);
+    let batch = run(&log, &config);
+    let mut stream = Estimator::new(&config).unwrap();
+    for (i, expected) in batch.iter().enumerate() {
+        assert_eq!(
+            &stream.push(&log.sample(i).unwrap()),
+            expected,
+            "sample {i}"
+        );
+    }
+}
+
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+fn irregular_sampling_uses_each_interval() {
+    let config = Config::default();
+    // Intervals cycling 0.5, 1, 2 ms: the closed-form torque uses each one, so must the RLS.
+    let log = braking_log(&config, 5, 0.02, 0.25, 3000, |k| {
+        [0.5e-3, 1e-3, 2e-3][k % 3]
+    });
+    let last = run(&log, &config).last().unwrap()[0];
+    assert_eq!(last.identification.unwrap().road, 5);
+    let want = -config.roads[5].mu(last.slip.unwrap()) * last.fz_n.unwrap();
+    assert!((last.fx_n.unwrap() - want).abs() < 0.02 * want.abs());
+}
+
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+fn below_min_slip_the_identification_is_held() {
+    let config = Config::default();
+    let mut log = braking_log(&config, 3, 0.05, 0.15, 1000, |_| 1e-3);
+    // Then the wheel rolls freely on the same vehicle: slip 0, no new identification.
+    let end = log.sample(log.len() - 1).unwrap();
+    for k in 1..=500 {
+        let t = end.time_s + k as f64 * 1e-3;
+        let omega = end.vehicle_speed_m_s / config.vehicle.wheel_radius_m;
+        log.push(&VehicleSample {
+            time_s: t,
+            longitudinal_accel_m_s2: 0.0,
+            wheel_speed_rad_s: [omega; 4],
+            wheel_torque_nm: [0.0; 4],
+            ..end
+        });
+    }
+    let out = run(&log, &config);
+    let held = out[999][0].identification.unwrap();
+    assert_eq!(held.road, 3);
+    for e in &out[1000..] {
+        assert!(e[0].slip.unwrap() < config.estimator.min_slip);
+        assert!(!e[0].updated);
+        assert_eq!(e[0].identification, Some(held));
+    }
+}
+
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+fn before_the_first_identification_the_target_is_dry_asphalt() {
+    let config = Config::default();
+    let log = braking_log(&config, 0, 0.0, 0.005, 100, |_| 1e-3);
+    let out = run(&log, &config);
+    let dry_asphalt = paper_road_table()[5].peak().optimal_slip;
+    assert!(out
+        .iter()
+        .all(|e| e[0].identification.is_none() && e[0].target_slip == dry_asphalt));
+}
+
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+fn nan_inf_and_backwards_time_are_skipped_and_counted() {
+    let config = Config::default();
+    let mut log = braking_log(&config, 4, 0.02, 0.2, 1000, |_| 1e-3);
+    log.wheel_speed_rad_s[0][500] = f64::NAN;
+    log.wheel_torque_nm[0][501] = f64::INFINITY;
+    log.time_s[502] = log.time_s[100]; // backwards
+    let mut estimator = Estimator::new(&config).unwrap();
+    let mut skipped_estimates = 0;
+    for i in 0..log.len() {
+        let e = estimator.push(&log.sample(i).unwrap());
+        if e[0].slip.is_none() {
+            skipped_estimates += 1;
+        }
+    }
+    assert_eq!(estimator.skipped(), [3, 1, 1, 1]);
+    assert_eq!(skipped_estimates, 3);
+    assert_eq!(
+        estimator
+            .wheel(roadid_core::Wheel::FrontLeft)
+            .identification()
+            .unwrap()
+            .road,
+        4
+    );
+}
+
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+fn zero_speed_gives_no_slip_and_no_panic() {
+    let config = Config::default();
+    let mut estimator = Estimator::new(&config).unwrap();
+    for k in 0..100 {
+        let s = VehicleSample {
+            time_s: k as f64 * 1e-3,
+            vehicle_speed_m_s: 0.0,
+            longitudinal_accel_m_s2: 0.0,
+            wheel_speed_rad_s: [0.0; 4],
+            wheel_torque_nm: [-500.0; 4],
+        };
+        let e = estimator.push(&s);
+        assert!(e
+            .iter()
+            .all(|w| w.slip.is_none() && w.identification.is_none()));
+    }
+}
+
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+fn invalid_configuration_is_refused() {
+    let mut config = Config::default();
+    config.estimator.forgetting_factor = 0.0;
+    assert!(Estimator::new(&config).is_err());
+    assert!(identify_log(&Log::default(), &config, |_, _| {}).is_err());
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+    #[test]
+    fn no_input_panics(values in proptest::collection::vec(proptest::num::f64::ANY, 11 * 64)) {
+        let mut estimator = Estimator::new(&Config::default()).unwrap();
+        for c in values.chunks(11) {
+            let s = VehicleSample {
+                time_s: c[0],
+                vehicle_speed_m_s: c[1],
+                longitudinal_accel_m_s2: c[2],
+                wheel_speed_rad_s: [c[3], c[4], c[5], c[6]],
+                wheel_torque_nm: [c[7], c[8], c[9], c[10]],
+            };
+            for e in estimator.push(&s) {
+                if let Some(s) = e.slip { proptest::prop_assert!((0.0..=1.0).contains(&s)); }
+            }
+        }
+    }
+}

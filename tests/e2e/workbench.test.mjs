@@ -1,0 +1,99 @@
+// End-to-end: a real Chromium (Debian's /usr/bin/chromium, driven by playwright-core)
+// loads the release build from dist/, served on loopback by a static server started here.
+// Checks: no console errors, the plot canvas is drawn (not blank), the demo's
+// identification is shown, a bad file gives an error without losing the result.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { createServer } from 'node:http';
+import { readFile, mkdir, mkdtemp, writeFile } from 'node:fs/promises';
+import { extname, join, normalize } from 'node:path';
+import { tmpdir } from 'node:os';
+import { chromium } from 'playwright-core';
+
+const root = new URL('../..', import.meta.url).pathname;
+const dist = join(root, 'dist');
+const artifacts = join(root, 'tests/e2e/artifacts');
+const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css' };
+
+let server, browser, base;
+
+before(async () => {
+  server = createServer(async (req, res) => {
+    const path = normalize(decodeURIComponent(new URL(req.url, 'http://x').pathname)).replace(/^(\.\.[/\\])+/, '');
+    try {
+      const body = await readFile(join(dist, path.endsWith('/') ? path + 'index.html' : path));
+      res.writeHead(200, { 'content-type': types[extname(path)] ?? 'text/html' }).end(body);
+    } catch {
+      res.writeHead(404).end('not found');
+    }
+  });
+  await new Promise((ok) => server.listen(0, '127.0.0.1', ok));
+  base = `http://127.0.0.1:${server.address().port}/`;
+  browser = await chromium.launch({
+    executablePath: '/usr/bin/chromium',
+    args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+  await mkdir(artifacts, { recursive: true });
+});
+
+after(async () => {
+  await browser?.close();
+  server?.close();
+});
+
+async function openWorkbench() {
+  const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('pageerror', (e) => errors.push(String(e)));
+  await page.goto(base);
+  await page.waitForSelector('#results[data-ready="true"]', { timeout: 30_000 });
+  await page.waitForSelector('#plot[data-drawn="true"]', { timeout: 30_000 });
+  return { page, errors };
+}
+
+/** Share of canvas pixels that are not white. */
+const inkShare = (page) => page.$eval('#plot', (c) => {
+  const { data } = c.getContext('2d').getImageData(0, 0, c.width, c.height);
+  let ink = 0;
+  for (let i = 0; i < data.length; i += 4) if (data[i] < 250 || data[i + 1] < 250 || data[i + 2] < 250) ink++;
+  return ink / (data.length / 4);
+});
+
+test('the demo opens with an identification, a drawn plot and no console errors', async () => {
+  const { page, errors } = await openWorkbench();
+  const roads = await page.$$eval('#results tbody td.road', (tds) => tds.map((td) => td.textContent));
+  // paper-joint-braking ends on snow under every wheel.
+  assert.deepEqual(roads, ['snow', 'snow', 'snow', 'snow']);
+  const share = await inkShare(page);
+  assert.ok(share > 0.02 && share < 0.9, `canvas ink share ${share}`);
+  await page.screenshot({ path: join(artifacts, 'workbench.png'), fullPage: true });
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('an invalid forgetting factor shows an error and keeps the result', async () => {
+  const { page, errors } = await openWorkbench();
+  await page.fill('#forgetting-factor', '1.5');
+  await page.press('#forgetting-factor', 'Enter');
+  await page.locator('#forgetting-factor').blur();
+  await page.waitForSelector('#error:not([hidden])');
+  assert.match(await page.textContent('#error'), /forgetting factor λ: 1.5 is outside/);
+  assert.equal(await page.getAttribute('#forgetting-factor', 'aria-invalid'), 'true');
+  assert.equal(await page.$$eval('#results tbody tr', (r) => r.length), 4);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('uploading a log without wheel channels names the missing channel', async () => {
+  const { page } = await openWorkbench();
+  const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
+  const bad = join(dir, 'bad.csv');
+  await writeFile(bad, 'time,vx,ax\n0,10,0\n0.001,10,0\n');
+  await page.setInputFiles('#log-file', bad);
+  await page.waitForSelector('#error:not([hidden])');
+  assert.match(await page.textContent('#error'), /bad\.csv: required channel "omega_fl" is missing/);
+  assert.equal(await page.$$eval('#results tbody tr', (r) => r.length), 4, 'the previous result stays');
+  await page.close();
+});

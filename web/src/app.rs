@@ -1,0 +1,225 @@
+//! The workbench's components. They render and dispatch; the computing is in
+//! [`crate::state`] and the core. State lives in three signals: the log, the
+//! configuration, and the results (kept at their last valid value).
+
+use std::sync::Arc;
+
+use leptos::html;
+use leptos::prelude::*;
+use plotters::prelude::IntoDrawingArea;
+use plotters_canvas::CanvasBackend;
+use roadid_core::{Config, Wheel};
+use roadid_report::{draw_identification, plot::full_range, Analysis};
+
+use crate::state::{self, parse_parameter, scenario_log, LoadedLog, Workbench, DEMO_SCENARIO};
+
+#[component]
+pub fn App() -> impl IntoView {
+    let initial = scenario_log(DEMO_SCENARIO).ok().map(Arc::new);
+    let log = RwSignal::new(initial);
+    let config = RwSignal::new(Config::default());
+    let results: RwSignal<Option<Arc<Analysis>>> = RwSignal::new(None);
+    let error = RwSignal::new(None::<String>);
+    let wheel = RwSignal::new(0usize);
+
+    Effect::new(move |_| {
+        let Some(current) = log.get() else { return };
+        match Workbench::run(&current, &config.get()) {
+            Ok(a) => results.set(Some(Arc::new(a))),
+            Err(e) => error.set(Some(e)),
+        }
+    });
+
+    view! {
+        <header class="bar">
+            <h1>"roadid"</h1>
+            <span class="subtitle">"road friction identification by road type recognition"</span>
+        </header>
+        <main class="workbench">
+            <aside class="panel">
+                <LogPanel log=log error=error />
+                <EstimatorPanel config=config error=error />
+                <ErrorBox error=error />
+            </aside>
+            <section class="results">
+                <ResultTable results=results log=log />
+                <PlotPanel results=results wheel=wheel />
+            </section>
+        </main>
+    }
+}
+
+#[component]
+fn LogPanel(
+    log: RwSignal<Option<Arc<LoadedLog>>>,
+    error: RwSignal<Option<String>>,
+) -> impl IntoView {
+    let pick_scenario = move |ev: leptos::ev::Event| match scenario_log(&event_target_value(&ev)) {
+        Ok(l) => {
+            log.set(Some(Arc::new(l)));
+            error.set(None);
+        }
+        Err(e) => error.set(Some(e)),
+    };
+    let open_file = move |ev: leptos::ev::Event| {
+        let input: web_sys::HtmlInputElement = event_target(&ev);
+        let Some(file) = input.files().and_then(|f| f.get(0)) else {
+            return;
+        };
+        let name = file.name();
+        leptos::task::spawn_local(async move {
+            let bytes = wasm_bindgen_futures::JsFuture::from(file.array_buffer()).await;
+            let loaded = bytes
+                .map_err(|_| format!("{name}: the browser could not read the file"))
+                .and_then(|buf| state::file_log(&name, &js_sys::Uint8Array::new(&buf).to_vec()));
+            match loaded {
+                Ok(l) => {
+                    log.set(Some(Arc::new(l)));
+                    error.set(None);
+                }
+                Err(e) => error.set(Some(e)),
+            }
+        });
+    };
+    view! {
+        <fieldset>
+            <legend>"Log"</legend>
+            <label for="scenario">"Simulator scenario"</label>
+            <select id="scenario" on:change=pick_scenario>
+                {roadid_sim::scenarios().into_iter().map(|s| view! {
+                    <option value=s.name selected=s.name == DEMO_SCENARIO>{s.name}</option>
+                }).collect_view()}
+            </select>
+            <label for="log-file">"Open a CSV log"</label>
+            <input id="log-file" type="file" accept=".csv,text/csv" on:change=open_file />
+            <p class="source" id="log-source">{move || log.get().map(|l| format!("{} · {} samples", l.source, l.log.len()))}</p>
+        </fieldset>
+    }
+}
+
+/// One numeric parameter: typed text, validated on change, written only when valid.
+#[component]
+fn NumberField(
+    id: &'static str,
+    label: &'static str,
+    unit: &'static str,
+    range: (f64, f64),
+    value: f64,
+    apply: impl Fn(f64) + 'static,
+    error: RwSignal<Option<String>>,
+) -> impl IntoView {
+    let invalid = RwSignal::new(false);
+    let on_change = move |ev: leptos::ev::Event| match parse_parameter(
+        label,
+        &event_target_value(&ev),
+        range,
+    ) {
+        Ok(v) => {
+            invalid.set(false);
+            error.set(None);
+            apply(v);
+        }
+        Err(e) => {
+            invalid.set(true);
+            error.set(Some(e));
+        }
+    };
+    view! {
+        <label for=id>{label}" "<span class="unit">{unit}</span></label>
+        <input id=id type="text" inputmode="decimal" value=value.to_string()
+            aria-invalid=move || invalid.get().to_string() class:invalid=move || invalid.get()
+            on:change=on_change />
+    }
+}
+
+#[component]
+fn EstimatorPanel(config: RwSignal<Config>, error: RwSignal<Option<String>>) -> impl IntoView {
+    let e = config.get_untracked().estimator;
+    view! {
+        <fieldset>
+            <legend>"Estimator"</legend>
+            <NumberField id="forgetting-factor" label="forgetting factor λ" unit="" range=(1e-6, 1.0)
+                value=e.forgetting_factor apply=move |v| config.update(|c| c.estimator.forgetting_factor = v) error=error />
+            <NumberField id="window" label="window T" unit="s" range=(1e-3, 60.0)
+                value=e.window_s apply=move |v| config.update(|c| c.estimator.window_s = v) error=error />
+            <NumberField id="min-slip" label="minimum slip" unit="" range=(0.0, 0.5)
+                value=e.min_slip apply=move |v| config.update(|c| c.estimator.min_slip = v) error=error />
+        </fieldset>
+    }
+}
+
+#[component]
+fn ErrorBox(error: RwSignal<Option<String>>) -> impl IntoView {
+    view! {
+        <div id="error" class="error" role="alert" hidden=move || error.get().is_none()>
+            {move || error.get().unwrap_or_default()}
+        </div>
+    }
+}
+
+fn fmt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("–".into(), |x| format!("{x:.digits$}"))
+}
+
+#[component]
+fn ResultTable(
+    results: RwSignal<Option<Arc<Analysis>>>,
+    log: RwSignal<Option<Arc<LoadedLog>>>,
+) -> impl IntoView {
+    let rows = move || {
+        let a = results.get()?;
+        Some(
+            Wheel::ALL
+                .iter()
+                .map(|&w| {
+                    let s = a.summary(w);
+                    view! {
+                        <tr>
+                            <th scope="row">{w.code()}</th>
+                            <td class="road">{s.final_road.clone().unwrap_or_else(|| "not identified".into())}</td>
+                            <td>{fmt(s.final_mu_max, 3)}</td>
+                            <td>{fmt(s.final_optimal_slip, 3)}</td>
+                            <td>{format!("{:.0} %", 100.0 * s.identified_share)}</td>
+                            <td>{s.correct_road_share.map_or("–".into(), |c| format!("{:.0} %", 100.0 * c))}</td>
+                        </tr>
+                    }
+                })
+                .collect_view(),
+        )
+    };
+    view! {
+        <table id="results" class="summary" data-ready=move || results.get().is_some().to_string()>
+            <caption>{move || log.get().map(|l| format!("Identification at the end of {}", l.source))}</caption>
+            <thead><tr><th>"wheel"</th><th>"recognised road"</th><th>"μmax"</th><th>"s_op"</th><th>"identified"</th><th>"correct road"</th></tr></thead>
+            <tbody>{rows}</tbody>
+        </table>
+    }
+}
+
+#[component]
+fn PlotPanel(results: RwSignal<Option<Arc<Analysis>>>, wheel: RwSignal<usize>) -> impl IntoView {
+    let canvas = NodeRef::<html::Canvas>::new();
+    Effect::new(move |_| {
+        let (Some(element), Some(analysis)) = (canvas.get(), results.get()) else {
+            return;
+        };
+        let Some(backend) = CanvasBackend::with_canvas_object(element.clone()) else {
+            return;
+        };
+        let root = backend.into_drawing_area();
+        if let Err(e) = draw_identification(&root, &analysis, wheel.get(), full_range(&analysis)) {
+            element.set_attribute("data-error", &e).ok();
+        } else {
+            element.set_attribute("data-drawn", "true").ok();
+        }
+    });
+    view! {
+        <div class="plot">
+            <label for="wheel">"Wheel"</label>
+            <select id="wheel" on:change=move |ev| wheel.set(event_target_value(&ev).parse().unwrap_or(0))>
+                {Wheel::ALL.iter().enumerate().map(|(i, w)| view! { <option value=i.to_string()>{w.code()}</option> }).collect_view()}
+            </select>
+            <canvas id="plot" node_ref=canvas width="1000" height="660" aria-label="identification plot"></canvas>
+        </div>
+    }
+}

@@ -1,0 +1,3 @@
+fn main() {
+    roadid_web::mount();
+}
