@@ -376,6 +376,7 @@ mod tests {
         assert!(back.channel("mu").unwrap().numbers().unwrap()[0].is_nan());
     }
 
+    #[cfg(not(target_arch = "wasm32"))]
     proptest::proptest! {
         #[test]
         fn no_input_panics(bytes in proptest::collection::vec(proptest::num::u8::ANY, 0..400)) {

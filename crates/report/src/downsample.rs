@@ -86,6 +86,7 @@ mod tests {
         assert!(d.iter().any(|p| p.1.is_nan()));
     }
 
+    #[cfg(not(target_arch = "wasm32"))]
     proptest::proptest! {
         #[test]
         fn global_extremes_survive(values in proptest::collection::vec(-1e3f64..1e3, 50..2000), cols in 1usize..40) {
