@@ -41,6 +41,29 @@ fn abs(pedal: Profile) -> BrakeControl {
     }
 }
 
+/// The fields every preset shares: the default vehicle and typical sensor noise.
+fn preset(
+    name: &'static str,
+    description: &'static str,
+    track: Track,
+    inputs: Inputs,
+    initial_speed_m_s: f64,
+) -> Scenario {
+    Scenario {
+        name,
+        description,
+        vehicle: SimVehicle::default(),
+        track,
+        inputs,
+        initial_speed_m_s,
+        initial_gear: 0,
+        duration_s: 10.0,
+        stop_speed_m_s: -1.0,
+        noise: SensorNoise::TYPICAL,
+        estimator_in_the_loop: false,
+    }
+}
+
 fn braking(
     name: &'static str,
     description: &'static str,
@@ -48,21 +71,14 @@ fn braking(
     speed_kmh: f64,
     brake: BrakeControl,
 ) -> Scenario {
+    let inputs = Inputs {
+        throttle: Profile::zero(),
+        brake,
+    };
     Scenario {
-        name,
-        description,
-        vehicle: SimVehicle::default(),
-        track,
-        inputs: Inputs {
-            throttle: Profile::zero(),
-            brake,
-        },
-        initial_speed_m_s: speed_kmh * KMH,
         initial_gear: 3,
-        duration_s: 10.0,
         stop_speed_m_s: 2.0,
-        noise: SensorNoise::TYPICAL,
-        estimator_in_the_loop: false,
+        ..preset(name, description, track, inputs, speed_kmh * KMH)
     }
 }
 
@@ -73,21 +89,13 @@ fn traction(
     throttle: Profile,
     duration_s: f64,
 ) -> Scenario {
+    let inputs = Inputs {
+        throttle,
+        brake: BrakeControl::Pedal(Profile::zero()),
+    };
     Scenario {
-        name,
-        description,
-        vehicle: SimVehicle::default(),
-        track,
-        inputs: Inputs {
-            throttle,
-            brake: BrakeControl::Pedal(Profile::zero()),
-        },
-        initial_speed_m_s: 10.0 * KMH,
-        initial_gear: 0,
         duration_s,
-        stop_speed_m_s: -1.0,
-        noise: SensorNoise::TYPICAL,
-        estimator_in_the_loop: false,
+        ..preset(name, description, track, inputs, 10.0 * KMH)
     }
 }
 
