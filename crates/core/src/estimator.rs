@@ -286,15 +286,5 @@ impl WheelEstimator {
 }
 
 fn axle_load(wheel: Wheel, vehicle: &VehicleParams, accel: f64) -> f64 {
-    let loads = normal_load(vehicle, accel);
-    if wheel.is_front() {
-        loads.front_n
-    } else {
-        loads.rear_n
-    }
-}
-
-/// The static normal load of one wheel [N], for reference in reports.
-pub fn static_wheel_load(wheel: Wheel, vehicle: &VehicleParams) -> f64 {
-    axle_load(wheel, vehicle, 0.0)
+    normal_load(vehicle, accel).of(wheel)
 }

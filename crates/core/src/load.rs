@@ -12,6 +12,7 @@
 //!   the estimator treats loads below a floor as "no μ".
 
 use crate::config::VehicleParams;
+use crate::estimator::Wheel;
 
 /// Standard gravity [m/s²].
 pub const GRAVITY_M_S2: f64 = 9.80665;
@@ -21,6 +22,17 @@ pub const GRAVITY_M_S2: f64 = 9.80665;
 pub struct AxleLoads {
     pub front_n: f64,
     pub rear_n: f64,
+}
+
+impl AxleLoads {
+    /// The load on `wheel`: its axle's share.
+    pub fn of(&self, wheel: Wheel) -> f64 {
+        if wheel.is_front() {
+            self.front_n
+        } else {
+            self.rear_n
+        }
+    }
 }
 
 /// Normal loads for a longitudinal acceleration `a_x` (positive forwards).

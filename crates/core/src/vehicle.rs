@@ -23,6 +23,19 @@ pub struct VehicleSample {
 }
 
 impl VehicleSample {
+    /// True when every value of the sample is finite.
+    pub fn is_finite(&self) -> bool {
+        [
+            self.time_s,
+            self.vehicle_speed_m_s,
+            self.longitudinal_accel_m_s2,
+        ]
+        .iter()
+        .chain(&self.wheel_speed_rad_s)
+        .chain(&self.wheel_torque_nm)
+        .all(|v| v.is_finite())
+    }
+
     pub fn wheel(&self, index: usize) -> WheelSample {
         WheelSample {
             time_s: self.time_s,

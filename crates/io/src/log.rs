@@ -203,30 +203,21 @@ pub fn load_csv(bytes: &[u8], file: &str) -> Result<LoadedLog, LogError> {
 fn summarise(log: &Log, table: &Table) -> LogSummary {
     let t = &log.time_s;
     let mut dts: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-    let irregular_of = |median: f64, dts: &[f64]| {
-        dts.iter()
-            .filter(|&&d| d > 1.5 * median || d < 0.5 * median)
-            .count()
-    };
-    let unsorted = dts.clone();
     dts.sort_by(f64::total_cmp);
     let median_dt_s = dts.get(dts.len() / 2).copied().unwrap_or(0.0);
+    let irregular_intervals = dts
+        .iter()
+        .filter(|&&d| d > 1.5 * median_dt_s || d < 0.5 * median_dt_s)
+        .count();
     let non_finite_samples = (0..log.len())
-        .filter(|&i| {
-            log.sample(i).is_some_and(|s| {
-                ![s.time_s, s.vehicle_speed_m_s, s.longitudinal_accel_m_s2]
-                    .iter()
-                    .chain(&s.wheel_speed_rad_s)
-                    .chain(&s.wheel_torque_nm)
-                    .all(|v| v.is_finite())
-            })
-        })
+        .filter_map(|i| log.sample(i))
+        .filter(|s| !s.is_finite())
         .count();
     LogSummary {
         samples: log.len(),
         duration_s: t.last().zip(t.first()).map_or(0.0, |(b, a)| b - a),
         median_dt_s,
-        irregular_intervals: irregular_of(median_dt_s, &unsorted),
+        irregular_intervals,
         non_finite_samples,
         channels: table.names().iter().map(|s| s.to_string()).collect(),
     }

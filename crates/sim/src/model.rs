@@ -172,19 +172,15 @@ impl<'a> Model<'a> {
     /// One integration step; returns the truth of the step.
     pub fn step(&mut self) -> ([WheelTruth; 4], DrivelineTruth) {
         let dt = INTEGRATION_STEP_S;
-        let b = self.vehicle.body.clone();
-        let loads = normal_load(&b, self.state.accel_m_s2);
+        let vehicle = self.vehicle;
+        let b = &vehicle.body;
+        let loads = normal_load(b, self.state.accel_m_s2);
         let (drive_nm, driveline) = self.drive_torque();
         let mut truth = [WheelTruth::default(); 4];
         let mut total_fx = 0.0;
         for wheel in Wheel::ALL {
             let i = wheel as usize;
-            let fz = if wheel.is_front() {
-                loads.front_n
-            } else {
-                loads.rear_n
-            }
-            .max(0.0);
+            let fz = loads.of(wheel).max(0.0);
             let (surface, tyre) = {
                 let (index, s) = self.track.surface_at(
                     matches!(wheel, Wheel::FrontLeft | Wheel::RearLeft),

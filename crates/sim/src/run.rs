@@ -12,6 +12,7 @@
 use rand::rngs::SmallRng;
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
+use roadid_core::road::grippiest_road;
 use roadid_core::slip::slip_ratio;
 use roadid_core::{Config, Estimator, Log, VehicleSample};
 
@@ -200,7 +201,9 @@ pub fn simulate(scenario: &Scenario, options: SimOptions) -> SimLog {
         surface_names,
         vehicle: scenario.vehicle.body.clone(),
     };
-    let mut targets = [config.roads.last().map_or(0.17, |r| r.peak().optimal_slip); 4];
+    let default_target =
+        grippiest_road(&config.roads).map_or(0.0, |j| config.roads[j].peak().optimal_slip);
+    let mut targets = [default_target; 4];
     let mut last: Option<([WheelTruth; 4], DrivelineTruth)> = None;
     let max_steps = (scenario.duration_s / INTEGRATION_STEP_S).round() as usize;
     for step in 0..=max_steps {
