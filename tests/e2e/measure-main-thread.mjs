@@ -37,7 +37,8 @@ const step = async (name, action, done) => {
   await page.waitForFunction(done, null, { timeout: 120_000 });
   const wall = Date.now() - start;
   const longest = await page.evaluate(() => window.__longest);
-  console.log(`${name}: ${wall} ms wall, longest main-thread task ${Math.round(longest)} ms`);
+  const status = await page.evaluate(() => document.querySelector('#run-status')?.textContent ?? '');
+  console.log(`${name}: ${wall} ms wall, longest main-thread task ${Math.round(longest)} ms (${status})`);
 };
 
 await step('open on the demo', () => page.goto(base),

@@ -49,6 +49,9 @@ test('the demo opens with an identification, a drawn plot and no console errors'
   const roads = await page.$$eval('#results tbody td.road', (tds) => tds.map((td) => td.textContent));
   // paper-joint-braking ends on snow under every wheel.
   assert.deepEqual(roads, ['snow', 'snow', 'snow', 'snow']);
+  // The identification ran in the Web Workers, not on the page's main thread.
+  const status = await page.textContent('#run-status');
+  assert.match(status, /^identified in \d+ ms in \d Web Workers?$/);
   const share = await inkShare(page);
   assert.ok(share > 0.02 && share < 0.9, `canvas ink share ${share}`);
   await page.screenshot({ path: join(artifacts, 'workbench.png'), fullPage: true });

@@ -12,7 +12,8 @@ use roadid_core::{Config, Wheel};
 use roadid_report::{draw_identification, plot::full_range, Analysis};
 
 use crate::editors::{ParameterSetPanel, RoadPanel, VehiclePanel};
-use crate::state::{self, parse_parameter, scenario_log, LoadedLog, Workbench, DEMO_SCENARIO};
+use crate::pool::{Analyser, Finished};
+use crate::state::{self, parse_parameter, scenario_log, LoadedLog, DEMO_SCENARIO};
 
 use crate::editors::storage;
 
@@ -47,8 +48,20 @@ fn load_file(
     });
 }
 
+/// Whether `a` and `b` are the same log: the same file parse (by pointer, not by
+/// content) or the same scenario.
+fn same_log(a: &LoadedLog, b: &LoadedLog) -> bool {
+    let same_parse = match (&a.parsed, &b.parsed) {
+        (Some(x), Some(y)) => Arc::ptr_eq(x, y),
+        (None, None) => true,
+        _ => false,
+    };
+    a.source == b.source && same_parse
+}
+
+/// The workbench; `analyser` decides where the identification runs.
 #[component]
-pub fn App() -> impl IntoView {
+pub fn App(analyser: Analyser) -> impl IntoView {
     let initial = scenario_log(DEMO_SCENARIO).ok().map(Arc::new);
     let log = RwSignal::new(initial);
     // The configuration survives a reload; an unreadable stored one is ignored.
@@ -82,29 +95,34 @@ pub fn App() -> impl IntoView {
     let error = RwSignal::new(None::<String>);
     let wheel = RwSignal::new(0usize);
 
+    let status = RwSignal::new(None::<String>);
     Effect::new(move |_| {
         let Some(current) = log.get() else { return };
-        match Workbench::run(&current, &config.get()) {
-            Ok(a) => {
+        let config = config.get();
+        status.set(Some("identifying…".into()));
+        let sent = current.clone();
+        let done = move |outcome: Result<Finished, String>| match outcome {
+            Ok(f) => {
                 // The same log: the same file parse (by pointer, not by content) or scenario.
-                let same_log = analysed.get_value().is_some_and(|l| {
-                    let same_parse = match (&l.parsed, &current.parsed) {
-                        (Some(a), Some(b)) => Arc::ptr_eq(a, b),
-                        (None, None) => true,
-                        _ => false,
-                    };
-                    l.source == current.source && same_parse
-                });
+                let same_log = analysed.get_value().is_some_and(|l| same_log(&l, &current));
                 previous.set(if same_log {
                     results.get_untracked()
                 } else {
                     None
                 });
                 analysed.set_value(Some(current));
-                results.set(Some(Arc::new(a)));
+                status.set(Some(format!(
+                    "identified in {:.0} ms in {}",
+                    f.elapsed_ms, f.place
+                )));
+                results.set(Some(Arc::new(f.analysis)));
             }
-            Err(e) => error.set(Some(e)),
-        }
+            Err(e) => {
+                status.set(None);
+                error.set(Some(e));
+            }
+        };
+        analyser.run(sent, config, Box::new(done));
     });
 
     view! {
@@ -129,6 +147,7 @@ pub fn App() -> impl IntoView {
                 <VehiclePanel config=config error=error />
             </aside>
             <section class="results">
+                <p id="run-status" class="status" aria-live="polite">{move || status.get()}</p>
                 <ResultTable results=results log=log />
                 <PlotPanel results=results wheel=wheel />
                 <ReplayPanel log=log config=config results=results error=error />

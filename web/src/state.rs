@@ -1,10 +1,10 @@
 //! The workbench's domain, apart from the components: where the log came from, the
-//! parameters being edited, and the one function that turns them into results.
+//! parameters being edited, and the replay. Turning them into results is
+//! [`crate::pool`]'s (in Web Workers) and the report crate's.
 //!
 //! Contract:
 //! - [`parse_parameter`] is the gate for typed-in numbers: a value that fails it never
 //!   reaches the core, and the last valid result stays on screen.
-//! - [`Workbench::run`] is pure: (log, config) → analysis or a message for the page.
 
 use std::sync::Arc;
 
@@ -250,7 +250,7 @@ pub fn parse_parameter(label: &str, text: &str, range: (f64, f64)) -> Result<f64
 }
 
 /// A replay: the streaming estimator fed the loaded log a few samples at a time, as in the
-/// car, its results growing. Replayed to the end it equals [`Workbench::run`] (the core's
+/// car, its results growing. Replayed to the end it equals [`roadid_report::analyse`] (the core's
 /// streaming and batch APIs agree, and a test checks it here too).
 pub struct Replay {
     log: Arc<LoadedLog>,
@@ -299,14 +299,6 @@ impl Replay {
     }
 }
 
-pub struct Workbench;
-
-impl Workbench {
-    pub fn run(log: &LoadedLog, config: &Config) -> Result<Analysis, String> {
-        roadid_report::analyse(&log.log, &log.truth, config).map_err(|e| e.to_string())
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -326,7 +318,7 @@ mod tests {
     #[test]
     fn demo_identifies_each_road_of_the_joint_braking() {
         let log = scenario_log(DEMO_SCENARIO).unwrap();
-        let analysis = Workbench::run(&log, &Config::default()).unwrap();
+        let analysis = roadid_report::analyse(&log.log, &log.truth, &Config::default()).unwrap();
         let s = analysis.summary(roadid_core::Wheel::FrontLeft);
         assert_eq!(s.final_road.as_deref(), Some("snow"));
     }
@@ -451,7 +443,7 @@ mod tests {
             assert!(partial.time_s.last().is_none_or(|&t| t <= until));
         }
         assert!(steps > 4);
-        let (streamed, batch) = (replay.snapshot(), Workbench::run(&log, &config).unwrap());
+        let (streamed, batch) = (replay.snapshot(), roadid_report::analyse(&log.log, &log.truth, &config).unwrap());
         // Bit for bit (NaN marks "none" and is not equal to itself under ==).
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&streamed.time_s), bits(&batch.time_s));

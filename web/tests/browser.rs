@@ -62,7 +62,7 @@ async fn demo_then_edits() {
     web_sys::window()
         .and_then(|w| w.local_storage().ok().flatten())
         .map(|s| s.clear());
-    roadid_web::mount();
+    roadid_web::mount_on_main_thread();
     settle().await;
     assert_eq!(
         texts("#results tbody td.road"),

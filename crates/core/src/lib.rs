@@ -29,7 +29,7 @@ pub use config::{Config, EstimatorParams, VehicleParams};
 pub use error::ConfigError;
 pub use estimator::{Identification, Wheel, WheelEstimate, WheelEstimator, WheelSample};
 pub use road::{paper_road_table, Road, RoadPeak};
-pub use vehicle::{identify_log, Estimator, Log, VehicleSample};
+pub use vehicle::{identify_log, identify_wheel, Estimator, Log, VehicleSample};
 
 #[cfg(all(test, target_arch = "wasm32"))]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);

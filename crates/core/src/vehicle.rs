@@ -7,6 +7,9 @@
 //!   over every sample, so batch and streaming give identical results by construction
 //!   (and a test checks it). Results go to a caller's sink, so the caller chooses
 //!   how to store them (CSV rows, plot columns) and the core allocates nothing per sample.
+//! - [`identify_wheel`] runs one wheel's estimator alone. The wheels' estimators share
+//!   nothing, so it gives exactly that wheel's part of [`identify_log`] (a test checks it
+//!   bit for bit); the workbench runs the four wheels in parallel Web Workers with it.
 
 use crate::config::Config;
 use crate::error::ConfigError;
@@ -80,6 +83,21 @@ impl Log {
         self.len() == 0
     }
 
+    /// What wheel `wheel`'s estimator reads of sample `i`, or `None` past the end.
+    pub fn wheel_sample(&self, i: usize, wheel: Wheel) -> Option<WheelSample> {
+        let w = wheel as usize;
+        if i >= self.len() {
+            return None;
+        }
+        Some(WheelSample {
+            time_s: self.time_s[i],
+            vehicle_speed_m_s: self.vehicle_speed_m_s[i],
+            longitudinal_accel_m_s2: self.longitudinal_accel_m_s2[i],
+            wheel_speed_rad_s: self.wheel_speed_rad_s[w][i],
+            torque_nm: self.wheel_torque_nm[w][i],
+        })
+    }
+
     /// Sample `i`, or `None` past the end.
     pub fn sample(&self, i: usize) -> Option<VehicleSample> {
         if i >= self.len() {
@@ -142,6 +160,24 @@ pub fn identify_log(
     let mut estimator = Estimator::new(config)?;
     for i in 0..log.len() {
         if let Some(sample) = log.sample(i) {
+            sink(i, &estimator.push(&sample));
+        }
+    }
+    Ok(estimator)
+}
+
+/// Runs wheel `wheel`'s estimator alone over a whole log, calling `sink(i, estimate)` for
+/// each sample: the same estimates as that wheel's in [`identify_log`].
+pub fn identify_wheel(
+    log: &Log,
+    config: &Config,
+    wheel: Wheel,
+    mut sink: impl FnMut(usize, &WheelEstimate),
+) -> Result<WheelEstimator, ConfigError> {
+    config.validate()?;
+    let mut estimator = WheelEstimator::new(wheel, config);
+    for i in 0..log.len() {
+        if let Some(sample) = log.wheel_sample(i, wheel) {
             sink(i, &estimator.push(&sample));
         }
     }

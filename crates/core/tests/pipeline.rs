@@ -10,7 +10,8 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use roadid_core::load::normal_load;
 use roadid_core::{
-    identify_log, paper_road_table, Config, Estimator, Log, VehicleSample, WheelEstimate,
+    identify_log, identify_wheel, paper_road_table, Config, Estimator, Log, VehicleSample, Wheel,
+    WheelEstimate,
 };
 
 /// A braking log on one table road with slip ramping from `s0` to `s1`.
@@ -110,6 +111,25 @@ fn streaming_and_batch_agree_exactly() {
             "sample {i}"
         );
     }
+}
+
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+fn one_wheel_alone_is_that_wheels_part_of_the_batch() {
+    let config = Config::default();
+    let log = braking_log(&config, 4, 0.01, 0.2, 3000, |_| 1e-3);
+    let batch = run(&log, &config);
+    for wheel in Wheel::ALL {
+        let mut alone = Vec::new();
+        identify_wheel(&log, &config, wheel, |i, e| alone.push((i, *e))).unwrap();
+        assert_eq!(alone.len(), batch.len(), "{wheel:?}");
+        for (i, e) in alone {
+            assert_eq!(e, batch[i][wheel as usize], "{wheel:?}, sample {i}");
+        }
+    }
+    let mut bad = config.clone();
+    bad.estimator.forgetting_factor = 1.5;
+    assert!(identify_wheel(&log, &bad, Wheel::FrontLeft, |_, _| {}).is_err());
 }
 
 /// A log on wet asphalt scaled by `k` (μ = k·μ_wet(s), exactly the continuous model),

@@ -37,6 +37,17 @@ impl Truth {
     pub fn is_empty(&self) -> bool {
         self.mu_max.iter().all(Option::is_none) && self.road.iter().all(Option::is_none)
     }
+
+    /// The truth of the first `n` samples.
+    pub fn cut(&self, n: usize) -> Truth {
+        fn first<T: Clone>(v: &Option<Vec<T>>, n: usize) -> Option<Vec<T>> {
+            v.as_ref().map(|v| v[..n.min(v.len())].to_vec())
+        }
+        Truth {
+            mu_max: std::array::from_fn(|w| first(&self.mu_max[w], n)),
+            road: std::array::from_fn(|w| first(&self.road[w], n)),
+        }
+    }
 }
 
 /// What a calibration engineer wants to know about a log before trusting it.

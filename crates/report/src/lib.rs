@@ -9,4 +9,4 @@ pub mod series;
 
 pub use metrics::{metrics, ChangeLatency, TruthMetrics, WheelMetrics};
 pub use plot::{draw_identification, identification_svg};
-pub use series::{analyse, Analysis, AnalysisBuilder, WheelSeries, WheelSummary};
+pub use series::{analyse, analyse_wheel, Analysis, AnalysisBuilder, WheelSeries, WheelSummary};

@@ -5,7 +5,7 @@
 //! before the first identification). `road` holds the road-table index as f64.
 //! [`Analysis::summary`] is pure arithmetic over those columns.
 
-use roadid_core::{identify_log, Config, ConfigError, Log, Road, Wheel, WheelEstimate};
+use roadid_core::{identify_wheel, Config, ConfigError, Log, Road, Wheel, WheelEstimate};
 use roadid_io::Truth;
 
 use crate::downsample::BlockIndex;
@@ -55,11 +55,66 @@ pub struct WheelSummary {
 
 const NONE: f64 = f64::NAN;
 
+impl WheelSeries {
+    pub fn with_capacity(n: usize) -> Self {
+        let column = || Vec::with_capacity(n);
+        Self {
+            slip: column(),
+            mu: column(),
+            mu_max: column(),
+            optimal_slip: column(),
+            road: column(),
+            confidence: column(),
+            rim_speed_m_s: column(),
+        }
+    }
+
+    /// Records one sample's estimate and the wheel's rim speed ω·R.
+    pub fn push(&mut self, e: &WheelEstimate, rim_speed_m_s: f64) {
+        let id = e.identification;
+        self.rim_speed_m_s.push(rim_speed_m_s);
+        self.slip.push(e.slip.unwrap_or(NONE));
+        self.mu.push(e.mu.unwrap_or(NONE));
+        self.mu_max.push(id.map_or(NONE, |d| d.mu_max));
+        self.optimal_slip.push(id.map_or(NONE, |d| d.optimal_slip));
+        self.road.push(id.map_or(NONE, |d| d.road as f64));
+        self.confidence.push(id.map_or(NONE, |d| d.confidence));
+    }
+
+    pub fn len(&self) -> usize {
+        self.slip.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.slip.is_empty()
+    }
+}
+
+/// One wheel's series over a whole log and the samples its estimator skipped: the unit
+/// of work the workbench hands to a Web Worker.
+pub fn analyse_wheel(
+    log: &Log,
+    config: &Config,
+    wheel: Wheel,
+) -> Result<(WheelSeries, u64), ConfigError> {
+    let mut series = WheelSeries::with_capacity(log.len());
+    let omega = &log.wheel_speed_rad_s[wheel as usize];
+    let radius = config.vehicle.wheel_radius_m;
+    let estimator = identify_wheel(log, config, wheel, |i, e| {
+        series.push(e, omega.get(i).copied().unwrap_or(NONE) * radius)
+    })?;
+    Ok((series, estimator.skipped()))
+}
+
 /// Runs the estimator over `log` and collects the per-wheel series.
 pub fn analyse(log: &Log, truth: &Truth, config: &Config) -> Result<Analysis, ConfigError> {
-    let mut builder = AnalysisBuilder::new(config);
-    let estimator = identify_log(log, config, |i, estimates| builder.push(log, i, estimates))?;
-    Ok(builder.snapshot(truth, estimator.skipped()))
+    let mut wheels = Vec::with_capacity(4);
+    for wheel in Wheel::ALL {
+        wheels.push(analyse_wheel(log, config, wheel)?);
+    }
+    let mut wheels = wheels.into_iter();
+    let wheels = std::array::from_fn(|_| wheels.next().unwrap_or_default());
+    Ok(Analysis::assemble(log, truth, config, wheels))
 }
 
 /// An [`Analysis`] grown sample by sample, as the streaming estimator produces it: what
@@ -100,25 +155,13 @@ impl AnalysisBuilder {
         self.vehicle_speed_m_s
             .push(log.vehicle_speed_m_s.get(i).copied().unwrap_or(NONE));
         for (w, (series, e)) in self.wheels.iter_mut().zip(estimates).enumerate() {
-            let id = e.identification;
             let omega = log.wheel_speed_rad_s[w].get(i).copied().unwrap_or(NONE);
-            series.rim_speed_m_s.push(omega * self.wheel_radius_m);
-            series.slip.push(e.slip.unwrap_or(NONE));
-            series.mu.push(e.mu.unwrap_or(NONE));
-            series.mu_max.push(id.map_or(NONE, |d| d.mu_max));
-            series
-                .optimal_slip
-                .push(id.map_or(NONE, |d| d.optimal_slip));
-            series.road.push(id.map_or(NONE, |d| d.road as f64));
-            series.confidence.push(id.map_or(NONE, |d| d.confidence));
+            series.push(e, omega * self.wheel_radius_m);
         }
     }
 
     /// The analysis so far, with `truth` cut to the samples recorded.
     pub fn snapshot(&self, truth: &Truth, skipped: [u64; 4]) -> Analysis {
-        let n = self.len();
-        let cut = |v: &Option<Vec<f64>>| v.as_ref().map(|v| v[..n.min(v.len())].to_vec());
-        let cut_text = |v: &Option<Vec<String>>| v.as_ref().map(|v| v[..n.min(v.len())].to_vec());
         Analysis {
             time_s: self.time_s.clone(),
             vehicle_speed_m_s: self.vehicle_speed_m_s.clone(),
@@ -126,10 +169,7 @@ impl AnalysisBuilder {
             roads: self.roads.clone(),
             window_s: self.window_s,
             decimation: Decimation::default(),
-            truth: Truth {
-                mu_max: std::array::from_fn(|w| cut(&truth.mu_max[w])),
-                road: std::array::from_fn(|w| cut_text(&truth.road[w])),
-            },
+            truth: truth.cut(self.len()),
             skipped,
         }
     }
@@ -148,6 +188,28 @@ impl PartialEq for Decimation {
 }
 
 impl Analysis {
+    /// The analysis of `log` from its four wheels' series and skipped counts, as
+    /// [`analyse_wheel`] gives them (in [`Wheel::ALL`] order).
+    pub fn assemble(
+        log: &Log,
+        truth: &Truth,
+        config: &Config,
+        wheels: [(WheelSeries, u64); 4],
+    ) -> Analysis {
+        let n = log.len();
+        let skipped = wheels.each_ref().map(|(_, s)| *s);
+        Analysis {
+            time_s: log.time_s[..n].to_vec(),
+            vehicle_speed_m_s: log.vehicle_speed_m_s[..n].to_vec(),
+            wheels: wheels.map(|(series, _)| series),
+            roads: config.roads.clone(),
+            window_s: config.estimator.window_s,
+            decimation: Decimation::default(),
+            truth: truth.cut(n),
+            skipped,
+        }
+    }
+
     /// The last sample at or before `time_s` (time is non-decreasing), if any.
     pub fn sample_at(&self, time_s: f64) -> Option<usize> {
         self.time_s.partition_point(|&t| t <= time_s).checked_sub(1)

@@ -1,0 +1,4 @@
+//! The workbench's Web Worker: trunk builds it beside the page (`data-type="worker"`).
+fn main() {
+    roadid_web::worker::start();
+}

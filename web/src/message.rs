@@ -1,0 +1,273 @@
+//! The messages between the workbench and its Web Workers.
+//!
+//! Contract: every message is a plain JS object with a `kind`:
+//! - `log` (page → worker): a generation number and the log's eleven columns (time,
+//!   vehicle speed, acceleration, four wheel speeds, four torques). Sent once per log and
+//!   worker, never per job.
+//! - `run` (page → worker): a job number, the log generation it is for, a wheel (0–3) and
+//!   the configuration as JSON (the project's config format, so the worker validates it
+//!   with the same code as the page).
+//! - `ready`, `result`, `error` (worker → page): the worker is listening; one wheel's
+//!   series (seven columns) and skipped count; or why a job failed.
+//!
+//! Columns travel as `Float64Array`s whose buffers are transferred, not copied. Reading a
+//! message never panics: a malformed one is an error naming what is missing.
+
+use js_sys::{Array, Float64Array, Object, Reflect};
+use roadid_core::{Log, Wheel};
+use roadid_report::WheelSeries;
+use wasm_bindgen::{JsCast, JsValue};
+
+/// A message and the buffers to transfer with it.
+pub struct Outgoing {
+    pub message: JsValue,
+    pub transfer: Array,
+}
+
+/// What a worker sends back for one job.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Reply {
+    Ready,
+    Result {
+        job: u32,
+        wheel: Wheel,
+        series: WheelSeries,
+        skipped: u64,
+    },
+    Error {
+        job: u32,
+        message: String,
+    },
+}
+
+/// What the page asks of a worker.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Request {
+    Log {
+        generation: u32,
+        log: Box<Log>,
+    },
+    Run {
+        job: u32,
+        generation: u32,
+        wheel: Wheel,
+        config_json: String,
+    },
+}
+
+fn set(object: &Object, key: &str, value: &JsValue) {
+    // Reflect.set on a fresh plain object cannot fail.
+    let _ = Reflect::set(object, &JsValue::from_str(key), value);
+}
+
+fn get(object: &JsValue, key: &str) -> Result<JsValue, String> {
+    Reflect::get(object, &JsValue::from_str(key))
+        .ok()
+        .filter(|v| !v.is_undefined())
+        .ok_or_else(|| format!("worker message: no `{key}`"))
+}
+
+fn number(object: &JsValue, key: &str) -> Result<f64, String> {
+    get(object, key)?
+        .as_f64()
+        .ok_or_else(|| format!("worker message: `{key}` is not a number"))
+}
+
+fn index(object: &JsValue, key: &str) -> Result<u32, String> {
+    let v = number(object, key)?;
+    (v >= 0.0 && v <= u32::MAX as f64 && v.fract() == 0.0)
+        .then_some(v as u32)
+        .ok_or_else(|| format!("worker message: `{key}` = {v} is not a count"))
+}
+
+fn wheel(object: &JsValue) -> Result<Wheel, String> {
+    let w = index(object, "wheel")? as usize;
+    Wheel::ALL
+        .get(w)
+        .copied()
+        .ok_or_else(|| format!("worker message: wheel {w} does not exist"))
+}
+
+fn kind(object: &JsValue) -> Result<String, String> {
+    get(object, "kind")?
+        .as_string()
+        .ok_or_else(|| "worker message: `kind` is not text".to_string())
+}
+
+fn message(kind: &str) -> Object {
+    let object = Object::new();
+    set(&object, "kind", &JsValue::from_str(kind));
+    object
+}
+
+/// Columns copied out of wasm memory into `Float64Array`s, with their buffers listed for
+/// transfer.
+fn pack(columns: &[&[f64]], transfer: &Array) -> Array {
+    columns
+        .iter()
+        .map(|c| {
+            let array = Float64Array::from(*c);
+            transfer.push(&array.buffer());
+            array
+        })
+        .collect()
+}
+
+fn unpack<const N: usize>(object: &JsValue) -> Result<[Vec<f64>; N], String> {
+    let columns: Array = get(object, "columns")?
+        .dyn_into()
+        .map_err(|_| "worker message: `columns` is not an array".to_string())?;
+    if columns.length() as usize != N {
+        return Err(format!(
+            "worker message: {} columns, expected {N}",
+            columns.length()
+        ));
+    }
+    let mut out: [Vec<f64>; N] = std::array::from_fn(|_| Vec::new());
+    for (i, slot) in out.iter_mut().enumerate() {
+        let column: Float64Array = columns
+            .get(i as u32)
+            .dyn_into()
+            .map_err(|_| format!("worker message: column {i} is not a Float64Array"))?;
+        *slot = column.to_vec();
+    }
+    Ok(out)
+}
+
+impl Request {
+    pub fn encode(&self) -> Outgoing {
+        let transfer = Array::new();
+        let object = match self {
+            Request::Log { generation, log } => {
+                let object = message("log");
+                set(&object, "generation", &(*generation).into());
+                let mut columns: Vec<&[f64]> = vec![
+                    &log.time_s,
+                    &log.vehicle_speed_m_s,
+                    &log.longitudinal_accel_m_s2,
+                ];
+                columns.extend(log.wheel_speed_rad_s.iter().map(Vec::as_slice));
+                columns.extend(log.wheel_torque_nm.iter().map(Vec::as_slice));
+                set(&object, "columns", &pack(&columns, &transfer));
+                object
+            }
+            Request::Run {
+                job,
+                generation,
+                wheel,
+                config_json,
+            } => {
+                let object = message("run");
+                set(&object, "job", &(*job).into());
+                set(&object, "generation", &(*generation).into());
+                set(&object, "wheel", &(*wheel as u32).into());
+                set(&object, "config", &JsValue::from_str(config_json));
+                object
+            }
+        };
+        Outgoing {
+            message: object.into(),
+            transfer,
+        }
+    }
+
+    pub fn decode(object: &JsValue) -> Result<Request, String> {
+        match kind(object)?.as_str() {
+            "log" => {
+                let [time_s, vehicle_speed_m_s, longitudinal_accel_m_s2, w0, w1, w2, w3, t0, t1, t2, t3] =
+                    unpack::<11>(object)?;
+                Ok(Request::Log {
+                    generation: index(object, "generation")?,
+                    log: Box::new(Log {
+                        time_s,
+                        vehicle_speed_m_s,
+                        longitudinal_accel_m_s2,
+                        wheel_speed_rad_s: [w0, w1, w2, w3],
+                        wheel_torque_nm: [t0, t1, t2, t3],
+                    }),
+                })
+            }
+            "run" => Ok(Request::Run {
+                job: index(object, "job")?,
+                generation: index(object, "generation")?,
+                wheel: wheel(object)?,
+                config_json: get(object, "config")?
+                    .as_string()
+                    .ok_or("worker message: `config` is not text")?,
+            }),
+            other => Err(format!("worker message: unknown request `{other}`")),
+        }
+    }
+}
+
+impl Reply {
+    pub fn encode(&self) -> Outgoing {
+        let transfer = Array::new();
+        let object = match self {
+            Reply::Ready => message("ready"),
+            Reply::Result {
+                job,
+                wheel,
+                series: s,
+                skipped,
+            } => {
+                let object = message("result");
+                set(&object, "job", &(*job).into());
+                set(&object, "wheel", &(*wheel as u32).into());
+                set(&object, "skipped", &(*skipped as f64).into());
+                let columns: [&[f64]; 7] = [
+                    &s.slip,
+                    &s.mu,
+                    &s.mu_max,
+                    &s.optimal_slip,
+                    &s.road,
+                    &s.confidence,
+                    &s.rim_speed_m_s,
+                ];
+                set(&object, "columns", &pack(&columns, &transfer));
+                object
+            }
+            Reply::Error { job, message: text } => {
+                let object = message("error");
+                set(&object, "job", &(*job).into());
+                set(&object, "message", &JsValue::from_str(text));
+                object
+            }
+        };
+        Outgoing {
+            message: object.into(),
+            transfer,
+        }
+    }
+
+    pub fn decode(object: &JsValue) -> Result<Reply, String> {
+        match kind(object)?.as_str() {
+            "ready" => Ok(Reply::Ready),
+            "result" => {
+                let [slip, mu, mu_max, optimal_slip, road, confidence, rim_speed_m_s] =
+                    unpack::<7>(object)?;
+                Ok(Reply::Result {
+                    job: index(object, "job")?,
+                    wheel: wheel(object)?,
+                    skipped: number(object, "skipped")? as u64,
+                    series: WheelSeries {
+                        slip,
+                        mu,
+                        mu_max,
+                        optimal_slip,
+                        road,
+                        confidence,
+                        rim_speed_m_s,
+                    },
+                })
+            }
+            "error" => Ok(Reply::Error {
+                job: index(object, "job")?,
+                message: get(object, "message")?
+                    .as_string()
+                    .unwrap_or_else(|| "the worker failed".into()),
+            }),
+            other => Err(format!("worker message: unknown reply `{other}`")),
+        }
+    }
+}

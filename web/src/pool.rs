@@ -1,0 +1,337 @@
+//! Where the identification runs: a pool of Web Workers, or the main thread.
+//!
+//! Contract:
+//! - [`Analyser::run`] identifies a log under a configuration and calls `done` once, on
+//!   the main thread, with the assembled [`Analysis`] or an error message. The four
+//!   wheels are independent ([`roadid_core::identify_wheel`]), so they are four jobs,
+//!   spread over the workers.
+//! - Latest wins: while a run is in flight, a newer request waits, and replaces any
+//!   request that was already waiting (its `done` is dropped, never called). An edit
+//!   typed quickly therefore costs one run, not one per keystroke.
+//! - A log is sent to each worker once, when it first runs, not once per job.
+//! - If a worker cannot start (its script is missing, say on a page served without it),
+//!   the pool falls back to the main thread for good and says so in [`Finished::place`].
+
+use std::cell::RefCell;
+use std::rc::Rc;
+use std::sync::Arc;
+
+use roadid_core::{Config, Wheel};
+use roadid_report::{analyse_wheel, Analysis, WheelSeries};
+use wasm_bindgen::prelude::*;
+
+use crate::message::{Reply, Request};
+use crate::state::LoadedLog;
+
+/// The worker's loader script, as trunk emits it beside `index.html`.
+pub const WORKER_SCRIPT: &str = "./roadid-worker_loader.js";
+
+/// A finished run.
+#[derive(Debug, Clone)]
+pub struct Finished {
+    pub analysis: Analysis,
+    /// Wall time from the request to the assembled analysis [ms].
+    pub elapsed_ms: f64,
+    /// Where it ran, for the status line: "2 Web Workers" or "the main thread".
+    pub place: String,
+}
+
+pub type Done = Box<dyn FnOnce(Result<Finished, String>)>;
+type Wheels = [(WheelSeries, u64); 4];
+
+/// Runs identifications, in workers when it can.
+#[derive(Clone)]
+pub enum Analyser {
+    MainThread,
+    Workers(Rc<RefCell<Pool>>),
+}
+
+impl Analyser {
+    /// A pool of `count` workers loaded from `script`, or the main thread if the browser
+    /// refuses to create one.
+    pub fn workers(script: &str, count: usize) -> Analyser {
+        Pool::spawn(script, count.clamp(1, 4)).map_or(Analyser::MainThread, Analyser::Workers)
+    }
+
+    /// How many workers to use here: one per core, at most one per wheel.
+    pub fn worker_count() -> usize {
+        web_sys::window()
+            .map(|w| w.navigator().hardware_concurrency() as usize)
+            .unwrap_or(1)
+            .clamp(1, 4)
+    }
+
+    pub fn run(&self, log: Arc<LoadedLog>, config: Config, done: Done) {
+        match self {
+            Analyser::MainThread => done(on_main_thread(&log, &config, now_ms())),
+            Analyser::Workers(pool) => Pool::request(pool, Job { log, config, done }),
+        }
+    }
+}
+
+fn now_ms() -> f64 {
+    js_sys::Date::now()
+}
+
+/// The four wheels identified here, on the main thread.
+fn on_main_thread(log: &LoadedLog, config: &Config, started: f64) -> Result<Finished, String> {
+    let mut wheels = Vec::with_capacity(4);
+    for wheel in Wheel::ALL {
+        wheels.push(analyse_wheel(&log.log, config, wheel).map_err(|e| e.to_string())?);
+    }
+    let mut wheels = wheels.into_iter();
+    let wheels: Wheels = std::array::from_fn(|_| wheels.next().unwrap_or_default());
+    Ok(finish(
+        log,
+        config,
+        wheels,
+        started,
+        "the main thread".into(),
+    ))
+}
+
+fn finish(
+    log: &LoadedLog,
+    config: &Config,
+    wheels: Wheels,
+    started: f64,
+    place: String,
+) -> Finished {
+    Finished {
+        analysis: Analysis::assemble(&log.log, &log.truth, config, wheels),
+        elapsed_ms: now_ms() - started,
+        place,
+    }
+}
+
+struct Job {
+    log: Arc<LoadedLog>,
+    config: Config,
+    done: Done,
+}
+
+struct Running {
+    id: u32,
+    job: Job,
+    started: f64,
+    wheels: [Option<(WheelSeries, u64)>; 4],
+}
+
+struct Slot {
+    worker: web_sys::Worker,
+    ready: bool,
+    /// Messages posted before the worker said it was listening.
+    outbox: Vec<crate::message::Outgoing>,
+}
+
+/// The workers and the one run in flight.
+pub struct Pool {
+    slots: Vec<Slot>,
+    /// The log the workers hold, and its generation.
+    shipped: Option<(u32, Arc<LoadedLog>)>,
+    generation: u32,
+    next_id: u32,
+    running: Option<Running>,
+    waiting: Option<Job>,
+    failed: bool,
+    /// The handlers, kept alive as long as the pool.
+    _handlers: Vec<Closure<dyn FnMut(JsValue)>>,
+}
+
+impl Pool {
+    fn spawn(script: &str, count: usize) -> Option<Rc<RefCell<Pool>>> {
+        let pool = Rc::new(RefCell::new(Pool {
+            slots: Vec::new(),
+            shipped: None,
+            generation: 0,
+            next_id: 0,
+            running: None,
+            waiting: None,
+            failed: false,
+            _handlers: Vec::new(),
+        }));
+        for index in 0..count {
+            let worker = web_sys::Worker::new(script).ok()?;
+            let on_message = {
+                let pool = Rc::downgrade(&pool);
+                Closure::<dyn FnMut(JsValue)>::new(move |ev: JsValue| {
+                    let data = ev
+                        .dyn_ref::<web_sys::MessageEvent>()
+                        .map(|e| e.data())
+                        .unwrap_or(JsValue::UNDEFINED);
+                    if let Some(pool) = pool.upgrade() {
+                        Pool::receive(&pool, index, Reply::decode(&data));
+                    }
+                })
+            };
+            let on_error = {
+                let pool = Rc::downgrade(&pool);
+                Closure::<dyn FnMut(JsValue)>::new(move |ev: JsValue| {
+                    if let Some(e) = ev.dyn_ref::<web_sys::Event>() {
+                        e.prevent_default();
+                    }
+                    if let Some(pool) = pool.upgrade() {
+                        Pool::fail(&pool);
+                    }
+                })
+            };
+            worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+            worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
+            let mut p = pool.borrow_mut();
+            p._handlers.extend([on_message, on_error]);
+            p.slots.push(Slot {
+                worker,
+                ready: false,
+                outbox: Vec::new(),
+            });
+        }
+        Some(pool)
+    }
+
+    fn request(pool: &Rc<RefCell<Pool>>, job: Job) {
+        let mut p = pool.borrow_mut();
+        if p.failed {
+            drop(p);
+            (job.done)(on_main_thread(&job.log, &job.config, now_ms()));
+        } else if p.running.is_some() {
+            p.waiting = Some(job);
+        } else {
+            p.start(job);
+        }
+    }
+
+    fn start(&mut self, job: Job) {
+        let started = now_ms();
+        let generation = match &self.shipped {
+            Some((g, log)) if Arc::ptr_eq(log, &job.log) => *g,
+            _ => {
+                self.generation += 1;
+                let g = self.generation;
+                for i in 0..self.slots.len() {
+                    // Each worker gets its own copy: a transferred buffer is gone after one post.
+                    let log = Box::new(job.log.log.clone());
+                    self.post(i, Request::Log { generation: g, log });
+                }
+                self.shipped = Some((g, job.log.clone()));
+                g
+            }
+        };
+        self.next_id += 1;
+        let id = self.next_id;
+        let config_json = roadid_io::write_config(&job.config);
+        for wheel in Wheel::ALL {
+            let request = Request::Run {
+                job: id,
+                generation,
+                wheel,
+                config_json: config_json.clone(),
+            };
+            self.post(wheel as usize % self.slots.len(), request);
+        }
+        self.running = Some(Running {
+            id,
+            job,
+            started,
+            wheels: Default::default(),
+        });
+    }
+
+    fn post(&mut self, index: usize, request: Request) {
+        let out = request.encode();
+        let Some(slot) = self.slots.get_mut(index) else {
+            return;
+        };
+        if slot.ready {
+            if slot
+                .worker
+                .post_message_with_transfer(&out.message, &out.transfer)
+                .is_err()
+            {
+                self.failed = true;
+            }
+        } else {
+            slot.outbox.push(out);
+        }
+    }
+
+    fn receive(pool: &Rc<RefCell<Pool>>, index: usize, reply: Result<Reply, String>) {
+        let mut p = pool.borrow_mut();
+        let finished = match reply {
+            Ok(Reply::Ready) => {
+                p.ready(index);
+                return;
+            }
+            Ok(Reply::Result {
+                job,
+                wheel,
+                series,
+                skipped,
+            }) => {
+                let Some(running) = p.running.as_mut().filter(|r| r.id == job) else {
+                    return;
+                };
+                running.wheels[wheel as usize] = Some((series, skipped));
+                if running.wheels.iter().any(Option::is_none) {
+                    return;
+                }
+                let count = p.slots.len();
+                p.running.take().map(|r| {
+                    let wheels = r.wheels.map(Option::unwrap_or_default);
+                    let place = format!("{count} Web Worker{}", if count == 1 { "" } else { "s" });
+                    let result = finish(&r.job.log, &r.job.config, wheels, r.started, place);
+                    (r.job.done, Ok(result))
+                })
+            }
+            Ok(Reply::Error { job, message }) => p
+                .running
+                .take_if(|r| r.id == job)
+                .map(|r| (r.job.done, Err(message))),
+            Err(e) => p.running.take().map(|r| (r.job.done, Err(e))),
+        };
+        let next = p.waiting.take();
+        drop(p);
+        if let Some((done, result)) = finished {
+            done(result);
+        }
+        if let Some(job) = next {
+            Pool::request(pool, job);
+        }
+    }
+
+    fn ready(&mut self, index: usize) {
+        let Some(slot) = self.slots.get_mut(index) else {
+            return;
+        };
+        slot.ready = true;
+        for out in std::mem::take(&mut slot.outbox) {
+            if slot
+                .worker
+                .post_message_with_transfer(&out.message, &out.transfer)
+                .is_err()
+            {
+                self.failed = true;
+            }
+        }
+    }
+
+    /// A worker could not start: every run from now on is on the main thread.
+    fn fail(pool: &Rc<RefCell<Pool>>) {
+        let mut p = pool.borrow_mut();
+        if p.failed {
+            return;
+        }
+        p.failed = true;
+        for slot in &p.slots {
+            slot.worker.terminate();
+        }
+        let running = p.running.take().map(|r| r.job);
+        let waiting = p.waiting.take();
+        drop(p);
+        web_sys::console::warn_1(
+            &"roadid: the Web Worker could not start; identifying on the main thread".into(),
+        );
+        for job in running.into_iter().chain(waiting) {
+            Pool::request(pool, job);
+        }
+    }
+}

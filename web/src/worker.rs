@@ -1,0 +1,91 @@
+//! The Web Worker: the core's estimator off the page's main thread.
+//!
+//! Contract: [`start`] is the whole worker program (the `roadid-worker` binary, which
+//! trunk builds as a worker with a loader shim). It keeps the last log it was sent and
+//! answers each `run` with that wheel's series, computed by the same
+//! [`roadid_report::analyse_wheel`] the CLI and the page use. [`Worker::handle`] is the
+//! logic, free of the messaging, so the page's tests drive it directly.
+
+use roadid_core::Log;
+use roadid_report::analyse_wheel;
+
+use crate::message::{Reply, Request};
+
+/// What a worker holds between messages: the log of one generation.
+#[derive(Debug, Default)]
+pub struct Worker {
+    log: Option<(u32, Log)>,
+}
+
+impl Worker {
+    /// Answers one request; a log is kept and needs no answer.
+    pub fn handle(&mut self, request: Request) -> Option<Reply> {
+        match request {
+            Request::Log { generation, log } => {
+                self.log = Some((generation, *log));
+                None
+            }
+            Request::Run {
+                job,
+                generation,
+                wheel,
+                config_json,
+            } => Some(self.run(job, generation, wheel, &config_json)),
+        }
+    }
+
+    fn run(&self, job: u32, generation: u32, wheel: roadid_core::Wheel, json: &str) -> Reply {
+        let error = |message: String| Reply::Error { job, message };
+        let log = match &self.log {
+            Some((g, log)) if *g == generation => log,
+            _ => return error(format!("the worker does not hold log {generation}")),
+        };
+        let config = match roadid_io::read_config(json, "the worker's job") {
+            Ok(c) => c,
+            Err(e) => return error(e),
+        };
+        match analyse_wheel(log, &config, wheel) {
+            Ok((series, skipped)) => Reply::Result {
+                job,
+                wheel,
+                series,
+                skipped,
+            },
+            Err(e) => error(e.to_string()),
+        }
+    }
+}
+
+/// The worker's program: listen, answer, and say when it is listening.
+pub fn start() {
+    use wasm_bindgen::prelude::*;
+    console_error_panic_hook::set_once();
+    let scope: web_sys::DedicatedWorkerGlobalScope = js_sys::global().unchecked_into();
+    let reply_to = scope.clone();
+    let post = move |reply: Reply| {
+        let out = reply.encode();
+        if reply_to
+            .post_message_with_transfer(&out.message, &out.transfer)
+            .is_err()
+        {
+            web_sys::console::error_1(&"roadid worker: a reply could not be posted".into());
+        }
+    };
+    let post_ready = post.clone();
+    let mut worker = Worker::default();
+    let on_message =
+        Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |ev: web_sys::MessageEvent| {
+            match Request::decode(&ev.data()) {
+                Ok(request) => {
+                    if let Some(reply) = worker.handle(request) {
+                        post(reply);
+                    }
+                }
+                Err(e) => web_sys::console::error_1(&e.into()),
+            }
+        });
+    scope.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+    // The worker lives as long as the page: its handler is never dropped.
+    on_message.forget();
+    post_ready(Reply::Ready);
+}

@@ -1,0 +1,221 @@
+//! The Web Worker's messages and logic, in headless Chromium: what the page and its
+//! workers send each other survives the trip exactly, a damaged message is an error that
+//! says what is wrong, and a worker's answer is the batch analysis's wheel bit for bit.
+//! (The workers themselves, spawned by a real page, are driven end to end in tests/e2e.)
+#![cfg(target_arch = "wasm32")]
+
+use js_sys::{Array, Float64Array, Object, Reflect};
+use roadid_core::{Config, Log, Wheel};
+use roadid_report::WheelSeries;
+use roadid_web::message::{Reply, Request};
+use roadid_web::worker::Worker;
+use wasm_bindgen::JsValue;
+use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
+
+wasm_bindgen_test_configure!(run_in_browser);
+
+fn demo() -> roadid_web::state::LoadedLog {
+    roadid_web::state::scenario_log(roadid_web::state::DEMO_SCENARIO).expect("the demo")
+}
+
+/// A log whose every column differs, with a NaN, so a swapped column would show.
+fn distinct_log() -> Log {
+    let column = |k: f64| (0..5).map(|i| k * 10.0 + i as f64).collect::<Vec<_>>();
+    let mut log = Log {
+        time_s: column(0.0),
+        vehicle_speed_m_s: column(1.0),
+        longitudinal_accel_m_s2: column(2.0),
+        wheel_speed_rad_s: std::array::from_fn(|w| column(3.0 + w as f64)),
+        wheel_torque_nm: std::array::from_fn(|w| column(7.0 + w as f64)),
+    };
+    log.wheel_torque_nm[2][3] = f64::NAN;
+    log
+}
+
+/// Equality that treats NaN as equal to NaN, bit for bit.
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
+fn same_log(a: &Log, b: &Log) -> bool {
+    same_bits(&a.time_s, &b.time_s)
+        && same_bits(&a.vehicle_speed_m_s, &b.vehicle_speed_m_s)
+        && same_bits(&a.longitudinal_accel_m_s2, &b.longitudinal_accel_m_s2)
+        && (0..4).all(|w| same_bits(&a.wheel_speed_rad_s[w], &b.wheel_speed_rad_s[w]))
+        && (0..4).all(|w| same_bits(&a.wheel_torque_nm[w], &b.wheel_torque_nm[w]))
+}
+
+fn same_series(a: &WheelSeries, b: &WheelSeries) -> bool {
+    same_bits(&a.slip, &b.slip)
+        && same_bits(&a.mu, &b.mu)
+        && same_bits(&a.mu_max, &b.mu_max)
+        && same_bits(&a.optimal_slip, &b.optimal_slip)
+        && same_bits(&a.road, &b.road)
+        && same_bits(&a.confidence, &b.confidence)
+        && same_bits(&a.rim_speed_m_s, &b.rim_speed_m_s)
+}
+
+#[wasm_bindgen_test]
+fn requests_survive_the_trip() {
+    let log = distinct_log();
+    let out = Request::Log {
+        generation: 7,
+        log: Box::new(log.clone()),
+    }
+    .encode();
+    // Every column's buffer is listed for transfer: eleven of them.
+    assert_eq!(out.transfer.length(), 11);
+    match Request::decode(&out.message) {
+        Ok(Request::Log { generation, log: back }) => {
+            assert_eq!(generation, 7);
+            assert!(same_log(&back, &log));
+        }
+        other => panic!("{other:?}"),
+    }
+    let run = Request::Run {
+        job: 3,
+        generation: 7,
+        wheel: Wheel::RearRight,
+        config_json: roadid_io::write_config(&Config::default()),
+    };
+    assert_eq!(Request::decode(&run.encode().message), Ok(run));
+}
+
+#[wasm_bindgen_test]
+fn replies_survive_the_trip() {
+    let log = demo();
+    let (series, skipped) =
+        roadid_report::analyse_wheel(&log.log, &Config::default(), Wheel::FrontRight).unwrap();
+    let out = Reply::Result {
+        job: 9,
+        wheel: Wheel::FrontRight,
+        series: series.clone(),
+        skipped,
+    }
+    .encode();
+    assert_eq!(out.transfer.length(), 7);
+    match Reply::decode(&out.message) {
+        Ok(Reply::Result {
+            job,
+            wheel,
+            series: back,
+            skipped: s,
+        }) => {
+            assert_eq!((job, wheel, s), (9, Wheel::FrontRight, skipped));
+            assert!(same_series(&back, &series));
+        }
+        other => panic!("{other:?}"),
+    }
+    let error = Reply::Error {
+        job: 2,
+        message: "window T: 0 is outside".into(),
+    };
+    assert_eq!(Reply::decode(&error.encode().message), Ok(error));
+    assert_eq!(Reply::decode(&Reply::Ready.encode().message), Ok(Reply::Ready));
+}
+
+fn object(pairs: &[(&str, JsValue)]) -> JsValue {
+    let o = Object::new();
+    for (k, v) in pairs {
+        Reflect::set(&o, &JsValue::from_str(k), v).unwrap();
+    }
+    o.into()
+}
+
+#[wasm_bindgen_test]
+fn damaged_messages_are_errors_that_say_what_is_wrong() {
+    let err = |m: JsValue| Request::decode(&m).unwrap_err();
+    assert!(err(JsValue::NULL).contains("no `kind`"));
+    assert!(err(object(&[("kind", "launch".into())])).contains("unknown request `launch`"));
+    let run = |wheel: f64| {
+        object(&[
+            ("kind", "run".into()),
+            ("job", 1.into()),
+            ("generation", 1.into()),
+            ("wheel", wheel.into()),
+            ("config", "{}".into()),
+        ])
+    };
+    assert!(err(run(4.0)).contains("wheel 4 does not exist"));
+    assert!(err(run(-1.0)).contains("`wheel` = -1 is not a count"));
+    let columns: Array = (0..3).map(|_| Float64Array::new_with_length(2)).collect();
+    let short = object(&[
+        ("kind", "log".into()),
+        ("generation", 1.into()),
+        ("columns", columns.into()),
+    ]);
+    assert!(err(short).contains("3 columns, expected 11"));
+    let mut columns: Vec<JsValue> = (0..11)
+        .map(|_| Float64Array::new_with_length(2).into())
+        .collect();
+    columns[5] = JsValue::from_str("not numbers");
+    let columns: Array = columns.into_iter().collect();
+    let wrong = object(&[
+        ("kind", "log".into()),
+        ("generation", 1.into()),
+        ("columns", columns.into()),
+    ]);
+    assert!(err(wrong).contains("column 5 is not a Float64Array"));
+    assert!(Reply::decode(&object(&[("kind", "result".into())]))
+        .unwrap_err()
+        .contains("no `columns`"));
+}
+
+#[wasm_bindgen_test]
+fn a_worker_answers_each_wheel_as_the_batch_analysis_does() {
+    let log = demo();
+    let config = Config::default();
+    let batch = roadid_report::analyse(&log.log, &log.truth, &config).unwrap();
+    let mut worker = Worker::default();
+    assert_eq!(
+        worker.handle(Request::Log {
+            generation: 1,
+            log: Box::new(log.log.clone()),
+        }),
+        None
+    );
+    for wheel in Wheel::ALL {
+        let reply = worker.handle(Request::Run {
+            job: 5,
+            generation: 1,
+            wheel,
+            config_json: roadid_io::write_config(&config),
+        });
+        match reply {
+            Some(Reply::Result {
+                job: 5,
+                wheel: w,
+                series,
+                skipped,
+            }) => {
+                assert_eq!(w, wheel);
+                assert!(same_series(&series, &batch.wheels[wheel as usize]), "{wheel:?}");
+                assert_eq!(skipped, batch.skipped[wheel as usize]);
+            }
+            other => panic!("{wheel:?}: {other:?}"),
+        }
+    }
+    // A job for a log the worker does not hold, and a configuration the core refuses.
+    let stale = worker.handle(Request::Run {
+        job: 6,
+        generation: 2,
+        wheel: Wheel::FrontLeft,
+        config_json: roadid_io::write_config(&config),
+    });
+    assert!(
+        matches!(&stale, Some(Reply::Error { job: 6, message }) if message.contains("does not hold log 2")),
+        "{stale:?}"
+    );
+    let mut bad = config.clone();
+    bad.estimator.window_s = -1.0;
+    let refused = worker.handle(Request::Run {
+        job: 7,
+        generation: 1,
+        wheel: Wheel::FrontLeft,
+        config_json: roadid_io::write_config(&bad),
+    });
+    assert!(
+        matches!(&refused, Some(Reply::Error { job: 7, message }) if message.contains("window")),
+        "{refused:?}"
+    );
+}
