@@ -466,12 +466,8 @@ fn MetricsPanel(
 ) -> impl IntoView {
     let share = |v: Option<f64>| v.map_or("–".into(), |x| format!("{:.0} %", 100.0 * x));
     let rows = move || {
-        let now = results
-            .get()
-            .map(|a| roadid_report::metrics(&a, wheel.get()))?;
-        let before = previous
-            .get()
-            .map(|a| roadid_report::metrics(&a, wheel.get()));
+        let now = results.get().map(|a| a.metrics(wheel.get()).clone())?;
+        let before = previous.get().map(|a| a.metrics(wheel.get()).clone());
         let truth = |m: &roadid_report::WheelMetrics| m.truth.clone().unwrap_or_default();
         let row = |label: &'static str, f: &dyn Fn(&roadid_report::WheelMetrics) -> String| {
             let b = before.as_ref().map_or(String::new(), f);

@@ -443,7 +443,10 @@ mod tests {
             assert!(partial.time_s.last().is_none_or(|&t| t <= until));
         }
         assert!(steps > 4);
-        let (streamed, batch) = (replay.snapshot(), roadid_report::analyse(&log.log, &log.truth, &config).unwrap());
+        let (streamed, batch) = (
+            replay.snapshot(),
+            roadid_report::analyse(&log.log, &log.truth, &config).unwrap(),
+        );
         // Bit for bit (NaN marks "none" and is not equal to itself under ==).
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&streamed.time_s), bits(&batch.time_s));

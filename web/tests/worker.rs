@@ -66,7 +66,10 @@ fn requests_survive_the_trip() {
     // Every column's buffer is listed for transfer: eleven of them.
     assert_eq!(out.transfer.length(), 11);
     match Request::decode(&out.message) {
-        Ok(Request::Log { generation, log: back }) => {
+        Ok(Request::Log {
+            generation,
+            log: back,
+        }) => {
             assert_eq!(generation, 7);
             assert!(same_log(&back, &log));
         }
@@ -111,7 +114,10 @@ fn replies_survive_the_trip() {
         message: "window T: 0 is outside".into(),
     };
     assert_eq!(Reply::decode(&error.encode().message), Ok(error));
-    assert_eq!(Reply::decode(&Reply::Ready.encode().message), Ok(Reply::Ready));
+    assert_eq!(
+        Reply::decode(&Reply::Ready.encode().message),
+        Ok(Reply::Ready)
+    );
 }
 
 fn object(pairs: &[(&str, JsValue)]) -> JsValue {
@@ -189,7 +195,10 @@ fn a_worker_answers_each_wheel_as_the_batch_analysis_does() {
                 skipped,
             }) => {
                 assert_eq!(w, wheel);
-                assert!(same_series(&series, &batch.wheels[wheel as usize]), "{wheel:?}");
+                assert!(
+                    same_series(&series, &batch.wheels[wheel as usize]),
+                    "{wheel:?}"
+                );
                 assert_eq!(skipped, batch.skipped[wheel as usize]);
             }
             other => panic!("{wheel:?}: {other:?}"),

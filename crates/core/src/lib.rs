@@ -15,6 +15,7 @@
 //! - No I/O, no clocks, no web: the same code runs natively and in wasm.
 
 pub mod config;
+pub mod curves;
 pub mod error;
 pub mod estimator;
 pub mod input;

@@ -10,19 +10,24 @@
 //! - [`brute_force_mse`] is the O(window × roads) reference the sums must equal.
 //! - The window's largest slip is kept by a monotonic queue (amortised O(1)): how far
 //!   up the curves the samples reach, which says how far a fitted scale can be trusted.
-//! - The samples live in one contiguous buffer, compacted when its evicted front
+//! - The samples live in contiguous buffers, compacted when their evicted front
 //!   outgrows the live part. Memory is O(window × roads); nothing is allocated per
 //!   sample once the window is full.
+//! - The curves and the per-road sums are held two roads per SIMD vector
+//!   ([`crate::curves`]), so a push costs about half the arithmetic of one road at a time.
 
 use std::collections::VecDeque;
 
+use wide::f64x2;
+
+use crate::curves::{lane, RoadCurves, LANES};
 use crate::road::Road;
 
 /// How many pushes between exact recomputations of the running sums.
 pub const RESYNC_INTERVAL: usize = 4096;
 
-/// Evicted values kept in front of the buffer before it is compacted.
-const COMPACT_MIN_VALUES: usize = 4096;
+/// Evicted samples kept in front of the buffers before they are compacted.
+const COMPACT_MIN_SAMPLES: usize = 1024;
 
 /// The fit of the window's samples to each road.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,15 +54,17 @@ pub struct WindowFit {
 #[derive(Debug, Clone)]
 pub struct RecognitionWindow {
     window_s: f64,
-    roads: Vec<Road>,
-    /// Records of `2 + roads` values each, oldest first from `start`:
-    /// time, |μ|, then μʲ(s) for every road. One contiguous buffer, compacted
-    /// when the evicted front outgrows the live part (amortised O(1) per value).
-    records: Vec<f64>,
+    curves: RoadCurves,
+    /// Per sample, oldest first from `start`: its time, its |μ|, and in `values` its
+    /// `curves.vectors()` vectors of μʲ(s). Compacted when the evicted front outgrows the
+    /// live part (amortised O(1) per sample).
+    times: Vec<f64>,
+    mus: Vec<f64>,
+    values: Vec<f64x2>,
     start: usize,
     sum_mu2: f64,
-    sum_mu_curve: Vec<f64>,
-    sum_curve2: Vec<f64>,
+    sum_mu_curve: Vec<f64x2>,
+    sum_curve2: Vec<f64x2>,
     pushes_since_resync: usize,
     /// (time, slip) with decreasing slip: the front is the window's largest.
     slip_maxima: VecDeque<(f64, f64)>,
@@ -68,14 +75,18 @@ pub struct RecognitionWindow {
 
 impl RecognitionWindow {
     pub fn new(roads: &[Road], window_s: f64) -> Self {
+        let curves = RoadCurves::new(roads);
+        let vectors = curves.vectors();
         Self {
             window_s,
-            roads: roads.to_vec(),
-            records: Vec::new(),
+            curves,
+            times: Vec::new(),
+            mus: Vec::new(),
+            values: Vec::new(),
             start: 0,
             sum_mu2: 0.0,
-            sum_mu_curve: vec![0.0; roads.len()],
-            sum_curve2: vec![0.0; roads.len()],
+            sum_mu_curve: vec![f64x2::ZERO; vectors],
+            sum_curve2: vec![f64x2::ZERO; vectors],
             pushes_since_resync: 0,
             slip_maxima: VecDeque::new(),
             filling_since_s: None,
@@ -83,36 +94,29 @@ impl RecognitionWindow {
         }
     }
 
-    fn stride(&self) -> usize {
-        2 + self.roads.len()
-    }
-
     pub fn len(&self) -> usize {
-        (self.records.len() - self.start) / self.stride()
+        self.times.len() - self.start
     }
 
     pub fn is_empty(&self) -> bool {
-        self.start == self.records.len()
+        self.start == self.times.len()
     }
 
     /// Drops samples older than `now_s − T`.
     pub fn evict_before(&mut self, now_s: f64) {
         let oldest_kept = now_s - self.window_s;
-        let stride = self.stride();
-        while self
-            .records
-            .get(self.start)
-            .is_some_and(|&t| t < oldest_kept)
-        {
-            let record = &self.records[self.start..self.start + stride];
-            let mu = record[1];
+        let vectors = self.curves.vectors();
+        while self.times.get(self.start).is_some_and(|&t| t < oldest_kept) {
+            let mu = self.mus[self.start];
             self.sum_mu2 -= mu * mu;
+            let m = f64x2::splat(mu);
+            let curve = &self.values[self.start * vectors..(self.start + 1) * vectors];
             let sums = self.sum_mu_curve.iter_mut().zip(&mut self.sum_curve2);
-            for ((smc, sc2), &b) in sums.zip(&record[2..]) {
-                *smc -= mu * b;
+            for ((smc, sc2), &b) in sums.zip(curve) {
+                *smc -= m * b;
                 *sc2 -= b * b;
             }
-            self.start += stride;
+            self.start += 1;
         }
         while self
             .slip_maxima
@@ -124,8 +128,10 @@ impl RecognitionWindow {
         if self.is_empty() {
             self.filling_since_s = None;
         }
-        if self.start >= COMPACT_MIN_VALUES && 2 * self.start >= self.records.len() {
-            self.records.drain(..self.start);
+        if self.start >= COMPACT_MIN_SAMPLES && 2 * self.start >= self.times.len() {
+            self.times.drain(..self.start);
+            self.mus.drain(..self.start);
+            self.values.drain(..self.start * vectors);
             self.start = 0;
         }
     }
@@ -134,19 +140,21 @@ impl RecognitionWindow {
     pub fn push(&mut self, time_s: f64, slip: f64, mu_abs: f64) {
         self.filling_since_s.get_or_insert(time_s);
         self.newest_s = time_s;
-        let record = self.records.len();
-        self.records.push(time_s);
-        self.records.push(mu_abs);
-        self.records
-            .extend(self.roads.iter().map(|road| road.mu(slip)));
+        self.times.push(time_s);
+        self.mus.push(mu_abs);
+        let at = self.values.len();
+        self.values.resize(at + self.curves.vectors(), f64x2::ZERO);
+        let curve = &mut self.values[at..];
+        self.curves.eval(slip, curve);
         while self.slip_maxima.back().is_some_and(|&(_, s)| s <= slip) {
             self.slip_maxima.pop_back();
         }
         self.slip_maxima.push_back((time_s, slip));
         self.sum_mu2 += mu_abs * mu_abs;
+        let m = f64x2::splat(mu_abs);
         let sums = self.sum_mu_curve.iter_mut().zip(&mut self.sum_curve2);
-        for ((smc, sc2), &b) in sums.zip(&self.records[record + 2..]) {
-            *smc += mu_abs * b;
+        for ((smc, sc2), &b) in sums.zip(&*curve) {
+            *smc += m * b;
             *sc2 += b * b;
         }
         self.evict_before(time_s);
@@ -158,15 +166,17 @@ impl RecognitionWindow {
 
     /// Recomputes the running sums exactly from the stored samples.
     pub fn resync(&mut self) {
+        let vectors = self.curves.vectors();
         self.sum_mu2 = 0.0;
-        self.sum_mu_curve.iter_mut().for_each(|s| *s = 0.0);
-        self.sum_curve2.iter_mut().for_each(|s| *s = 0.0);
-        for record in self.records[self.start..].chunks_exact(self.stride()) {
-            let mu = record[1];
+        self.sum_mu_curve.fill(f64x2::ZERO);
+        self.sum_curve2.fill(f64x2::ZERO);
+        let live = self.values[self.start * vectors..].chunks_exact(vectors.max(1));
+        for (&mu, curve) in self.mus[self.start..].iter().zip(live) {
             self.sum_mu2 += mu * mu;
+            let m = f64x2::splat(mu);
             let sums = self.sum_mu_curve.iter_mut().zip(&mut self.sum_curve2);
-            for ((smc, sc2), &b) in sums.zip(&record[2..]) {
-                *smc += mu * b;
+            for ((smc, sc2), &b) in sums.zip(curve) {
+                *smc += m * b;
                 *sc2 += b * b;
             }
         }
@@ -175,7 +185,7 @@ impl RecognitionWindow {
 
     /// `N·(σ²)ʲ`, the un-normalised Eq. (14), from the running sums.
     fn squared_error(&self, road: usize) -> f64 {
-        self.sum_mu2 - 2.0 * self.sum_mu_curve[road] + self.sum_curve2[road]
+        self.sum_mu2 - 2.0 * lane(&self.sum_mu_curve, road) + lane(&self.sum_curve2, road)
     }
 
     /// Mean squared error of road `j` over the window (Eq. 14).
@@ -191,14 +201,23 @@ impl RecognitionWindow {
             return None;
         }
         let (mut best, mut best_e, mut second_e) = (None, f64::INFINITY, f64::INFINITY);
-        for j in 0..self.roads.len() {
-            let e = self.squared_error(j).max(0.0);
-            if e < best_e {
-                second_e = best_e;
-                best_e = e;
-                best = Some(j);
-            } else if e < second_e {
-                second_e = e;
+        let mu2 = f64x2::splat(self.sum_mu2);
+        let sums = self.sum_mu_curve.iter().zip(&self.sum_curve2);
+        for (v, (&smc, &sc2)) in sums.enumerate() {
+            let errors = mu2 - smc - smc + sc2;
+            for (l, &e) in errors.as_array_ref().iter().enumerate() {
+                let j = v * LANES + l;
+                if j >= self.curves.len() {
+                    break;
+                }
+                let e = e.max(0.0);
+                if e < best_e {
+                    second_e = best_e;
+                    best_e = e;
+                    best = Some(j);
+                } else if e < second_e {
+                    second_e = e;
+                }
             }
         }
         let best_road = best?;
@@ -221,16 +240,17 @@ impl RecognitionWindow {
     }
 
     fn scale_fit(&self, road: usize, n: usize) -> (f64, f64) {
-        let sbb = self.sum_curve2[road];
+        let sbb = lane(&self.sum_curve2, road);
         if sbb <= f64::MIN_POSITIVE {
             return (1.0, f64::INFINITY);
         }
         let inv_sbb = 1.0 / sbb;
-        let scale = self.sum_mu_curve[road] * inv_sbb;
+        let smb = lane(&self.sum_mu_curve, road);
+        let scale = smb * inv_sbb;
         if n < 2 {
             return (scale, f64::INFINITY);
         }
-        let residual = (self.sum_mu2 - self.sum_mu_curve[road] * scale).max(0.0);
+        let residual = (self.sum_mu2 - smb * scale).max(0.0);
         let dof = (n - 1) as f64;
         (scale, (residual * inv_sbb / dof).sqrt())
     }
@@ -238,11 +258,6 @@ impl RecognitionWindow {
     /// The largest slip in the window; 0 when it is empty.
     pub fn max_slip(&self) -> f64 {
         self.slip_maxima.front().map_or(0.0, |&(_, s)| s)
-    }
-
-    /// The running sums `(Σμ², Σμ·μʲ, Σμʲ²)`, for checking drift.
-    pub fn sums(&self) -> (f64, &[f64], &[f64]) {
-        (self.sum_mu2, &self.sum_mu_curve, &self.sum_curve2)
     }
 }
 

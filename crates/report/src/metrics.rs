@@ -147,7 +147,7 @@ mod tests {
             wheels: Default::default(),
             roads: paper_road_table(),
             window_s: 0.2,
-            decimation: Default::default(),
+            derived: Default::default(),
             truth: Truth::default(),
             skipped: [0; 4],
         };

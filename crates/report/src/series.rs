@@ -8,7 +8,10 @@
 use roadid_core::{identify_wheel, Config, ConfigError, Log, Road, Wheel, WheelEstimate};
 use roadid_io::Truth;
 
+use std::sync::OnceLock;
+
 use crate::downsample::BlockIndex;
+use crate::metrics::WheelMetrics;
 
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct WheelSeries {
@@ -31,8 +34,8 @@ pub struct Analysis {
     pub roads: Vec<Road>,
     /// The recognition window T it used [s].
     pub window_s: f64,
-    /// Block indexes of the plotted series, built on the first draw of each wheel.
-    pub decimation: Decimation,
+    /// Block indexes and metrics, built on first use per wheel.
+    pub derived: Derived,
     pub truth: Truth,
     pub skipped: [u64; 4],
 }
@@ -168,20 +171,24 @@ impl AnalysisBuilder {
             wheels: self.wheels.clone(),
             roads: self.roads.clone(),
             window_s: self.window_s,
-            decimation: Decimation::default(),
+            derived: Derived::default(),
             truth: truth.cut(self.len()),
             skipped,
         }
     }
 }
 
-/// The plotted series' [`BlockIndex`]es per wheel: slip, s_op, |μ|, road, μmax, true μmax,
-/// rim speed, vehicle speed. A cache: it never changes what an analysis is, so it
+/// What is computed from an analysis once per wheel, on first use: the plotted series'
+/// [`BlockIndex`]es (slip, s_op, |μ|, road, μmax, true μmax, rim speed, vehicle speed)
+/// and the [`WheelMetrics`]. A cache: it never changes what an analysis is, so it
 /// compares equal always.
 #[derive(Debug, Clone, Default)]
-pub struct Decimation([std::sync::OnceLock<[BlockIndex; 8]>; 4]);
+pub struct Derived {
+    blocks: [OnceLock<[BlockIndex; 8]>; 4],
+    metrics: [OnceLock<WheelMetrics>; 4],
+}
 
-impl PartialEq for Decimation {
+impl PartialEq for Derived {
     fn eq(&self, _: &Self) -> bool {
         true
     }
@@ -204,7 +211,7 @@ impl Analysis {
             wheels: wheels.map(|(series, _)| series),
             roads: config.roads.clone(),
             window_s: config.estimator.window_s,
-            decimation: Decimation::default(),
+            derived: Derived::default(),
             truth: truth.cut(n),
             skipped,
         }
@@ -218,7 +225,7 @@ impl Analysis {
     /// The block indexes of `wheel`'s plotted series, built once.
     pub fn block_indexes(&self, wheel: usize) -> &[BlockIndex; 8] {
         let w = wheel.min(3);
-        self.decimation.0[w].get_or_init(|| {
+        self.derived.blocks[w].get_or_init(|| {
             let s = &self.wheels[w];
             let truth = self.truth.mu_max[w].as_deref().unwrap_or(&[]);
             let index = |v: &[f64]| BlockIndex::new(v.len(), |i| v[i]);
@@ -235,13 +242,19 @@ impl Analysis {
         })
     }
 
-    /// The end of the run and its headline figures (from [`crate::metrics`]).
+    /// `wheel`'s [`crate::metrics()`], computed once.
+    pub fn metrics(&self, wheel: usize) -> &WheelMetrics {
+        let w = wheel.min(3);
+        self.derived.metrics[w].get_or_init(|| crate::metrics::metrics(self, w))
+    }
+
+    /// The end of the run and its headline figures (from [`crate::metrics()`]).
     pub fn summary(&self, wheel: Wheel) -> WheelSummary {
         let w = wheel as usize;
         let s = &self.wheels[w];
         let last = s.road.iter().rposition(|r| !r.is_nan());
         let road_name = |r: f64| self.roads.get(r as usize).map(|road| road.name.clone());
-        let m = crate::metrics::metrics(self, w);
+        let m = self.metrics(w);
         WheelSummary {
             final_road: last.and_then(|i| road_name(s.road[i])),
             final_mu_max: last.and_then(|i| s.mu_max.get(i).copied()),
@@ -266,7 +279,7 @@ mod tests {
             wheels: Default::default(),
             roads: roadid_core::paper_road_table()[..2].to_vec(),
             window_s: 0.2,
-            decimation: Decimation::default(),
+            derived: Derived::default(),
             truth: Truth::default(),
             skipped: [0; 4],
         };
