@@ -196,6 +196,7 @@ impl WheelEstimator {
     }
 
     /// Consumes one sample; see the module docs for what is returned when.
+    #[inline]
     pub fn push(&mut self, sample: &WheelSample) -> WheelEstimate {
         if !self.accepts(sample) {
             self.skipped += 1;
@@ -283,7 +284,7 @@ impl WheelEstimator {
             mu_max_table: peak.mu_max,
             confidence: fit.confidence,
             scale: fit.scale,
-            scale_std: fit.scale_std,
+            scale_std: fit.scale_std(),
         });
         true
     }

@@ -41,8 +41,11 @@ pub struct WindowFit {
     pub confidence: f64,
     /// Least-squares k with μ ≈ k·μʲ(s) for the best road.
     pub scale: f64,
-    /// Standard error of `scale`; `INFINITY` with fewer than two samples.
-    pub scale_std: f64,
+    /// What [`WindowFit::scale_std`] needs: the residual `Σμ² − k·Σμ·μʲ` and `Σμʲ²` of
+    /// the best road. Kept raw because the standard error costs a division and a root,
+    /// and is wanted only when the fit becomes an identification.
+    scale_residual: f64,
+    curve_energy: f64,
     pub samples: usize,
     /// The largest slip in the window.
     pub max_slip: f64,
@@ -223,14 +226,15 @@ impl RecognitionWindow {
         let best_road = best?;
         let n = self.len();
         let per_sample = 1.0 / n as f64;
-        let (scale, scale_std) = self.scale_fit(best_road, n);
+        let (scale, scale_residual, curve_energy) = self.scale_fit(best_road);
         Some(WindowFit {
             best_road,
             best_mse: best_e * per_sample,
             second_mse: second_e * per_sample,
             confidence: confidence(best_e, second_e),
             scale,
-            scale_std,
+            scale_residual,
+            curve_energy,
             samples: n,
             max_slip: self.max_slip(),
             full: self
@@ -239,25 +243,33 @@ impl RecognitionWindow {
         })
     }
 
-    fn scale_fit(&self, road: usize, n: usize) -> (f64, f64) {
+    /// The least-squares scale of `road`, its residual and the curve's energy `Σμʲ²`.
+    fn scale_fit(&self, road: usize) -> (f64, f64, f64) {
         let sbb = lane(&self.sum_curve2, road);
         if sbb <= f64::MIN_POSITIVE {
-            return (1.0, f64::INFINITY);
+            return (1.0, f64::INFINITY, sbb);
         }
-        let inv_sbb = 1.0 / sbb;
         let smb = lane(&self.sum_mu_curve, road);
-        let scale = smb * inv_sbb;
-        if n < 2 {
-            return (scale, f64::INFINITY);
-        }
+        let scale = smb / sbb;
         let residual = (self.sum_mu2 - smb * scale).max(0.0);
-        let dof = (n - 1) as f64;
-        (scale, (residual * inv_sbb / dof).sqrt())
+        (scale, residual, sbb)
     }
 
     /// The largest slip in the window; 0 when it is empty.
     pub fn max_slip(&self) -> f64 {
         self.slip_maxima.front().map_or(0.0, |&(_, s)| s)
+    }
+}
+
+impl WindowFit {
+    /// Standard error of [`WindowFit::scale`]; `INFINITY` with fewer than two samples or
+    /// a curve that is zero over the window.
+    pub fn scale_std(&self) -> f64 {
+        if self.samples < 2 || self.curve_energy <= f64::MIN_POSITIVE {
+            return f64::INFINITY;
+        }
+        let dof = (self.samples - 1) as f64;
+        (self.scale_residual / (self.curve_energy * dof)).sqrt()
     }
 }
 
@@ -324,7 +336,7 @@ mod tests {
         assert_eq!(fit.best_road, 4);
         assert!((fit.scale - 0.985).abs() < 1e-12);
         // An exact fit leaves only cancellation in Σμ² − k·Σμμʲ (~1e-14 of 100): std ≤ 1e-6.
-        assert!(fit.scale_std < 1e-6, "{}", fit.scale_std);
+        assert!(fit.scale_std() < 1e-6, "{}", fit.scale_std());
     }
 
     #[cfg_attr(not(target_arch = "wasm32"), test)]
