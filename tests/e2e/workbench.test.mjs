@@ -5,7 +5,7 @@
 // debug `roadid` binary that `cargo test` builds (scripts/test.sh runs it first).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdir, mkdtemp, writeFile } from 'node:fs/promises';
+import { mkdir, mkdtemp, readFile, writeFile } from 'node:fs/promises';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
 import { launchChromium, root, serveDist } from './serve.mjs';
@@ -120,6 +120,19 @@ test('a parameter set exported by the CLI imports, and a broken one is refused w
   await page.waitForSelector('#error:not([hidden])');
   assert.match(await page.textContent('#error'), /bad\.json:2:/);
   assert.equal(await page.inputValue('#window'), '0.5', 'the imported set stays');
+  // A DCM file from `roadid config export` (what INCA or CANape would hand over):
+  // its parameters replace the workbench's, the workbench's download is the same file.
+  const dcmSource = join(dir, 'dcm-source.json');
+  json.estimator.window_s = 0.25;
+  await writeFile(dcmSource, JSON.stringify(json, null, 2));
+  const dcm = join(dir, 'set.dcm');
+  execFileSync(join(root, 'target/debug/roadid'), ['config', 'export', '--format', 'dcm', '--config', dcmSource, '--out', dcm]);
+  await page.setInputFiles('#import-config', dcm);
+  await page.waitForFunction(() => document.querySelector('#window').value === '0.25');
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-dcm')]);
+  const downloaded = join(dir, 'downloaded.dcm');
+  await download.saveAs(downloaded);
+  assert.equal((await readFile(downloaded)).toString(), (await readFile(dcm)).toString());
   assert.deepEqual(errors, []);
   await page.close();
 });

@@ -4,6 +4,7 @@
 
 use leptos::prelude::*;
 use roadid_core::{paper_road_table, Config, Road};
+use roadid_exchange::Format;
 
 use crate::state::{edit, parse_parameter, set_key, set_name, History};
 
@@ -130,8 +131,9 @@ pub fn VehiclePanel(config: RwSignal<Config>, error: RwSignal<Option<String>>) -
     }
 }
 
-/// Undo and redo over every applied configuration, and the parameter set as a JSON file
-/// (the format of `roadid config default`, so the CLI reads what the workbench exports).
+/// Undo and redo over every applied configuration, and the parameter set as a file: JSON
+/// (the format of `roadid config default`), DCM or CDFX, exported by the same code as
+/// `roadid config export`. An imported DCM or CDFX file changes the parameters it names.
 #[component]
 pub fn ParameterSetPanel(
     config: RwSignal<Config>,
@@ -156,9 +158,11 @@ pub fn ParameterSetPanel(
             error.set(None);
         }
     };
-    let export = move |_| {
-        let json = roadid_io::write_config(&config.get_untracked());
-        if let Err(e) = download("roadid-parameters.json", &json) {
+    let export = move |format: Format, file: &str| {
+        let written = roadid_exchange::export(&config.get_untracked(), format)
+            .map_err(|e| e.to_string())
+            .and_then(|text| download(file, &text));
+        if let Err(e) = written {
             error.set(Some(format!("export: {e}")));
         }
     };
@@ -174,7 +178,7 @@ pub fn ParameterSetPanel(
                 .ok()
                 .and_then(|t| t.as_string())
                 .ok_or_else(|| format!("{name}: the browser could not read the file"))
-                .and_then(|t| roadid_io::read_config(&t, &name));
+                .and_then(|t| roadid_exchange::import_onto(&config.get_untracked(), &name, &t));
             match parsed {
                 Ok(next) => {
                     config.set(next);
@@ -248,10 +252,14 @@ pub fn ParameterSetPanel(
             <div class="buttons">
                 <button type="button" id="undo" disabled=move || !history.get().can_undo() on:click=move |_| step(true)>"undo"</button>
                 <button type="button" id="redo" disabled=move || !history.get().can_redo() on:click=move |_| step(false)>"redo"</button>
-                <button type="button" id="export-config" on:click=export>"export JSON"</button>
             </div>
-            <label for="import-config">"Import a parameter set (JSON)"</label>
-            <input id="import-config" type="file" accept=".json,application/json" on:change=import />
+            <div class="buttons">
+                <button type="button" id="export-config" on:click=move |_| export(Format::Json, "roadid-parameters.json")>"export JSON"</button>
+                <button type="button" id="export-dcm" on:click=move |_| export(Format::Dcm, "roadid-parameters.dcm")>"export DCM"</button>
+                <button type="button" id="export-cdfx" on:click=move |_| export(Format::Cdfx, "roadid-parameters.cdfx")>"export CDFX"</button>
+            </div>
+            <label for="import-config">"Import a parameter set (JSON, DCM or CDFX)"</label>
+            <input id="import-config" type="file" accept=".json,.dcm,.DCM,.cdfx,.CDFX,.xml,application/json" on:change=import />
         </fieldset>
     }
 }

@@ -1,5 +1,8 @@
 //! The `roadid` command. Its names are a contract other tools rely on:
 //! - `roadid config default|paper` prints a configuration as JSON;
+//! - `roadid config export --format json|dcm|cdfx [--config FILE] --out FILE` writes the
+//!   configuration for a calibration tool; `roadid config import FILE` reads JSON, DCM or
+//!   CDFX and prints the configuration as JSON. Every `--config FILE` takes the three.
 //! - `roadid roads [--config FILE]` prints `name,c1,c2,c3,mu_max,s_op`;
 //! - `roadid identify LOG.csv [--config FILE] [--out FILE]` writes one row per sample
 //!   per wheel: `time,wheel,slip,mu,fx,fz,road,mu_max,s_op`, then extra columns;
@@ -18,6 +21,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use roadid_core::{identify_log, Config, Wheel, WheelEstimate};
+use roadid_exchange::Format;
 
 #[derive(Parser)]
 #[command(
@@ -32,8 +36,11 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Print a configuration as JSON: `default` (roadid's) or `paper` (the paper's method).
-    Config { which: ConfigKind },
+    /// Configurations: print one, or convert to and from calibration data formats.
+    Config {
+        #[command(subcommand)]
+        action: ConfigAction,
+    },
     /// Print the road table with the derived mu_max and s_op.
     Roads {
         #[arg(long)]
@@ -78,10 +85,40 @@ enum Command {
     },
 }
 
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum ConfigKind {
+#[derive(Subcommand)]
+enum ConfigAction {
+    /// Print roadid's default configuration as JSON.
     Default,
+    /// Print the paper's method (no gates, threshold 0.01) as JSON.
     Paper,
+    /// Write a configuration (the default, or --config) as JSON, DCM or CDFX.
+    Export {
+        #[arg(long, value_enum)]
+        format: FormatArg,
+        #[arg(long)]
+        config: Option<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Read a configuration in JSON, DCM or CDFX and print it as JSON.
+    Import { file: PathBuf },
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum FormatArg {
+    Json,
+    Dcm,
+    Cdfx,
+}
+
+impl From<FormatArg> for Format {
+    fn from(f: FormatArg) -> Format {
+        match f {
+            FormatArg::Json => Format::Json,
+            FormatArg::Dcm => Format::Dcm,
+            FormatArg::Cdfx => Format::Cdfx,
+        }
+    }
 }
 
 type CliResult = Result<(), String>;
@@ -98,14 +135,7 @@ fn main() -> ExitCode {
 
 fn run(command: Command) -> CliResult {
     match command {
-        Command::Config { which } => {
-            let config = match which {
-                ConfigKind::Default => Config::default(),
-                ConfigKind::Paper => Config::paper(),
-            };
-            let json = roadid_io::write_config(&config);
-            write_out(None, |w| writeln!(w, "{json}"))
-        }
+        Command::Config { action } => config_command(action),
         Command::Roads { config } => roads(&load_config(config.as_deref())?),
         Command::Identify { log, config, out } => {
             identify(&log, &load_config(config.as_deref())?, out.as_deref())
@@ -135,12 +165,35 @@ fn run(command: Command) -> CliResult {
     }
 }
 
+fn config_command(action: ConfigAction) -> CliResult {
+    let print = |config: &Config| {
+        let json = roadid_io::write_config(config);
+        write_out(None, |w| writeln!(w, "{json}"))
+    };
+    match action {
+        ConfigAction::Default => print(&Config::default()),
+        ConfigAction::Paper => print(&Config::paper()),
+        ConfigAction::Import { file } => print(&load_config(Some(&file))?),
+        ConfigAction::Export {
+            format,
+            config,
+            out,
+        } => {
+            let config = load_config(config.as_deref())?;
+            let text =
+                roadid_exchange::export(&config, format.into()).map_err(|e| e.to_string())?;
+            fs::write(&out, text).map_err(|e| format!("{}: {e}", out.display()))
+        }
+    }
+}
+
+/// A configuration file in JSON, DCM or CDFX (by content and name); the default without one.
 fn load_config(path: Option<&Path>) -> Result<Config, String> {
     let Some(path) = path else {
         return Ok(Config::default());
     };
     let text = fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    roadid_io::read_config(&text, &path.display().to_string())
+    roadid_exchange::import(&path.display().to_string(), &text)
 }
 
 /// Reads a CSV or MDF4 log; the size limit is checked before the file is read.

@@ -205,3 +205,48 @@ fn identify_and_inspect_read_mdf4_too() {
         .unwrap();
     assert_eq!(last_fl.split(',').nth(6), Some("dry cement"), "{last_fl}");
 }
+
+#[test]
+fn config_export_and_import_round_trip_through_dcm_and_cdfx() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    // A configuration off the defaults, as an engineer's parameter set.
+    let mut edited: serde_json::Value =
+        serde_json::from_str(&stdout(&roadid(&["config", "default"]))).unwrap();
+    edited["estimator"]["window_s"] = 0.35.into();
+    edited["roads"][5]["name"] = "Asphalt, trocken".into();
+    let set = scratch("edited-set.json", &edited.to_string());
+    let want = stdout(&roadid(&["config", "import", arg(&set)]));
+    for format in ["dcm", "cdfx", "json"] {
+        let out = dir.join(format!("edited-set.{format}"));
+        stdout(&roadid(&[
+            "config",
+            "export",
+            "--format",
+            format,
+            "--config",
+            arg(&set),
+            "--out",
+            arg(&out),
+        ]));
+        assert_eq!(
+            stdout(&roadid(&["config", "import", arg(&out)])),
+            want,
+            "{format}"
+        );
+        // Every --config takes the format too.
+        let roads = stdout(&roadid(&["roads", "--config", arg(&out)]));
+        assert!(roads.contains("Asphalt, trocken"), "{format}: {roads}");
+    }
+    let dcm = std::fs::read_to_string(dir.join("edited-set.dcm")).unwrap();
+    assert!(dcm.contains("FESTWERT roadid_estimator_window_s\n   LANGNAME \"window\"\n   EINHEIT_W \"s\"\n   WERT 0.35\nEND"));
+    // A broken DCM file: the file, the line and what is wrong.
+    let bad = scratch(
+        "bad-set.dcm",
+        "KONSERVIERUNG_FORMAT 2.0\nFESTWERT roadid_estimator_window_s\n   WERT 0,35\nEND\n",
+    );
+    let err = stderr_of_failure(&roadid(&["config", "import", arg(&bad)]));
+    assert!(
+        err.contains("bad-set.dcm:3: roadid_estimator_window_s: `0,35` is not a number"),
+        "{err}"
+    );
+}

@@ -1,0 +1,265 @@
+//! CDFX, the ASAM Calibration Data Format 2.0 (XML), written and read with `quick-xml`.
+//!
+//! Contract:
+//! - [`write`] gives an `MSRSW` document (category `CDF20`) with one `SW-INSTANCE` per
+//!   parameter in one `SW-INSTANCE-TREE`: category `VALUE` (scalar), `VALUE_ARRAY`
+//!   (list), `CURVE` (values with a `STD_AXIS`), or `ASCII` (text). Values are physical
+//!   (`SW-VALUES-PHYS`), numbers in `V`, text in `VT`, written to read back to the same
+//!   f64. Text is XML-escaped by `quick-xml`.
+//! - [`read`] takes the `SW-INSTANCE`s of any CDF 2.0 file with those categories; other
+//!   categories (maps, axes of their own) are skipped, and [`crate::apply`] skips names
+//!   that are not roadid's. Malformed XML is an error naming its byte position.
+
+use quick_xml::events::{BytesDecl, BytesText, Event};
+use quick_xml::{Reader, Writer};
+
+use crate::{ExchangeError, Parameter, Value};
+
+/// Writes the parameters as a CDF 2.0 document.
+pub fn write(parameters: &[Parameter]) -> String {
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    // Writing into a Vec cannot fail: the results are ignored on purpose.
+    let _ = w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
+    let _ = w.write_event(Event::DocType(BytesText::from_escaped(
+        r#"MSRSW PUBLIC "-//ASAM//DTD CALIBRATION DATA FORMAT:V2.0.0:LAI:IAI:XML:CDF200.XSD//EN" "cdf_v2.0.0.sl.dtd""#,
+    )));
+    let _ = w.create_element("MSRSW").write_inner_content(|w| {
+        text(w, "SHORT-NAME", "roadid")?;
+        text(w, "CATEGORY", "CDF20")?;
+        w.create_element("SW-SYSTEMS").write_inner_content(|w| {
+            w.create_element("SW-SYSTEM").write_inner_content(|w| {
+                text(w, "SHORT-NAME", "roadid")?;
+                w.create_element("SW-INSTANCE-SPEC")
+                    .write_inner_content(|w| {
+                        w.create_element("SW-INSTANCE-TREE")
+                            .write_inner_content(|w| {
+                                text(w, "SHORT-NAME", "roadid")?;
+                                text(w, "CATEGORY", "NO_VCD")?;
+                                for p in parameters {
+                                    instance(w, p)?;
+                                }
+                                Ok(())
+                            })?;
+                        Ok(())
+                    })?;
+                Ok(())
+            })?;
+            Ok(())
+        })?;
+        Ok(())
+    });
+    String::from_utf8(w.into_inner()).unwrap_or_default()
+}
+
+type W = Writer<Vec<u8>>;
+
+fn text(w: &mut W, tag: &str, content: &str) -> std::io::Result<()> {
+    w.create_element(tag)
+        .write_text_content(BytesText::new(content))?;
+    Ok(())
+}
+
+fn numbers(w: &mut W, values: &[f64]) -> std::io::Result<()> {
+    w.create_element("SW-VALUES-PHYS")
+        .write_inner_content(|w| {
+            for v in values {
+                text(w, "V", &format!("{v:?}"))?;
+            }
+            Ok(())
+        })?;
+    Ok(())
+}
+
+fn instance(w: &mut W, p: &Parameter) -> std::io::Result<()> {
+    let category = match p.value {
+        Value::Scalar(_) => "VALUE",
+        Value::Array(_) => "VALUE_ARRAY",
+        Value::Curve { .. } => "CURVE",
+        Value::Text(_) => "ASCII",
+    };
+    w.create_element("SW-INSTANCE").write_inner_content(|w| {
+        text(w, "SHORT-NAME", &p.name)?;
+        text(w, "LONG-NAME", &p.long_name)?;
+        text(w, "CATEGORY", category)?;
+        w.create_element("SW-VALUE-CONT").write_inner_content(|w| {
+            if !matches!(p.value, Value::Text(_)) {
+                text(w, "UNIT-DISPLAY-NAME", &p.unit)?;
+            }
+            match &p.value {
+                Value::Scalar(x) => numbers(w, &[*x])?,
+                Value::Array(v) | Value::Curve { values: v, .. } => numbers(w, v)?,
+                Value::Text(t) => {
+                    w.create_element("SW-VALUES-PHYS")
+                        .write_inner_content(|w| text(w, "VT", t))?;
+                }
+            }
+            Ok(())
+        })?;
+        if let Value::Curve { axis, .. } = &p.value {
+            w.create_element("SW-AXIS-CONTS").write_inner_content(|w| {
+                w.create_element("SW-AXIS-CONT").write_inner_content(|w| {
+                    text(w, "CATEGORY", "STD_AXIS")?;
+                    text(w, "UNIT-DISPLAY-NAME", "-")?;
+                    numbers(w, axis)
+                })?;
+                Ok(())
+            })?;
+        }
+        Ok(())
+    })?;
+    Ok(())
+}
+
+/// One `SW-INSTANCE` as it is read.
+#[derive(Default)]
+struct Instance {
+    name: String,
+    long_name: String,
+    category: String,
+    unit: String,
+    values: Vec<f64>,
+    axis: Vec<f64>,
+    text: Option<String>,
+}
+
+impl Instance {
+    fn finish(self) -> Result<Option<Parameter>, String> {
+        let value = match self.category.as_str() {
+            "VALUE" | "BOOLEAN" => match self.values[..] {
+                [x] => Value::Scalar(x),
+                _ => {
+                    return Err(format!(
+                        "{}: a VALUE has {} values, not one",
+                        self.name,
+                        self.values.len()
+                    ))
+                }
+            },
+            "VALUE_ARRAY" => Value::Array(self.values),
+            "CURVE" => {
+                if self.axis.len() != self.values.len() {
+                    return Err(format!(
+                        "{}: {} axis points and {} values",
+                        self.name,
+                        self.axis.len(),
+                        self.values.len()
+                    ));
+                }
+                Value::Curve {
+                    axis: self.axis,
+                    values: self.values,
+                }
+            }
+            "ASCII" => Value::Text(self.text.unwrap_or_default()),
+            _ => return Ok(None),
+        };
+        Ok(Some(Parameter {
+            name: self.name,
+            long_name: self.long_name,
+            unit: if self.unit.is_empty() {
+                "-".into()
+            } else {
+                self.unit
+            },
+            value,
+        }))
+    }
+}
+
+/// Reads the parameters of a CDF 2.0 document; `source` names it in errors.
+pub fn read(xml: &str, source: &str) -> Result<Vec<Parameter>, ExchangeError> {
+    let mut reader = Reader::from_str(xml.trim_start_matches('\u{feff}'));
+    let error = |reader: &Reader<&[u8]>, message: String| ExchangeError::Syntax {
+        source_name: source.into(),
+        line: 0,
+        message: format!("byte {}: {message}", reader.buffer_position()),
+    };
+    let mut path: Vec<String> = Vec::new();
+    let mut current: Option<Instance> = None;
+    // The text of the innermost open element: text nodes and entity references
+    // (`&lt;` and the like arrive as their own events) joined.
+    let mut pending = String::new();
+    let mut out = Vec::new();
+    let mut root_seen = false;
+    loop {
+        let event = reader
+            .read_event()
+            .map_err(|e| error(&reader, e.to_string()))?;
+        match event {
+            Event::Start(e) => {
+                let tag = String::from_utf8_lossy(e.name().as_ref()).into_owned();
+                if path.is_empty() {
+                    if tag != "MSRSW" {
+                        return Err(error(
+                            &reader,
+                            format!("not a CDF file: the root is <{tag}>, not <MSRSW>"),
+                        ));
+                    }
+                    root_seen = true;
+                }
+                if tag == "SW-INSTANCE" {
+                    current = Some(Instance::default());
+                }
+                pending.clear();
+                path.push(tag);
+            }
+            Event::Text(t) => {
+                let text = t.decode().map_err(|e| error(&reader, e.to_string()))?;
+                pending.push_str(&text);
+            }
+            Event::GeneralRef(r) => {
+                let resolved = match r.resolve_char_ref() {
+                    Ok(Some(c)) => Some(c.to_string()),
+                    _ => {
+                        let name = r.decode().map_err(|e| error(&reader, e.to_string()))?;
+                        quick_xml::escape::resolve_xml_entity(&name).map(str::to_string)
+                    }
+                };
+                let resolved =
+                    resolved.ok_or_else(|| error(&reader, "an unknown entity reference".into()))?;
+                pending.push_str(&resolved);
+            }
+            Event::End(_) => {
+                if let Some(instance) = current.as_mut() {
+                    take_text(instance, &path, pending.trim()).map_err(|m| error(&reader, m))?;
+                }
+                pending.clear();
+                if path.pop().as_deref() == Some("SW-INSTANCE") {
+                    if let Some(instance) = current.take() {
+                        if let Some(p) = instance.finish().map_err(|m| error(&reader, m))? {
+                            out.push(p);
+                        }
+                    }
+                }
+            }
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    if !root_seen {
+        return Err(error(&reader, "not a CDF file: no <MSRSW> element".into()));
+    }
+    Ok(out)
+}
+
+/// Files a text node of an `SW-INSTANCE` by where it stands.
+fn take_text(instance: &mut Instance, path: &[String], content: &str) -> Result<(), String> {
+    let tail: Vec<&str> = path.iter().rev().take(4).map(String::as_str).collect();
+    let in_axis = path.iter().any(|t| t == "SW-AXIS-CONT");
+    let number = || {
+        content
+            .parse::<f64>()
+            .map_err(|_| format!("{}: `{content}` is not a number", instance.name))
+    };
+    match tail.as_slice() {
+        ["SHORT-NAME", "SW-INSTANCE", ..] => instance.name = content.into(),
+        ["LONG-NAME", "SW-INSTANCE", ..] => instance.long_name = content.into(),
+        ["CATEGORY", "SW-INSTANCE", ..] => instance.category = content.into(),
+        ["UNIT-DISPLAY-NAME", "SW-VALUE-CONT", ..] => instance.unit = content.into(),
+        ["V", "SW-VALUES-PHYS", ..] if in_axis => instance.axis.push(number()?),
+        ["V", "SW-VALUES-PHYS", ..] => instance.values.push(number()?),
+        ["VT", "SW-VALUES-PHYS", ..] => instance.text = Some(content.into()),
+        _ => {}
+    }
+    Ok(())
+}
