@@ -238,7 +238,7 @@ fn config_export_and_import_round_trip_through_dcm_and_cdfx() {
         assert!(roads.contains("Asphalt, trocken"), "{format}: {roads}");
     }
     let dcm = std::fs::read_to_string(dir.join("edited-set.dcm")).unwrap();
-    assert!(dcm.contains("FESTWERT roadid_estimator_window_s\n   LANGNAME \"window\"\n   EINHEIT_W \"s\"\n   WERT 0.35\nEND"));
+    assert!(dcm.contains("FESTWERT roadid_estimator_window_s\n   LANGNAME \"window (estimator)\"\n   EINHEIT_W \"s\"\n   WERT 0.35\nEND"));
     // A broken DCM file: the file, the line and what is wrong.
     let bad = scratch(
         "bad-set.dcm",

@@ -108,9 +108,10 @@ fn section_mut<'a>(json: &'a mut Json, path: &[&str]) -> Option<&'a mut Map<Stri
         .as_object_mut()
 }
 
-fn leaf(name: String, key: &str, value: &Json) -> Option<Parameter> {
+fn leaf(part: &str, key: &str, value: &Json) -> Option<Parameter> {
+    let name = format!("{PREFIX}{part}_{key}");
     let (unit, quantity) = unit_of(key);
-    let long_name = quantity.replace('_', " ");
+    let long_name = format!("{} ({part})", quantity.replace('_', " "));
     let value = match value {
         Json::Bool(b) => Value::Scalar(if *b { 1.0 } else { 0.0 }),
         Json::Number(n) => Value::Scalar(n.as_f64()?),
@@ -183,11 +184,7 @@ pub fn parameters(config: &Config) -> Vec<Parameter> {
     let mut out = Vec::new();
     for (part, path) in SECTIONS {
         if let Some(fields) = section(&json, path) {
-            out.extend(
-                fields
-                    .iter()
-                    .filter_map(|(key, v)| leaf(format!("{PREFIX}{part}_{key}"), key, v)),
-            );
+            out.extend(fields.iter().filter_map(|(key, v)| leaf(part, key, v)));
         }
     }
     out.extend(road_parameters(&config.roads));
