@@ -166,3 +166,70 @@ test('the joint-braking log from the CLI: each road in turn, and a new T updates
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+/** The JSON a roadid report embeds. */
+const reportJson = (html) => {
+  const open = '<script type="application/json" id="roadid-report">';
+  const start = html.indexOf(open) + open.length;
+  return html.slice(start, html.indexOf('</script>', start));
+};
+
+test('a report from the workbench matches the CLI\'s, opens from file:// offline, and re-opens', async () => {
+  const { page, errors } = await openWorkbench();
+  const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
+  const { execFileSync } = await import('node:child_process');
+  const roadid = (...args) => execFileSync(join(root, 'target/debug/roadid'), args).toString();
+  const log = join(dir, 'winter.csv');
+  roadid('simulate', 'paper-joint-braking', '--rate', '200', '--out', log);
+  // A parameter set with a road whose name is markup.
+  const set = JSON.parse(roadid('config', 'default'));
+  set.estimator.window_s = 0.25;
+  set.roads.push({ name: '<script>alert(1)</script>', c1: 0.7, c2: 20, c3: 0.2 });
+  const setFile = join(dir, 'set.json');
+  await writeFile(setFile, JSON.stringify(set, null, 2));
+  await page.setInputFiles('#import-config', setFile);
+  await page.waitForFunction(() => document.querySelector('#window').value === '0.25');
+  await page.setInputFiles('#log-file', log);
+  await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('winter.csv'));
+  await page.waitForFunction(() => document.querySelector('#run-status')?.textContent.startsWith('identified'));
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-report')]);
+  const webReport = join(dir, 'web-report.html');
+  await download.saveAs(webReport);
+  const cliReport = join(dir, 'cli-report.html');
+  roadid('report', log, '--config', setFile, '--out', cliReport);
+  const webHtml = (await readFile(webReport)).toString();
+  assert.equal(reportJson(webHtml), reportJson((await readFile(cliReport)).toString()), 'the same JSON');
+  assert.deepEqual(errors, []);
+
+  // Opened from file:// with nothing else reachable: plots drawn, no errors, no requests.
+  const viewer = await browser.newPage({ viewport: { width: 1200, height: 900 } });
+  const viewerErrors = [];
+  const requests = [];
+  viewer.on('console', (m) => { if (m.type() === 'error') viewerErrors.push(m.text()); });
+  viewer.on('pageerror', (e) => viewerErrors.push(String(e)));
+  viewer.on('request', (r) => requests.push(r.url()));
+  const url = `file://${webReport}`;
+  await viewer.goto(url);
+  const figures = await viewer.$$eval('figure svg', (svgs) => svgs.map((s) => {
+    const box = s.getBoundingClientRect();
+    return { width: box.width, height: box.height, shapes: s.querySelectorAll('polyline, circle').length };
+  }));
+  assert.equal(figures.length, 5);
+  for (const f of figures) assert.ok(f.width > 400 && f.height > 300 && f.shapes > 20, JSON.stringify(f));
+  assert.deepEqual(requests, [url], 'nothing but the file itself');
+  assert.deepEqual(viewerErrors, []);
+  // The hostile road name is text: in the table, and no script ran or exists but the data.
+  const roadNames = await viewer.$$eval('#roads tbody th', (ths) => ths.map((th) => th.textContent));
+  assert.ok(roadNames.includes('<script>alert(1)</script>'), roadNames.join(' | '));
+  assert.deepEqual(await viewer.$$eval('script', (s) => s.map((x) => x.type)), ['application/json']);
+  await viewer.close();
+
+  // The workbench re-opens the report: its configuration comes back.
+  await page.reload();
+  await page.waitForSelector('#results[data-ready="true"]');
+  await page.fill('#window', '0.4');
+  await page.press('#window', 'Enter');
+  await page.setInputFiles('#import-config', webReport);
+  await page.waitForFunction(() => document.querySelector('#window').value === '0.25');
+  await page.close();
+});

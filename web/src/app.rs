@@ -147,7 +147,10 @@ pub fn App(analyser: Analyser) -> impl IntoView {
                 <VehiclePanel config=config error=error />
             </aside>
             <section class="results">
-                <p id="run-status" class="status" aria-live="polite">{move || status.get()}</p>
+                <div class="buttons">
+                    <p id="run-status" class="status" aria-live="polite">{move || status.get()}</p>
+                    <ReportButton results=results log=log config=config error=error />
+                </div>
                 <ResultTable results=results log=log />
                 <PlotPanel results=results wheel=wheel />
                 <ReplayPanel log=log config=config results=results error=error />
@@ -155,6 +158,36 @@ pub fn App(analyser: Analyser) -> impl IntoView {
                 <RoadPanel config=config error=error />
             </section>
         </main>
+    }
+}
+
+/// "Export report": the static HTML report of the result on screen, as `roadid report`
+/// writes it.
+#[component]
+fn ReportButton(
+    results: RwSignal<Option<Arc<Analysis>>>,
+    log: RwSignal<Option<Arc<LoadedLog>>>,
+    config: RwSignal<Config>,
+    error: RwSignal<Option<String>>,
+) -> impl IntoView {
+    let export = move |_| {
+        let (Some(analysis), Some(l)) = (results.get_untracked(), log.get_untracked()) else {
+            return;
+        };
+        let now_s = (js_sys::Date::now() / 1000.0) as i64;
+        let html = state::report_html(&l, &analysis, &config.get_untracked(), now_s);
+        let stem = l
+            .source
+            .rsplit_once('.')
+            .map_or(l.source.as_str(), |(s, _)| s);
+        let name = format!("roadid-report-{}.html", stem.replace(' ', "-"));
+        if let Err(e) = crate::editors::download(&name, &html, "text/html") {
+            error.set(Some(format!("report: {e}")));
+        }
+    };
+    view! {
+        <button type="button" id="export-report" disabled=move || results.get().is_none()
+            on:click=export>"Export report"</button>
     }
 }
 
@@ -213,7 +246,7 @@ fn SignalTable(
         };
         let channel = (!value.is_empty()).then_some(value.as_str());
         let next = state::with_channel(&config.get_untracked(), &signal, channel);
-        match state::map_file(&current.source, parsed, &next) {
+        match state::map_file(&current.source, parsed, current.sha256.clone(), &next) {
             Ok(l) => {
                 config.set(next);
                 log.set(Some(Arc::new(l)));

@@ -161,7 +161,7 @@ pub fn ParameterSetPanel(
     let export = move |format: Format, file: &str| {
         let written = roadid_exchange::export(&config.get_untracked(), format)
             .map_err(|e| e.to_string())
-            .and_then(|text| download(file, &text));
+            .and_then(|text| download(file, &text, mime_of(format)));
         if let Err(e) = written {
             error.set(Some(format!("export: {e}")));
         }
@@ -178,7 +178,7 @@ pub fn ParameterSetPanel(
                 .ok()
                 .and_then(|t| t.as_string())
                 .ok_or_else(|| format!("{name}: the browser could not read the file"))
-                .and_then(|t| roadid_exchange::import_onto(&config.get_untracked(), &name, &t));
+                .and_then(|t| read_parameter_file(&config.get_untracked(), &name, &t));
             match parsed {
                 Ok(next) => {
                     config.set(next);
@@ -258,8 +258,8 @@ pub fn ParameterSetPanel(
                 <button type="button" id="export-dcm" on:click=move |_| export(Format::Dcm, "roadid-parameters.dcm")>"export DCM"</button>
                 <button type="button" id="export-cdfx" on:click=move |_| export(Format::Cdfx, "roadid-parameters.cdfx")>"export CDFX"</button>
             </div>
-            <label for="import-config">"Import a parameter set (JSON, DCM or CDFX)"</label>
-            <input id="import-config" type="file" accept=".json,.dcm,.DCM,.cdfx,.CDFX,.xml,application/json" on:change=import />
+            <label for="import-config">"Import a parameter set (JSON, DCM, CDFX, or a roadid report)"</label>
+            <input id="import-config" type="file" accept=".json,.dcm,.DCM,.cdfx,.CDFX,.xml,.html,application/json" on:change=import />
         </fieldset>
     }
 }
@@ -282,12 +282,30 @@ fn stored_set_names() -> Vec<String> {
     names
 }
 
+fn mime_of(format: Format) -> &'static str {
+    match format {
+        Format::Json => "application/json",
+        Format::Dcm => "text/plain",
+        Format::Cdfx => "application/xml",
+    }
+}
+
+/// A parameter file the engineer opened: a roadid report (its embedded configuration),
+/// JSON, or DCM and CDFX onto the current set.
+fn read_parameter_file(current: &Config, name: &str, text: &str) -> Result<Config, String> {
+    if roadid_report::html::is_report(name, text) {
+        roadid_report::html::config_from_report(text, name)
+    } else {
+        roadid_exchange::import_onto(current, name, text)
+    }
+}
+
 /// Offers `text` to the user as a file download.
-fn download(name: &str, text: &str) -> Result<(), String> {
+pub(crate) fn download(name: &str, text: &str, mime: &str) -> Result<(), String> {
     use wasm_bindgen::JsCast;
     let parts = js_sys::Array::of1(&wasm_bindgen::JsValue::from_str(text));
     let options = web_sys::BlobPropertyBag::new();
-    options.set_type("application/json");
+    options.set_type(mime);
     let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &options)
         .map_err(|_| "the browser refused to make the file".to_string())?;
     let url = web_sys::Url::create_object_url_with_blob(&blob)

@@ -28,6 +28,8 @@ pub struct LoadedLog {
     /// The parsed file, kept to map it again when the engineer changes the mapping.
     pub parsed: Option<Arc<ParsedLog>>,
     pub summary: LogSummary,
+    /// SHA-256 of the file's bytes, for the report; `None` for a simulated log.
+    pub sha256: Option<String>,
 }
 
 impl LoadedLog {
@@ -80,6 +82,7 @@ pub fn scenario_log(name: &str) -> Result<LoadedLog, String> {
         log: sim.log,
         signals: Vec::new(),
         parsed: None,
+        sha256: None,
     })
 }
 
@@ -89,17 +92,23 @@ pub fn scenario_log(name: &str) -> Result<LoadedLog, String> {
 /// and the signal table says so): a mapping kept from another logger's files must not
 /// keep this one from opening. Choosing a channel in the table is strict again.
 pub fn file_log(name: &str, bytes: Vec<u8>, config: &Config) -> Result<LoadedLog, String> {
+    let sha256 = roadid_report::html::sha256_hex(&bytes);
     let parsed = roadid_io::parse_log(bytes, name).map_err(|e| e.to_string())?;
     let mut usable = config.clone();
     usable
         .input
         .channels
         .retain(|_, channel| parsed.table.channel(channel).is_some());
-    map_file(name, Arc::new(parsed), &usable)
+    map_file(name, Arc::new(parsed), Some(sha256), &usable)
 }
 
-/// Maps a parsed file (again) with `config.input`.
-pub fn map_file(name: &str, parsed: Arc<ParsedLog>, config: &Config) -> Result<LoadedLog, String> {
+/// Maps a parsed file (again) with `config.input`; `sha256` is the file's.
+pub fn map_file(
+    name: &str,
+    parsed: Arc<ParsedLog>,
+    sha256: Option<String>,
+    config: &Config,
+) -> Result<LoadedLog, String> {
     let loaded = roadid_io::log_from_table(&parsed.table, &parsed.lines, name, config)
         .map_err(|e| e.to_string())?;
     Ok(LoadedLog {
@@ -120,7 +129,29 @@ pub fn map_file(name: &str, parsed: Arc<ParsedLog>, config: &Config) -> Result<L
             .collect(),
         parsed: Some(parsed),
         summary: loaded.summary,
+        sha256,
     })
+}
+
+/// The static report of `analysis`, as `roadid report` writes it for the same file.
+pub fn report_html(
+    log: &LoadedLog,
+    analysis: &Analysis,
+    config: &Config,
+    now_unix_s: i64,
+) -> String {
+    let meta = roadid_report::html::LogMeta {
+        file_name: log.source.clone(),
+        sha256: log.sha256.clone(),
+        summary: log.summary.clone(),
+        signals: log
+            .signals
+            .iter()
+            .map(|row| (row.signal.clone(), row.origin.clone()))
+            .collect(),
+    };
+    let created = roadid_report::html::utc_timestamp(now_unix_s);
+    roadid_report::html::render(analysis, config, &meta, &created)
 }
 
 /// `config` with `signal` read from `channel`, or guessed again for `None`.
@@ -330,13 +361,22 @@ mod tests {
         let config = Config::default();
         let loaded = file_log("m.csv", csv.to_vec(), &config).unwrap();
         assert_eq!(loaded.log.vehicle_speed_m_s[0], 10.0);
+        let hash = roadid_report::html::sha256_hex(csv);
+        assert_eq!(loaded.sha256.as_deref(), Some(hash.as_str()));
         let vx = &loaded.signals[1];
         assert_eq!(
             (vx.signal.as_str(), vx.channel.as_deref()),
             ("vx", Some("vx"))
         );
         let chosen = with_channel(&config, "vx", Some("speed2"));
-        let again = map_file("m.csv", loaded.parsed.clone().unwrap(), &chosen).unwrap();
+        let again = map_file(
+            "m.csv",
+            loaded.parsed.clone().unwrap(),
+            loaded.sha256.clone(),
+            &chosen,
+        )
+        .unwrap();
+        assert_eq!(again.sha256, loaded.sha256, "the file is the same file");
         assert_eq!(again.log.vehicle_speed_m_s[0], 20.0, "72 km/h");
         assert!(again.signals[1].origin.contains("(configured)"));
         assert_eq!(

@@ -9,7 +9,10 @@
 //! - `roadid inspect LOG [--config FILE]` prints how each signal is read (`signal,origin`)
 //!   and the log's summary;
 //! - `roadid simulate --list` and `roadid simulate NAME [--seed N] [--rate HZ] [--out FILE]`;
-//! - `roadid plot LOG.csv [--config FILE] [--wheel fl|fr|rl|rr|all] --out FILE.svg`.
+//! - `roadid plot LOG.csv [--config FILE] [--wheel fl|fr|rl|rr|all] --out FILE.svg`;
+//! - `roadid report LOG [--config FILE] --out report.html`: the static report, the same
+//!   as the workbench's "Export report" (`--config` also takes a report, whose
+//!   configuration it reads back).
 //!
 //! Errors go to stderr, naming the file (and line and column where there is one),
 //! with exit status 2.
@@ -72,6 +75,14 @@ enum Command {
         rate: f64,
         #[arg(long)]
         out: Option<PathBuf>,
+    },
+    /// Write the static HTML report of a log: plots, metrics, configuration, metadata.
+    Report {
+        log: PathBuf,
+        #[arg(long)]
+        config: Option<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
     },
     /// Draw the identification plot of a log as SVG.
     Plot {
@@ -162,6 +173,9 @@ fn run(command: Command) -> CliResult {
             wheel,
             out,
         } => plot(&log, &load_config(config.as_deref())?, &wheel, &out),
+        Command::Report { log, config, out } => {
+            report(&log, &load_config(config.as_deref())?, &out)
+        }
     }
 }
 
@@ -193,18 +207,66 @@ fn load_config(path: Option<&Path>) -> Result<Config, String> {
         return Ok(Config::default());
     };
     let text = fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    roadid_exchange::import(&path.display().to_string(), &text)
+    let name = path.display().to_string();
+    if roadid_report::html::is_report(&name, &text) {
+        return roadid_report::html::config_from_report(&text, &name);
+    }
+    roadid_exchange::import(&name, &text)
 }
 
 /// Reads a CSV or MDF4 log; the size limit is checked before the file is read.
 fn load_log(path: &Path, config: &Config) -> Result<roadid_io::LoadedLog, String> {
+    let bytes = read_log_bytes(path)?;
+    roadid_io::load_log(bytes, &path.display().to_string(), config).map_err(|e| e.to_string())
+}
+
+fn read_log_bytes(path: &Path) -> Result<Vec<u8>, String> {
     let name = path.display().to_string();
     let size = fs::metadata(path)
         .map_err(|e| format!("{name}: {e}"))?
         .len();
     roadid_io::check_size(size, &name).map_err(|e| e.to_string())?;
-    let bytes = fs::read(path).map_err(|e| format!("{name}: {e}"))?;
-    roadid_io::load_log(bytes, &name, config).map_err(|e| e.to_string())
+    fs::read(path).map_err(|e| format!("{name}: {e}"))
+}
+
+/// The static HTML report of a log, as the workbench's "Export report" writes it.
+fn report(path: &Path, config: &Config, out: &Path) -> CliResult {
+    let bytes = read_log_bytes(path)?;
+    let sha256 = roadid_report::html::sha256_hex(&bytes);
+    let loaded = roadid_io::load_log(bytes, &path.display().to_string(), config)
+        .map_err(|e| e.to_string())?;
+    let analysis =
+        roadid_report::analyse(&loaded.log, &loaded.truth, config).map_err(|e| e.to_string())?;
+    let meta = roadid_report::html::LogMeta {
+        // The file's name, not its place on this machine: the workbench knows only that.
+        file_name: path.file_name().map_or_else(
+            || path.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        ),
+        sha256: Some(sha256),
+        summary: loaded.summary,
+        signals: loaded
+            .signals
+            .iter()
+            .map(|s| (s.signal.to_string(), s.origin.to_string()))
+            .collect(),
+    };
+    let html = roadid_report::html::render(&analysis, config, &meta, &now_utc());
+    fs::write(out, html).map_err(|e| format!("{}: {e}", out.display()))
+}
+
+/// Now in UTC; `SOURCE_DATE_EPOCH` (seconds), when set, stands in for the clock so that
+/// reports can be made reproducibly.
+fn now_utc() -> String {
+    let from_env = std::env::var("SOURCE_DATE_EPOCH")
+        .ok()
+        .and_then(|s| s.parse().ok());
+    let now = from_env.unwrap_or_else(|| {
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_secs() as i64)
+    });
+    roadid_report::html::utc_timestamp(now)
 }
 
 /// Writes to `path`, or to stdout without one; names the file in any error.

@@ -250,3 +250,44 @@ fn config_export_and_import_round_trip_through_dcm_and_cdfx() {
         "{err}"
     );
 }
+
+#[test]
+fn report_writes_a_static_page_whose_configuration_reads_back() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let log = dir.join("report-joint.csv");
+    stdout(&roadid(&[
+        "simulate",
+        "paper-joint-braking",
+        "--rate",
+        "200",
+        "--out",
+        arg(&log),
+    ]));
+    let mut edited: serde_json::Value =
+        serde_json::from_str(&stdout(&roadid(&["config", "default"]))).unwrap();
+    edited["estimator"]["window_s"] = 0.25.into();
+    let set = scratch("report-set.json", &edited.to_string());
+    let out = dir.join("report.html");
+    let made = Command::new(env!("CARGO_BIN_EXE_roadid"))
+        .args([
+            "report",
+            arg(&log),
+            "--config",
+            arg(&set),
+            "--out",
+            arg(&out),
+        ])
+        .env("SOURCE_DATE_EPOCH", "1797033600")
+        .output()
+        .unwrap();
+    stdout(&made);
+    let html = std::fs::read_to_string(&out).unwrap();
+    assert!(html.contains("created 2026-12-12T00:00:00Z"));
+    // The file's own name and its SHA-256, as sha256sum prints it.
+    let bytes = std::fs::read(&log).unwrap();
+    assert!(html.contains(&roadid_report::html::sha256_hex(&bytes)));
+    assert!(html.contains("roadid report · report-joint.csv"));
+    // The embedded configuration is the one given.
+    let back = stdout(&roadid(&["config", "import", arg(&out)]));
+    assert_eq!(back, stdout(&roadid(&["config", "import", arg(&set)])));
+}

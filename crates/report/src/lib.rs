@@ -1,8 +1,9 @@
 //! roadid's plots and report data: result series ([`series`]), decimation
 //! ([`downsample`]) and the plotting code ([`plot`]) shared by the web app (canvas),
-//! the CLI and the reports (SVG).
+//! the CLI and the reports (SVG); the static HTML report itself ([`html`]).
 
 pub mod downsample;
+pub mod html;
 pub mod metrics;
 pub mod plot;
 pub mod series;

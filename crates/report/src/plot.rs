@@ -406,8 +406,19 @@ fn draw_mu_slip<DB: DrawingBackend>(
                 PathElement::new(vec![(x, y), (x + 14, y)], colour.stroke_width(2))
             });
     }
+    // One dot per pixel: a dot drawn again on the same pixel changes nothing on screen,
+    // and keeps an SVG report small.
+    let mut drawn = std::collections::HashSet::new();
+    let distinct: Vec<(f64, f64)> = points
+        .into_iter()
+        .filter(|p| drawn.insert(chart.backend_coord(p)))
+        .collect();
     chart
-        .draw_series(points.iter().map(|&p| Circle::new(p, 1, TRUTH.filled())))
+        .draw_series(
+            distinct
+                .into_iter()
+                .map(|p| Circle::new(p, 1, TRUTH.filled())),
+        )
         .map_err(err)?;
     chart
         .configure_series_labels()

@@ -1,0 +1,505 @@
+//! The static report: one self-contained HTML file that anyone can open, from `file://` or
+//! any static host, with no server.
+//!
+//! Contract:
+//! - [`render`] is pure: the same analysis, configuration, log metadata and creation time
+//!   give the same bytes. The CLI (`roadid report`) and the workbench ("Export report")
+//!   both call it, so their reports differ only in what they are given.
+//! - It holds: the log's metadata (file name, SHA-256, length, rate, channels, where each
+//!   signal came from), the identification per wheel with its metrics, the plots (the
+//!   app's own plotting code on plotters' SVG backend, decimated to pixel columns with
+//!   minimum and maximum kept, so no peak is lost), the whole configuration with the
+//!   derived μmax and s_op, roadid's version and the creation time.
+//! - The configuration and the results summary are embedded as JSON in
+//!   `<script type="application/json" id="roadid-report">`: data, never run. [`summary`]
+//!   is that JSON (without the creation time, so two reports of the same log and
+//!   configuration hold the same JSON); [`config_from_report`] reads the configuration
+//!   back, so the workbench can re-open a report.
+//! - Safe to share: every text from a log or a configuration is HTML-escaped (and `<` is
+//!   `\u003c` inside the JSON); the file has no script, loads nothing, and says so to the
+//!   browser with a Content-Security-Policy of `default-src 'none'`.
+
+use std::fmt::Write;
+
+use roadid_core::{Config, Wheel};
+use roadid_io::LogSummary;
+use serde_json::{json, Value};
+
+use crate::{identification_svg, plot::ALL_WHEELS, Analysis};
+
+/// The `id` of the embedded JSON.
+pub const JSON_ID: &str = "roadid-report";
+
+/// What the report says about the log.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LogMeta {
+    pub file_name: String,
+    /// SHA-256 of the file's bytes, in hex; `None` for a log generated in the workbench.
+    pub sha256: Option<String>,
+    pub summary: LogSummary,
+    /// (signal, where it came from), in the estimator's signal order.
+    pub signals: Vec<(String, String)>,
+}
+
+/// SHA-256 of `bytes` in lower-case hex, as `sha256sum` prints it.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    sha2::Sha256::digest(bytes)
+        .iter()
+        .fold(String::with_capacity(64), |mut s, b| {
+            let _ = write!(s, "{b:02x}");
+            s
+        })
+}
+
+/// Text made safe for HTML content and attribute values.
+pub fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+fn number(x: f64) -> Value {
+    serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number)
+}
+
+fn rate_hz(summary: &LogSummary) -> f64 {
+    if summary.median_dt_s > 0.0 {
+        1.0 / summary.median_dt_s
+    } else {
+        0.0
+    }
+}
+
+/// The embedded JSON: log metadata, configuration, road table and per-wheel results.
+pub fn summary(analysis: &Analysis, config: &Config, log: &LogMeta) -> Value {
+    let s = &log.summary;
+    let roads: Vec<Value> = config
+        .roads
+        .iter()
+        .map(|r| {
+            let p = r.peak();
+            json!({"name": r.name, "c1": r.c1, "c2": r.c2, "c3": r.c3,
+                   "mu_max": number(p.mu_max), "s_op": number(p.optimal_slip)})
+        })
+        .collect();
+    let wheels: Vec<Value> = Wheel::ALL
+        .iter()
+        .map(|&w| {
+            let sum = analysis.summary(w);
+            let m = analysis.metrics(w as usize);
+            let truth = m.truth.as_ref().map(|t| {
+                json!({
+                    "correct_road_share": t.correct_road_share.map(number),
+                    "mu_max_error_median": t.mu_max_error_median.map(number),
+                    "mu_max_error_p95": t.mu_max_error_p95.map(number),
+                    "false_switches": t.false_switches,
+                    "changes": t.changes.iter().map(|c| json!({
+                        "time_s": number(c.time_s), "road": c.road,
+                        "latency_s": c.latency_s.map(number)})).collect::<Vec<_>>(),
+                })
+            });
+            json!({
+                "wheel": w.code(),
+                "final_road": sum.final_road,
+                "final_mu_max": sum.final_mu_max.map(number),
+                "final_s_op": sum.final_optimal_slip.map(number),
+                "identified_share": number(m.identified_share),
+                "switches": m.switches,
+                "time_per_road_s": m.time_per_road_s.iter()
+                    .map(|(road, t)| json!({"road": road, "seconds": number(*t)}))
+                    .collect::<Vec<_>>(),
+                "skipped_samples": analysis.skipped[w as usize],
+                "truth": truth,
+            })
+        })
+        .collect();
+    json!({
+        "roadid_version": env!("CARGO_PKG_VERSION"),
+        "log": {
+            "file": log.file_name,
+            "sha256": log.sha256,
+            "samples": s.samples,
+            "duration_s": number(s.duration_s),
+            "rate_hz": number(rate_hz(s)),
+            "irregular_intervals": s.irregular_intervals,
+            "non_finite_samples": s.non_finite_samples,
+            "channels": s.channels,
+            "signals": log.signals.iter().map(|(signal, origin)|
+                json!({"signal": signal, "origin": origin})).collect::<Vec<_>>(),
+        },
+        "config": serde_json::to_value(config).unwrap_or(Value::Null),
+        "roads": roads,
+        "wheels": wheels,
+    })
+}
+
+fn row(out: &mut String, cells: &[String]) {
+    out.push_str("<tr>");
+    for (i, c) in cells.iter().enumerate() {
+        let tag = if i == 0 { "th scope=\"row\"" } else { "td" };
+        let close = if i == 0 { "th" } else { "td" };
+        let _ = write!(out, "<{tag}>{c}</{close}>");
+    }
+    out.push_str("</tr>\n");
+}
+
+fn table(out: &mut String, id: &str, caption: &str, head: &[&str], rows: &[Vec<String>]) {
+    let _ = write!(
+        out,
+        "<table id=\"{id}\"><caption>{}</caption>\n<thead><tr>",
+        escape(caption)
+    );
+    for h in head {
+        let _ = write!(out, "<th scope=\"col\">{}</th>", escape(h));
+    }
+    out.push_str("</tr></thead>\n<tbody>\n");
+    for r in rows {
+        row(out, r);
+    }
+    out.push_str("</tbody></table>\n");
+}
+
+fn fmt(v: Option<f64>, digits: usize) -> String {
+    v.filter(|x| x.is_finite())
+        .map_or("–".into(), |x| format!("{x:.digits$}"))
+}
+
+fn percent(v: Option<f64>) -> String {
+    v.map_or("–".into(), |x| format!("{:.1} %", 100.0 * x))
+}
+
+/// Key–value rows of a configuration section, from its JSON.
+fn section_rows(value: &Value) -> Vec<Vec<String>> {
+    value
+        .as_object()
+        .map(|fields| {
+            fields
+                .iter()
+                .map(|(k, v)| vec![escape(k), escape(&v.to_string())])
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+fn log_section(out: &mut String, log: &LogMeta) {
+    let s = &log.summary;
+    out.push_str("<section id=\"log\"><h2>Log</h2>\n");
+    let rows = vec![
+        vec!["file".into(), escape(&log.file_name)],
+        vec![
+            "SHA-256".into(),
+            log.sha256
+                .as_deref()
+                .map_or("– (generated in the workbench)".into(), escape),
+        ],
+        vec!["samples".into(), s.samples.to_string()],
+        vec!["duration".into(), format!("{:.3} s", s.duration_s)],
+        vec!["rate".into(), format!("{:.1} Hz", rate_hz(s))],
+        vec![
+            "irregular intervals".into(),
+            s.irregular_intervals.to_string(),
+        ],
+        vec![
+            "samples with NaN or inf".into(),
+            s.non_finite_samples.to_string(),
+        ],
+        vec!["channels".into(), escape(&s.channels.join(", "))],
+    ];
+    table(out, "log-meta", "The log", &["", ""], &rows);
+    let signals: Vec<Vec<String>> = log
+        .signals
+        .iter()
+        .map(|(signal, origin)| vec![escape(signal), escape(origin)])
+        .collect();
+    if !signals.is_empty() {
+        table(
+            out,
+            "signals",
+            "Where each signal came from",
+            &["signal", "origin"],
+            &signals,
+        );
+    }
+    out.push_str("</section>\n");
+}
+
+fn results_section(out: &mut String, analysis: &Analysis) {
+    out.push_str("<section id=\"results\"><h2>Identification</h2>\n");
+    let rows: Vec<Vec<String>> = Wheel::ALL
+        .iter()
+        .map(|&w| {
+            let s = analysis.summary(w);
+            let m = analysis.metrics(w as usize);
+            let t = m.truth.as_ref();
+            vec![
+                w.code().to_uppercase(),
+                s.final_road
+                    .as_deref()
+                    .map_or("not identified".into(), escape),
+                fmt(s.final_mu_max, 3),
+                fmt(s.final_optimal_slip, 3),
+                percent(Some(m.identified_share)),
+                m.switches.to_string(),
+                percent(t.and_then(|t| t.correct_road_share)),
+                fmt(t.and_then(|t| t.mu_max_error_median), 3),
+                fmt(t.and_then(|t| t.mu_max_error_p95), 3),
+                t.and_then(|t| t.false_switches)
+                    .map_or("–".into(), |n| n.to_string()),
+            ]
+        })
+        .collect();
+    let head = [
+        "wheel",
+        "final road",
+        "μmax",
+        "s_op",
+        "identified",
+        "switches",
+        "correct road",
+        "|μmax error| median",
+        "|μmax error| p95",
+        "false switches",
+    ];
+    table(
+        out,
+        "wheels",
+        "Per wheel, at the end of the log; figures against truth where the log has it",
+        &head,
+        &rows,
+    );
+    let time_rows: Vec<Vec<String>> = Wheel::ALL
+        .iter()
+        .map(|&w| {
+            let m = analysis.metrics(w as usize);
+            let per_road = m
+                .time_per_road_s
+                .iter()
+                .map(|(road, t)| format!("{} {t:.2} s", escape(road)))
+                .collect::<Vec<_>>()
+                .join(", ");
+            vec![w.code().to_uppercase(), per_road]
+        })
+        .collect();
+    table(
+        out,
+        "time-per-road",
+        "Time recognised on each road",
+        &["wheel", "roads"],
+        &time_rows,
+    );
+    out.push_str("</section>\n");
+}
+
+fn plots_section(out: &mut String, analysis: &Analysis) {
+    out.push_str("<section id=\"plots\"><h2>Plots</h2>\n");
+    let figures = std::iter::once((ALL_WHEELS, "All four wheels".to_string())).chain(
+        Wheel::ALL
+            .iter()
+            .map(|&w| (w as usize, format!("Wheel {}", w.code().to_uppercase()))),
+    );
+    for (wheel, caption) in figures {
+        match identification_svg(analysis, wheel, (1000, 860)) {
+            Ok(svg) => {
+                let _ = writeln!(
+                    out,
+                    "<figure>{svg}<figcaption>{}</figcaption></figure>",
+                    escape(&caption)
+                );
+            }
+            Err(e) => {
+                let _ = writeln!(
+                    out,
+                    "<p class=\"error\">{}: {}</p>",
+                    escape(&caption),
+                    escape(&e.to_string())
+                );
+            }
+        }
+    }
+    out.push_str("</section>\n");
+}
+
+fn config_section(out: &mut String, config: &Config) {
+    out.push_str("<section id=\"config\"><h2>Configuration</h2>\n");
+    let roads: Vec<Vec<String>> = config
+        .roads
+        .iter()
+        .map(|r| {
+            let p = r.peak();
+            vec![
+                escape(&r.name),
+                r.c1.to_string(),
+                r.c2.to_string(),
+                r.c3.to_string(),
+                format!("{:.4}", p.mu_max),
+                format!("{:.4}", p.optimal_slip),
+            ]
+        })
+        .collect();
+    table(
+        out,
+        "roads",
+        "Road table (Burckhardt curves), with the derived μmax and s_op",
+        &["road", "c1", "c2", "c3", "μmax", "s_op"],
+        &roads,
+    );
+    let json = serde_json::to_value(config).unwrap_or(Value::Null);
+    table(
+        out,
+        "estimator",
+        "Estimator",
+        &["parameter", "value"],
+        &section_rows(&json["estimator"]),
+    );
+    table(
+        out,
+        "vehicle",
+        "Vehicle",
+        &["parameter", "value"],
+        &section_rows(&json["vehicle"]),
+    );
+    table(
+        out,
+        "input",
+        "Input: channel mapping, units, driveline and brakes",
+        &["parameter", "value"],
+        &section_rows(&json["input"]),
+    );
+    out.push_str("</section>\n");
+}
+
+const STYLE: &str = "body{font:14px/1.4 system-ui,sans-serif;margin:1.5rem auto;max-width:1040px;color:#1b1f24}\
+h1{margin:0}header p{color:#555;margin:.2rem 0 1rem}table{border-collapse:collapse;margin:.5rem 0 1.2rem}\
+caption{text-align:left;font-weight:600;padding:.2rem 0}th,td{border:1px solid #d0d7de;padding:.2rem .5rem;text-align:left}\
+thead th{background:#f6f8fa}figure{margin:0 0 1.5rem}figure svg{max-width:100%;height:auto}figcaption{color:#555}";
+
+/// The report as one HTML document; see the module docs.
+pub fn render(analysis: &Analysis, config: &Config, log: &LogMeta, created_utc: &str) -> String {
+    let mut out = String::with_capacity(1 << 20);
+    let title = format!("roadid report · {}", log.file_name);
+    let _ = write!(
+        out,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; style-src 'unsafe-inline'\">\n\
+         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
+         <meta name=\"generator\" content=\"roadid {version}\">\n<title>{title}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n\
+         <header><h1>roadid report</h1><p>{file} · created {created} · roadid {version}</p></header>\n",
+        version = env!("CARGO_PKG_VERSION"),
+        title = escape(&title),
+        file = escape(&log.file_name),
+        created = escape(created_utc),
+    );
+    results_section(&mut out, analysis);
+    plots_section(&mut out, analysis);
+    log_section(&mut out, log);
+    config_section(&mut out, config);
+    let json = summary(analysis, config, log)
+        .to_string()
+        .replace('<', "\\u003c");
+    let _ = write!(
+        out,
+        "<script type=\"application/json\" id=\"{JSON_ID}\">{json}</script>\n</body>\n</html>\n"
+    );
+    out
+}
+
+/// The embedded JSON of a report, as text.
+pub fn embedded_json(html: &str) -> Option<&str> {
+    let open = format!("<script type=\"application/json\" id=\"{JSON_ID}\">");
+    let start = html.find(&open)? + open.len();
+    let len = html[start..].find("</script>")?;
+    Some(&html[start..start + len])
+}
+
+/// Whether a file is HTML (by name or content): a report, whose configuration
+/// [`config_from_report`] reads.
+pub fn is_report(name: &str, text: &str) -> bool {
+    name.to_ascii_lowercase().ends_with(".html")
+        || text
+            .trim_start_matches('\u{feff}')
+            .trim_start()
+            .to_ascii_lowercase()
+            .starts_with("<!doctype html")
+}
+
+/// The configuration a report was made with, validated; `source` names the file in errors.
+pub fn config_from_report(html: &str, source: &str) -> Result<Config, String> {
+    let json = embedded_json(html)
+        .ok_or_else(|| format!("{source}: not a roadid report (no embedded {JSON_ID} data)"))?;
+    let value: Value = serde_json::from_str(json)
+        .map_err(|e| format!("{source}: the report's data is damaged: {e}"))?;
+    let config = value
+        .get("config")
+        .ok_or_else(|| format!("{source}: the report's data has no configuration"))?;
+    roadid_io::read_config(
+        &config.to_string(),
+        &format!("{source} (embedded configuration)"),
+    )
+}
+
+/// Today's date and time in UTC, `YYYY-MM-DDTHH:MM:SSZ`, from seconds since 1970.
+pub fn utc_timestamp(unix_s: i64) -> String {
+    let (days, secs) = (unix_s.div_euclid(86_400), unix_s.rem_euclid(86_400));
+    // Howard Hinnant's days-to-civil algorithm.
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z",
+        secs / 3600,
+        secs / 60 % 60,
+        secs % 60
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn timestamps_by_hand() {
+        assert_eq!(utc_timestamp(0), "1970-01-01T00:00:00Z");
+        // 2000-02-29 12:34:56 UTC: 951 827 696 s (a leap day in a century leap year).
+        assert_eq!(utc_timestamp(951_827_696), "2000-02-29T12:34:56Z");
+        // 2026-12-12 00:00:00 UTC = 20 799 days.
+        assert_eq!(utc_timestamp(20_799 * 86_400), "2026-12-12T00:00:00Z");
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn sha256_of_a_known_text() {
+        // FIPS 180-2's "abc" example.
+        assert_eq!(
+            sha256_hex(b"abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+        );
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn escaping() {
+        assert_eq!(
+            escape("<script>alert('x') & \"y\"</script>"),
+            "&lt;script&gt;alert(&#39;x&#39;) &amp; &quot;y&quot;&lt;/script&gt;"
+        );
+    }
+}

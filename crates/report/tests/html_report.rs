@@ -1,0 +1,121 @@
+//! The static report: safe to open from anywhere, complete, small, and its configuration
+//! read back exactly.
+
+use roadid_core::{Config, Log, Road};
+use roadid_report::html::{config_from_report, embedded_json, render, LogMeta};
+
+#[path = "../../core/benches/common/mod.rs"]
+#[allow(dead_code)]
+mod common;
+
+fn meta(log: &Log) -> LogMeta {
+    LogMeta {
+        file_name: "winter <test> & \"log\".csv".into(),
+        sha256: Some("ab".repeat(32)),
+        summary: roadid_io::summarise(log, vec!["omega_fl".into()], &[]),
+        signals: vec![("vx".into(), "channel \"v<x>\" (guessed)".into())],
+    }
+}
+
+fn hostile_config() -> Config {
+    let mut config = Config::default();
+    config
+        .roads
+        .push(Road::new("<script>alert(1)</script>", 0.7, 20.0, 0.2));
+    config.estimator.window_s = 0.3;
+    config
+}
+
+fn joint_braking() -> (Log, roadid_io::Truth) {
+    let scenario = roadid_sim::scenario("paper-joint-braking").unwrap();
+    let sim = roadid_sim::simulate(&scenario, roadid_sim::SimOptions::default());
+    let truth = sim.truth();
+    (sim.log, truth)
+}
+
+#[test]
+fn names_from_a_log_or_a_table_are_text_never_markup() {
+    let (log, truth) = joint_braking();
+    let config = hostile_config();
+    let analysis = roadid_report::analyse(&log, &truth, &config).unwrap();
+    let html = render(&analysis, &config, &meta(&log), "2026-12-12T10:00:00Z");
+    // The only script element is the JSON data block; no road or file name became markup.
+    assert_eq!(html.matches("<script").count(), 1);
+    assert!(html.contains("<script type=\"application/json\" id=\"roadid-report\">"));
+    assert!(html.contains("&lt;script&gt;alert(1)&lt;/script&gt;"));
+    assert!(html.contains("winter &lt;test&gt; &amp; &quot;log&quot;.csv"));
+    assert!(!html.contains("<test>"));
+    // It loads nothing and says so.
+    assert!(html.contains("content=\"default-src 'none'; style-src 'unsafe-inline'\""));
+    for attribute in [" src=", " href=", "url(", "@import"] {
+        assert!(!html.contains(attribute), "{attribute}");
+    }
+    // Inside the JSON, '<' is escaped, so the data block cannot be closed early.
+    let json = embedded_json(&html).unwrap();
+    assert!(!json.contains('<'));
+    let value: serde_json::Value = serde_json::from_str(json).unwrap();
+    assert_eq!(value["roads"][6]["name"], "<script>alert(1)</script>");
+    assert_eq!(value["log"]["file"], "winter <test> & \"log\".csv");
+}
+
+#[test]
+fn the_report_holds_what_an_engineer_shares() {
+    let (log, truth) = joint_braking();
+    let config = hostile_config();
+    let analysis = roadid_report::analyse(&log, &truth, &config).unwrap();
+    let html = render(&analysis, &config, &meta(&log), "2026-12-12T10:00:00Z");
+    // Five figures (all wheels, then each), every table, version and time.
+    assert_eq!(html.matches("<figure><svg").count(), 5);
+    for id in [
+        "wheels",
+        "time-per-road",
+        "log-meta",
+        "signals",
+        "roads",
+        "estimator",
+        "vehicle",
+        "input",
+    ] {
+        assert!(html.contains(&format!("<table id=\"{id}\">")), "{id}");
+    }
+    assert!(html.contains(concat!("roadid ", env!("CARGO_PKG_VERSION"))));
+    assert!(html.contains("created 2026-12-12T10:00:00Z"));
+    // The summary agrees with the analysis it came from, wheel by wheel.
+    let value: serde_json::Value = serde_json::from_str(embedded_json(&html).unwrap()).unwrap();
+    for (w, wheel) in roadid_core::Wheel::ALL.iter().enumerate() {
+        let s = analysis.summary(*wheel);
+        let j = &value["wheels"][w];
+        assert_eq!(j["wheel"], wheel.code());
+        assert_eq!(j["final_road"].as_str(), s.final_road.as_deref());
+        assert_eq!(j["switches"].as_u64(), Some(s.road_switches as u64));
+        assert_eq!(j["final_mu_max"].as_f64(), s.final_mu_max);
+    }
+    assert_eq!(value["log"]["samples"].as_u64(), Some(log.len() as u64));
+    // The configuration comes back exactly.
+    assert_eq!(config_from_report(&html, "r.html"), Ok(config));
+}
+
+#[test]
+fn a_damaged_or_foreign_report_is_refused_with_a_reason() {
+    let err = config_from_report("<!DOCTYPE html><p>hello</p>", "page.html").unwrap_err();
+    assert!(err.contains("page.html: not a roadid report"), "{err}");
+    let damaged = "<script type=\"application/json\" id=\"roadid-report\">{\"config\": 3</script>";
+    assert!(config_from_report(damaged, "r.html")
+        .unwrap_err()
+        .contains("damaged"));
+    let wrong = "<script type=\"application/json\" id=\"roadid-report\">{\"config\": {\"estimator\": {\"window_s\": -1}}}</script>";
+    let err = config_from_report(wrong, "r.html").unwrap_err();
+    assert!(err.starts_with("r.html (embedded configuration)"), "{err}");
+}
+
+#[test]
+fn a_ten_minute_1_khz_report_stays_under_two_megabytes() {
+    let log = common::synthetic_log(600.0, 1000.0);
+    // The paper's method identifies this log throughout: the most there is to draw.
+    let config = Config::paper();
+    let analysis = roadid_report::analyse(&log, &roadid_io::Truth::default(), &config).unwrap();
+    let html = render(&analysis, &config, &meta(&log), "2026-12-12T10:00:00Z");
+    assert!(html.len() < 2_000_000, "{} bytes", html.len());
+    // Not empty either: five figures with their decimated series.
+    assert!(html.len() > 200_000, "{} bytes", html.len());
+}
