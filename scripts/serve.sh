@@ -5,4 +5,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 source scripts/env.sh
-exec trunk serve --release "$@"
+# No live-reload script: the page's Content-Security-Policy allows no inline script but
+# trunk's own loader.
+exec trunk serve --release --no-autoreload "$@"

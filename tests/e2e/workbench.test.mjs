@@ -52,6 +52,9 @@ test('the demo opens with an identification, a drawn plot and no console errors'
   // The identification ran in the Web Workers, not on the page's main thread.
   const status = await page.textContent('#run-status');
   assert.match(status, /^identified in \d+ ms in \d Web Workers?$/);
+  // All of it under the Content-Security-Policy the static build ships.
+  const policy = await page.$eval('meta[http-equiv="Content-Security-Policy"]', (m) => m.content);
+  assert.match(policy, /script-src 'self' 'wasm-unsafe-eval' 'sha256-[A-Za-z0-9+/=]+'/);
   const share = await inkShare(page);
   assert.ok(share > 0.02 && share < 0.9, `canvas ink share ${share}`);
   await page.screenshot({ path: join(artifacts, 'workbench.png'), fullPage: true });
