@@ -9,19 +9,27 @@ export const root = new URL('../..', import.meta.url).pathname;
 const dist = join(root, 'dist');
 const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css' };
 
-/** Serves dist/; resolves to { server, base } with base the page's URL. */
-export async function serveDist() {
+/**
+ * Serves dist/ under `prefix` (a sub-path, as a static host would), and `shared`, if
+ * given, under `${prefix}shared/` (logs and parameter sets beside the app); resolves to
+ * { server, base } with base the page's URL.
+ */
+export async function serveDist({ prefix = '/', shared = null } = {}) {
   const server = createServer(async (req, res) => {
     const path = normalize(decodeURIComponent(new URL(req.url, 'http://x').pathname)).replace(/^(\.\.[/\\])+/, '');
+    const inShared = shared && path.startsWith(`${prefix}shared/`);
+    const [dir, rest] = inShared ? [shared, path.slice(prefix.length + 'shared/'.length)]
+      : [dist, path.startsWith(prefix) ? path.slice(prefix.length) : null];
     try {
-      const body = await readFile(join(dist, path.endsWith('/') ? path + 'index.html' : path));
+      if (rest === null) throw new Error('outside the prefix');
+      const body = await readFile(join(dir, rest === '' || rest.endsWith('/') ? rest + 'index.html' : rest));
       res.writeHead(200, { 'content-type': types[extname(path)] ?? 'text/html' }).end(body);
     } catch {
       res.writeHead(404).end('not found');
     }
   });
   await new Promise((ok) => server.listen(0, '127.0.0.1', ok));
-  return { server, base: `http://127.0.0.1:${server.address().port}/` };
+  return { server, base: `http://127.0.0.1:${server.address().port}${prefix}` };
 }
 
 /** Debian's Chromium, headless, as root (--no-sandbox), no background traffic. */

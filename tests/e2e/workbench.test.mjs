@@ -236,3 +236,55 @@ test('a report from the workbench matches the CLI\'s, opens from file:// offline
   await page.waitForFunction(() => document.querySelector('#window').value === '0.25');
   await page.close();
 });
+
+test('hosted under a sub-path: ?log= and ?config= open shared files, a share link restores them', async () => {
+  const shared = await mkdtemp(join(tmpdir(), 'roadid-shared-'));
+  const { execFileSync } = await import('node:child_process');
+  const roadid = (...args) => execFileSync(join(root, 'target/debug/roadid'), args).toString();
+  roadid('simulate', 'paper-joint-braking', '--rate', '200', '--out', join(shared, 'joint.csv'));
+  const set = JSON.parse(roadid('config', 'default'));
+  set.estimator.window_s = 0.3;
+  set.roads[0].name = 'Eis <b>glatt</b>';
+  await writeFile(join(shared, 'set.json'), JSON.stringify(set));
+  roadid('config', 'export', '--format', 'dcm', '--config', join(shared, 'set.json'), '--out', join(shared, 'set.dcm'));
+  const hosted = await serveDist({ prefix: '/team/roadid/', shared });
+  try {
+    const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
+    const errors = [];
+    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+    page.on('pageerror', (e) => errors.push(String(e)));
+    await page.goto(`${hosted.base}?log=shared/joint.csv&config=shared/set.dcm`);
+    await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('joint.csv'));
+    await page.waitForFunction(() => document.querySelector('#window').value === '0.3');
+    await page.waitForFunction(() => document.querySelector('#run-status')?.textContent.includes('Web Worker'));
+    assert.deepEqual(errors, [], 'the app, its worker and the shared files load from the sub-path');
+    // The share link carries the parameters and the log's URL; a fresh page restores both.
+    await page.fill('#min-slip', '0.04');
+    await page.press('#min-slip', 'Enter');
+    await page.click('#share');
+    const link = await page.inputValue('#share-link');
+    assert.match(link, new RegExp(`^${hosted.base}#s=[A-Za-z0-9_-]+$`));
+    assert.equal(page.url(), link, 'the address bar holds the link too');
+    const other = await browser.newPage();
+    await other.goto(link);
+    await other.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('joint.csv'));
+    assert.equal(await other.inputValue('#window'), '0.3');
+    assert.equal(await other.inputValue('#min-slip'), '0.04');
+    const names = await other.$$eval('#roads input', (inputs) => inputs.map((i) => i.value));
+    assert.ok(names.includes('Eis <b>glatt</b>'), names.join(' | '));
+    assert.equal(await other.$$eval('#roads b', (b) => b.length), 0, 'the name is text, not markup');
+    // A link to a missing log and a damaged share link: clear errors, the demo stays.
+    await other.goto(`${hosted.base}?log=shared/missing.csv`);
+    await other.waitForSelector('#error:not([hidden])');
+    assert.match(await other.textContent('#error'), /shared\/missing\.csv: HTTP 404/);
+    await other.goto(`${hosted.base}#s=${link.split('#s=')[1].slice(0, 40)}`);
+    await other.reload();
+    await other.waitForSelector('#error:not([hidden])');
+    assert.match(await other.textContent('#error'), /^share link: damaged/);
+    assert.equal(await other.$$eval('#results tbody td.road', (tds) => tds.length), 4, 'the demo result stays');
+    await other.close();
+    await page.close();
+  } finally {
+    hosted.server.close();
+  }
+});

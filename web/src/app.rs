@@ -13,6 +13,7 @@ use roadid_report::{draw_identification, plot::full_range, Analysis};
 
 use crate::editors::{ParameterSetPanel, RoadPanel, VehiclePanel};
 use crate::pool::{Analyser, Finished};
+use crate::share;
 use crate::state::{self, parse_parameter, scenario_log, LoadedLog, DEMO_SCENARIO};
 
 use crate::editors::storage;
@@ -46,6 +47,88 @@ fn load_file(
             Err(e) => error.set(Some(e)),
         }
     });
+}
+
+/// Opens what the page's URL names: a share link's state (`#s=`), else `?config=`; then
+/// the log of the share link or of `?log=`. The parameter set comes first, so the log is
+/// mapped with its channel names. Failures go to the page; what is open stays.
+fn open_from_url(
+    log: RwSignal<Option<Arc<LoadedLog>>>,
+    config: RwSignal<Config>,
+    error: RwSignal<Option<String>>,
+) {
+    let mut log_url = share::query("log");
+    let mut config_url = share::query("config");
+    match share::decode(&share::fragment()) {
+        Ok(Some(shared)) => {
+            config.set(shared.config);
+            config_url = None;
+            log_url = shared.log_url.or(log_url);
+        }
+        Ok(None) => {}
+        Err(e) => error.set(Some(e)),
+    }
+    if config_url.is_none() && log_url.is_none() {
+        return;
+    }
+    leptos::task::spawn_local(async move {
+        if let Some(url) = config_url {
+            let read = share::fetch_bytes(&url, share::MAX_CONFIG_BYTES)
+                .await
+                .and_then(|bytes| {
+                    let text = String::from_utf8(bytes).map_err(|_| format!("{url}: not text"))?;
+                    crate::editors::read_parameter_file(&config.get_untracked(), &url, &text)
+                });
+            match read {
+                Ok(c) => config.set(c),
+                Err(e) => error.set(Some(e)),
+            }
+        }
+        if let Some(url) = log_url {
+            let name = share::file_name(&url);
+            let loaded = share::fetch_bytes(&url, roadid_io::MAX_LOG_BYTES)
+                .await
+                .and_then(|bytes| state::file_log(&name, bytes, &config.get_untracked()));
+            match loaded {
+                Ok(mut l) => {
+                    l.url = Some(url);
+                    log.set(Some(Arc::new(l)));
+                }
+                Err(e) => error.set(Some(e)),
+            }
+        }
+    });
+}
+
+/// "Share link": the configuration, and the log's URL when it came from one, in the
+/// page's URL fragment; shown to copy, and put in the address bar.
+#[component]
+fn ShareButton(log: RwSignal<Option<Arc<LoadedLog>>>, config: RwSignal<Config>) -> impl IntoView {
+    let link = RwSignal::new(String::new());
+    let share_now = move |_| {
+        let state = share::SharedState {
+            config: config.get_untracked(),
+            log_url: log.get_untracked().and_then(|l| l.url.clone()),
+        };
+        link.set(share::publish(&share::encode(&state)).unwrap_or_default());
+    };
+    let hint = move || {
+        let from_url = log.get().is_some_and(|l| l.url.is_some());
+        if from_url {
+            "the link opens this log and these parameters"
+        } else {
+            "the link carries the parameters; a log opened from a file stays on this machine"
+        }
+    };
+    view! {
+        <button type="button" id="share" on:click=share_now>"Share link"</button>
+        <input id="share-link" type="text" readonly aria-label="share link"
+            hidden=move || link.get().is_empty() prop:value=move || link.get()
+            title=hint on:focus=|ev| {
+                let input: web_sys::HtmlInputElement = event_target(&ev);
+                input.select();
+            } />
+    }
 }
 
 /// Whether `a` and `b` are the same log: the same file parse (by pointer, not by
@@ -94,6 +177,7 @@ pub fn App(analyser: Analyser) -> impl IntoView {
     let analysed: StoredValue<Option<Arc<LoadedLog>>> = StoredValue::new(None);
     let error = RwSignal::new(None::<String>);
     let wheel = RwSignal::new(0usize);
+    open_from_url(log, config, error);
 
     let status = RwSignal::new(None::<String>);
     Effect::new(move |_| {
@@ -150,6 +234,7 @@ pub fn App(analyser: Analyser) -> impl IntoView {
                 <div class="buttons">
                     <p id="run-status" class="status" aria-live="polite">{move || status.get()}</p>
                     <ReportButton results=results log=log config=config error=error />
+                    <ShareButton log=log config=config />
                 </div>
                 <ResultTable results=results log=log />
                 <PlotPanel results=results wheel=wheel />
@@ -247,7 +332,8 @@ fn SignalTable(
         let channel = (!value.is_empty()).then_some(value.as_str());
         let next = state::with_channel(&config.get_untracked(), &signal, channel);
         match state::map_file(&current.source, parsed, current.sha256.clone(), &next) {
-            Ok(l) => {
+            Ok(mut l) => {
+                l.url = current.url.clone();
                 config.set(next);
                 log.set(Some(Arc::new(l)));
                 error.set(None);

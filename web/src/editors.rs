@@ -292,7 +292,11 @@ fn mime_of(format: Format) -> &'static str {
 
 /// A parameter file the engineer opened: a roadid report (its embedded configuration),
 /// JSON, or DCM and CDFX onto the current set.
-fn read_parameter_file(current: &Config, name: &str, text: &str) -> Result<Config, String> {
+pub(crate) fn read_parameter_file(
+    current: &Config,
+    name: &str,
+    text: &str,
+) -> Result<Config, String> {
     if roadid_report::html::is_report(name, text) {
         roadid_report::html::config_from_report(text, name)
     } else {

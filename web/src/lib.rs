@@ -7,6 +7,7 @@ pub mod app;
 pub mod editors;
 pub mod message;
 pub mod pool;
+pub mod share;
 pub mod state;
 pub mod worker;
 

@@ -30,6 +30,8 @@ pub struct LoadedLog {
     pub summary: LogSummary,
     /// SHA-256 of the file's bytes, for the report; `None` for a simulated log.
     pub sha256: Option<String>,
+    /// Where it was fetched from (`?log=`, a share link), to put in share links.
+    pub url: Option<String>,
 }
 
 impl LoadedLog {
@@ -83,6 +85,7 @@ pub fn scenario_log(name: &str) -> Result<LoadedLog, String> {
         signals: Vec::new(),
         parsed: None,
         sha256: None,
+        url: None,
     })
 }
 
@@ -130,6 +133,7 @@ pub fn map_file(
         parsed: Some(parsed),
         summary: loaded.summary,
         sha256,
+        url: None,
     })
 }
 
