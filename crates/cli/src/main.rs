@@ -12,7 +12,8 @@
 //! - `roadid plot LOG.csv [--config FILE] [--wheel fl|fr|rl|rr|all] --out FILE.svg`;
 //! - `roadid report LOG [--config FILE] --out report.html`: the static report, the same
 //!   as the workbench's "Export report" (`--config` also takes a report, whose
-//!   configuration it reads back).
+//!   configuration it reads back);
+//! - `roadid gallery DIR [--app URL]` writes `DIR/index.html`, an index of its reports.
 //!
 //! Errors go to stderr, naming the file (and line and column where there is one),
 //! with exit status 2.
@@ -83,6 +84,13 @@ enum Command {
         config: Option<PathBuf>,
         #[arg(long)]
         out: PathBuf,
+    },
+    /// Write DIR/index.html: a gallery of the reports in DIR, each linked into the workbench.
+    Gallery {
+        dir: PathBuf,
+        /// The workbench's URL as seen from DIR (`../` for a reports/ folder beside it).
+        #[arg(long, default_value = "../")]
+        app: String,
     },
     /// Draw the identification plot of a log as SVG.
     Plot {
@@ -173,6 +181,7 @@ fn run(command: Command) -> CliResult {
             wheel,
             out,
         } => plot(&log, &load_config(config.as_deref())?, &wheel, &out),
+        Command::Gallery { dir, app } => gallery(&dir, &app),
         Command::Report { log, config, out } => {
             report(&log, &load_config(config.as_deref())?, &out)
         }
@@ -253,6 +262,31 @@ fn report(path: &Path, config: &Config, out: &Path) -> CliResult {
     };
     let html = roadid_report::html::render(&analysis, config, &meta, &now_utc());
     fs::write(out, html).map_err(|e| format!("{}: {e}", out.display()))
+}
+
+fn gallery(dir: &Path, app: &str) -> CliResult {
+    let listing = fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let mut files: Vec<(String, String)> = Vec::new();
+    for entry in listing {
+        let path = entry.map_err(|e| format!("{}: {e}", dir.display()))?.path();
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        if !name.to_ascii_lowercase().ends_with(".html") || name == "index.html" {
+            continue;
+        }
+        let html = fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        files.push((name, html));
+    }
+    files.sort();
+    let entries: Vec<_> = files
+        .iter()
+        .map(|(file_name, html)| roadid_report::html::GalleryEntry { file_name, html })
+        .collect();
+    let out = dir.join("index.html");
+    fs::write(&out, roadid_report::html::gallery(&entries, app))
+        .map_err(|e| format!("{}: {e}", out.display()))
 }
 
 /// Now in UTC; `SOURCE_DATE_EPOCH` (seconds), when set, stands in for the clock so that

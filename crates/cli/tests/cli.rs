@@ -290,4 +290,12 @@ fn report_writes_a_static_page_whose_configuration_reads_back() {
     // The embedded configuration is the one given.
     let back = stdout(&roadid(&["config", "import", arg(&out)]));
     assert_eq!(back, stdout(&roadid(&["config", "import", arg(&set)])));
+    // A folder of reports becomes a gallery.
+    let reports = dir.join("gallery-reports");
+    std::fs::create_dir_all(&reports).unwrap();
+    std::fs::copy(&out, reports.join("joint.html")).unwrap();
+    stdout(&roadid(&["gallery", arg(&reports)]));
+    let index = std::fs::read_to_string(reports.join("index.html")).unwrap();
+    assert!(index.contains("<a href=\"../?config=reports/joint.html\">open in the workbench</a>"));
+    assert!(index.contains("report-joint.csv"));
 }

@@ -15,6 +15,8 @@
 //!   is that JSON (without the creation time, so two reports of the same log and
 //!   configuration hold the same JSON); [`config_from_report`] reads the configuration
 //!   back, so the workbench can re-open a report.
+//! - [`gallery`] indexes a folder of reports, so `reports/` beside a hosted workbench is a
+//!   gallery whose entries open in the workbench with `?config=`.
 //! - Safe to share: every text from a log or a configuration is HTML-escaped (and `<` is
 //!   `\u003c` inside the JSON); the file has no script, loads nothing, and says so to the
 //!   browser with a Content-Security-Policy of `default-src 'none'`.
@@ -419,6 +421,97 @@ pub fn embedded_json(html: &str) -> Option<&str> {
     let start = html.find(&open)? + open.len();
     let len = html[start..].find("</script>")?;
     Some(&html[start..start + len])
+}
+
+/// One report in a gallery: its file name and its HTML.
+pub struct GalleryEntry<'a> {
+    pub file_name: &'a str,
+    pub html: &'a str,
+}
+
+/// A static index of reports (`reports/index.html` in a deployment): per report, the log,
+/// the final road per wheel and roadid's version, with links to open the report and to
+/// open its parameters in the workbench at `app` (`../` when the gallery sits in the app's
+/// `reports/` folder). A file without a report's data is listed as such.
+pub fn gallery(entries: &[GalleryEntry], app: &str) -> String {
+    let mut rows = Vec::new();
+    for e in entries {
+        let value = embedded_json(e.html).and_then(|j| serde_json::from_str::<Value>(j).ok());
+        let file = escape(e.file_name);
+        let link = format!(
+            "<a href=\"{}\">{file}</a>",
+            escape(&percent_encode(e.file_name))
+        );
+        let Some(v) = value else {
+            rows.push(vec![
+                link,
+                "not a roadid report".into(),
+                String::new(),
+                String::new(),
+                String::new(),
+            ]);
+            continue;
+        };
+        let text = |x: &Value| escape(x.as_str().unwrap_or("–"));
+        let finals = v["wheels"]
+            .as_array()
+            .map(|ws| {
+                ws.iter()
+                    .map(|w| {
+                        format!(
+                            "{} {}",
+                            text(&w["wheel"]).to_uppercase(),
+                            text(&w["final_road"])
+                        )
+                    })
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            })
+            .unwrap_or_default();
+        let open = format!(
+            "<a href=\"{}?config={}\">open in the workbench</a>",
+            escape(app),
+            escape(&percent_encode(&format!("reports/{}", e.file_name)))
+        );
+        rows.push(vec![
+            link,
+            text(&v["log"]["file"]),
+            finals,
+            text(&v["roadid_version"]),
+            open,
+        ]);
+    }
+    let mut out = String::new();
+    let _ = write!(
+        out,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; style-src 'unsafe-inline'\">\n\
+         <title>roadid reports</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<header><h1>roadid reports</h1>\
+         <p>{} reports</p></header>\n",
+        entries.len()
+    );
+    table(
+        &mut out,
+        "gallery",
+        "Reports in this folder",
+        &["report", "log", "final road per wheel", "roadid", ""],
+        &rows,
+    );
+    out.push_str("</body>\n</html>\n");
+    out
+}
+
+/// A path made safe inside a URL: everything but unreserved characters and `/`
+/// percent-encoded.
+fn percent_encode(path: &str) -> String {
+    path.bytes()
+        .map(|b| match b {
+            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'.' | b'_' | b'~' | b'/' => {
+                (b as char).to_string()
+            }
+            _ => format!("%{b:02X}"),
+        })
+        .collect()
 }
 
 /// Whether a file is HTML (by name or content): a report, whose configuration

@@ -119,3 +119,37 @@ fn a_ten_minute_1_khz_report_stays_under_two_megabytes() {
     // Not empty either: five figures with their decimated series.
     assert!(html.len() > 200_000, "{} bytes", html.len());
 }
+
+#[test]
+fn a_gallery_lists_reports_and_links_them_into_the_workbench() {
+    let (log, truth) = joint_braking();
+    let config = hostile_config();
+    let analysis = roadid_report::analyse(&log, &truth, &config).unwrap();
+    let report = render(&analysis, &config, &meta(&log), "2026-12-12T10:00:00Z");
+    let entries = [
+        roadid_report::html::GalleryEntry {
+            file_name: "winter week 50.html",
+            html: &report,
+        },
+        roadid_report::html::GalleryEntry {
+            file_name: "notes<1>.html",
+            html: "<p>hello</p>",
+        },
+    ];
+    let page = roadid_report::html::gallery(&entries, "../");
+    assert!(page.contains("<a href=\"winter%20week%2050.html\">winter week 50.html</a>"));
+    assert!(page.contains(
+        "<a href=\"../?config=reports/winter%20week%2050.html\">open in the workbench</a>"
+    ));
+    assert!(
+        page.contains("winter &lt;test&gt; &amp; &quot;log&quot;.csv"),
+        "the log, escaped"
+    );
+    let last = analysis
+        .summary(roadid_core::Wheel::FrontLeft)
+        .final_road
+        .unwrap();
+    assert!(page.contains(&format!("FL {last}")));
+    assert!(page.contains("notes&lt;1&gt;.html</a></th><td>not a roadid report"));
+    assert!(!page.contains("<script"));
+}
