@@ -23,35 +23,36 @@ pub fn write(parameters: &[Parameter]) -> String {
     let _ = w.write_event(Event::DocType(BytesText::from_escaped(
         r#"MSRSW PUBLIC "-//ASAM//DTD CALIBRATION DATA FORMAT:V2.0.0:LAI:IAI:XML:CDF200.XSD//EN" "cdf_v2.0.0.sl.dtd""#,
     )));
-    let _ = w.create_element("MSRSW").write_inner_content(|w| {
+    let _ = element(&mut w, "MSRSW", |w| {
         text(w, "SHORT-NAME", "roadid")?;
         text(w, "CATEGORY", "CDF20")?;
-        w.create_element("SW-SYSTEMS").write_inner_content(|w| {
-            w.create_element("SW-SYSTEM").write_inner_content(|w| {
+        element(w, "SW-SYSTEMS", |w| {
+            element(w, "SW-SYSTEM", |w| {
                 text(w, "SHORT-NAME", "roadid")?;
-                w.create_element("SW-INSTANCE-SPEC")
-                    .write_inner_content(|w| {
-                        w.create_element("SW-INSTANCE-TREE")
-                            .write_inner_content(|w| {
-                                text(w, "SHORT-NAME", "roadid")?;
-                                text(w, "CATEGORY", "NO_VCD")?;
-                                for p in parameters {
-                                    instance(w, p)?;
-                                }
-                                Ok(())
-                            })?;
-                        Ok(())
-                    })?;
-                Ok(())
-            })?;
-            Ok(())
-        })?;
-        Ok(())
+                element(w, "SW-INSTANCE-SPEC", |w| {
+                    element(w, "SW-INSTANCE-TREE", |w| {
+                        text(w, "SHORT-NAME", "roadid")?;
+                        text(w, "CATEGORY", "NO_VCD")?;
+                        parameters.iter().try_for_each(|p| instance(w, p))
+                    })
+                })
+            })
+        })
     });
     String::from_utf8(w.into_inner()).unwrap_or_default()
 }
 
 type W = Writer<Vec<u8>>;
+
+/// `<tag>…</tag>` with `inner` writing the content.
+fn element(
+    w: &mut W,
+    tag: &str,
+    inner: impl FnOnce(&mut W) -> std::io::Result<()>,
+) -> std::io::Result<()> {
+    w.create_element(tag).write_inner_content(inner)?;
+    Ok(())
+}
 
 fn text(w: &mut W, tag: &str, content: &str) -> std::io::Result<()> {
     w.create_element(tag)
@@ -60,14 +61,11 @@ fn text(w: &mut W, tag: &str, content: &str) -> std::io::Result<()> {
 }
 
 fn numbers(w: &mut W, values: &[f64]) -> std::io::Result<()> {
-    w.create_element("SW-VALUES-PHYS")
-        .write_inner_content(|w| {
-            for v in values {
-                text(w, "V", &format!("{v:?}"))?;
-            }
-            Ok(())
-        })?;
-    Ok(())
+    element(w, "SW-VALUES-PHYS", |w| {
+        values
+            .iter()
+            .try_for_each(|v| text(w, "V", &format!("{v:?}")))
+    })
 }
 
 fn instance(w: &mut W, p: &Parameter) -> std::io::Result<()> {
@@ -77,37 +75,31 @@ fn instance(w: &mut W, p: &Parameter) -> std::io::Result<()> {
         Value::Curve { .. } => "CURVE",
         Value::Text(_) => "ASCII",
     };
-    w.create_element("SW-INSTANCE").write_inner_content(|w| {
+    element(w, "SW-INSTANCE", |w| {
         text(w, "SHORT-NAME", &p.name)?;
         text(w, "LONG-NAME", &p.long_name)?;
         text(w, "CATEGORY", category)?;
-        w.create_element("SW-VALUE-CONT").write_inner_content(|w| {
+        element(w, "SW-VALUE-CONT", |w| {
             if !matches!(p.value, Value::Text(_)) {
                 text(w, "UNIT-DISPLAY-NAME", &p.unit)?;
             }
             match &p.value {
-                Value::Scalar(x) => numbers(w, &[*x])?,
-                Value::Array(v) | Value::Curve { values: v, .. } => numbers(w, v)?,
-                Value::Text(t) => {
-                    w.create_element("SW-VALUES-PHYS")
-                        .write_inner_content(|w| text(w, "VT", t))?;
-                }
+                Value::Scalar(x) => numbers(w, &[*x]),
+                Value::Array(v) | Value::Curve { values: v, .. } => numbers(w, v),
+                Value::Text(t) => element(w, "SW-VALUES-PHYS", |w| text(w, "VT", t)),
             }
-            Ok(())
         })?;
-        if let Value::Curve { axis, .. } = &p.value {
-            w.create_element("SW-AXIS-CONTS").write_inner_content(|w| {
-                w.create_element("SW-AXIS-CONT").write_inner_content(|w| {
+        match &p.value {
+            Value::Curve { axis, .. } => element(w, "SW-AXIS-CONTS", |w| {
+                element(w, "SW-AXIS-CONT", |w| {
                     text(w, "CATEGORY", "STD_AXIS")?;
                     text(w, "UNIT-DISPLAY-NAME", "-")?;
                     numbers(w, axis)
-                })?;
-                Ok(())
-            })?;
+                })
+            }),
+            _ => Ok(()),
         }
-        Ok(())
-    })?;
-    Ok(())
+    })
 }
 
 /// One `SW-INSTANCE` as it is read.
@@ -125,31 +117,9 @@ struct Instance {
 impl Instance {
     fn finish(self) -> Result<Option<Parameter>, String> {
         let value = match self.category.as_str() {
-            "VALUE" | "BOOLEAN" => match self.values[..] {
-                [x] => Value::Scalar(x),
-                _ => {
-                    return Err(format!(
-                        "{}: a VALUE has {} values, not one",
-                        self.name,
-                        self.values.len()
-                    ))
-                }
-            },
+            "VALUE" | "BOOLEAN" => Value::scalar(&self.name, "a VALUE", &self.values)?,
             "VALUE_ARRAY" => Value::Array(self.values),
-            "CURVE" => {
-                if self.axis.len() != self.values.len() {
-                    return Err(format!(
-                        "{}: {} axis points and {} values",
-                        self.name,
-                        self.axis.len(),
-                        self.values.len()
-                    ));
-                }
-                Value::Curve {
-                    axis: self.axis,
-                    values: self.values,
-                }
-            }
+            "CURVE" => Value::curve(&self.name, self.axis, self.values)?,
             "ASCII" => Value::Text(self.text.unwrap_or_default()),
             _ => return Ok(None),
         };

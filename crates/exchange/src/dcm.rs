@@ -259,31 +259,9 @@ impl Block {
         }
         let value = match self.kind {
             Kind::Other => return Ok(None),
-            Kind::Scalar => match self.values[..] {
-                [x] => Value::Scalar(x),
-                _ => {
-                    return Err(format!(
-                        "{}: FESTWERT has {} values, not one",
-                        self.name,
-                        self.values.len()
-                    ))
-                }
-            },
+            Kind::Scalar => Value::scalar(&self.name, "FESTWERT", &self.values)?,
             Kind::Array => Value::Array(self.values),
-            Kind::Curve => {
-                if self.axis.len() != self.values.len() {
-                    return Err(format!(
-                        "{}: {} axis points and {} values",
-                        self.name,
-                        self.axis.len(),
-                        self.values.len()
-                    ));
-                }
-                Value::Curve {
-                    axis: self.axis,
-                    values: self.values,
-                }
-            }
+            Kind::Curve => Value::curve(&self.name, self.axis, self.values)?,
             Kind::Text => Value::Text(
                 self.text
                     .ok_or_else(|| format!("{}: TEXTSTRING without TEXT", self.name))?,

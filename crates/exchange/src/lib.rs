@@ -39,6 +39,31 @@ pub enum Value {
     Text(String),
 }
 
+impl Value {
+    /// The one value of a scalar block (`block` names its kind in the error).
+    pub fn scalar(name: &str, block: &str, values: &[f64]) -> Result<Value, String> {
+        match values {
+            [x] => Ok(Value::Scalar(*x)),
+            _ => Err(format!(
+                "{name}: {block} has {} values, not one",
+                values.len()
+            )),
+        }
+    }
+
+    /// A curve whose axis and values pair up.
+    pub fn curve(name: &str, axis: Vec<f64>, values: Vec<f64>) -> Result<Value, String> {
+        if axis.len() != values.len() {
+            return Err(format!(
+                "{name}: {} axis points and {} values",
+                axis.len(),
+                values.len()
+            ));
+        }
+        Ok(Value::Curve { axis, values })
+    }
+}
+
 /// One calibration parameter.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Parameter {
