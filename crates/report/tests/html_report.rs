@@ -26,19 +26,19 @@ fn hostile_config() -> Config {
     config
 }
 
-fn joint_braking() -> (Log, roadid_io::Truth) {
+/// The joint-braking run under [`hostile_config`], and its report.
+fn hostile_report() -> (Log, Config, roadid_report::Analysis, String) {
     let scenario = roadid_sim::scenario("paper-joint-braking").unwrap();
     let sim = roadid_sim::simulate(&scenario, roadid_sim::SimOptions::default());
-    let truth = sim.truth();
-    (sim.log, truth)
+    let config = hostile_config();
+    let analysis = roadid_report::analyse(&sim.log, &sim.truth(), &config).unwrap();
+    let html = render(&analysis, &config, &meta(&sim.log), "2026-12-12T10:00:00Z");
+    (sim.log, config, analysis, html)
 }
 
 #[test]
 fn names_from_a_log_or_a_table_are_text_never_markup() {
-    let (log, truth) = joint_braking();
-    let config = hostile_config();
-    let analysis = roadid_report::analyse(&log, &truth, &config).unwrap();
-    let html = render(&analysis, &config, &meta(&log), "2026-12-12T10:00:00Z");
+    let (_, _, _, html) = hostile_report();
     // The only script element is the JSON data block; no road or file name became markup.
     assert_eq!(html.matches("<script").count(), 1);
     assert!(html.contains("<script type=\"application/json\" id=\"roadid-report\">"));
@@ -60,10 +60,7 @@ fn names_from_a_log_or_a_table_are_text_never_markup() {
 
 #[test]
 fn the_report_holds_what_an_engineer_shares() {
-    let (log, truth) = joint_braking();
-    let config = hostile_config();
-    let analysis = roadid_report::analyse(&log, &truth, &config).unwrap();
-    let html = render(&analysis, &config, &meta(&log), "2026-12-12T10:00:00Z");
+    let (log, config, analysis, html) = hostile_report();
     // Five figures (all wheels, then each), every table, version and time.
     assert_eq!(html.matches("<figure><svg").count(), 5);
     for id in [
@@ -122,10 +119,7 @@ fn a_ten_minute_1_khz_report_stays_under_two_megabytes() {
 
 #[test]
 fn a_gallery_lists_reports_and_links_them_into_the_workbench() {
-    let (log, truth) = joint_braking();
-    let config = hostile_config();
-    let analysis = roadid_report::analyse(&log, &truth, &config).unwrap();
-    let report = render(&analysis, &config, &meta(&log), "2026-12-12T10:00:00Z");
+    let (_, _, analysis, report) = hostile_report();
     let entries = [
         roadid_report::html::GalleryEntry {
             file_name: "winter week 50.html",
