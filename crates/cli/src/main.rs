@@ -13,7 +13,12 @@
 //! - `roadid report LOG [--config FILE] --out report.html`: the static report, the same
 //!   as the workbench's "Export report" (`--config` also takes a report, whose
 //!   configuration it reads back);
-//! - `roadid gallery DIR [--app URL]` writes `DIR/index.html`, an index of its reports.
+//! - `roadid gallery DIR [--app URL]` writes `DIR/index.html`, an index of its reports;
+//! - `roadid sweep --logs DIR_OR_FILES --grid GRID.json [--objective NAME] [--config FILE]
+//!   [--out results.csv] [--jobs N] [--cell K] [--no-header]` scores a parameter grid
+//!   against the logs' truth: `cell,log,forgetting_factor,window_s,min_slip,road_value,
+//!   score,correct_road_share,mu_max_error_median,mu_max_error_p95,latency_s,
+//!   false_switches_per_min`.
 //!
 //! Errors go to stderr, naming the file (and line and column where there is one),
 //! with exit status 2.
@@ -91,6 +96,31 @@ enum Command {
         /// The workbench's URL as seen from DIR (`../` for a reports/ folder beside it).
         #[arg(long, default_value = "../")]
         app: String,
+    },
+    /// Sweep λ, T, the minimum slip (and a road coefficient) over logs with truth; CSV,
+    /// one row per grid cell and log, then the cell's mean over the logs (log `*`).
+    Sweep {
+        /// Logs with truth: files, or folders whose .csv and .mf4 files are all taken.
+        #[arg(long, num_args = 1.., required = true)]
+        logs: Vec<PathBuf>,
+        #[arg(long)]
+        grid: PathBuf,
+        /// wrong-road, mu-max-error-median, mu-max-error-p95, latency, false-switches, weighted.
+        #[arg(long, default_value = "weighted")]
+        objective: String,
+        #[arg(long)]
+        config: Option<PathBuf>,
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Threads; all cores by default.
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Only this cell of the grid (0-based): one job of a sweep split over machines.
+        #[arg(long)]
+        cell: Option<usize>,
+        /// Leave the header out (for rows to be concatenated).
+        #[arg(long)]
+        no_header: bool,
     },
     /// Draw the identification plot of a log as SVG.
     Plot {
@@ -182,6 +212,30 @@ fn run(command: Command) -> CliResult {
             out,
         } => plot(&log, &load_config(config.as_deref())?, &wheel, &out),
         Command::Gallery { dir, app } => gallery(&dir, &app),
+        Command::Sweep {
+            logs,
+            grid,
+            objective,
+            config,
+            out,
+            jobs,
+            cell,
+            no_header,
+        } => {
+            let options = SweepOptions {
+                objective,
+                jobs,
+                cell,
+                header: !no_header,
+            };
+            sweep(
+                &logs,
+                &grid,
+                &load_config(config.as_deref())?,
+                &options,
+                out.as_deref(),
+            )
+        }
         Command::Report { log, config, out } => {
             report(&log, &load_config(config.as_deref())?, &out)
         }
@@ -262,6 +316,78 @@ fn report(path: &Path, config: &Config, out: &Path) -> CliResult {
     };
     let html = roadid_report::html::render(&analysis, config, &meta, &now_utc());
     fs::write(out, html).map_err(|e| format!("{}: {e}", out.display()))
+}
+
+struct SweepOptions {
+    objective: String,
+    jobs: Option<usize>,
+    cell: Option<usize>,
+    header: bool,
+}
+
+/// The log files named: files as given, folders' .csv and .mf4 files in name order.
+fn log_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
+    let mut files = Vec::new();
+    for path in paths {
+        if !path.is_dir() {
+            files.push(path.clone());
+            continue;
+        }
+        let listing = fs::read_dir(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let mut inside: Vec<PathBuf> = listing
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| {
+                let ext = p
+                    .extension()
+                    .map(|e| e.to_string_lossy().to_ascii_lowercase());
+                matches!(ext.as_deref(), Some("csv" | "mf4" | "mdf"))
+            })
+            .collect();
+        inside.sort();
+        if inside.is_empty() {
+            return Err(format!(
+                "{}: no .csv or .mf4 logs in this folder",
+                path.display()
+            ));
+        }
+        files.extend(inside);
+    }
+    Ok(files)
+}
+
+fn sweep(
+    paths: &[PathBuf],
+    grid: &Path,
+    base: &Config,
+    o: &SweepOptions,
+    out: Option<&Path>,
+) -> CliResult {
+    let objective = roadid_tune::Objective::parse(&o.objective)?;
+    let text = fs::read_to_string(grid).map_err(|e| format!("{}: {e}", grid.display()))?;
+    let grid = roadid_tune::Grid::from_json(&text, &grid.display().to_string())?;
+    let files = log_files(paths)?;
+    let loaded = files
+        .iter()
+        .map(|f| load_log(f, base).map(|l| (f.display().to_string(), l)))
+        .collect::<Result<Vec<_>, _>>()?;
+    let logs: Vec<_> = loaded
+        .iter()
+        .map(|(name, l)| roadid_tune::ScoredLog {
+            name,
+            log: &l.log,
+            truth: &l.truth,
+        })
+        .collect();
+    let jobs = o
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let rows = roadid_tune::sweep(&logs, base, &grid, objective, jobs, o.cell)?;
+    write_out(out, |w| {
+        if o.header {
+            writeln!(w, "{}", roadid_tune::HEADER)?;
+        }
+        w.write_all(roadid_tune::write_rows(&rows).as_bytes())
+    })
 }
 
 fn gallery(dir: &Path, app: &str) -> CliResult {

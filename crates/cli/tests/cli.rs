@@ -299,3 +299,73 @@ fn report_writes_a_static_page_whose_configuration_reads_back() {
     assert!(index.contains("<a href=\"../?config=reports/joint.html\">open in the workbench</a>"));
     assert!(index.contains("report-joint.csv"));
 }
+
+#[test]
+fn sweep_scores_a_grid_and_splits_by_cell() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sweep-logs");
+    std::fs::create_dir_all(&dir).unwrap();
+    let log = dir.join("joint.csv");
+    stdout(&roadid(&[
+        "simulate",
+        "paper-joint-braking",
+        "--rate",
+        "200",
+        "--out",
+        arg(&log),
+    ]));
+    let grid = scratch(
+        "sweep-grid.json",
+        r#"{"forgetting_factor": [0.9, 0.95], "window_s": {"from": 0.1, "to": 0.3, "step": 0.1}}"#,
+    );
+    let all = stdout(&roadid(&[
+        "sweep",
+        "--logs",
+        arg(&dir),
+        "--grid",
+        arg(&grid),
+        "--objective",
+        "wrong-road",
+        "--jobs",
+        "2",
+    ]));
+    let lines: Vec<&str> = all.lines().collect();
+    assert_eq!(lines[0], "cell,log,forgetting_factor,window_s,min_slip,road_value,score,correct_road_share,mu_max_error_median,mu_max_error_p95,latency_s,false_switches_per_min");
+    assert_eq!(
+        lines.len(),
+        1 + 6 * 2,
+        "six cells, each one log and the mean"
+    );
+    assert!(
+        lines[5].starts_with(&format!("2,{},0.9,0.3,", log.display())),
+        "{}",
+        lines[5]
+    );
+    // The cells one by one without headers, concatenated: the same rows.
+    let split: String = (0..6)
+        .map(|k| {
+            stdout(&roadid(&[
+                "sweep",
+                "--logs",
+                arg(&log),
+                "--grid",
+                arg(&grid),
+                "--objective",
+                "wrong-road",
+                "--cell",
+                &k.to_string(),
+                "--no-header",
+            ]))
+        })
+        .collect();
+    assert_eq!(split, all.split_once('\n').unwrap().1);
+    // A log without truth cannot be scored, and says so.
+    let bare = scratch("sweep-bare.csv", "time,vx,ax,omega_fl,omega_fr,omega_rl,omega_rr,torque_fl,torque_fr,torque_rl,torque_rr\n0,10,0,33,33,33,33,0,0,0,0\n0.01,10,0,33,33,33,33,0,0,0,0\n");
+    let err = stderr_of_failure(&roadid(&[
+        "sweep",
+        "--logs",
+        arg(&bare),
+        "--grid",
+        arg(&grid),
+    ]));
+    assert!(err.contains("sweep-bare.csv: no truth"), "{err}");
+}
