@@ -281,7 +281,8 @@ test('hosted under a sub-path: ?log= and ?config= open shared files, a share lin
     await other.reload();
     await other.waitForSelector('#error:not([hidden])');
     assert.match(await other.textContent('#error'), /^share link: damaged/);
-    assert.equal(await other.$$eval('#results tbody td.road', (tds) => tds.length), 4, 'the demo result stays');
+    // The demo opens all the same (its identification arrives from the workers).
+    await other.waitForFunction(() => document.querySelectorAll('#results tbody td.road').length === 4);
     await other.close();
     await page.close();
   } finally {
