@@ -46,8 +46,9 @@ await step('open on the demo', () => page.goto(base),
 const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
 const file = join(dir, 'ten-minutes.csv');
 await writeFile(file, bigCsv());
-await step('load a 10-minute 1 kHz CSV (parse, identify, draw)', () => page.setInputFiles('#log-file', file),
-  () => document.querySelector('#log-source')?.textContent.startsWith('ten-minutes.csv'));
+await step('load a 10-minute 1 kHz CSV (parse in a worker, map, identify in the workers, draw)', () => page.setInputFiles('#log-file', file),
+  () => document.querySelector('#log-source')?.textContent.startsWith('ten-minutes.csv')
+    && document.querySelector('#run-status')?.textContent.startsWith('identified'));
 await page.waitForTimeout(500);
 await step('re-run after an edit of T', async () => {
   await page.fill('#window', '0.3');

@@ -18,9 +18,11 @@ use crate::state::{self, parse_parameter, scenario_log, LoadedLog, DEMO_SCENARIO
 
 use crate::editors::storage;
 
-/// Reads `file` and loads it as the current log; errors go to the page, the log stays.
+/// Reads `file` and loads it as the current log: parsed in a Web Worker (the page stays
+/// responsive), mapped here. Errors go to the page, the log stays.
 fn load_file(
     file: web_sys::File,
+    analyser: StoredValue<Analyser, LocalStorage>,
     log: RwSignal<Option<Arc<LoadedLog>>>,
     config: RwSignal<Config>,
     error: RwSignal<Option<String>>,
@@ -31,28 +33,49 @@ fn load_file(
         error.set(Some(e.to_string()));
         return;
     }
-    let config = config.get_untracked();
     leptos::task::spawn_local(async move {
-        let bytes = wasm_bindgen_futures::JsFuture::from(file.array_buffer()).await;
-        let loaded = bytes
-            .map_err(|_| format!("{name}: the browser could not read the file"))
-            .and_then(|buf| {
-                state::file_log(&name, js_sys::Uint8Array::new(&buf).to_vec(), &config)
-            });
+        let buffer = wasm_bindgen_futures::JsFuture::from(file.array_buffer()).await;
+        let Ok(buffer) = buffer.map(wasm_bindgen::JsCast::unchecked_into::<js_sys::ArrayBuffer>)
+        else {
+            error.set(Some(format!("{name}: the browser could not read the file")));
+            return;
+        };
+        let opened = opener(name.clone(), None, log, config, error);
+        analyser.with_value(|a| a.parse(&name, buffer, opened));
+    });
+}
+
+/// What becomes of a parsed file: mapped with the configuration and made the current log.
+/// `url` is where it was fetched from; a file the engineer opened also clears the error box.
+fn opener(
+    name: String,
+    url: Option<String>,
+    log: RwSignal<Option<Arc<LoadedLog>>>,
+    config: RwSignal<Config>,
+    error: RwSignal<Option<String>>,
+) -> crate::pool::ParseDone {
+    Box::new(move |parsed| {
+        let loaded = parsed.and_then(|(parsed, sha256)| {
+            state::open_parsed(&name, parsed, sha256, &config.get_untracked())
+        });
         match loaded {
-            Ok(l) => {
+            Ok(mut l) => {
+                if url.is_none() {
+                    error.set(None);
+                }
+                l.url = url;
                 log.set(Some(Arc::new(l)));
-                error.set(None);
             }
             Err(e) => error.set(Some(e)),
         }
-    });
+    })
 }
 
 /// Opens what the page's URL names: a share link's state (`#s=`), else `?config=`; then
 /// the log of the share link or of `?log=`. The parameter set comes first, so the log is
 /// mapped with its channel names. Failures go to the page; what is open stays.
 fn open_from_url(
+    analyser: StoredValue<Analyser, LocalStorage>,
     log: RwSignal<Option<Arc<LoadedLog>>>,
     config: RwSignal<Config>,
     error: RwSignal<Option<String>>,
@@ -86,16 +109,12 @@ fn open_from_url(
         }
         if let Some(url) = log_url {
             let name = share::file_name(&url);
-            let loaded = share::fetch_bytes(&url, roadid_io::MAX_LOG_BYTES)
-                .await
-                .and_then(|bytes| state::file_log(&name, bytes, &config.get_untracked()));
-            match loaded {
-                Ok(mut l) => {
-                    l.url = Some(url);
-                    log.set(Some(Arc::new(l)));
-                }
-                Err(e) => error.set(Some(e)),
-            }
+            let buffer = match share::fetch_buffer(&url, roadid_io::MAX_LOG_BYTES).await {
+                Ok(b) => b,
+                Err(e) => return error.set(Some(e)),
+            };
+            let opened = opener(name.clone(), Some(url), log, config, error);
+            analyser.with_value(|a| a.parse(&name, buffer, opened));
         }
     });
 }
@@ -145,6 +164,7 @@ fn same_log(a: &LoadedLog, b: &LoadedLog) -> bool {
 /// The workbench; `analyser` decides where the identification runs.
 #[component]
 pub fn App(analyser: Analyser) -> impl IntoView {
+    let analyser = StoredValue::new_local(analyser);
     let initial = scenario_log(DEMO_SCENARIO).ok().map(Arc::new);
     let log = RwSignal::new(initial);
     // The configuration survives a reload; an unreadable stored one is ignored.
@@ -177,7 +197,7 @@ pub fn App(analyser: Analyser) -> impl IntoView {
     let analysed: StoredValue<Option<Arc<LoadedLog>>> = StoredValue::new(None);
     let error = RwSignal::new(None::<String>);
     let wheel = RwSignal::new(0usize);
-    open_from_url(log, config, error);
+    open_from_url(analyser, log, config, error);
 
     let status = RwSignal::new(None::<String>);
     Effect::new(move |_| {
@@ -206,7 +226,7 @@ pub fn App(analyser: Analyser) -> impl IntoView {
                 error.set(Some(e));
             }
         };
-        analyser.run(sent, config, Box::new(done));
+        analyser.with_value(|a| a.run(sent, config, Box::new(done)));
     });
 
     view! {
@@ -220,11 +240,11 @@ pub fn App(analyser: Analyser) -> impl IntoView {
                 ev.prevent_default();
                 let file = ev.data_transfer().and_then(|d| d.files()).and_then(|f| f.get(0));
                 if let Some(file) = file {
-                    load_file(file, log, config, error);
+                    load_file(file, analyser, log, config, error);
                 }
             }>
             <aside class="panel">
-                <LogPanel log=log config=config error=error />
+                <LogPanel analyser=analyser log=log config=config error=error />
                 <ErrorBox error=error />
                 <ParameterSetPanel config=config history=history navigating=navigating error=error />
                 <EstimatorPanel config=config error=error />
@@ -278,6 +298,7 @@ fn ReportButton(
 
 #[component]
 fn LogPanel(
+    analyser: StoredValue<Analyser, LocalStorage>,
     log: RwSignal<Option<Arc<LoadedLog>>>,
     config: RwSignal<Config>,
     error: RwSignal<Option<String>>,
@@ -294,7 +315,7 @@ fn LogPanel(
         let Some(file) = input.files().and_then(|f| f.get(0)) else {
             return;
         };
-        load_file(file, log, config, error);
+        load_file(file, analyser, log, config, error);
     };
     view! {
         <fieldset>

@@ -7,14 +7,19 @@
 //! - `run` (page → worker): a job number, the log generation it is for, a wheel (0–3) and
 //!   the configuration as JSON (the project's config format, so the worker validates it
 //!   with the same code as the page).
-//! - `ready`, `result`, `error` (worker → page): the worker is listening; one wheel's
-//!   series (seven columns) and skipped count; or why a job failed.
+//! - `parse` (page → worker): a job number, a file's name and its bytes (transferred):
+//!   the worker parses it, so a big file does not freeze the page.
+//! - `ready`, `result`, `parsed`, `error` (worker → page): the worker is listening; one
+//!   wheel's series (seven columns) and skipped count; a parsed file (its channels, each
+//!   numbers or text, text as distinct labels and one code per row, its rows' CSV lines
+//!   and the file's SHA-256); or why a job failed.
 //!
 //! Columns travel as `Float64Array`s whose buffers are transferred, not copied. Reading a
 //! message never panics: a malformed one is an error naming what is missing.
 
-use js_sys::{Array, Float64Array, Object, Reflect};
+use js_sys::{Array, Float64Array, Object, Reflect, Uint32Array, Uint8Array};
 use roadid_core::{Log, Wheel};
+use roadid_io::{Channel, ParsedLog, Table, Values};
 use roadid_report::WheelSeries;
 use wasm_bindgen::{JsCast, JsValue};
 
@@ -34,6 +39,11 @@ pub enum Reply {
         series: WheelSeries,
         skipped: u64,
     },
+    Parsed {
+        job: u32,
+        parsed: Box<ParsedLog>,
+        sha256: String,
+    },
     Error {
         job: u32,
         message: String,
@@ -52,6 +62,11 @@ pub enum Request {
         generation: u32,
         wheel: Wheel,
         config_json: String,
+    },
+    Parse {
+        job: u32,
+        name: String,
+        bytes: Vec<u8>,
     },
 }
 
@@ -134,6 +149,101 @@ fn unpack<const N: usize>(object: &JsValue) -> Result<[Vec<f64>; N], String> {
     Ok(out)
 }
 
+fn text(object: &JsValue, key: &str) -> Result<String, String> {
+    get(object, key)?
+        .as_string()
+        .ok_or_else(|| format!("worker message: `{key}` is not text"))
+}
+
+/// A table's channels: `{name, unit, numbers}` or `{name, unit, labels, codes}`, text held
+/// as its distinct labels and one code per row (a road column has a handful of labels).
+fn pack_channels(table: &Table, transfer: &Array) -> Array {
+    table
+        .channels
+        .iter()
+        .map(|c| {
+            let object = Object::new();
+            set(&object, "name", &JsValue::from_str(&c.name));
+            set(&object, "unit", &JsValue::from_str(&c.unit));
+            match &c.values {
+                Values::Number(v) => set(&object, "numbers", &pack(&[v], transfer).get(0)),
+                Values::Text(v) => {
+                    let mut labels: Vec<&str> = Vec::new();
+                    let mut seen = std::collections::HashMap::new();
+                    let codes: Vec<u32> = v
+                        .iter()
+                        .map(|t| {
+                            *seen.entry(t.as_str()).or_insert_with(|| {
+                                labels.push(t);
+                                labels.len() as u32 - 1
+                            })
+                        })
+                        .collect();
+                    let labels: Array = labels.iter().map(|l| JsValue::from_str(l)).collect();
+                    let codes = Uint32Array::from(codes.as_slice());
+                    transfer.push(&codes.buffer());
+                    set(&object, "labels", &labels);
+                    set(&object, "codes", &codes);
+                }
+            }
+            JsValue::from(object)
+        })
+        .collect()
+}
+
+fn unpack_channels(value: &JsValue) -> Result<Table, String> {
+    let channels: Array = value
+        .clone()
+        .dyn_into()
+        .map_err(|_| "worker message: `channels` is not an array".to_string())?;
+    let mut table = Table::default();
+    for c in channels.iter() {
+        let (name, unit) = (text(&c, "name")?, text(&c, "unit")?);
+        let values = if let Ok(numbers) = get(&c, "numbers") {
+            let numbers: Float64Array = numbers
+                .dyn_into()
+                .map_err(|_| format!("worker message: channel {name} is not numbers"))?;
+            Values::Number(numbers.to_vec())
+        } else {
+            let labels: Array = get(&c, "labels")?
+                .dyn_into()
+                .map_err(|_| format!("worker message: channel {name} has no labels"))?;
+            let labels: Vec<String> = labels
+                .iter()
+                .map(|l| l.as_string().unwrap_or_default())
+                .collect();
+            let codes: Uint32Array = get(&c, "codes")?
+                .dyn_into()
+                .map_err(|_| format!("worker message: channel {name} has no codes"))?;
+            let text = codes
+                .to_vec()
+                .into_iter()
+                .map(|k| {
+                    labels.get(k as usize).cloned().ok_or_else(|| {
+                        format!("worker message: channel {name}: code {k} has no label")
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            Values::Text(text)
+        };
+        table.channels.push(Channel { name, unit, values });
+    }
+    Ok(table)
+}
+
+/// A `parse` request for a file the page holds as an `ArrayBuffer`: the buffer is
+/// transferred, not copied (the page's copy is gone after the post).
+pub fn parse_request(job: u32, name: &str, buffer: &js_sys::ArrayBuffer) -> Outgoing {
+    let object = message("parse");
+    set(&object, "job", &job.into());
+    set(&object, "name", &JsValue::from_str(name));
+    set(&object, "bytes", &Uint8Array::new(buffer));
+    Outgoing {
+        message: object.into(),
+        transfer: Array::of1(buffer),
+    }
+}
+
 impl Request {
     pub fn encode(&self) -> Outgoing {
         let transfer = Array::new();
@@ -162,6 +272,15 @@ impl Request {
                 set(&object, "generation", &(*generation).into());
                 set(&object, "wheel", &(*wheel as u32).into());
                 set(&object, "config", &JsValue::from_str(config_json));
+                object
+            }
+            Request::Parse { job, name, bytes } => {
+                let object = message("parse");
+                set(&object, "job", &(*job).into());
+                set(&object, "name", &JsValue::from_str(name));
+                let array = Uint8Array::from(bytes.as_slice());
+                transfer.push(&array.buffer());
+                set(&object, "bytes", &array);
                 object
             }
         };
@@ -195,6 +314,14 @@ impl Request {
                     .as_string()
                     .ok_or("worker message: `config` is not text")?,
             }),
+            "parse" => Ok(Request::Parse {
+                job: index(object, "job")?,
+                name: text(object, "name")?,
+                bytes: get(object, "bytes")?
+                    .dyn_into::<Uint8Array>()
+                    .map_err(|_| "worker message: `bytes` is not a Uint8Array".to_string())?
+                    .to_vec(),
+            }),
             other => Err(format!("worker message: unknown request `{other}`")),
         }
     }
@@ -225,6 +352,23 @@ impl Reply {
                     &s.rim_speed_m_s,
                 ];
                 set(&object, "columns", &pack(&columns, &transfer));
+                object
+            }
+            Reply::Parsed {
+                job,
+                parsed,
+                sha256,
+            } => {
+                let object = message("parsed");
+                set(&object, "job", &(*job).into());
+                set(&object, "sha256", &JsValue::from_str(sha256));
+                set(
+                    &object,
+                    "channels",
+                    &pack_channels(&parsed.table, &transfer),
+                );
+                let lines: Vec<f64> = parsed.lines.iter().map(|&l| l as f64).collect();
+                set(&object, "lines", &pack(&[&lines], &transfer).get(0));
                 object
             }
             Reply::Error { job, message: text } => {
@@ -259,6 +403,19 @@ impl Reply {
                         confidence,
                         rim_speed_m_s,
                     },
+                })
+            }
+            "parsed" => {
+                let lines: Float64Array = get(object, "lines")?
+                    .dyn_into()
+                    .map_err(|_| "worker message: `lines` is not a Float64Array".to_string())?;
+                Ok(Reply::Parsed {
+                    job: index(object, "job")?,
+                    sha256: text(object, "sha256")?,
+                    parsed: Box::new(ParsedLog {
+                        table: unpack_channels(&get(object, "channels")?)?,
+                        lines: lines.to_vec().into_iter().map(|l| l as u64).collect(),
+                    }),
                 })
             }
             "error" => Ok(Reply::Error {

@@ -11,6 +11,8 @@
 //! - A log is sent to each worker once, when it first runs, not once per job.
 //! - If a worker cannot start (its script is missing, say on a page served without it),
 //!   the pool falls back to the main thread for good and says so in [`Finished::place`].
+//! - [`Analyser::parse`] reads a file in a worker too: its bytes are transferred there,
+//!   parsed and hashed, and the table comes back.
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -20,8 +22,9 @@ use roadid_core::{Config, Wheel};
 use roadid_report::{analyse_wheel, Analysis, WheelSeries};
 use wasm_bindgen::prelude::*;
 
-use crate::message::{Reply, Request};
+use crate::message::{parse_request, Reply, Request};
 use crate::state::LoadedLog;
+use roadid_io::ParsedLog;
 
 /// The worker's loader script, as trunk emits it beside `index.html`.
 pub const WORKER_SCRIPT: &str = "./roadid-worker_loader.js";
@@ -37,6 +40,8 @@ pub struct Finished {
 }
 
 pub type Done = Box<dyn FnOnce(Result<Finished, String>)>;
+/// A parsed file and its SHA-256, or why not.
+pub type ParseDone = Box<dyn FnOnce(Result<(ParsedLog, String), String>)>;
 type Wheels = [(WheelSeries, u64); 4];
 
 /// Runs identifications, in workers when it can.
@@ -67,6 +72,24 @@ impl Analyser {
             Analyser::Workers(pool) => Pool::request(pool, Job { log, config, done }),
         }
     }
+
+    /// Parses a file's bytes (CSV or MDF4) and hashes them, in a worker when there is one:
+    /// a big file then does not freeze the page. `done` is called once, on the main thread.
+    pub fn parse(&self, name: &str, buffer: js_sys::ArrayBuffer, done: ParseDone) {
+        match self {
+            Analyser::Workers(pool) if !pool.borrow().failed => {
+                Pool::parse(pool, name, buffer, done)
+            }
+            _ => done(parse_here(name, &buffer)),
+        }
+    }
+}
+
+fn parse_here(name: &str, buffer: &js_sys::ArrayBuffer) -> Result<(ParsedLog, String), String> {
+    let bytes = js_sys::Uint8Array::new(buffer).to_vec();
+    let sha256 = roadid_report::html::sha256_hex(&bytes);
+    let parsed = roadid_io::parse_log(bytes, name).map_err(|e| e.to_string())?;
+    Ok((parsed, sha256))
 }
 
 fn now_ms() -> f64 {
@@ -133,6 +156,8 @@ pub struct Pool {
     next_id: u32,
     running: Option<Running>,
     waiting: Option<Job>,
+    /// Files being parsed, by job number.
+    parsing: Vec<(u32, ParseDone)>,
     failed: bool,
     /// The handlers, kept alive as long as the pool.
     _handlers: Vec<Closure<dyn FnMut(JsValue)>>,
@@ -147,6 +172,7 @@ impl Pool {
             next_id: 0,
             running: None,
             waiting: None,
+            parsing: Vec::new(),
             failed: false,
             _handlers: Vec::new(),
         }));
@@ -200,6 +226,16 @@ impl Pool {
         }
     }
 
+    fn parse(pool: &Rc<RefCell<Pool>>, name: &str, buffer: js_sys::ArrayBuffer, done: ParseDone) {
+        let mut p = pool.borrow_mut();
+        p.next_id += 1;
+        let id = p.next_id;
+        p.parsing.push((id, done));
+        // The last worker: the first ones take wheels 0 and 1 of a run.
+        let last = p.slots.len().saturating_sub(1);
+        p.send(last, parse_request(id, name, &buffer));
+    }
+
     fn start(&mut self, job: Job) {
         let started = now_ms();
         let generation = match &self.shipped {
@@ -237,7 +273,10 @@ impl Pool {
     }
 
     fn post(&mut self, index: usize, request: Request) {
-        let out = request.encode();
+        self.send(index, request.encode());
+    }
+
+    fn send(&mut self, index: usize, out: crate::message::Outgoing) {
         let Some(slot) = self.slots.get_mut(index) else {
             return;
         };
@@ -282,10 +321,28 @@ impl Pool {
                     (r.job.done, Ok(result))
                 })
             }
-            Ok(Reply::Error { job, message }) => p
-                .running
-                .take_if(|r| r.id == job)
-                .map(|r| (r.job.done, Err(message))),
+            Ok(Reply::Parsed {
+                job,
+                parsed,
+                sha256,
+            }) => {
+                let done = p.take_parse(job);
+                drop(p);
+                if let Some(done) = done {
+                    done(Ok((*parsed, sha256)));
+                }
+                return;
+            }
+            Ok(Reply::Error { job, message }) => {
+                if let Some(done) = p.take_parse(job) {
+                    drop(p);
+                    done(Err(message));
+                    return;
+                }
+                p.running
+                    .take_if(|r| r.id == job)
+                    .map(|r| (r.job.done, Err(message)))
+            }
             Err(e) => p.running.take().map(|r| (r.job.done, Err(e))),
         };
         let next = p.waiting.take();
@@ -296,6 +353,11 @@ impl Pool {
         if let Some(job) = next {
             Pool::request(pool, job);
         }
+    }
+
+    fn take_parse(&mut self, job: u32) -> Option<ParseDone> {
+        let at = self.parsing.iter().position(|(id, _)| *id == job)?;
+        Some(self.parsing.remove(at).1)
     }
 
     fn ready(&mut self, index: usize) {
@@ -326,7 +388,14 @@ impl Pool {
         }
         let running = p.running.take().map(|r| r.job);
         let waiting = p.waiting.take();
+        let parsing = std::mem::take(&mut p.parsing);
         drop(p);
+        // The files were handed to the worker and are gone from the page.
+        for (_, done) in parsing {
+            done(Err(
+                "the Web Worker stopped while reading the file: open it again".into(),
+            ));
+        }
         web_sys::console::warn_1(
             &"roadid: the Web Worker could not start; identifying on the main thread".into(),
         );

@@ -146,6 +146,13 @@ mod browser {
 
     /// The bytes at `url` (resolved against the page), at most `limit`; errors name it.
     pub async fn fetch_bytes(url: &str, limit: u64) -> Result<Vec<u8>, String> {
+        fetch_buffer(url, limit)
+            .await
+            .map(|b| js_sys::Uint8Array::new(&b).to_vec())
+    }
+
+    /// As [`fetch_bytes`], the body left in the browser's memory (to hand to a worker).
+    pub async fn fetch_buffer(url: &str, limit: u64) -> Result<js_sys::ArrayBuffer, String> {
         let absolute = resolve(url)?;
         let window = web_sys::window().ok_or("no window")?;
         let response = JsFuture::from(window.fetch_with_str(&absolute))
@@ -179,11 +186,11 @@ mod browser {
         let buffer = JsFuture::from(buffer)
             .await
             .map_err(|_| format!("{url}: the body could not be read"))?;
-        let bytes = js_sys::Uint8Array::new(&buffer);
-        if u64::from(bytes.length()) > limit {
-            return Err(too_big(u64::from(bytes.length())));
+        let buffer: js_sys::ArrayBuffer = buffer.unchecked_into();
+        if u64::from(buffer.byte_length()) > limit {
+            return Err(too_big(u64::from(buffer.byte_length())));
         }
-        Ok(bytes.to_vec())
+        Ok(buffer)
     }
 }
 

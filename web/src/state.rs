@@ -97,6 +97,16 @@ pub fn scenario_log(name: &str) -> Result<LoadedLog, String> {
 pub fn file_log(name: &str, bytes: Vec<u8>, config: &Config) -> Result<LoadedLog, String> {
     let sha256 = roadid_report::html::sha256_hex(&bytes);
     let parsed = roadid_io::parse_log(bytes, name).map_err(|e| e.to_string())?;
+    open_parsed(name, parsed, sha256, config)
+}
+
+/// A parsed file (from [`file_log`], or from a Web Worker) mapped as [`file_log`] maps it.
+pub fn open_parsed(
+    name: &str,
+    parsed: ParsedLog,
+    sha256: String,
+    config: &Config,
+) -> Result<LoadedLog, String> {
     let mut usable = config.clone();
     usable
         .input

@@ -3,7 +3,8 @@
 //! Contract: [`start`] is the whole worker program (the `roadid-worker` binary, which
 //! trunk builds as a worker with a loader shim). It keeps the last log it was sent and
 //! answers each `run` with that wheel's series, computed by the same
-//! [`roadid_report::analyse_wheel`] the CLI and the page use. [`Worker::handle`] is the
+//! [`roadid_report::analyse_wheel`] the CLI and the page use, and each `parse` with the
+//! file parsed by the same [`roadid_io::parse_log`]. [`Worker::handle`] is the
 //! logic, free of the messaging, so the page's tests drive it directly.
 
 use roadid_core::Log;
@@ -31,6 +32,20 @@ impl Worker {
                 wheel,
                 config_json,
             } => Some(self.run(job, generation, wheel, &config_json)),
+            Request::Parse { job, name, bytes } => {
+                let sha256 = roadid_report::html::sha256_hex(&bytes);
+                Some(match roadid_io::parse_log(bytes, &name) {
+                    Ok(parsed) => Reply::Parsed {
+                        job,
+                        parsed: Box::new(parsed),
+                        sha256,
+                    },
+                    Err(e) => Reply::Error {
+                        job,
+                        message: e.to_string(),
+                    },
+                })
+            }
         }
     }
 

@@ -228,3 +228,66 @@ fn a_worker_answers_each_wheel_as_the_batch_analysis_does() {
         "{refused:?}"
     );
 }
+
+/// A CSV with a text channel (the road truth), a NaN, and a unit, as a logger writes it.
+const CSV: &str = "time,vx [km/h],road_true,omega_fl\n0,36,dry asphalt,33\n0.01,36,snow,NaN\n0.02,36,dry asphalt,33.1\n";
+
+#[wasm_bindgen_test]
+fn a_worker_parses_a_file_as_the_page_would() {
+    let mut worker = Worker::default();
+    let reply = worker.handle(Request::Parse {
+        job: 11,
+        name: "drive.csv".into(),
+        bytes: CSV.as_bytes().to_vec(),
+    });
+    let want = roadid_io::parse_log(CSV.as_bytes().to_vec(), "drive.csv").unwrap();
+    let Some(Reply::Parsed {
+        job: 11,
+        parsed,
+        sha256,
+    }) = reply
+    else {
+        panic!("{reply:?}")
+    };
+    assert_eq!(sha256, roadid_report::html::sha256_hex(CSV.as_bytes()));
+    // Through the message and back: text channels as labels and codes, NaN kept.
+    let out = Reply::Parsed {
+        job: 11,
+        parsed: parsed.clone(),
+        sha256: sha256.clone(),
+    }
+    .encode();
+    let Ok(Reply::Parsed { parsed: back, .. }) = Reply::decode(&out.message) else {
+        panic!("decode")
+    };
+    for (p, label) in [(&parsed, "worker"), (&back, "after the trip")] {
+        assert_eq!(p.lines, want.lines, "{label}");
+        assert_eq!(p.table.names(), want.table.names(), "{label}");
+        assert_eq!(
+            p.table.channel("road_true"),
+            want.table.channel("road_true"),
+            "{label}"
+        );
+        let omega = p
+            .table
+            .channel("omega_fl")
+            .and_then(|c| c.numbers())
+            .unwrap();
+        assert!(omega[1].is_nan() && omega[2] == 33.1, "{label}");
+        assert_eq!(
+            p.table.channel("vx").map(|c| c.unit.as_str()),
+            Some("km/h"),
+            "{label}"
+        );
+    }
+    // A file that is not a log: the reader's own message, for this job.
+    let bad = worker.handle(Request::Parse {
+        job: 12,
+        name: "notes.csv".into(),
+        bytes: b"hello".to_vec(),
+    });
+    assert!(
+        matches!(&bad, Some(Reply::Error { job: 12, message }) if message.contains("notes.csv")),
+        "{bad:?}"
+    );
+}
