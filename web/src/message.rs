@@ -231,6 +231,25 @@ fn unpack_channels(value: &JsValue) -> Result<Table, String> {
     Ok(table)
 }
 
+/// A `log` request straight from the page's log, without a copy of it in wasm memory.
+pub fn log_request(generation: u32, log: &Log) -> Outgoing {
+    let transfer = Array::new();
+    let object = message("log");
+    set(&object, "generation", &generation.into());
+    let mut columns: Vec<&[f64]> = vec![
+        &log.time_s,
+        &log.vehicle_speed_m_s,
+        &log.longitudinal_accel_m_s2,
+    ];
+    columns.extend(log.wheel_speed_rad_s.iter().map(Vec::as_slice));
+    columns.extend(log.wheel_torque_nm.iter().map(Vec::as_slice));
+    set(&object, "columns", &pack(&columns, &transfer));
+    Outgoing {
+        message: object.into(),
+        transfer,
+    }
+}
+
 /// A `parse` request for a file the page holds as an `ArrayBuffer`: the buffer is
 /// transferred, not copied (the page's copy is gone after the post).
 pub fn parse_request(job: u32, name: &str, buffer: &js_sys::ArrayBuffer) -> Outgoing {
@@ -248,19 +267,7 @@ impl Request {
     pub fn encode(&self) -> Outgoing {
         let transfer = Array::new();
         let object = match self {
-            Request::Log { generation, log } => {
-                let object = message("log");
-                set(&object, "generation", &(*generation).into());
-                let mut columns: Vec<&[f64]> = vec![
-                    &log.time_s,
-                    &log.vehicle_speed_m_s,
-                    &log.longitudinal_accel_m_s2,
-                ];
-                columns.extend(log.wheel_speed_rad_s.iter().map(Vec::as_slice));
-                columns.extend(log.wheel_torque_nm.iter().map(Vec::as_slice));
-                set(&object, "columns", &pack(&columns, &transfer));
-                object
-            }
+            Request::Log { generation, log } => return log_request(*generation, log),
             Request::Run {
                 job,
                 generation,

@@ -22,7 +22,7 @@ use roadid_core::{Config, Wheel};
 use roadid_report::{analyse_wheel, Analysis, WheelSeries};
 use wasm_bindgen::prelude::*;
 
-use crate::message::{parse_request, Reply, Request};
+use crate::message::{log_request, parse_request, Reply, Request};
 use crate::state::LoadedLog;
 use roadid_io::ParsedLog;
 
@@ -223,6 +223,12 @@ impl Pool {
             p.waiting = Some(job);
         } else {
             p.start(job);
+            // A post failed: no worker will answer this run, so it runs here.
+            let unanswered = p.failed.then(|| p.running.take()).flatten();
+            drop(p);
+            if let Some(r) = unanswered {
+                (r.job.done)(on_main_thread(&r.job.log, &r.job.config, now_ms()));
+            }
         }
     }
 
@@ -244,9 +250,8 @@ impl Pool {
                 self.generation += 1;
                 let g = self.generation;
                 for i in 0..self.slots.len() {
-                    // Each worker gets its own copy: a transferred buffer is gone after one post.
-                    let log = Box::new(job.log.log.clone());
-                    self.post(i, Request::Log { generation: g, log });
+                    // Each worker gets its own columns: a transferred buffer is gone after one post.
+                    self.send(i, log_request(g, &job.log.log));
                 }
                 self.shipped = Some((g, job.log.clone()));
                 g
@@ -286,6 +291,7 @@ impl Pool {
                 .post_message_with_transfer(&out.message, &out.transfer)
                 .is_err()
             {
+                // No reply will come: see `request`.
                 self.failed = true;
             }
         } else {
