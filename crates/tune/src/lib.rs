@@ -16,6 +16,12 @@
 //! - Each (cell, log) pair is an independent job, so a sweep splits over machines with
 //!   `roadid sweep --cell K` per cell and log and merges by concatenating the rows
 //!   (`docs/tuning.md` shows it under GNU Parallel).
+//! - [`heat_map`] and [`pareto_front`] read a sweep's results: the score over two swept
+//!   parameters with the others at their best, and the settings that no other beats in
+//!   both accuracy and latency.
+
+mod explore;
+pub use explore::{accuracy_and_latency, heat_map, pareto_front, HeatMap, Param};
 
 use roadid_core::{Config, Log};
 use roadid_io::Truth;
@@ -359,16 +365,26 @@ pub fn sweep(
                 score: objective.score(&figures),
             });
         }
-        let figures = mean_figures(&per_log);
+        let (figures, score) = combine(&per_log, objective);
         rows.push(Row {
             cell_index: k,
             cell: cells[k].clone(),
             log: None,
             figures,
-            score: mean(per_log.iter().map(|f| objective.score(f))),
+            score,
         });
     }
     Ok(rows)
+}
+
+/// A cell's figures and score over several logs: the mean of each figure (over the logs
+/// that have it) and the mean of the logs' scores. The `*` rows of [`sweep`], and the
+/// workbench's rows, are this.
+pub fn combine(per_log: &[Figures], objective: Objective) -> (Figures, f64) {
+    (
+        mean_figures(per_log),
+        mean(per_log.iter().map(|f| objective.score(f))),
+    )
 }
 
 fn mean_figures(all: &[Figures]) -> Figures {
