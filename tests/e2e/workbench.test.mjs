@@ -289,3 +289,51 @@ test('hosted under a sub-path: ?log= and ?config= open shared files, a share lin
     hosted.server.close();
   }
 });
+
+test('a sweep in the workers: the CLI\'s scores, Apply, and Cancel stops it', async () => {
+  const { page, errors } = await openWorkbench();
+  const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
+  const { execFileSync } = await import('node:child_process');
+  const roadid = (...args) => execFileSync(join(root, 'target/debug/roadid'), args).toString();
+  const log = join(dir, 'joint.csv');
+  roadid('simulate', 'paper-joint-braking', '--rate', '200', '--out', log);
+  await page.setInputFiles('#log-file', log);
+  await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('joint.csv'));
+  const fill = async (id, value) => { await page.fill(id, value); await page.press(id, 'Enter'); };
+  await fill('#sweep-lambda', '0.9, 0.95');
+  await fill('#sweep-window', '0.1, 0.2');
+  await fill('#sweep-slip', '0.03');
+  await page.selectOption('#sweep-objective', 'wrong-road');
+  await page.click('#sweep-run');
+  await page.waitForFunction(() => document.querySelector('#sweep-progress')?.textContent.startsWith('4 / 4 cells in'));
+  const browserScores = await page.$$eval('#sweep-results tbody tr', (trs) =>
+    Object.fromEntries(trs.map((tr) => [tr.dataset.cell, Number(tr.dataset.score)])));
+  // The CLI on the same file and grid: the same score for every cell.
+  const grid = join(dir, 'grid.json');
+  await writeFile(grid, JSON.stringify({ forgetting_factor: [0.9, 0.95], window_s: [0.1, 0.2], min_slip: [0.03] }));
+  const cli = roadid('sweep', '--logs', log, '--grid', grid, '--objective', 'wrong-road').trim().split('\n').slice(1)
+    .map((line) => line.split(',')).filter((f) => f[1] === '*');
+  assert.equal(cli.length, 4);
+  for (const f of cli) assert.equal(browserScores[f[0]], Number(f[6]), `cell ${f[0]}`);
+  // Sorted by score; Apply puts the best row's parameters into the working set.
+  const best = await page.$eval('#sweep-results tbody tr', (tr) => [...tr.querySelectorAll('td')].map((td) => td.textContent));
+  await page.click('#sweep-results tbody tr:first-child button.apply');
+  await page.waitForFunction((t) => document.querySelector('#window').value === t, best[2]);
+  assert.equal(await page.inputValue('#forgetting-factor'), best[1]);
+
+  // A big sweep, cancelled: it stops where it is and says so.
+  await fill('#sweep-lambda', '0.8, 0.82, 0.84, 0.86, 0.88, 0.9, 0.92, 0.94, 0.96, 0.98');
+  await fill('#sweep-window', '0.05, 0.1, 0.15, 0.2, 0.25, 0.3');
+  await fill('#sweep-slip', '0.01, 0.02, 0.03, 0.04, 0.05');
+  await page.click('#sweep-run');
+  await page.waitForFunction(() => document.querySelectorAll('#sweep-results tbody tr').length >= 2);
+  await page.click('#sweep-cancel');
+  const stopped = await page.$$eval('#sweep-results tbody tr', (trs) => trs.length);
+  await page.waitForTimeout(1500);
+  const later = await page.$$eval('#sweep-results tbody tr', (trs) => trs.length);
+  assert.ok(later < 300, `${later} of 300 cells`);
+  assert.ok(later <= stopped + 2, `at most the cells in flight arrive after Cancel: ${stopped} then ${later}`);
+  assert.match(await page.textContent('#sweep-progress'), /cancelled$/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});

@@ -261,6 +261,7 @@ pub fn App(analyser: Analyser) -> impl IntoView {
                 <ReplayPanel log=log config=config results=results error=error />
                 <MetricsPanel results=results previous=previous wheel=wheel />
                 <RoadPanel config=config error=error />
+                <crate::tuning::TuningPanel analyser=analyser log=log config=config error=error />
             </section>
         </main>
     }

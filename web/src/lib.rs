@@ -9,6 +9,7 @@ pub mod message;
 pub mod pool;
 pub mod share;
 pub mod state;
+pub mod tuning;
 pub mod worker;
 
 use pool::Analyser;

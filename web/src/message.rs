@@ -1,14 +1,17 @@
 //! The messages between the workbench and its Web Workers.
 //!
 //! Contract: every message is a plain JS object with a `kind`:
-//! - `log` (page → worker): a generation number and the log's eleven columns (time,
-//!   vehicle speed, acceleration, four wheel speeds, four torques). Sent once per log and
-//!   worker, never per job.
+//! - `log` (page → worker): a generation number, the log's eleven columns (time,
+//!   vehicle speed, acceleration, four wheel speeds, four torques) and its truth per
+//!   wheel. Sent once per log and worker, never per job.
 //! - `run` (page → worker): a job number, the log generation it is for, a wheel (0–3) and
 //!   the configuration as JSON (the project's config format, so the worker validates it
 //!   with the same code as the page).
 //! - `parse` (page → worker): a job number, a file's name and its bytes (transferred):
 //!   the worker parses it, so a big file does not freeze the page.
+//! - `score` (page → worker): a job number, a log generation and a configuration: one
+//!   cell of a sweep, scored against the truth that came with the log (`scored` back:
+//!   five figures).
 //! - `ready`, `result`, `parsed`, `error` (worker → page): the worker is listening; one
 //!   wheel's series (seven columns) and skipped count; a parsed file (its channels, each
 //!   numbers or text, text as distinct labels and one code per row, its rows' CSV lines
@@ -19,8 +22,9 @@
 
 use js_sys::{Array, Float64Array, Object, Reflect, Uint32Array, Uint8Array};
 use roadid_core::{Log, Wheel};
-use roadid_io::{Channel, ParsedLog, Table, Values};
+use roadid_io::{Channel, ParsedLog, Table, Truth, Values};
 use roadid_report::WheelSeries;
+use roadid_tune::Figures;
 use wasm_bindgen::{JsCast, JsValue};
 
 /// A message and the buffers to transfer with it.
@@ -44,6 +48,10 @@ pub enum Reply {
         parsed: Box<ParsedLog>,
         sha256: String,
     },
+    Scored {
+        job: u32,
+        figures: Figures,
+    },
     Error {
         job: u32,
         message: String,
@@ -56,6 +64,7 @@ pub enum Request {
     Log {
         generation: u32,
         log: Box<Log>,
+        truth: Box<Truth>,
     },
     Run {
         job: u32,
@@ -67,6 +76,12 @@ pub enum Request {
         job: u32,
         name: String,
         bytes: Vec<u8>,
+    },
+    /// Score the held log and truth under a configuration (one cell of a sweep).
+    Score {
+        job: u32,
+        generation: u32,
+        config_json: String,
     },
 }
 
@@ -167,28 +182,107 @@ fn pack_channels(table: &Table, transfer: &Array) -> Array {
             set(&object, "unit", &JsValue::from_str(&c.unit));
             match &c.values {
                 Values::Number(v) => set(&object, "numbers", &pack(&[v], transfer).get(0)),
-                Values::Text(v) => {
-                    let mut labels: Vec<&str> = Vec::new();
-                    let mut seen = std::collections::HashMap::new();
-                    let codes: Vec<u32> = v
-                        .iter()
-                        .map(|t| {
-                            *seen.entry(t.as_str()).or_insert_with(|| {
-                                labels.push(t);
-                                labels.len() as u32 - 1
-                            })
-                        })
-                        .collect();
-                    let labels: Array = labels.iter().map(|l| JsValue::from_str(l)).collect();
-                    let codes = Uint32Array::from(codes.as_slice());
-                    transfer.push(&codes.buffer());
-                    set(&object, "labels", &labels);
-                    set(&object, "codes", &codes);
-                }
+                Values::Text(v) => pack_text(&object, v, transfer),
             }
             JsValue::from(object)
         })
         .collect()
+}
+
+/// Text as its distinct labels and one code per row, on `object` as `labels` and `codes`.
+fn pack_text(object: &Object, text: &[String], transfer: &Array) {
+    let mut labels: Vec<&str> = Vec::new();
+    let mut seen = std::collections::HashMap::new();
+    let codes: Vec<u32> = text
+        .iter()
+        .map(|t| {
+            *seen.entry(t.as_str()).or_insert_with(|| {
+                labels.push(t);
+                labels.len() as u32 - 1
+            })
+        })
+        .collect();
+    let labels: Array = labels.iter().map(|l| JsValue::from_str(l)).collect();
+    let codes = Uint32Array::from(codes.as_slice());
+    transfer.push(&codes.buffer());
+    set(object, "labels", &labels);
+    set(object, "codes", &codes);
+}
+
+fn unpack_text(object: &JsValue, name: &str) -> Result<Vec<String>, String> {
+    let labels: Array = get(object, "labels")?
+        .dyn_into()
+        .map_err(|_| format!("worker message: {name} has no labels"))?;
+    let labels: Vec<String> = labels
+        .iter()
+        .map(|l| l.as_string().unwrap_or_default())
+        .collect();
+    let codes: Uint32Array = get(object, "codes")?
+        .dyn_into()
+        .map_err(|_| format!("worker message: {name} has no codes"))?;
+    codes
+        .to_vec()
+        .into_iter()
+        .map(|k| {
+            labels
+                .get(k as usize)
+                .cloned()
+                .ok_or_else(|| format!("worker message: {name}: code {k} has no label"))
+        })
+        .collect()
+}
+
+/// Per wheel, truth's μmax (a column or null) and road (labels and codes, or null).
+fn pack_truth(object: &Object, truth: &Truth, transfer: &Array) {
+    let mu: Array = truth
+        .mu_max
+        .iter()
+        .map(|c| {
+            c.as_ref()
+                .map_or(JsValue::NULL, |v| pack(&[v], transfer).get(0))
+        })
+        .collect();
+    let road: Array = truth
+        .road
+        .iter()
+        .map(|c| {
+            c.as_ref().map_or(JsValue::NULL, |v| {
+                let o = Object::new();
+                pack_text(&o, v, transfer);
+                o.into()
+            })
+        })
+        .collect();
+    set(object, "truth_mu_max", &mu);
+    set(object, "truth_road", &road);
+}
+
+fn unpack_truth(object: &JsValue) -> Result<Truth, String> {
+    let per_wheel = |key: &str| -> Result<Array, String> {
+        let a: Array = get(object, key)?
+            .dyn_into()
+            .map_err(|_| format!("worker message: `{key}` is not an array"))?;
+        if a.length() != 4 {
+            return Err(format!("worker message: `{key}` has {} wheels", a.length()));
+        }
+        Ok(a)
+    };
+    let (mu, road) = (per_wheel("truth_mu_max")?, per_wheel("truth_road")?);
+    let mut truth = Truth::default();
+    for w in 0..4 {
+        let m = mu.get(w as u32);
+        if !m.is_null() {
+            let column: Float64Array = m
+                .dyn_into()
+                .map_err(|_| "worker message: truth μmax is not a Float64Array".to_string())?;
+            truth.mu_max[w] = Some(column.to_vec());
+        }
+        let r = road.get(w as u32);
+        if !r.is_null() {
+            truth.road[w] = Some(unpack_text(&r, "truth road")?);
+        }
+    }
+    Ok(truth)
 }
 
 fn unpack_channels(value: &JsValue) -> Result<Table, String> {
@@ -231,8 +325,8 @@ fn unpack_channels(value: &JsValue) -> Result<Table, String> {
     Ok(table)
 }
 
-/// A `log` request straight from the page's log, without a copy of it in wasm memory.
-pub fn log_request(generation: u32, log: &Log) -> Outgoing {
+/// A `log` request straight from the page's log and truth, without a copy in wasm memory.
+pub fn log_request(generation: u32, log: &Log, truth: &Truth) -> Outgoing {
     let transfer = Array::new();
     let object = message("log");
     set(&object, "generation", &generation.into());
@@ -244,6 +338,7 @@ pub fn log_request(generation: u32, log: &Log) -> Outgoing {
     columns.extend(log.wheel_speed_rad_s.iter().map(Vec::as_slice));
     columns.extend(log.wheel_torque_nm.iter().map(Vec::as_slice));
     set(&object, "columns", &pack(&columns, &transfer));
+    pack_truth(&object, truth, &transfer);
     Outgoing {
         message: object.into(),
         transfer,
@@ -267,7 +362,22 @@ impl Request {
     pub fn encode(&self) -> Outgoing {
         let transfer = Array::new();
         let object = match self {
-            Request::Log { generation, log } => return log_request(*generation, log),
+            Request::Log {
+                generation,
+                log,
+                truth,
+            } => return log_request(*generation, log, truth),
+            Request::Score {
+                job,
+                generation,
+                config_json,
+            } => {
+                let object = message("score");
+                set(&object, "job", &(*job).into());
+                set(&object, "generation", &(*generation).into());
+                set(&object, "config", &JsValue::from_str(config_json));
+                object
+            }
             Request::Run {
                 job,
                 generation,
@@ -311,8 +421,14 @@ impl Request {
                         wheel_speed_rad_s: [w0, w1, w2, w3],
                         wheel_torque_nm: [t0, t1, t2, t3],
                     }),
+                    truth: Box::new(unpack_truth(object)?),
                 })
             }
+            "score" => Ok(Request::Score {
+                job: index(object, "job")?,
+                generation: index(object, "generation")?,
+                config_json: text(object, "config")?,
+            }),
             "run" => Ok(Request::Run {
                 job: index(object, "job")?,
                 generation: index(object, "generation")?,
@@ -378,6 +494,19 @@ impl Reply {
                 set(&object, "lines", &pack(&[&lines], &transfer).get(0));
                 object
             }
+            Reply::Scored { job, figures: f } => {
+                let object = message("scored");
+                set(&object, "job", &(*job).into());
+                let values = [
+                    f.correct_road_share,
+                    f.mu_max_error_median,
+                    f.mu_max_error_p95,
+                    f.latency_s,
+                    f.false_switches_per_min,
+                ];
+                set(&object, "figures", &pack(&[&values], &transfer).get(0));
+                object
+            }
             Reply::Error { job, message: text } => {
                 let object = message("error");
                 set(&object, "job", &(*job).into());
@@ -423,6 +552,24 @@ impl Reply {
                         table: unpack_channels(&get(object, "channels")?)?,
                         lines: lines.to_vec().into_iter().map(|l| l as u64).collect(),
                     }),
+                })
+            }
+            "scored" => {
+                let f: Float64Array = get(object, "figures")?
+                    .dyn_into()
+                    .map_err(|_| "worker message: `figures` is not a Float64Array".to_string())?;
+                let [correct_road_share, mu_max_error_median, mu_max_error_p95, latency_s, false_switches_per_min] =
+                    <[f64; 5]>::try_from(f.to_vec())
+                        .map_err(|_| "worker message: 5 figures expected".to_string())?;
+                Ok(Reply::Scored {
+                    job: index(object, "job")?,
+                    figures: Figures {
+                        correct_road_share,
+                        mu_max_error_median,
+                        mu_max_error_p95,
+                        latency_s,
+                        false_switches_per_min,
+                    },
                 })
             }
             "error" => Ok(Reply::Error {

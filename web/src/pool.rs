@@ -25,6 +25,7 @@ use wasm_bindgen::prelude::*;
 use crate::message::{log_request, parse_request, Reply, Request};
 use crate::state::LoadedLog;
 use roadid_io::ParsedLog;
+use roadid_tune::Figures;
 
 /// The worker's loader script, as trunk emits it beside `index.html`.
 pub const WORKER_SCRIPT: &str = "./roadid-worker_loader.js";
@@ -42,6 +43,8 @@ pub struct Finished {
 pub type Done = Box<dyn FnOnce(Result<Finished, String>)>;
 /// A parsed file and its SHA-256, or why not.
 pub type ParseDone = Box<dyn FnOnce(Result<(ParsedLog, String), String>)>;
+/// One cell of a sweep scored (by its index), or why not.
+pub type CellDone = Rc<dyn Fn(usize, Result<Figures, String>)>;
 type Wheels = [(WheelSeries, u64); 4];
 
 /// Runs identifications, in workers when it can.
@@ -73,6 +76,29 @@ impl Analyser {
         }
     }
 
+    /// Scores `configs` (a sweep's cells) against `log`'s truth, calling `done(k, …)` once
+    /// per cell as results arrive: in `sweep_workers` workers, or here. A new sweep or
+    /// [`Analyser::cancel_sweep`] drops what is left of the previous one.
+    pub fn sweep(&self, log: Arc<LoadedLog>, configs: Vec<Config>, done: CellDone) {
+        match self {
+            Analyser::Workers(pool) if !pool.borrow().failed => {
+                Pool::sweep(pool, log, configs, done)
+            }
+            _ => {
+                for (k, config) in configs.iter().enumerate() {
+                    done(k, score_here(&log, config));
+                }
+            }
+        }
+    }
+
+    /// Stops a sweep: nothing more is sent, and results still on their way are dropped.
+    pub fn cancel_sweep(&self) {
+        if let Analyser::Workers(pool) = self {
+            pool.borrow_mut().sweep = None;
+        }
+    }
+
     /// Parses a file's bytes (CSV or MDF4) and hashes them, in a worker when there is one:
     /// a big file then does not freeze the page. `done` is called once, on the main thread.
     pub fn parse(&self, name: &str, buffer: js_sys::ArrayBuffer, done: ParseDone) {
@@ -83,6 +109,24 @@ impl Analyser {
             _ => done(parse_here(name, &buffer)),
         }
     }
+}
+
+fn score_here(log: &LoadedLog, config: &Config) -> Result<Figures, String> {
+    let scored = roadid_tune::ScoredLog {
+        name: &log.source,
+        log: &log.log,
+        truth: &log.truth,
+    };
+    roadid_tune::check_truth(&scored)?;
+    roadid_tune::score_log(&scored, config)
+}
+
+/// How many workers a sweep uses: one per core but one, which the page keeps.
+pub fn sweep_workers(pool_size: usize) -> usize {
+    let cores = web_sys::window()
+        .map(|w| w.navigator().hardware_concurrency() as usize)
+        .unwrap_or(1);
+    cores.saturating_sub(1).clamp(1, pool_size.max(1))
 }
 
 fn parse_here(name: &str, buffer: &js_sys::ArrayBuffer) -> Result<(ParsedLog, String), String> {
@@ -140,6 +184,14 @@ struct Running {
     wheels: [Option<(WheelSeries, u64)>; 4],
 }
 
+/// A sweep in flight: cells still to send, and per job the cell and the worker.
+struct Sweep {
+    generation: u32,
+    queue: std::collections::VecDeque<(usize, String)>,
+    in_flight: Vec<(u32, usize, usize)>,
+    done: CellDone,
+}
+
 struct Slot {
     worker: web_sys::Worker,
     ready: bool,
@@ -158,6 +210,7 @@ pub struct Pool {
     waiting: Option<Job>,
     /// Files being parsed, by job number.
     parsing: Vec<(u32, ParseDone)>,
+    sweep: Option<Sweep>,
     failed: bool,
     /// The handlers, kept alive as long as the pool.
     _handlers: Vec<Closure<dyn FnMut(JsValue)>>,
@@ -173,6 +226,7 @@ impl Pool {
             running: None,
             waiting: None,
             parsing: Vec::new(),
+            sweep: None,
             failed: false,
             _handlers: Vec::new(),
         }));
@@ -242,21 +296,82 @@ impl Pool {
         p.send(last, parse_request(id, name, &buffer));
     }
 
-    fn start(&mut self, job: Job) {
-        let started = now_ms();
-        let generation = match &self.shipped {
-            Some((g, log)) if Arc::ptr_eq(log, &job.log) => *g,
+    /// The generation of `log` in the workers, sending it to them if it is new.
+    fn ship(&mut self, log: &Arc<LoadedLog>) -> u32 {
+        match &self.shipped {
+            Some((g, shipped)) if Arc::ptr_eq(shipped, log) => *g,
             _ => {
                 self.generation += 1;
                 let g = self.generation;
                 for i in 0..self.slots.len() {
                     // Each worker gets its own columns: a transferred buffer is gone after one post.
-                    self.send(i, log_request(g, &job.log.log));
+                    self.send(i, log_request(g, &log.log, &log.truth));
                 }
-                self.shipped = Some((g, job.log.clone()));
+                self.shipped = Some((g, log.clone()));
                 g
             }
+        }
+    }
+
+    fn sweep(pool: &Rc<RefCell<Pool>>, log: Arc<LoadedLog>, configs: Vec<Config>, done: CellDone) {
+        let mut p = pool.borrow_mut();
+        let generation = p.ship(&log);
+        let slots = sweep_workers(p.slots.len());
+        let queue = configs
+            .iter()
+            .map(roadid_io::write_config)
+            .enumerate()
+            .collect();
+        p.sweep = Some(Sweep {
+            generation,
+            queue,
+            in_flight: Vec::new(),
+            done,
+        });
+        for slot in 0..slots {
+            p.next_cell(slot);
+        }
+    }
+
+    /// Sends the sweep's next cell to worker `slot`, if any is left.
+    fn next_cell(&mut self, slot: usize) {
+        self.next_id += 1;
+        let id = self.next_id;
+        let Some(sweep) = self.sweep.as_mut() else {
+            return;
         };
+        let Some((cell, config_json)) = sweep.queue.pop_front() else {
+            return;
+        };
+        sweep.in_flight.push((id, cell, slot));
+        let request = Request::Score {
+            job: id,
+            generation: sweep.generation,
+            config_json,
+        };
+        self.post(slot, request);
+    }
+
+    /// A sweep's cell came back: its callback, and the worker's next cell.
+    fn cell_done(pool: &Rc<RefCell<Pool>>, job: u32, result: Result<Figures, String>) -> bool {
+        let mut p = pool.borrow_mut();
+        let Some(sweep) = p.sweep.as_mut() else {
+            return false;
+        };
+        let Some(at) = sweep.in_flight.iter().position(|(id, ..)| *id == job) else {
+            return false;
+        };
+        let (_, cell, slot) = sweep.in_flight.remove(at);
+        let done = sweep.done.clone();
+        p.next_cell(slot);
+        drop(p);
+        done(cell, result);
+        true
+    }
+
+    fn start(&mut self, job: Job) {
+        let started = now_ms();
+        let generation = self.ship(&job.log);
         self.next_id += 1;
         let id = self.next_id;
         let config_json = roadid_io::write_config(&job.config);
@@ -339,7 +454,21 @@ impl Pool {
                 }
                 return;
             }
+            Ok(Reply::Scored { job, figures }) => {
+                drop(p);
+                Pool::cell_done(pool, job, Ok(figures));
+                return;
+            }
             Ok(Reply::Error { job, message }) => {
+                let is_cell = p
+                    .sweep
+                    .as_ref()
+                    .is_some_and(|s| s.in_flight.iter().any(|(id, ..)| *id == job));
+                if is_cell {
+                    drop(p);
+                    Pool::cell_done(pool, job, Err(message));
+                    return;
+                }
                 if let Some(done) = p.take_parse(job) {
                     drop(p);
                     done(Err(message));
@@ -395,7 +524,21 @@ impl Pool {
         let running = p.running.take().map(|r| r.job);
         let waiting = p.waiting.take();
         let parsing = std::mem::take(&mut p.parsing);
+        let sweep = p.sweep.take();
         drop(p);
+        if let Some(s) = sweep {
+            let cells = s
+                .in_flight
+                .iter()
+                .map(|(_, c, _)| *c)
+                .chain(s.queue.iter().map(|(c, _)| *c));
+            for cell in cells {
+                (s.done)(
+                    cell,
+                    Err("the Web Worker stopped; run the sweep again".into()),
+                );
+            }
+        }
         // The files were handed to the worker and are gone from the page.
         for (_, done) in parsing {
             done(Err(

@@ -15,17 +15,26 @@ use crate::message::{Reply, Request};
 /// What a worker holds between messages: the log of one generation.
 #[derive(Debug, Default)]
 pub struct Worker {
-    log: Option<(u32, Log)>,
+    log: Option<(u32, Log, roadid_io::Truth)>,
 }
 
 impl Worker {
     /// Answers one request; a log is kept and needs no answer.
     pub fn handle(&mut self, request: Request) -> Option<Reply> {
         match request {
-            Request::Log { generation, log } => {
-                self.log = Some((generation, *log));
+            Request::Log {
+                generation,
+                log,
+                truth,
+            } => {
+                self.log = Some((generation, *log, *truth));
                 None
             }
+            Request::Score {
+                job,
+                generation,
+                config_json,
+            } => Some(self.score(job, generation, &config_json)),
             Request::Run {
                 job,
                 generation,
@@ -52,7 +61,7 @@ impl Worker {
     fn run(&self, job: u32, generation: u32, wheel: roadid_core::Wheel, json: &str) -> Reply {
         let error = |message: String| Reply::Error { job, message };
         let log = match &self.log {
-            Some((g, log)) if *g == generation => log,
+            Some((g, log, _)) if *g == generation => log,
             _ => return error(format!("the worker does not hold log {generation}")),
         };
         let config = match roadid_io::read_config(json, "the worker's job") {
@@ -67,6 +76,27 @@ impl Worker {
                 skipped,
             },
             Err(e) => error(e.to_string()),
+        }
+    }
+}
+
+impl Worker {
+    fn score(&self, job: u32, generation: u32, json: &str) -> Reply {
+        let error = |message: String| Reply::Error { job, message };
+        let Some((_, log, truth)) = self.log.as_ref().filter(|(g, ..)| *g == generation) else {
+            return error(format!("the worker does not hold log {generation}"));
+        };
+        let scored = roadid_tune::ScoredLog {
+            name: "the log",
+            log,
+            truth,
+        };
+        let figures = roadid_tune::check_truth(&scored)
+            .and_then(|()| roadid_io::read_config(json, "the sweep's cell"))
+            .and_then(|config| roadid_tune::score_log(&scored, &config));
+        match figures {
+            Ok(figures) => Reply::Scored { job, figures },
+            Err(e) => error(e),
         }
     }
 }

@@ -58,20 +58,33 @@ fn same_series(a: &WheelSeries, b: &WheelSeries) -> bool {
 #[wasm_bindgen_test]
 fn requests_survive_the_trip() {
     let log = distinct_log();
+    let mut truth = roadid_io::Truth::default();
+    truth.mu_max[1] = Some(vec![0.3, f64::NAN, 0.4, 0.4, 1.1]);
+    truth.road[3] = Some(
+        ["snow", "ice", "snow", "snow", "dry asphalt"]
+            .map(String::from)
+            .to_vec(),
+    );
     let out = Request::Log {
         generation: 7,
         log: Box::new(log.clone()),
+        truth: Box::new(truth.clone()),
     }
     .encode();
-    // Every column's buffer is listed for transfer: eleven of them.
-    assert_eq!(out.transfer.length(), 11);
+    // Every column's buffer is listed for transfer: eleven, a truth column and road codes.
+    assert_eq!(out.transfer.length(), 13);
     match Request::decode(&out.message) {
         Ok(Request::Log {
             generation,
             log: back,
+            truth: back_truth,
         }) => {
             assert_eq!(generation, 7);
             assert!(same_log(&back, &log));
+            assert_eq!(back_truth.road, truth.road);
+            let mu = |t: &roadid_io::Truth| t.mu_max[1].clone().unwrap_or_default();
+            assert!(same_bits(&mu(&back_truth), &mu(&truth)));
+            assert!(back_truth.mu_max[0].is_none());
         }
         other => panic!("{other:?}"),
     }
@@ -177,6 +190,7 @@ fn a_worker_answers_each_wheel_as_the_batch_analysis_does() {
         worker.handle(Request::Log {
             generation: 1,
             log: Box::new(log.log.clone()),
+            truth: Box::new(log.truth.clone()),
         }),
         None
     );
@@ -204,6 +218,40 @@ fn a_worker_answers_each_wheel_as_the_batch_analysis_does() {
             other => panic!("{wheel:?}: {other:?}"),
         }
     }
+    // A sweep's cell: the same figures as scoring the log directly.
+    let scored = worker.handle(Request::Score {
+        job: 8,
+        generation: 1,
+        config_json: roadid_io::write_config(&config),
+    });
+    let direct = roadid_tune::score_log(
+        &roadid_tune::ScoredLog {
+            name: "demo",
+            log: &log.log,
+            truth: &log.truth,
+        },
+        &config,
+    )
+    .unwrap();
+    assert_eq!(
+        scored,
+        Some(Reply::Scored {
+            job: 8,
+            figures: direct
+        })
+    );
+    let out = Reply::Scored {
+        job: 8,
+        figures: direct,
+    }
+    .encode();
+    assert_eq!(
+        Reply::decode(&out.message),
+        Ok(Reply::Scored {
+            job: 8,
+            figures: direct
+        })
+    );
     // A job for a log the worker does not hold, and a configuration the core refuses.
     let stale = worker.handle(Request::Run {
         job: 6,
