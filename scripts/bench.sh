@@ -4,7 +4,9 @@
 #   in wasm in headless Chromium (wasm-bindgen-test's bench harness), then the ratio;
 #   then the simulator generating each scenario at 1 kHz, natively and in wasm; the CSV
 #   parse rate, natively and in wasm; a plot redraw after a zoom, in wasm; and the
-#   workbench's longest main-thread task in Chromium (tests/e2e/measure-main-thread.mjs).
+#   workbench's longest main-thread task in Chromium (tests/e2e/measure-main-thread.mjs);
+#   sweep throughput natively (1 and 2 threads) and in 1 and 2 Web Workers
+#   (tests/e2e/measure-sweep.mjs).
 # Not part of scripts/test.sh: timings are reported, never asserted.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -48,3 +50,7 @@ echo
 echo "the workbench's main thread in Chromium (release build):"
 trunk build --release
 (cd tests/e2e && npm ci --silent --no-audit --no-fund >/dev/null 2>&1 || true; node measure-main-thread.mjs)
+echo
+echo "sweep throughput, natively and in Chromium's Web Workers:"
+cargo build --release --locked -p roadid-cli
+(cd tests/e2e && node measure-sweep.mjs)

@@ -290,16 +290,25 @@ test('hosted under a sub-path: ?log= and ?config= open shared files, a share lin
   }
 });
 
-test('a sweep in the workers: the CLI\'s scores, Apply, and Cancel stops it', async () => {
+test('a sweep in the workers: a log without truth is explained; one and two logs score as the CLI does; heat map, Pareto front, Apply; Cancel stops it', async () => {
   const { page, errors } = await openWorkbench();
   const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
   const { execFileSync } = await import('node:child_process');
   const roadid = (...args) => execFileSync(join(root, 'target/debug/roadid'), args).toString();
   const log = join(dir, 'joint.csv');
   roadid('simulate', 'paper-joint-braking', '--rate', '200', '--out', log);
+  const fill = async (id, value) => { await page.fill(id, value); await page.press(id, 'Enter'); };
+  // The same log without its truth columns: the sweep says why it cannot score it.
+  const bare = join(dir, 'bare.csv');
+  await writeFile(bare, (await readFile(log, 'utf8')).split('\n').map((l) => l.split(',').slice(0, 11).join(',')).join('\n'));
+  await page.setInputFiles('#log-file', bare);
+  await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('bare.csv'));
+  await page.click('#sweep-run');
+  await page.waitForSelector('#error:not([hidden])');
+  assert.match(await page.textContent('#error'), /bare\.csv.*no truth \(mu_max_true or road_true columns\), so a sweep cannot score it/);
+  assert.equal(await page.textContent('#sweep-progress'), '');
   await page.setInputFiles('#log-file', log);
   await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('joint.csv'));
-  const fill = async (id, value) => { await page.fill(id, value); await page.press(id, 'Enter'); };
   await fill('#sweep-lambda', '0.9, 0.95');
   await fill('#sweep-window', '0.1, 0.2');
   await fill('#sweep-slip', '0.03');
@@ -320,6 +329,48 @@ test('a sweep in the workers: the CLI\'s scores, Apply, and Cancel stops it', as
   await page.click('#sweep-results tbody tr:first-child button.apply');
   await page.waitForFunction((t) => document.querySelector('#window').value === t, best[2]);
   assert.equal(await page.inputValue('#forgetting-factor'), best[1]);
+
+  // Two logs: the open one and a scenario generated in the page. Per cell, the open log's
+  // score is the CLI's on the same file; the scenario's is the CLI's on the scenario as
+  // `roadid simulate` writes it natively, within 1e-3 (the simulator's exp and sin in
+  // wasm and in glibc differ in the last bits, and the log with them); the row is their mean.
+  const snow = join(dir, 'snow.csv');
+  roadid('simulate', 'snow-braking', '--out', snow);
+  await page.check('#sweep-log-snow-braking');
+  await page.selectOption('#sweep-objective', 'weighted');
+  await page.click('#sweep-run');
+  await page.waitForFunction(() => document.querySelector('#sweep-progress')?.textContent.startsWith('4 / 4 cells in'));
+  const headers = await page.$$eval('#sweep-results thead th', (ths) => ths.map((th) => th.textContent));
+  assert.ok(headers.includes('worst log') && headers.includes('score: scenario snow-braking'), headers.join('|'));
+  const rows = await page.$$eval('#sweep-results tbody tr', (trs) => trs.map((tr) => ({
+    cell: tr.dataset.cell, score: Number(tr.dataset.score), pareto: tr.dataset.pareto === 'true',
+    perLog: [...tr.querySelectorAll('td.log-score')].map((td) => Number(td.dataset.score)),
+  })));
+  const both = roadid('sweep', '--logs', log, snow, '--grid', grid, '--objective', 'weighted').trim().split('\n').slice(1)
+    .map((line) => line.split(','));
+  for (const r of rows) {
+    const each = both.filter((f) => f[0] === r.cell && f[1] !== '*').map((f) => Number(f[6]));
+    assert.equal(r.perLog.length, 2);
+    assert.equal(r.perLog[0], each[0], `cell ${r.cell}, the open log`);
+    assert.ok(Math.abs(r.perLog[1] - each[1]) < 1e-3, `cell ${r.cell}, the scenario: ${r.perLog[1]} vs ${each[1]}`);
+    assert.ok(Math.abs(r.score - (r.perLog[0] + r.perLog[1]) / 2) < 1e-12, `cell ${r.cell}: the mean`);
+  }
+  // The heat map over λ and T (one slip value): every cell, the best outlined; the
+  // Pareto plot draws as many front points as the table marks.
+  const heat = await page.$eval('#sweep-heatmap', (t) => ({
+    x: t.dataset.x, y: t.dataset.y,
+    scores: [...t.querySelectorAll('tbody td')].map((td) => Number(td.dataset.score)),
+    best: Number(t.querySelector('td.best')?.dataset.score),
+  }));
+  assert.deepEqual([heat.x, heat.y], ['forgetting_factor', 'window_s']);
+  assert.deepEqual([...heat.scores].sort(), rows.map((r) => r.score).sort());
+  assert.equal(heat.best, Math.min(...rows.map((r) => r.score)));
+  const front = rows.filter((r) => r.pareto).length;
+  assert.ok(front >= 1);
+  assert.equal(await page.getAttribute('#sweep-pareto', 'data-front'), String(front));
+  await page.selectOption('#heatmap-x', 'window_s');
+  assert.deepEqual(await page.$eval('#sweep-heatmap', (t) => [t.dataset.x, t.dataset.y]), ['window_s', 'forgetting_factor']);
+  await page.uncheck('#sweep-log-snow-braking');
 
   // A big sweep, cancelled: it stops where it is and says so.
   await fill('#sweep-lambda', '0.8, 0.82, 0.84, 0.86, 0.88, 0.9, 0.92, 0.94, 0.96, 0.98');

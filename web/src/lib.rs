@@ -9,6 +9,7 @@ pub mod message;
 pub mod pool;
 pub mod share;
 pub mod state;
+pub mod sweep_results;
 pub mod tuning;
 pub mod worker;
 

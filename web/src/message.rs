@@ -12,6 +12,8 @@
 //! - `score` (page → worker): a job number, a log generation and a configuration: one
 //!   cell of a sweep, scored against the truth that came with the log (`scored` back:
 //!   five figures).
+//! - `forget` (page → worker): a log generation the worker may drop. A worker holds every
+//!   log it is sent until then; the page decides which (see `pool`).
 //! - `ready`, `result`, `parsed`, `error` (worker → page): the worker is listening; one
 //!   wheel's series (seven columns) and skipped count; a parsed file (its channels, each
 //!   numbers or text, text as distinct labels and one code per row, its rows' CSV lines
@@ -83,6 +85,8 @@ pub enum Request {
         generation: u32,
         config_json: String,
     },
+    /// Drop a held log.
+    Forget { generation: u32 },
 }
 
 fn set(object: &Object, key: &str, value: &JsValue) {
@@ -378,6 +382,11 @@ impl Request {
                 set(&object, "config", &JsValue::from_str(config_json));
                 object
             }
+            Request::Forget { generation } => {
+                let object = message("forget");
+                set(&object, "generation", &(*generation).into());
+                object
+            }
             Request::Run {
                 job,
                 generation,
@@ -428,6 +437,9 @@ impl Request {
                 job: index(object, "job")?,
                 generation: index(object, "generation")?,
                 config_json: text(object, "config")?,
+            }),
+            "forget" => Ok(Request::Forget {
+                generation: index(object, "generation")?,
             }),
             "run" => Ok(Request::Run {
                 job: index(object, "job")?,

@@ -8,7 +8,12 @@
 //! - Latest wins: while a run is in flight, a newer request waits, and replaces any
 //!   request that was already waiting (its `done` is dropped, never called). An edit
 //!   typed quickly therefore costs one run, not one per keystroke.
-//! - A log is sent to each worker once, when it first runs, not once per job.
+//! - A log is sent to each worker once, when it first runs, not once per job. Workers
+//!   hold the logs the page still needs (the one identified last, the run's, the
+//!   sweep's) and the page tells them to forget the others when it sends a new one.
+//! - [`Analyser::sweep`] scores each (cell, log) pair of a sweep as one job, in
+//!   [`sweep_workers`] workers, each with one job at a time; [`Analyser::cancel_sweep`]
+//!   sends no more and drops the answers still on their way.
 //! - If a worker cannot start (its script is missing, say on a page served without it),
 //!   the pool falls back to the main thread for good and says so in [`Finished::place`].
 //! - [`Analyser::parse`] reads a file in a worker too: its bytes are transferred there,
@@ -43,8 +48,8 @@ pub struct Finished {
 pub type Done = Box<dyn FnOnce(Result<Finished, String>)>;
 /// A parsed file and its SHA-256, or why not.
 pub type ParseDone = Box<dyn FnOnce(Result<(ParsedLog, String), String>)>;
-/// One cell of a sweep scored (by its index), or why not.
-pub type CellDone = Rc<dyn Fn(usize, Result<Figures, String>)>;
+/// One (cell, log) pair of a sweep scored, by their indexes, or why not.
+pub type CellDone = Rc<dyn Fn(usize, usize, Result<Figures, String>)>;
 type Wheels = [(WheelSeries, u64); 4];
 
 /// Runs identifications, in workers when it can.
@@ -61,12 +66,12 @@ impl Analyser {
         Pool::spawn(script, count.clamp(1, 4)).map_or(Analyser::MainThread, Analyser::Workers)
     }
 
-    /// How many workers to use here: one per core, at most one per wheel.
+    /// How many workers to use here: one per core for a run (at most one per wheel),
+    /// and one per core but one for a sweep; at most eight, as each holds its own copy
+    /// of the logs.
     pub fn worker_count() -> usize {
-        web_sys::window()
-            .map(|w| w.navigator().hardware_concurrency() as usize)
-            .unwrap_or(1)
-            .clamp(1, 4)
+        let cores = cores();
+        cores.clamp(1, 4).max(cores.saturating_sub(1)).min(8)
     }
 
     pub fn run(&self, log: Arc<LoadedLog>, config: Config, done: Done) {
@@ -76,17 +81,20 @@ impl Analyser {
         }
     }
 
-    /// Scores `configs` (a sweep's cells) against `log`'s truth, calling `done(k, …)` once
-    /// per cell as results arrive: in `sweep_workers` workers, or here. A new sweep or
-    /// [`Analyser::cancel_sweep`] drops what is left of the previous one.
-    pub fn sweep(&self, log: Arc<LoadedLog>, configs: Vec<Config>, done: CellDone) {
+    /// Scores `configs` (a sweep's cells) against each log's truth, calling
+    /// `done(cell, log, …)` once per pair as results arrive: in [`sweep_workers`]
+    /// workers, or here. A new sweep or [`Analyser::cancel_sweep`] drops what is left of
+    /// the previous one.
+    pub fn sweep(&self, logs: Vec<Arc<LoadedLog>>, configs: Vec<Config>, done: CellDone) {
         match self {
             Analyser::Workers(pool) if !pool.borrow().failed => {
-                Pool::sweep(pool, log, configs, done)
+                Pool::sweep(pool, logs, configs, done)
             }
             _ => {
                 for (k, config) in configs.iter().enumerate() {
-                    done(k, score_here(&log, config));
+                    for (l, log) in logs.iter().enumerate() {
+                        done(k, l, score_here(log, config));
+                    }
                 }
             }
         }
@@ -121,12 +129,16 @@ fn score_here(log: &LoadedLog, config: &Config) -> Result<Figures, String> {
     roadid_tune::score_log(&scored, config)
 }
 
-/// How many workers a sweep uses: one per core but one, which the page keeps.
-pub fn sweep_workers(pool_size: usize) -> usize {
-    let cores = web_sys::window()
+fn cores() -> usize {
+    web_sys::window()
         .map(|w| w.navigator().hardware_concurrency() as usize)
-        .unwrap_or(1);
-    cores.saturating_sub(1).clamp(1, pool_size.max(1))
+        .unwrap_or(1)
+}
+
+/// How many workers a sweep uses: one per core but one, which the page keeps, and at
+/// most the pool's.
+pub fn sweep_workers(pool_size: usize) -> usize {
+    cores().saturating_sub(1).clamp(1, pool_size.max(1))
 }
 
 fn parse_here(name: &str, buffer: &js_sys::ArrayBuffer) -> Result<(ParsedLog, String), String> {
@@ -184,12 +196,22 @@ struct Running {
     wheels: [Option<(WheelSeries, u64)>; 4],
 }
 
-/// A sweep in flight: cells still to send, and per job the cell and the worker.
+/// A sweep in flight: its logs (and their generations in the workers), its cells'
+/// configurations, the (cell, log) pairs still to send, and per job in flight the pair
+/// and the worker.
 struct Sweep {
-    generation: u32,
-    queue: std::collections::VecDeque<(usize, String)>,
-    in_flight: Vec<(u32, usize, usize)>,
+    logs: Vec<(Arc<LoadedLog>, u32)>,
+    configs: Vec<String>,
+    queue: std::collections::VecDeque<(usize, usize)>,
+    in_flight: Vec<InFlight>,
     done: CellDone,
+}
+
+struct InFlight {
+    job: u32,
+    cell: usize,
+    log: usize,
+    slot: usize,
 }
 
 struct Slot {
@@ -202,8 +224,10 @@ struct Slot {
 /// The workers and the one run in flight.
 pub struct Pool {
     slots: Vec<Slot>,
-    /// The log the workers hold, and its generation.
-    shipped: Option<(u32, Arc<LoadedLog>)>,
+    /// The logs the workers hold, by generation, oldest first.
+    shipped: Vec<(u32, Arc<LoadedLog>)>,
+    /// The log identified last: kept in the workers for the next edit.
+    current: Option<Arc<LoadedLog>>,
     generation: u32,
     next_id: u32,
     running: Option<Running>,
@@ -220,7 +244,8 @@ impl Pool {
     fn spawn(script: &str, count: usize) -> Option<Rc<RefCell<Pool>>> {
         let pool = Rc::new(RefCell::new(Pool {
             slots: Vec::new(),
-            shipped: None,
+            shipped: Vec::new(),
+            current: None,
             generation: 0,
             next_id: 0,
             running: None,
@@ -296,82 +321,122 @@ impl Pool {
         p.send(last, parse_request(id, name, &buffer));
     }
 
-    /// The generation of `log` in the workers, sending it to them if it is new.
+    /// The generation of `log` in the workers, sending it to them if it is new; the
+    /// workers then forget every log the page no longer needs.
     fn ship(&mut self, log: &Arc<LoadedLog>) -> u32 {
-        match &self.shipped {
-            Some((g, shipped)) if Arc::ptr_eq(shipped, log) => *g,
-            _ => {
-                self.generation += 1;
-                let g = self.generation;
-                for i in 0..self.slots.len() {
-                    // Each worker gets its own columns: a transferred buffer is gone after one post.
-                    self.send(i, log_request(g, &log.log, &log.truth));
-                }
-                self.shipped = Some((g, log.clone()));
-                g
-            }
+        if let Some((g, _)) = self.shipped.iter().find(|(_, l)| Arc::ptr_eq(l, log)) {
+            return *g;
         }
+        let needed = self.needed();
+        let (keep, forget): (Vec<_>, Vec<_>) = std::mem::take(&mut self.shipped)
+            .into_iter()
+            .partition(|(_, l)| needed.iter().any(|n| Arc::ptr_eq(n, l)));
+        self.shipped = keep;
+        self.generation += 1;
+        let g = self.generation;
+        for i in 0..self.slots.len() {
+            for (generation, _) in &forget {
+                let generation = *generation;
+                self.post(i, Request::Forget { generation });
+            }
+            // Each worker gets its own columns: a transferred buffer is gone after one post.
+            self.send(i, log_request(g, &log.log, &log.truth));
+        }
+        self.shipped.push((g, log.clone()));
+        g
     }
 
-    fn sweep(pool: &Rc<RefCell<Pool>>, log: Arc<LoadedLog>, configs: Vec<Config>, done: CellDone) {
-        let mut p = pool.borrow_mut();
-        let generation = p.ship(&log);
-        let slots = sweep_workers(p.slots.len());
-        let queue = configs
+    /// The logs the workers must keep: the last identified, the run's and the waiting
+    /// one's, and the sweep's.
+    fn needed(&self) -> Vec<Arc<LoadedLog>> {
+        let runs = [
+            self.current.as_ref(),
+            self.running.as_ref().map(|r| &r.job.log),
+            self.waiting.as_ref().map(|j| &j.log),
+        ];
+        let sweep = self
+            .sweep
             .iter()
-            .map(roadid_io::write_config)
-            .enumerate()
+            .flat_map(|s| s.logs.iter().map(|(l, _)| l));
+        runs.into_iter().flatten().chain(sweep).cloned().collect()
+    }
+
+    fn sweep(
+        pool: &Rc<RefCell<Pool>>,
+        logs: Vec<Arc<LoadedLog>>,
+        configs: Vec<Config>,
+        done: CellDone,
+    ) {
+        let mut p = pool.borrow_mut();
+        let slots = sweep_workers(p.slots.len());
+        let queue = (0..configs.len())
+            .flat_map(|c| (0..logs.len()).map(move |l| (c, l)))
             .collect();
         p.sweep = Some(Sweep {
-            generation,
+            logs: logs.iter().map(|l| (l.clone(), 0)).collect(),
+            configs: configs.iter().map(roadid_io::write_config).collect(),
             queue,
             in_flight: Vec::new(),
             done,
         });
+        for (k, log) in logs.iter().enumerate() {
+            let g = p.ship(log);
+            if let Some(s) = p.sweep.as_mut() {
+                s.logs[k].1 = g;
+            }
+        }
         for slot in 0..slots {
             p.next_cell(slot);
         }
     }
 
-    /// Sends the sweep's next cell to worker `slot`, if any is left.
+    /// Sends the sweep's next (cell, log) pair to worker `slot`, if any is left.
     fn next_cell(&mut self, slot: usize) {
         self.next_id += 1;
-        let id = self.next_id;
+        let job = self.next_id;
         let Some(sweep) = self.sweep.as_mut() else {
             return;
         };
-        let Some((cell, config_json)) = sweep.queue.pop_front() else {
+        let Some((cell, log)) = sweep.queue.pop_front() else {
             return;
         };
-        sweep.in_flight.push((id, cell, slot));
+        sweep.in_flight.push(InFlight {
+            job,
+            cell,
+            log,
+            slot,
+        });
         let request = Request::Score {
-            job: id,
-            generation: sweep.generation,
-            config_json,
+            job,
+            generation: sweep.logs[log].1,
+            config_json: sweep.configs[cell].clone(),
         };
         self.post(slot, request);
     }
 
-    /// A sweep's cell came back: its callback, and the worker's next cell.
+    /// A sweep's job came back: its callback, and the worker's next job.
     fn cell_done(pool: &Rc<RefCell<Pool>>, job: u32, result: Result<Figures, String>) -> bool {
         let mut p = pool.borrow_mut();
         let Some(sweep) = p.sweep.as_mut() else {
             return false;
         };
-        let Some(at) = sweep.in_flight.iter().position(|(id, ..)| *id == job) else {
+        let Some(at) = sweep.in_flight.iter().position(|f| f.job == job) else {
             return false;
         };
-        let (_, cell, slot) = sweep.in_flight.remove(at);
+        let InFlight {
+            cell, log, slot, ..
+        } = sweep.in_flight.remove(at);
         let done = sweep.done.clone();
         p.next_cell(slot);
         drop(p);
-        done(cell, result);
+        done(cell, log, result);
         true
     }
 
     fn start(&mut self, job: Job) {
         let started = now_ms();
         let generation = self.ship(&job.log);
+        self.current = Some(job.log.clone());
         self.next_id += 1;
         let id = self.next_id;
         let config_json = roadid_io::write_config(&job.config);
@@ -382,7 +447,7 @@ impl Pool {
                 wheel,
                 config_json: config_json.clone(),
             };
-            self.post(wheel as usize % self.slots.len(), request);
+            self.post(wheel as usize % self.run_slots(), request);
         }
         self.running = Some(Running {
             id,
@@ -390,6 +455,11 @@ impl Pool {
             started,
             wheels: Default::default(),
         });
+    }
+
+    /// The workers a run uses: one per wheel at most.
+    fn run_slots(&self) -> usize {
+        self.slots.len().clamp(1, Wheel::ALL.len())
     }
 
     fn post(&mut self, index: usize, request: Request) {
@@ -434,7 +504,7 @@ impl Pool {
                 if running.wheels.iter().any(Option::is_none) {
                     return;
                 }
-                let count = p.slots.len();
+                let count = p.run_slots();
                 p.running.take().map(|r| {
                     let wheels = r.wheels.map(Option::unwrap_or_default);
                     let place = format!("{count} Web Worker{}", if count == 1 { "" } else { "s" });
@@ -463,7 +533,7 @@ impl Pool {
                 let is_cell = p
                     .sweep
                     .as_ref()
-                    .is_some_and(|s| s.in_flight.iter().any(|(id, ..)| *id == job));
+                    .is_some_and(|s| s.in_flight.iter().any(|f| f.job == job));
                 if is_cell {
                     drop(p);
                     Pool::cell_done(pool, job, Err(message));
@@ -527,16 +597,14 @@ impl Pool {
         let sweep = p.sweep.take();
         drop(p);
         if let Some(s) = sweep {
-            let cells = s
+            let pairs = s
                 .in_flight
                 .iter()
-                .map(|(_, c, _)| *c)
-                .chain(s.queue.iter().map(|(c, _)| *c));
-            for cell in cells {
-                (s.done)(
-                    cell,
-                    Err("the Web Worker stopped; run the sweep again".into()),
-                );
+                .map(|f| (f.cell, f.log))
+                .chain(s.queue.iter().copied());
+            for (cell, log) in pairs {
+                let stopped = "the Web Worker stopped; run the sweep again";
+                (s.done)(cell, log, Err(stopped.into()));
             }
         }
         // The files were handed to the worker and are gone from the page.

@@ -1,6 +1,9 @@
-//! The tuning panel: a sweep of λ, T and the minimum slip over the open log, scored
-//! against its truth in the Web Workers, with progress, cancel, a sortable table and
-//! "Apply". The cells and their scores are `roadid-tune`'s, as `roadid sweep` computes them.
+//! The tuning panel: a sweep of λ, T and the minimum slip over one or more logs with
+//! truth (the open log, simulator scenarios), scored in the Web Workers, with progress,
+//! time left and Cancel. The cells and their scores are `roadid-tune`'s, as
+//! `roadid sweep` computes them; [`SweepState`] gathers the per-log answers into the
+//! same rows as the CLI's (each log's, and the mean, `*`). The results are shown by
+//! [`crate::sweep_results`].
 
 use std::rc::Rc;
 use std::sync::Arc;
@@ -10,7 +13,11 @@ use roadid_core::Config;
 use roadid_tune::{Cell, Figures, Grid, Objective, Values};
 
 use crate::pool::Analyser;
-use crate::state::LoadedLog;
+use crate::state::{scenario_log, LoadedLog};
+use crate::sweep_results::SweepResults;
+
+/// How often a running sweep's results are redrawn.
+const FLUSH_INTERVAL: std::time::Duration = std::time::Duration::from_millis(250);
 
 /// A comma- or space-separated list of numbers, or a message naming the field.
 pub fn parse_list(label: &str, text: &str) -> Result<Vec<f64>, String> {
@@ -38,27 +45,73 @@ pub fn grid_of(lambdas: &str, windows: &str, slips: &str) -> Result<Grid, String
     })
 }
 
-#[derive(Clone)]
-struct Scored {
-    index: usize,
-    cell: Cell,
-    figures: Figures,
-    score: f64,
+/// One cell's row: the mean over the logs, and each log's score.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepRow {
+    pub index: usize,
+    pub cell: Cell,
+    pub figures: Figures,
+    pub score: f64,
+    pub log_scores: Vec<f64>,
 }
 
-/// A column the table sorts by: its header and a row's value.
-type Column = (&'static str, fn(&Scored) -> f64);
+/// A sweep's answers as they arrive, in any order: a cell's row is made when its last
+/// log comes in, by [`roadid_tune::combine`], as `roadid sweep`'s `*` row is.
+#[derive(Debug, Clone)]
+pub struct SweepState {
+    pub logs: Vec<String>,
+    pub cells: Vec<Cell>,
+    pub objective: Objective,
+    per_log: Vec<Vec<Option<Figures>>>,
+    pub rows: Vec<SweepRow>,
+    pub jobs_done: usize,
+}
 
-const COLUMNS: [Column; 8] = [
-    ("score", |r| r.score),
-    ("λ", |r| r.cell.forgetting_factor),
-    ("T [s]", |r| r.cell.window_s),
-    ("min. slip", |r| r.cell.min_slip),
-    ("correct road", |r| r.figures.correct_road_share),
-    ("|μmax error| median", |r| r.figures.mu_max_error_median),
-    ("latency [s]", |r| r.figures.latency_s),
-    ("false switches /min", |r| r.figures.false_switches_per_min),
-];
+impl SweepState {
+    pub fn new(logs: Vec<String>, cells: Vec<Cell>, objective: Objective) -> SweepState {
+        let per_log = vec![vec![None; logs.len()]; cells.len()];
+        SweepState {
+            logs,
+            cells,
+            objective,
+            per_log,
+            rows: Vec::new(),
+            jobs_done: 0,
+        }
+    }
+
+    pub fn total_jobs(&self) -> usize {
+        self.cells.len() * self.logs.len()
+    }
+
+    pub fn is_complete(&self) -> bool {
+        self.rows.len() == self.cells.len()
+    }
+
+    /// Records log `log`'s figures for cell `cell`; a pair out of range or already in
+    /// is ignored.
+    pub fn record(&mut self, cell: usize, log: usize, figures: Figures) {
+        let Some(slot) = self.per_log.get_mut(cell).and_then(|c| c.get_mut(log)) else {
+            return;
+        };
+        if slot.is_some() {
+            return;
+        }
+        *slot = Some(figures);
+        self.jobs_done += 1;
+        let all: Option<Vec<Figures>> = self.per_log[cell].iter().copied().collect();
+        if let Some(all) = all {
+            let (figures, score) = roadid_tune::combine(&all, self.objective);
+            self.rows.push(SweepRow {
+                index: cell,
+                cell: self.cells[cell].clone(),
+                figures,
+                score,
+                log_scores: all.iter().map(|f| self.objective.score(f)).collect(),
+            });
+        }
+    }
+}
 
 fn show(v: f64, digits: usize) -> String {
     if v.is_finite() {
@@ -66,6 +119,58 @@ fn show(v: f64, digits: usize) -> String {
     } else {
         "–".into()
     }
+}
+
+/// The progress line: cells done of all, and the time left from the jobs' rate so far.
+fn progress_text(state: &SweepState, elapsed_s: f64, running: bool) -> String {
+    let (n, of) = (state.rows.len(), state.cells.len());
+    let (jobs, all) = (state.jobs_done, state.total_jobs());
+    if state.is_complete() {
+        return format!("{n} / {of} cells in {elapsed_s:.1} s");
+    }
+    if !running {
+        return format!("{n} / {of} cells · cancelled");
+    }
+    let left = if jobs > 0 {
+        elapsed_s / jobs as f64 * (all - jobs) as f64
+    } else {
+        f64::NAN
+    };
+    format!("{n} / {of} cells · about {} s left", show(left, 0))
+}
+
+/// The logs the sweep scores: the open log if chosen, then the chosen scenarios,
+/// generated once and kept.
+fn chosen_logs(
+    open: Option<Arc<LoadedLog>>,
+    use_open: bool,
+    scenarios: &[String],
+    generated: &mut Vec<(String, Arc<LoadedLog>)>,
+) -> Result<Vec<Arc<LoadedLog>>, String> {
+    let mut logs = Vec::new();
+    if use_open {
+        logs.extend(open);
+    }
+    for name in scenarios {
+        if let Some((_, log)) = generated.iter().find(|(n, _)| n == name) {
+            logs.push(log.clone());
+        } else {
+            let log = Arc::new(scenario_log(name)?);
+            generated.push((name.clone(), log.clone()));
+            logs.push(log);
+        }
+    }
+    if logs.is_empty() {
+        return Err("sweep: choose at least one log (the open log or a scenario)".into());
+    }
+    for log in &logs {
+        roadid_tune::check_truth(&roadid_tune::ScoredLog {
+            name: &log.source,
+            log: &log.log,
+            truth: &log.truth,
+        })?;
+    }
+    Ok(logs)
 }
 
 #[component]
@@ -79,97 +184,111 @@ pub fn TuningPanel(
     let windows = RwSignal::new("0.1, 0.2, 0.3".to_string());
     let slips = RwSignal::new("0.02, 0.03".to_string());
     let objective = RwSignal::new("weighted".to_string());
-    let rows: RwSignal<Vec<Scored>> = RwSignal::new(Vec::new());
-    let total = RwSignal::new(0usize);
+    let use_open = RwSignal::new(true);
+    let scenarios: RwSignal<Vec<String>> = RwSignal::new(Vec::new());
+    let generated: StoredValue<Vec<(String, Arc<LoadedLog>)>, LocalStorage> =
+        StoredValue::new_local(Vec::new());
+    let state: RwSignal<Option<SweepState>, LocalStorage> = RwSignal::new_local(None);
     let started = StoredValue::new(0.0f64);
     let running = RwSignal::new(false);
-    let sort = RwSignal::new(0usize);
-    let run = move |_| {
-        let Some(current) = log.get_untracked() else {
+    // Answers not yet shown, and whether a redraw is due.
+    let pending: StoredValue<Vec<(usize, usize, Figures)>> = StoredValue::new(Vec::new());
+    let flush_due = StoredValue::new(false);
+    let flush = move || {
+        flush_due.set_value(false);
+        let answers = pending.try_update_value(std::mem::take).unwrap_or_default();
+        if answers.is_empty() {
             return;
-        };
-        let base = config.get_untracked();
+        }
+        state.update(|s| {
+            if let Some(s) = s {
+                for (k, l, figures) in answers {
+                    s.record(k, l, figures);
+                }
+            }
+        });
+        if state.with_untracked(|s| s.as_ref().is_some_and(SweepState::is_complete)) {
+            running.set(false);
+        }
+    };
+    let run = move |_| {
         let planned = grid_of(
             &lambdas.get_untracked(),
             &windows.get_untracked(),
             &slips.get_untracked(),
         )
         .and_then(|grid| {
+            let base = config.get_untracked();
             let cells = grid.cells(&base)?;
             let configs = cells
                 .iter()
                 .map(|c| roadid_tune::configure(&base, &grid, c))
                 .collect::<Result<Vec<_>, _>>()?;
             let objective = Objective::parse(&objective.get_untracked())?;
-            Ok((cells, configs, objective))
+            let logs = generated.try_update_value(|g| {
+                chosen_logs(
+                    log.get_untracked(),
+                    use_open.get_untracked(),
+                    &scenarios.get_untracked(),
+                    g,
+                )
+            });
+            Ok((cells, configs, objective, logs.unwrap_or(Ok(Vec::new()))?))
         });
-        let (cells, configs, objective) = match planned {
+        let (cells, configs, objective, logs) = match planned {
             Ok(p) => p,
             Err(e) => return error.set(Some(e)),
         };
-        if current.truth.is_empty() {
-            return error.set(Some(format!(
-                "{}: no truth (mu_max_true or road_true), so a sweep cannot score it; the simulator's scenarios have it",
-                current.source
-            )));
-        }
         error.set(None);
-        rows.set(Vec::new());
-        total.set(cells.len());
+        let names = logs.iter().map(|l| l.source.clone()).collect();
+        state.set(Some(SweepState::new(names, cells, objective)));
         running.set(true);
         started.set_value(js_sys::Date::now());
-        let done: crate::pool::CellDone = Rc::new(move |k, result: Result<Figures, String>| {
+        pending.update_value(Vec::clear);
+        let total = configs.len() * logs.len();
+        let done: crate::pool::CellDone = Rc::new(move |k, l, result: Result<Figures, String>| {
             match result {
-                Ok(figures) => rows.update(|r| {
-                    r.push(Scored {
-                        index: k,
-                        cell: cells[k].clone(),
-                        figures,
-                        score: objective.score(&figures),
-                    })
-                }),
-                Err(e) => error.set(Some(format!("sweep, cell {k}: {e}"))),
+                Ok(figures) => pending.update_value(|p| p.push((k, l, figures))),
+                Err(e) => {
+                    flush();
+                    error.set(Some(format!("sweep, cell {k}: {e}")));
+                    running.set(false);
+                    return;
+                }
             }
-            if rows.with_untracked(Vec::len) >= total.get_untracked() {
-                running.set(false);
+            let answered = pending.with_value(Vec::len)
+                + state.with_untracked(|s| s.as_ref().map_or(0, |s| s.jobs_done));
+            if answered >= total {
+                flush();
+            } else if !flush_due.get_value() {
+                // The page redraws the results a few times a second, not once per
+                // answer: its main thread shares the cores with the workers.
+                flush_due.set_value(true);
+                set_timeout(flush, FLUSH_INTERVAL);
             }
         });
-        analyser.with_value(|a| a.sweep(current, configs, done));
+        analyser.with_value(|a| a.sweep(logs, configs, done));
     };
     let cancel = move |_| {
         analyser.with_value(Analyser::cancel_sweep);
+        flush();
         running.set(false);
     };
     let progress = move || {
-        let (n, of) = (rows.with(Vec::len), total.get());
-        if of == 0 {
-            return String::new();
-        }
         let elapsed_s = (js_sys::Date::now() - started.get_value()) / 1000.0;
-        let left = if n > 0 {
-            elapsed_s / n as f64 * (of - n) as f64
-        } else {
-            f64::NAN
-        };
-        match (running.get(), n == of) {
-            (_, true) => format!("{n} / {of} cells in {elapsed_s:.1} s"),
-            (true, false) => format!("{n} / {of} cells · about {} s left", show(left, 0)),
-            (false, false) => format!("{n} / {of} cells · cancelled"),
-        }
+        let running = running.get();
+        state.with(|s| {
+            s.as_ref()
+                .map_or(String::new(), |s| progress_text(s, elapsed_s, running))
+        })
     };
-    let apply = move |cell: Cell| {
+    let apply = Callback::new(move |cell: Cell| {
         config.update(|c| {
             c.estimator.forgetting_factor = cell.forgetting_factor;
             c.estimator.window_s = cell.window_s;
             c.estimator.min_slip = cell.min_slip;
         });
-    };
-    let sorted = move || {
-        let mut r = rows.get();
-        let key = COLUMNS[sort.get().min(COLUMNS.len() - 1)].1;
-        r.sort_by(|a, b| key(a).total_cmp(&key(b)).then(a.index.cmp(&b.index)));
-        r
-    };
+    });
     let text_field = move |id: &'static str, label: &'static str, value: RwSignal<String>| {
         view! {
             <label for=id>{label}</label>
@@ -177,9 +296,24 @@ pub fn TuningPanel(
                 on:change=move |ev| value.set(event_target_value(&ev)) />
         }
     };
+    let toggle = move |name: String, on: bool| {
+        scenarios.update(|s| {
+            s.retain(|n| *n != name);
+            if on {
+                s.push(name);
+            }
+        })
+    };
+    let open_label = move || {
+        log.with(|l| {
+            l.as_ref().map_or("the open log".to_string(), |l| {
+                format!("the open log ({})", l.source)
+            })
+        })
+    };
     view! {
         <fieldset id="tuning">
-            <legend>"Tuning: sweep against the log's truth"</legend>
+            <legend>"Tuning: sweep against the logs' truth"</legend>
             {text_field("sweep-lambda", "λ values", lambdas)}
             {text_field("sweep-window", "T values [s]", windows)}
             {text_field("sweep-slip", "minimum slip values", slips)}
@@ -190,39 +324,26 @@ pub fn TuningPanel(
                 }).collect_view()}
             </select>
             <p class="hint">"weighted = wrong-road share + 2·|μmax error| median + latency [s] + 0.1·false switches per minute"</p>
+            <fieldset id="sweep-logs" class="checks">
+                <legend>"logs with truth"</legend>
+                <label><input type="checkbox" id="sweep-log-open" prop:checked=move || use_open.get()
+                    on:change=move |ev| use_open.set(event_target_checked(&ev)) />{open_label}</label>
+                {roadid_sim::scenarios().into_iter().map(|s| {
+                    let name = s.name.to_string();
+                    let id = format!("sweep-log-{name}");
+                    let label = format!("scenario {name}");
+                    view! {
+                        <label title=s.description><input type="checkbox" id=id
+                            on:change=move |ev| toggle(name.clone(), event_target_checked(&ev)) />{label}</label>
+                    }
+                }).collect_view()}
+            </fieldset>
             <div class="buttons">
                 <button type="button" id="sweep-run" disabled=move || running.get() on:click=run>"Run sweep"</button>
                 <button type="button" id="sweep-cancel" disabled=move || !running.get() on:click=cancel>"Cancel"</button>
                 <span id="sweep-progress" aria-live="polite">{progress}</span>
             </div>
-            <table id="sweep-results" class="summary" hidden=move || rows.with(Vec::is_empty)>
-                <thead><tr>
-                    {COLUMNS.iter().enumerate().map(|(i, (name, _))| view! {
-                        <th scope="col"><button type="button" class="sort" on:click=move |_| sort.set(i)
-                            aria-pressed=move || (sort.get() == i).to_string()>{*name}</button></th>
-                    }).collect_view()}
-                    <th scope="col"></th>
-                </tr></thead>
-                <tbody>
-                    {move || sorted().into_iter().map(|r| {
-                        let cell = r.cell.clone();
-                        let f = r.figures;
-                        view! {
-                            <tr data-cell=r.index.to_string() data-score=format!("{:?}", r.score)>
-                                <td>{show(r.score, 4)}</td>
-                                <td>{r.cell.forgetting_factor.to_string()}</td>
-                                <td>{r.cell.window_s.to_string()}</td>
-                                <td>{r.cell.min_slip.to_string()}</td>
-                                <td>{show(100.0 * f.correct_road_share, 1)}" %"</td>
-                                <td>{show(f.mu_max_error_median, 4)}</td>
-                                <td>{show(f.latency_s, 3)}</td>
-                                <td>{show(f.false_switches_per_min, 1)}</td>
-                                <td><button type="button" class="apply" on:click=move |_| apply(cell.clone())>"Apply"</button></td>
-                            </tr>
-                        }
-                    }).collect_view()}
-                </tbody>
-            </table>
+            <SweepResults state=state apply=apply />
         </fieldset>
     }
 }
@@ -247,5 +368,85 @@ mod tests {
         );
         let grid = grid_of("0.9, 0.95", "0.2", "0.02 0.03").unwrap();
         assert_eq!(grid.cells(&Config::default()).unwrap().len(), 4);
+    }
+
+    /// Answers in any order make the CLI's rows: each log's score and the `*` mean.
+    #[test]
+    fn answers_in_any_order_make_the_clis_rows() {
+        let logs: Vec<LoadedLog> = ["snow-braking", "ice-braking"]
+            .iter()
+            .map(|n| scenario_log(n).unwrap())
+            .collect();
+        let scored: Vec<_> = logs
+            .iter()
+            .map(|l| roadid_tune::ScoredLog {
+                name: &l.source,
+                log: &l.log,
+                truth: &l.truth,
+            })
+            .collect();
+        let grid = grid_of("0.9, 0.98", "0.2", "0.02").unwrap();
+        let base = Config::default();
+        let objective = Objective::Weighted;
+        let cli = roadid_tune::sweep(&scored, &base, &grid, objective, 1, None).unwrap();
+        let cells = grid.cells(&base).unwrap();
+        let names = logs.iter().map(|l| l.source.clone()).collect();
+        let mut state = SweepState::new(names, cells, objective);
+        // Per-log rows, last cell first and logs reversed.
+        let per_log: Vec<_> = cli.iter().filter(|r| r.log.is_some()).collect();
+        for r in per_log.iter().rev() {
+            let l = logs
+                .iter()
+                .position(|x| Some(&x.source) == r.log.as_ref())
+                .unwrap();
+            state.record(r.cell_index, l, r.figures);
+            state.record(r.cell_index, l, r.figures); // a repeat is ignored
+        }
+        assert!(state.is_complete());
+        assert_eq!(state.jobs_done, 4);
+        for row in &state.rows {
+            let mean = cli
+                .iter()
+                .find(|r| r.log.is_none() && r.cell_index == row.index)
+                .unwrap();
+            // Debug text, so that a figure no log gives (NaN) compares equal.
+            let text = |f: &Figures, s: f64| format!("{f:?} {s:?}");
+            assert_eq!(
+                text(&row.figures, row.score),
+                text(&mean.figures, mean.score)
+            );
+            let each: Vec<f64> = per_log
+                .iter()
+                .filter(|r| r.cell_index == row.index)
+                .map(|r| r.score)
+                .collect();
+            assert_eq!(format!("{:?}", row.log_scores), format!("{each:?}"));
+        }
+        assert_eq!(progress_text(&state, 2.0, false), "2 / 2 cells in 2.0 s");
+    }
+
+    #[test]
+    fn progress_estimates_the_time_left_from_the_jobs_done() {
+        let cells = grid_of("0.9, 0.95", "0.2", "0.02")
+            .unwrap()
+            .cells(&Config::default())
+            .unwrap();
+        let figures = Figures {
+            correct_road_share: 1.0,
+            mu_max_error_median: 0.0,
+            mu_max_error_p95: 0.0,
+            latency_s: 0.0,
+            false_switches_per_min: 0.0,
+        };
+        let mut state = SweepState::new(vec!["a".into(), "b".into()], cells, Objective::WrongRoad);
+        state.record(0, 0, figures);
+        // 1 job of 4 in 3 s: 9 s for the other 3.
+        assert_eq!(
+            progress_text(&state, 3.0, true),
+            "0 / 2 cells · about 9 s left"
+        );
+        assert_eq!(progress_text(&state, 3.0, false), "0 / 2 cells · cancelled");
+        state.record(7, 0, figures);
+        assert_eq!(state.jobs_done, 1, "out of range is ignored");
     }
 }

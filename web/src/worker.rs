@@ -1,10 +1,13 @@
 //! The Web Worker: the core's estimator off the page's main thread.
 //!
 //! Contract: [`start`] is the whole worker program (the `roadid-worker` binary, which
-//! trunk builds as a worker with a loader shim). It keeps the last log it was sent and
-//! answers each `run` with that wheel's series, computed by the same
+//! trunk builds as a worker with a loader shim). It keeps every log it is sent, by
+//! generation, until the page says `forget` (the page bounds how many), and answers
+//! each `run` with that wheel's series, computed by the same
 //! [`roadid_report::analyse_wheel`] the CLI and the page use, and each `parse` with the
-//! file parsed by the same [`roadid_io::parse_log`]. [`Worker::handle`] is the
+//! file parsed by the same [`roadid_io::parse_log`], and each `score` with a sweep
+//! cell's figures by the same [`roadid_tune::score_log`] as `roadid sweep`.
+//! [`Worker::handle`] is the
 //! logic, free of the messaging, so the page's tests drive it directly.
 
 use roadid_core::Log;
@@ -12,10 +15,10 @@ use roadid_report::analyse_wheel;
 
 use crate::message::{Reply, Request};
 
-/// What a worker holds between messages: the log of one generation.
+/// What a worker holds between messages: logs and their truth, by generation.
 #[derive(Debug, Default)]
 pub struct Worker {
-    log: Option<(u32, Log, roadid_io::Truth)>,
+    logs: Vec<(u32, Log, roadid_io::Truth)>,
 }
 
 impl Worker {
@@ -27,7 +30,12 @@ impl Worker {
                 log,
                 truth,
             } => {
-                self.log = Some((generation, *log, *truth));
+                self.logs.retain(|(g, ..)| *g != generation);
+                self.logs.push((generation, *log, *truth));
+                None
+            }
+            Request::Forget { generation } => {
+                self.logs.retain(|(g, ..)| *g != generation);
                 None
             }
             Request::Score {
@@ -60,9 +68,8 @@ impl Worker {
 
     fn run(&self, job: u32, generation: u32, wheel: roadid_core::Wheel, json: &str) -> Reply {
         let error = |message: String| Reply::Error { job, message };
-        let log = match &self.log {
-            Some((g, log, _)) if *g == generation => log,
-            _ => return error(format!("the worker does not hold log {generation}")),
+        let Some((_, log, _)) = self.held(generation) else {
+            return error(format!("the worker does not hold log {generation}"));
         };
         let config = match roadid_io::read_config(json, "the worker's job") {
             Ok(c) => c,
@@ -81,9 +88,18 @@ impl Worker {
 }
 
 impl Worker {
+    fn held(&self, generation: u32) -> Option<&(u32, Log, roadid_io::Truth)> {
+        self.logs.iter().find(|(g, ..)| *g == generation)
+    }
+
+    /// The generations held, oldest first.
+    pub fn held_generations(&self) -> Vec<u32> {
+        self.logs.iter().map(|(g, ..)| *g).collect()
+    }
+
     fn score(&self, job: u32, generation: u32, json: &str) -> Reply {
         let error = |message: String| Reply::Error { job, message };
-        let Some((_, log, truth)) = self.log.as_ref().filter(|(g, ..)| *g == generation) else {
+        let Some((_, log, truth)) = self.held(generation) else {
             return error(format!("the worker does not hold log {generation}"));
         };
         let scored = roadid_tune::ScoredLog {

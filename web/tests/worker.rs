@@ -277,6 +277,64 @@ fn a_worker_answers_each_wheel_as_the_batch_analysis_does() {
     );
 }
 
+#[wasm_bindgen_test]
+fn a_worker_holds_several_logs_until_told_to_forget_one() {
+    let demo = demo();
+    let snow = roadid_web::state::scenario_log("snow-braking").unwrap();
+    let config = Config::default();
+    let json = roadid_io::write_config(&config);
+    let mut worker = Worker::default();
+    for (generation, log) in [(3, &demo), (4, &snow), (3, &snow)] {
+        let request = Request::Log {
+            generation,
+            log: Box::new(log.log.clone()),
+            truth: Box::new(log.truth.clone()),
+        };
+        assert_eq!(worker.handle(request), None);
+    }
+    // Generation 3 was sent again (now the snow log): it replaces the first.
+    assert_eq!(worker.held_generations(), vec![4, 3]);
+    let direct = roadid_tune::score_log(
+        &roadid_tune::ScoredLog {
+            name: "snow",
+            log: &snow.log,
+            truth: &snow.truth,
+        },
+        &config,
+    )
+    .unwrap();
+    for generation in [3, 4] {
+        let reply = worker.handle(Request::Score {
+            job: generation,
+            generation,
+            config_json: json.clone(),
+        });
+        assert_eq!(
+            reply,
+            Some(Reply::Scored {
+                job: generation,
+                figures: direct
+            })
+        );
+    }
+    let forget = Request::Forget { generation: 4 };
+    assert_eq!(
+        Request::decode(&forget.encode().message),
+        Ok(forget.clone())
+    );
+    assert_eq!(worker.handle(forget), None);
+    assert_eq!(worker.held_generations(), vec![3]);
+    let gone = worker.handle(Request::Score {
+        job: 9,
+        generation: 4,
+        config_json: json,
+    });
+    assert!(
+        matches!(&gone, Some(Reply::Error { job: 9, message }) if message.contains("does not hold log 4")),
+        "{gone:?}"
+    );
+}
+
 /// A CSV with a text channel (the road truth), a NaN, and a unit, as a logger writes it.
 const CSV: &str = "time,vx [km/h],road_true,omega_fl\n0,36,dry asphalt,33\n0.01,36,snow,NaN\n0.02,36,dry asphalt,33.1\n";
 

@@ -1,10 +1,12 @@
 //! roadid's plots and report data: result series ([`series`]), decimation
-//! ([`downsample`]) and the plotting code ([`plot`]) shared by the web app (canvas),
-//! the CLI and the reports (SVG); the static HTML report itself ([`html`]).
+//! ([`downsample`]) and the plotting code ([`plot`], and [`pareto`] for sweeps) shared
+//! by the web app (canvas), the CLI and the reports (SVG); the static HTML report itself
+//! ([`html`]).
 
 pub mod downsample;
 pub mod html;
 pub mod metrics;
+pub mod pareto;
 pub mod plot;
 pub mod series;
 

@@ -69,7 +69,7 @@ fn time_axis_pixels(width: u32) -> (f64, f64) {
 /// A plotting failure, as text (backends' error types differ).
 pub type PlotError = String;
 
-fn err<E: std::fmt::Debug>(e: E) -> PlotError {
+pub(crate) fn err<E: std::fmt::Debug>(e: E) -> PlotError {
     format!("plot: {e:?}")
 }
 

@@ -195,7 +195,8 @@ pub enum Objective {
     Latency,
     /// False switches per minute.
     FalseSwitches,
-    /// `wrong_road + 2·μmax error median + latency + 0.1·false switches per minute`.
+    /// `wrong_road + 2·μmax error median + latency + 0.1·false switches per minute`,
+    /// over the terms the log's truth gives (a log without a road change has no latency).
     Weighted,
 }
 
@@ -234,10 +235,16 @@ impl Objective {
             Objective::Latency => f.latency_s,
             Objective::FalseSwitches => f.false_switches_per_min,
             Objective::Weighted => {
-                (1.0 - f.correct_road_share)
-                    + 2.0 * f.mu_max_error_median
-                    + f.latency_s
-                    + 0.1 * f.false_switches_per_min
+                let terms = [
+                    1.0 - f.correct_road_share,
+                    2.0 * f.mu_max_error_median,
+                    f.latency_s,
+                    0.1 * f.false_switches_per_min,
+                ];
+                // A term the log's truth cannot give (no road change: no latency) is
+                // left out, rather than making the whole score unknown.
+                let known = terms.into_iter().filter(|t| t.is_finite());
+                known.fold(f64::NAN, |sum, t| if sum.is_nan() { t } else { sum + t })
             }
         }
     }
@@ -377,13 +384,14 @@ pub fn sweep(
     Ok(rows)
 }
 
-/// A cell's figures and score over several logs: the mean of each figure (over the logs
-/// that have it) and the mean of the logs' scores. The `*` rows of [`sweep`], and the
-/// workbench's rows, are this.
+/// A cell's figures and score over several logs: the mean of each figure and of the
+/// logs' scores, each over the logs that give it (a uniform road has no latency). The
+/// `*` rows of [`sweep`], and the workbench's rows, are this.
 pub fn combine(per_log: &[Figures], objective: Objective) -> (Figures, f64) {
+    let scores = per_log.iter().map(|f| objective.score(f));
     (
         mean_figures(per_log),
-        mean(per_log.iter().map(|f| objective.score(f))),
+        mean(scores.filter(|s| s.is_finite())),
     )
 }
 
@@ -461,4 +469,45 @@ pub fn write_rows(rows: &[Row]) -> String {
             )
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn figures(correct: f64, error: f64, latency: f64, switches: f64) -> Figures {
+        Figures {
+            correct_road_share: correct,
+            mu_max_error_median: error,
+            mu_max_error_p95: error,
+            latency_s: latency,
+            false_switches_per_min: switches,
+        }
+    }
+
+    #[test]
+    fn weighted_leaves_out_the_terms_the_truth_cannot_give() {
+        let all = figures(0.9, 0.01, 0.5, 2.0);
+        // 0.1 + 2·0.01 + 0.5 + 0.1·2
+        assert!((Objective::Weighted.score(&all) - 0.82).abs() < 1e-15);
+        let one_road = figures(0.9, 0.01, f64::NAN, 2.0);
+        assert!((Objective::Weighted.score(&one_road) - 0.32).abs() < 1e-15);
+        let nothing = figures(f64::NAN, f64::NAN, f64::NAN, f64::NAN);
+        assert!(Objective::Weighted.score(&nothing).is_nan());
+    }
+
+    #[test]
+    fn the_mean_over_logs_counts_the_logs_that_give_a_figure() {
+        let (mean, score) = combine(
+            &[
+                figures(0.9, 0.01, 0.5, 2.0),
+                figures(0.7, 0.03, f64::NAN, 0.0),
+            ],
+            Objective::Latency,
+        );
+        assert!((mean.correct_road_share - 0.8).abs() < 1e-15);
+        assert!((mean.mu_max_error_median - 0.02).abs() < 1e-15);
+        assert_eq!(mean.latency_s, 0.5, "one log has no road change");
+        assert_eq!(score, 0.5);
+    }
 }
