@@ -372,6 +372,36 @@ test('a sweep in the workers: a log without truth is explained; one and two logs
   assert.deepEqual(await page.$eval('#sweep-heatmap', (t) => [t.dataset.x, t.dataset.y]), ['window_s', 'forgetting_factor']);
   await page.uncheck('#sweep-log-snow-braking');
 
+  // The engineer's own files: both logs as files, the open log left out. A file without
+  // truth is refused when added. The scores are the CLI's on the same files, exactly.
+  await page.setInputFiles('#sweep-files', bare);
+  await page.waitForFunction(() => /bare\.csv.*no truth/.test(document.querySelector('#error')?.textContent ?? ''));
+  await page.setInputFiles('#sweep-files', [log, snow]);
+  await page.waitForSelector('#sweep-file-1');
+  assert.equal(await page.$('#sweep-file-2'), null, 'the file without truth was not added');
+  await page.uncheck('#sweep-log-open');
+  await page.click('#sweep-run');
+  await page.waitForFunction(() => document.querySelector('#sweep-progress')?.textContent.startsWith('4 / 4 cells in'));
+  const fileRows = await page.$$eval('#sweep-results tbody tr', (trs) => trs.map((tr) => ({
+    cell: tr.dataset.cell, score: Number(tr.dataset.score),
+    perLog: [...tr.querySelectorAll('td.log-score')].map((td) => Number(td.dataset.score)),
+  })));
+  assert.equal(fileRows.length, 4);
+  for (const r of fileRows) {
+    const cli = both.filter((f) => f[0] === r.cell).map((f) => Number(f[6]));
+    assert.deepEqual([...r.perLog, r.score], cli, `cell ${r.cell}: each file's score and the mean`);
+  }
+  // Saved as CSV: the CLI's output, but for the log column (file names, not paths).
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#sweep-csv')]);
+  const saved = (await readFile(await download.path(), 'utf8')).trim().split('\n');
+  const dropLog = (line) => { const f = line.split(','); f.splice(1, 1); return f.join(','); };
+  const cliLines = roadid('sweep', '--logs', log, snow, '--grid', grid, '--objective', 'weighted').trim().split('\n');
+  assert.deepEqual(saved.map(dropLog), cliLines.map(dropLog));
+  assert.deepEqual(saved.slice(1, 4).map((l) => l.split(',')[1]), ['joint.csv', 'snow.csv', '*']);
+  await page.check('#sweep-log-open');
+  await page.uncheck('#sweep-file-0');
+  await page.uncheck('#sweep-file-1');
+
   // A big sweep, cancelled: it stops where it is and says so.
   await fill('#sweep-lambda', '0.8, 0.82, 0.84, 0.86, 0.88, 0.9, 0.92, 0.94, 0.96, 0.98');
   await fill('#sweep-window', '0.05, 0.1, 0.15, 0.2, 0.25, 0.3');

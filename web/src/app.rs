@@ -28,20 +28,35 @@ fn load_file(
     error: RwSignal<Option<String>>,
 ) {
     let name = file.name();
-    // Refuse an oversized file before the browser reads it into memory.
+    read_log_file(file, error, move |buffer| {
+        analyser.with_value(|a| {
+            a.parse(
+                &name,
+                buffer,
+                opener(name.clone(), None, log, config, error),
+            )
+        });
+    });
+}
+
+/// Reads `file`'s bytes, refusing an oversized one before the browser reads it into
+/// memory, and hands them to `parse`. Errors go to the page.
+pub fn read_log_file(
+    file: web_sys::File,
+    error: RwSignal<Option<String>>,
+    parse: impl FnOnce(js_sys::ArrayBuffer) + 'static,
+) {
+    let name = file.name();
     if let Err(e) = roadid_io::check_size(file.size() as u64, &name) {
         error.set(Some(e.to_string()));
         return;
     }
     leptos::task::spawn_local(async move {
         let buffer = wasm_bindgen_futures::JsFuture::from(file.array_buffer()).await;
-        let Ok(buffer) = buffer.map(wasm_bindgen::JsCast::unchecked_into::<js_sys::ArrayBuffer>)
-        else {
-            error.set(Some(format!("{name}: the browser could not read the file")));
-            return;
-        };
-        let opened = opener(name.clone(), None, log, config, error);
-        analyser.with_value(|a| a.parse(&name, buffer, opened));
+        match buffer.map(wasm_bindgen::JsCast::unchecked_into::<js_sys::ArrayBuffer>) {
+            Ok(buffer) => parse(buffer),
+            Err(_) => error.set(Some(format!("{name}: the browser could not read the file"))),
+        }
     });
 }
 

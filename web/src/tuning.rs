@@ -113,6 +113,36 @@ impl SweepState {
     }
 }
 
+impl SweepState {
+    /// The results as `roadid sweep` writes them (header included): per cell, each log's
+    /// row, then the mean (`*`); cells in grid order, complete cells only.
+    pub fn to_csv(&self) -> String {
+        let mut rows = Vec::new();
+        for (k, per_log) in self.per_log.iter().enumerate() {
+            let Some(all) = per_log.iter().copied().collect::<Option<Vec<Figures>>>() else {
+                continue;
+            };
+            let row = |log: Option<String>, figures: Figures, score: f64| roadid_tune::Row {
+                cell_index: k,
+                cell: self.cells[k].clone(),
+                log,
+                figures,
+                score,
+            };
+            for (name, f) in self.logs.iter().zip(&all) {
+                rows.push(row(Some(name.clone()), *f, self.objective.score(f)));
+            }
+            let (figures, score) = roadid_tune::combine(&all, self.objective);
+            rows.push(row(None, figures, score));
+        }
+        format!(
+            "{}\n{}",
+            roadid_tune::HEADER,
+            roadid_tune::write_rows(&rows)
+        )
+    }
+}
+
 fn show(v: f64, digits: usize) -> String {
     if v.is_finite() {
         format!("{v:.digits$}")
@@ -139,11 +169,21 @@ fn progress_text(state: &SweepState, elapsed_s: f64, running: bool) -> String {
     format!("{n} / {of} cells · about {} s left", show(left, 0))
 }
 
-/// The logs the sweep scores: the open log if chosen, then the chosen scenarios,
-/// generated once and kept.
+/// Refuses a log without truth, saying why.
+fn check_truth(log: &LoadedLog) -> Result<(), String> {
+    roadid_tune::check_truth(&roadid_tune::ScoredLog {
+        name: &log.source,
+        log: &log.log,
+        truth: &log.truth,
+    })
+}
+
+/// The logs the sweep scores: the open log if chosen, the chosen files, then the chosen
+/// scenarios, generated once and kept.
 fn chosen_logs(
     open: Option<Arc<LoadedLog>>,
     use_open: bool,
+    files: &[(Arc<LoadedLog>, bool)],
     scenarios: &[String],
     generated: &mut Vec<(String, Arc<LoadedLog>)>,
 ) -> Result<Vec<Arc<LoadedLog>>, String> {
@@ -151,6 +191,7 @@ fn chosen_logs(
     if use_open {
         logs.extend(open);
     }
+    logs.extend(files.iter().filter(|(_, on)| *on).map(|(l, _)| l.clone()));
     for name in scenarios {
         if let Some((_, log)) = generated.iter().find(|(n, _)| n == name) {
             logs.push(log.clone());
@@ -161,15 +202,9 @@ fn chosen_logs(
         }
     }
     if logs.is_empty() {
-        return Err("sweep: choose at least one log (the open log or a scenario)".into());
+        return Err("sweep: choose at least one log (the open log, a file or a scenario)".into());
     }
-    for log in &logs {
-        roadid_tune::check_truth(&roadid_tune::ScoredLog {
-            name: &log.source,
-            log: &log.log,
-            truth: &log.truth,
-        })?;
-    }
+    logs.iter().try_for_each(|l| check_truth(l))?;
     Ok(logs)
 }
 
@@ -186,6 +221,9 @@ pub fn TuningPanel(
     let objective = RwSignal::new("weighted".to_string());
     let use_open = RwSignal::new(true);
     let scenarios: RwSignal<Vec<String>> = RwSignal::new(Vec::new());
+    // The engineer's own logs for the sweep, each with whether it is chosen.
+    let files: RwSignal<Vec<(Arc<LoadedLog>, bool)>, LocalStorage> =
+        RwSignal::new_local(Vec::new());
     let generated: StoredValue<Vec<(String, Arc<LoadedLog>)>, LocalStorage> =
         StoredValue::new_local(Vec::new());
     let state: RwSignal<Option<SweepState>, LocalStorage> = RwSignal::new_local(None);
@@ -229,6 +267,7 @@ pub fn TuningPanel(
                 chosen_logs(
                     log.get_untracked(),
                     use_open.get_untracked(),
+                    &files.get_untracked(),
                     &scenarios.get_untracked(),
                     g,
                 )
@@ -304,6 +343,55 @@ pub fn TuningPanel(
             }
         })
     };
+    let add_files = move |ev: leptos::ev::Event| {
+        let input: web_sys::HtmlInputElement = event_target(&ev);
+        let Some(list) = input.files() else {
+            return;
+        };
+        for file in (0..list.length()).filter_map(|i| list.get(i)) {
+            let name = file.name();
+            crate::app::read_log_file(file, error, move |buffer| {
+                let file_name = name.clone();
+                let added: crate::pool::ParseDone = Box::new(move |parsed| {
+                    let loaded = parsed
+                        .and_then(|(p, sha)| {
+                            crate::state::open_parsed(&file_name, p, sha, &config.get_untracked())
+                        })
+                        .and_then(|l| check_truth(&l).map(|()| l));
+                    match loaded {
+                        Ok(l) => files.update(|f| f.push((Arc::new(l), true))),
+                        Err(e) => error.set(Some(e)),
+                    }
+                });
+                analyser.with_value(|a| a.parse(&name, buffer, added));
+            });
+        }
+        // The same file can be chosen again.
+        input.set_value("");
+    };
+    let file_checks = move || {
+        files.with(|f| {
+            f.iter()
+                .enumerate()
+                .map(|(i, (l, on))| {
+                    let id = format!("sweep-file-{i}");
+                    let label = format!("file {}", l.source);
+                    let toggle = move |ev| files.update(|f| f[i].1 = event_target_checked(&ev));
+                    view! {
+                        <label><input type="checkbox" id=id prop:checked=*on on:change=toggle />{label}</label>
+                    }
+                })
+                .collect_view()
+        })
+    };
+    let save_csv = move |_| {
+        let csv = state.with_untracked(|s| s.as_ref().map(SweepState::to_csv));
+        if let Some(csv) = csv {
+            if let Err(e) = crate::editors::download("roadid-sweep.csv", &csv, "text/csv") {
+                error.set(Some(e));
+            }
+        }
+    };
     let open_label = move || {
         log.with(|l| {
             l.as_ref().map_or("the open log".to_string(), |l| {
@@ -328,6 +416,9 @@ pub fn TuningPanel(
                 <legend>"logs with truth"</legend>
                 <label><input type="checkbox" id="sweep-log-open" prop:checked=move || use_open.get()
                     on:change=move |ev| use_open.set(event_target_checked(&ev)) />{open_label}</label>
+                {file_checks}
+                <label for="sweep-files">"add log files (CSV, MF4)"</label>
+                <input type="file" id="sweep-files" multiple accept=".csv,.mf4,.mdf,.MF4,text/csv" on:change=add_files />
                 {roadid_sim::scenarios().into_iter().map(|s| {
                     let name = s.name.to_string();
                     let id = format!("sweep-log-{name}");
@@ -341,6 +432,8 @@ pub fn TuningPanel(
             <div class="buttons">
                 <button type="button" id="sweep-run" disabled=move || running.get() on:click=run>"Run sweep"</button>
                 <button type="button" id="sweep-cancel" disabled=move || !running.get() on:click=cancel>"Cancel"</button>
+                <button type="button" id="sweep-csv" on:click=save_csv
+                    disabled=move || state.with(|s| s.as_ref().is_none_or(|s| s.rows.is_empty()))>"Save results (CSV)"</button>
                 <span id="sweep-progress" aria-live="polite">{progress}</span>
             </div>
             <SweepResults state=state apply=apply />
@@ -423,6 +516,9 @@ mod tests {
             assert_eq!(format!("{:?}", row.log_scores), format!("{each:?}"));
         }
         assert_eq!(progress_text(&state, 2.0, false), "2 / 2 cells in 2.0 s");
+        // Saved as CSV: the CLI's output for the same sweep, byte for byte.
+        let expected = format!("{}\n{}", roadid_tune::HEADER, roadid_tune::write_rows(&cli));
+        assert_eq!(state.to_csv(), expected);
     }
 
     #[test]
