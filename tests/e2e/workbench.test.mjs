@@ -330,6 +330,39 @@ test('a sweep in the workers: a log without truth is explained; one and two logs
   await page.waitForFunction((t) => document.querySelector('#window').value === t, best[2]);
   assert.equal(await page.inputValue('#forgetting-factor'), best[1]);
 
+  // A road coefficient in the grid: snow's c1. The CLI gives the same scores, and Apply
+  // puts the row's c1 into the road table.
+  await fill('#sweep-lambda', '0.95');
+  await fill('#sweep-window', '0.2');
+  await page.selectOption('#sweep-road', 'snow');
+  await page.selectOption('#sweep-coefficient', 'c1');
+  await fill('#sweep-road-values', '0.18, 0.21');
+  await page.click('#sweep-run');
+  await page.waitForFunction(() => document.querySelector('#sweep-progress')?.textContent.startsWith('2 / 2 cells in'));
+  const roadGrid = join(dir, 'road-grid.json');
+  await writeFile(roadGrid, JSON.stringify({ forgetting_factor: [0.95], window_s: [0.2], min_slip: [0.03],
+    road: { road: 'snow', coefficient: 'c1', values: [0.18, 0.21] } }));
+  const roadCli = roadid('sweep', '--logs', log, '--grid', roadGrid, '--objective', 'wrong-road').trim().split('\n').slice(1)
+    .map((line) => line.split(',')).filter((f) => f[1] === '*');
+  const roadRows = await page.$$eval('#sweep-results tbody tr', (trs) => trs.map((tr) => ({
+    cell: tr.dataset.cell, score: Number(tr.dataset.score), c1: tr.querySelector('td.road-value')?.textContent })));
+  assert.equal(roadRows.length, 2);
+  for (const r of roadRows) {
+    const f = roadCli.find((x) => x[0] === r.cell);
+    assert.equal(r.score, Number(f[6]), `road cell ${r.cell}`);
+    assert.equal(r.c1, f[5]);
+  }
+  await page.click('#sweep-results tbody tr:last-child button.apply');
+  const appliedC1 = roadRows[roadRows.length - 1].c1;
+  // No other road of the table has a c1 near 0.18 or 0.21.
+  await page.waitForFunction((v) => [...document.querySelectorAll('#roads input[id$="-c1"]')].some((i) => i.value === v), appliedC1);
+  // Apply is an edit like any other: undo takes it back (the CLI runs below use the defaults).
+  await page.click('#undo');
+  await page.waitForFunction((v) => ![...document.querySelectorAll('#roads input[id$="-c1"]')].some((i) => i.value === v), appliedC1);
+  await page.selectOption('#sweep-road', '');
+  await fill('#sweep-lambda', '0.9, 0.95');
+  await fill('#sweep-window', '0.1, 0.2');
+
   // Two logs: the open one and a scenario generated in the page. Per cell, the open log's
   // score is the CLI's on the same file; the scenario's is the CLI's on the scenario as
   // `roadid simulate` writes it natively, within 1e-3 (the simulator's exp and sin in

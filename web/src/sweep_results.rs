@@ -26,6 +26,10 @@ const COLUMNS: [Column; 8] = [
 ];
 /// After the fixed columns: the worst log's score, then each log's.
 const WORST: usize = COLUMNS.len();
+/// The swept road coefficient's value, shown after the minimum slip when one is swept.
+const ROAD: usize = usize::MAX;
+/// The fixed column after which the road coefficient's goes.
+const AFTER_SLIP: usize = 3;
 
 fn worst(r: &SweepRow) -> f64 {
     r.log_scores.iter().copied().fold(f64::NAN, f64::max)
@@ -33,6 +37,7 @@ fn worst(r: &SweepRow) -> f64 {
 
 fn column_value(r: &SweepRow, column: usize) -> f64 {
     match column {
+        ROAD => r.cell.road_value.unwrap_or(f64::NAN),
         c if c < WORST => (COLUMNS[c].1)(r),
         WORST => worst(r),
         c => r.log_scores.get(c - WORST - 1).copied().unwrap_or(f64::NAN),
@@ -107,13 +112,22 @@ pub fn SweepResults(
                 title="sort; again to reverse">{name}</button></th>
         }
     };
+    let road_swept = move || {
+        state.with(|s| {
+            s.as_ref()
+                .is_some_and(|s| s.cells.iter().any(|c| c.road_value.is_some()))
+        })
+    };
     let headers = move || {
         let many = logs();
         let per_log = if many.len() > 1 { many } else { Vec::new() };
+        let road = road_swept().then(|| (ROAD, "road coefficient".to_string()));
         let fixed = COLUMNS
             .iter()
             .enumerate()
             .map(|(i, (n, _))| (i, n.to_string()));
+        let (first, rest): (Vec<_>, Vec<_>) = fixed.partition(|(i, _)| *i <= AFTER_SLIP);
+        let fixed = first.into_iter().chain(road).chain(rest);
         let extra = (!per_log.is_empty()).then(|| (WORST, "worst log".to_string()));
         let each = per_log
             .into_iter()
@@ -139,6 +153,7 @@ pub fn SweepResults(
                     {move || {
                         let on_front = front.get();
                         let many = logs().len() > 1;
+                        let road = road_swept();
                         sorted().into_iter().map(|r| {
                             let cell = r.cell.clone();
                             let f = r.figures;
@@ -155,6 +170,7 @@ pub fn SweepResults(
                                     <td>{r.cell.forgetting_factor.to_string()}</td>
                                     <td>{r.cell.window_s.to_string()}</td>
                                     <td>{r.cell.min_slip.to_string()}</td>
+                                    {road.then(|| view! { <td class="road-value">{r.cell.road_value.map_or("–".into(), |v| v.to_string())}</td> })}
                                     <td>{show(100.0 * f.correct_road_share, 1)}" %"</td>
                                     <td>{show(f.mu_max_error_median, 4)}</td>
                                     <td>{show(f.latency_s, 3)}</td>

@@ -10,7 +10,7 @@ use std::sync::Arc;
 
 use leptos::prelude::*;
 use roadid_core::Config;
-use roadid_tune::{Cell, Figures, Grid, Objective, Values};
+use roadid_tune::{Cell, Figures, Grid, Objective, RoadCoefficient, Values};
 
 use crate::pool::Analyser;
 use crate::state::{scenario_log, LoadedLog};
@@ -35,13 +35,33 @@ pub fn parse_list(label: &str, text: &str) -> Result<Vec<f64>, String> {
     Ok(values)
 }
 
-/// The grid of the three lists.
-pub fn grid_of(lambdas: &str, windows: &str, slips: &str) -> Result<Grid, String> {
+/// A road-table coefficient to sweep: the road's name, `c1`, `c2` or `c3`, and the
+/// values' text. No road, or no values, sweeps none.
+pub type RoadChoice<'a> = (&'a str, &'a str, &'a str);
+
+/// The grid of the three lists, and of the road coefficient if one is chosen.
+pub fn grid_of(
+    lambdas: &str,
+    windows: &str,
+    slips: &str,
+    road: RoadChoice,
+) -> Result<Grid, String> {
+    let (name, coefficient, values) = road;
+    let road = (!name.is_empty() && !values.trim().is_empty())
+        .then(|| {
+            let label = format!("{name} {coefficient} values");
+            parse_list(&label, values).map(|v| RoadCoefficient {
+                road: name.to_string(),
+                coefficient: coefficient.to_string(),
+                values: Values::List(v),
+            })
+        })
+        .transpose()?;
     Ok(Grid {
         forgetting_factor: Some(Values::List(parse_list("λ values", lambdas)?)),
         window_s: Some(Values::List(parse_list("T values", windows)?)),
         min_slip: Some(Values::List(parse_list("minimum slip values", slips)?)),
-        road: None,
+        road,
     })
 }
 
@@ -221,6 +241,11 @@ pub fn TuningPanel(
     let objective = RwSignal::new("weighted".to_string());
     let use_open = RwSignal::new(true);
     let scenarios: RwSignal<Vec<String>> = RwSignal::new(Vec::new());
+    let road_name = RwSignal::new(String::new());
+    let road_coefficient = RwSignal::new("c1".to_string());
+    let road_values = RwSignal::new(String::new());
+    // The grid of the last sweep started, for Apply.
+    let swept_grid: StoredValue<Grid> = StoredValue::new(Grid::default());
     // The engineer's own logs for the sweep, each with whether it is chosen.
     let files: RwSignal<Vec<(Arc<LoadedLog>, bool)>, LocalStorage> =
         RwSignal::new_local(Vec::new());
@@ -254,6 +279,11 @@ pub fn TuningPanel(
             &lambdas.get_untracked(),
             &windows.get_untracked(),
             &slips.get_untracked(),
+            (
+                &road_name.get_untracked(),
+                &road_coefficient.get_untracked(),
+                &road_values.get_untracked(),
+            ),
         )
         .and_then(|grid| {
             let base = config.get_untracked();
@@ -272,12 +302,14 @@ pub fn TuningPanel(
                     g,
                 )
             });
-            Ok((cells, configs, objective, logs.unwrap_or(Ok(Vec::new()))?))
+            let logs = logs.unwrap_or(Ok(Vec::new()))?;
+            Ok((cells, configs, objective, logs, grid))
         });
-        let (cells, configs, objective, logs) = match planned {
+        let (cells, configs, objective, logs, grid) = match planned {
             Ok(p) => p,
             Err(e) => return error.set(Some(e)),
         };
+        swept_grid.set_value(grid);
         error.set(None);
         let names = logs.iter().map(|l| l.source.clone()).collect();
         state.set(Some(SweepState::new(names, cells, objective)));
@@ -321,12 +353,15 @@ pub fn TuningPanel(
                 .map_or(String::new(), |s| progress_text(s, elapsed_s, running))
         })
     };
+    // Apply: the row's values onto the working set, as the sweep configured the cell
+    // (a road renamed since is an error, not a silent miss).
     let apply = Callback::new(move |cell: Cell| {
-        config.update(|c| {
-            c.estimator.forgetting_factor = cell.forgetting_factor;
-            c.estimator.window_s = cell.window_s;
-            c.estimator.min_slip = cell.min_slip;
-        });
+        let applied = swept_grid
+            .with_value(|grid| roadid_tune::configure(&config.get_untracked(), grid, &cell));
+        match applied {
+            Ok(c) => config.set(c),
+            Err(e) => error.set(Some(format!("Apply: {e}"))),
+        }
     });
     let text_field = move |id: &'static str, label: &'static str, value: RwSignal<String>| {
         view! {
@@ -411,6 +446,20 @@ pub fn TuningPanel(
                     <option value=*n selected=*n == "weighted">{*n}</option>
                 }).collect_view()}
             </select>
+            <label for="sweep-road">"road coefficient"</label>
+            <select id="sweep-road" on:change=move |ev| road_name.set(event_target_value(&ev))>
+                <option value="" selected=move || road_name.with(String::is_empty)>"(none)"</option>
+                {move || config.with(|c| c.roads.iter().map(|r| {
+                    let name = r.name.clone();
+                    let selected = { let name = name.clone(); move || road_name.with(|n| *n == name) };
+                    view! { <option value=name.clone() selected=selected>{name.clone()}</option> }
+                }).collect_view())}
+            </select>
+            <select id="sweep-coefficient" aria-label="which coefficient"
+                on:change=move |ev| road_coefficient.set(event_target_value(&ev))>
+                {["c1", "c2", "c3"].map(|c| view! { <option value=c>{c}</option> }).into_iter().collect_view()}
+            </select>
+            {text_field("sweep-road-values", "its values (empty: not swept)", road_values)}
             <p class="hint">"weighted = wrong-road share + 2·|μmax error| median + latency [s] + 0.1·false switches per minute"</p>
             <fieldset id="sweep-logs" class="checks">
                 <legend>"logs with truth"</legend>
@@ -445,6 +494,31 @@ pub fn TuningPanel(
 mod tests {
     use super::*;
 
+    const NO_ROAD: RoadChoice = ("", "c1", "");
+
+    #[test]
+    fn a_road_coefficient_joins_the_grid_when_it_has_values() {
+        let grid = grid_of("0.95", "0.2", "0.03", ("snow", "c1", "0.18, 0.2")).unwrap();
+        let cells = grid.cells(&Config::default()).unwrap();
+        assert_eq!(
+            cells.iter().map(|c| c.road_value).collect::<Vec<_>>(),
+            [Some(0.18), Some(0.2)]
+        );
+        let snow = |c: &Config| c.roads.iter().find(|r| r.name == "snow").map(|r| r.c1);
+        let configured = roadid_tune::configure(&Config::default(), &grid, &cells[1]).unwrap();
+        assert_eq!(snow(&configured), Some(0.2));
+        assert_eq!(
+            grid_of("0.95", "0.2", "0.03", ("snow", "c1", " "))
+                .unwrap()
+                .road,
+            None
+        );
+        assert_eq!(
+            grid_of("0.95", "0.2", "0.03", ("snow", "c2", "9, x")).unwrap_err(),
+            "snow c2 values: `x` is not a number"
+        );
+    }
+
     #[test]
     fn lists_and_their_errors() {
         assert_eq!(
@@ -459,7 +533,7 @@ mod tests {
             parse_list("λ", "0.9, x"),
             Err("λ: `x` is not a number".into())
         );
-        let grid = grid_of("0.9, 0.95", "0.2", "0.02 0.03").unwrap();
+        let grid = grid_of("0.9, 0.95", "0.2", "0.02 0.03", NO_ROAD).unwrap();
         assert_eq!(grid.cells(&Config::default()).unwrap().len(), 4);
     }
 
@@ -478,7 +552,7 @@ mod tests {
                 truth: &l.truth,
             })
             .collect();
-        let grid = grid_of("0.9, 0.98", "0.2", "0.02").unwrap();
+        let grid = grid_of("0.9, 0.98", "0.2", "0.02", NO_ROAD).unwrap();
         let base = Config::default();
         let objective = Objective::Weighted;
         let cli = roadid_tune::sweep(&scored, &base, &grid, objective, 1, None).unwrap();
@@ -523,7 +597,7 @@ mod tests {
 
     #[test]
     fn progress_estimates_the_time_left_from_the_jobs_done() {
-        let cells = grid_of("0.9, 0.95", "0.2", "0.02")
+        let cells = grid_of("0.9, 0.95", "0.2", "0.02", NO_ROAD)
             .unwrap()
             .cells(&Config::default())
             .unwrap();

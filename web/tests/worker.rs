@@ -309,13 +309,12 @@ fn a_worker_holds_several_logs_until_told_to_forget_one() {
             generation,
             config_json: json.clone(),
         });
-        assert_eq!(
-            reply,
-            Some(Reply::Scored {
-                job: generation,
-                figures: direct
-            })
-        );
+        // Debug text: a figure this log cannot give is NaN on both sides.
+        let expected = Reply::Scored {
+            job: generation,
+            figures: direct,
+        };
+        assert_eq!(format!("{reply:?}"), format!("{:?}", Some(expected)));
     }
     let forget = Request::Forget { generation: 4 };
     assert_eq!(
