@@ -5,7 +5,8 @@
 // The same log (paper-joint-braking at 1 kHz, the demo) and the same 72-cell grid.
 // A measurement, not a test: `node measure-sweep.mjs` after `trunk build --release` and
 // `cargo build --release -p roadid-cli`; scripts/bench.sh runs it. Each setting runs
-// twice, alternating, and the faster run counts. Also saves artifacts/tuning.png.
+// twice, alternating, and the faster run counts; with the longest main-thread task
+// during the sweeps (PerformanceObserver 'longtask'). Also saves artifacts/tuning.png.
 import { execFileSync } from 'node:child_process';
 import { mkdir, mkdtemp, readFile, writeFile } from 'node:fs/promises';
 import { join } from 'node:path';
@@ -39,6 +40,10 @@ async function inBrowser(workers, screenshot) {
   const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
   await page.addInitScript((n) => {
     Object.defineProperty(Navigator.prototype, 'hardwareConcurrency', { get: () => n });
+    window.__longest = 0;
+    new PerformanceObserver((list) => {
+      for (const e of list.getEntries()) window.__longest = Math.max(window.__longest, e.duration);
+    }).observe({ type: 'longtask', buffered: true });
   }, workers + 1);
   await page.goto(base);
   await page.waitForSelector('#results[data-ready="true"]', { timeout: 60_000 });
@@ -46,11 +51,12 @@ async function inBrowser(workers, screenshot) {
   await fill('#sweep-lambda', lambdas.join(', '));
   await fill('#sweep-window', windows.join(', '));
   await fill('#sweep-slip', slips.join(', '));
-  const start = await page.evaluate(() => performance.now());
+  const start = await page.evaluate(() => { window.__longest = 0; return performance.now(); });
   await page.click('#sweep-run');
   await page.waitForFunction((n) => document.querySelector('#sweep-progress')?.textContent.startsWith(`${n} / ${n} cells in`),
     cells, { timeout: 600_000, polling: 20 });
   const seconds = (await page.evaluate(() => performance.now()) - start) / 1000;
+  longest[workers] = Math.max(longest[workers] ?? 0, await page.evaluate(() => window.__longest));
   if (screenshot) {
     await mkdir(join(root, 'tests/e2e/artifacts'), { recursive: true });
     await page.locator('#tuning').screenshot({ path: join(root, 'tests/e2e/artifacts/tuning.png') });
@@ -60,6 +66,7 @@ async function inBrowser(workers, screenshot) {
 }
 
 const best = {};
+const longest = {};
 const keep = (name, s) => { best[name] = Math.min(best[name] ?? Infinity, s); };
 for (let round = 0; round < 2; round++) {
   keep('native, 1 thread', native(1));
@@ -78,3 +85,4 @@ for (const [name, s] of Object.entries(best)) {
 console.log(`  native 2 threads / 1: ${(best['native, 1 thread'] / best['native, 2 threads']).toFixed(2)}×`);
 console.log(`  browser 2 workers / 1: ${(best['browser, 1 worker'] / best['browser, 2 workers']).toFixed(2)}×`);
 console.log(`  browser 1 worker / native 1 thread (time): ${(best['browser, 1 worker'] / best['native, 1 thread']).toFixed(2)}`);
+console.log(`  longest main-thread task during a sweep: 1 worker ${longest[1].toFixed(0)} ms, 2 workers ${longest[2].toFixed(0)} ms`);

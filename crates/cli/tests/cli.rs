@@ -255,14 +255,7 @@ fn config_export_and_import_round_trip_through_dcm_and_cdfx() {
 fn report_writes_a_static_page_whose_configuration_reads_back() {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
     let log = dir.join("report-joint.csv");
-    stdout(&roadid(&[
-        "simulate",
-        "paper-joint-braking",
-        "--rate",
-        "200",
-        "--out",
-        arg(&log),
-    ]));
+    simulate_joint_braking(&log);
     let mut edited: serde_json::Value =
         serde_json::from_str(&stdout(&roadid(&["config", "default"]))).unwrap();
     edited["estimator"]["window_s"] = 0.25.into();
@@ -305,14 +298,7 @@ fn sweep_scores_a_grid_and_splits_by_cell() {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sweep-logs");
     std::fs::create_dir_all(&dir).unwrap();
     let log = dir.join("joint.csv");
-    stdout(&roadid(&[
-        "simulate",
-        "paper-joint-braking",
-        "--rate",
-        "200",
-        "--out",
-        arg(&log),
-    ]));
+    simulate_joint_braking(&log);
     let grid = scratch(
         "sweep-grid.json",
         r#"{"forgetting_factor": [0.9, 0.95], "window_s": {"from": 0.1, "to": 0.3, "step": 0.1}}"#,
@@ -368,4 +354,17 @@ fn sweep_scores_a_grid_and_splits_by_cell() {
         arg(&grid),
     ]));
     assert!(err.contains("sweep-bare.csv: no truth"), "{err}");
+}
+
+/// The simulator's joint-braking run at 200 Hz, written to `log`.
+fn simulate_joint_braking(log: &std::path::Path) {
+    let args = [
+        "simulate",
+        "paper-joint-braking",
+        "--rate",
+        "200",
+        "--out",
+        arg(log),
+    ];
+    stdout(&roadid(&args));
 }

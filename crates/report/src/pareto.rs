@@ -10,7 +10,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::plot::{err, PlotError, ROAD_COLOURS};
+use crate::plot::{err, legend, PlotError, ROAD_COLOURS};
 
 const OTHERS: RGBColor = RGBColor(150, 150, 150);
 
@@ -80,14 +80,7 @@ pub fn draw_pareto<DB: DrawingBackend>(
             .label("best score")
             .legend(|(x, y)| Circle::new((x + 8, y), 5, ROAD_COLOURS[4].stroke_width(2)));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.8))
-        .border_style(OTHERS)
-        .label_font(("sans-serif", 11))
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     area.present().map_err(err)
 }
 

@@ -420,9 +420,17 @@ fn draw_mu_slip<DB: DrawingBackend>(
                 .map(|p| Circle::new(p, 1, TRUTH.filled())),
         )
         .map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::LowerRight)
+}
+
+/// The legend box every plot draws, at `position`.
+pub(crate) fn legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    position: SeriesLabelPosition,
+) -> Result<(), PlotError> {
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
+        .position(position)
         .background_style(WHITE.mix(0.8))
         .border_style(TRUTH)
         .label_font(("sans-serif", 11))
