@@ -19,16 +19,32 @@ use crate::sweep_results::SweepResults;
 /// How often a running sweep's results are redrawn.
 const FLUSH_INTERVAL: std::time::Duration = std::time::Duration::from_millis(250);
 
-/// A comma- or space-separated list of numbers, or a message naming the field.
+/// A comma- or space-separated list of numbers and ranges `from:to:step` (as the CLI's
+/// grid's `{from, to, step}`, `to` included), or a message naming the field.
 pub fn parse_list(label: &str, text: &str) -> Result<Vec<f64>, String> {
-    let values: Vec<f64> = text
-        .split([',', ' ', ';'])
-        .filter(|t| !t.is_empty())
-        .map(|t| {
-            t.parse::<f64>()
-                .map_err(|_| format!("{label}: `{t}` is not a number"))
-        })
-        .collect::<Result<_, _>>()?;
+    let number = |t: &str| {
+        t.parse::<f64>()
+            .map_err(|_| format!("{label}: `{t}` is not a number"))
+    };
+    let mut values = Vec::new();
+    for token in text.split([',', ' ', ';']).filter(|t| !t.is_empty()) {
+        match token.split(':').collect::<Vec<_>>()[..] {
+            [one] => values.push(number(one)?),
+            [from, to, step] => {
+                let range = Values::Range {
+                    from: number(from)?,
+                    to: number(to)?,
+                    step: number(step)?,
+                };
+                values.extend(range.expand(label)?);
+            }
+            _ => {
+                return Err(format!(
+                    "{label}: `{token}` is neither a number nor from:to:step"
+                ))
+            }
+        }
+    }
     if values.is_empty() {
         return Err(format!("{label}: give at least one value"));
     }
@@ -437,7 +453,7 @@ pub fn TuningPanel(
     view! {
         <fieldset id="tuning">
             <legend>"Tuning: sweep against the logs' truth"</legend>
-            {text_field("sweep-lambda", "λ values", lambdas)}
+            {text_field("sweep-lambda", "λ values (list, or from:to:step)", lambdas)}
             {text_field("sweep-window", "T values [s]", windows)}
             {text_field("sweep-slip", "minimum slip values", slips)}
             <label for="sweep-objective">"objective (lower is better)"</label>
@@ -533,6 +549,18 @@ mod tests {
             parse_list("λ", "0.9, x"),
             Err("λ: `x` is not a number".into())
         );
+        // A range, as the CLI's {from, to, step}: 0.1 + 2·0.1 is 0.3, `to` included.
+        assert_eq!(
+            parse_list("T", "0.1:0.3:0.1, 0.5"),
+            Ok(vec![0.1, 0.2, 0.3, 0.5])
+        );
+        assert_eq!(
+            parse_list("T", "0.1:0.3"),
+            Err("T: `0.1:0.3` is neither a number nor from:to:step".into())
+        );
+        assert!(parse_list("T", "0.3:0.1:0.1")
+            .unwrap_err()
+            .contains("from ≤ to"));
         let grid = grid_of("0.9, 0.95", "0.2", "0.02 0.03", NO_ROAD).unwrap();
         assert_eq!(grid.cells(&Config::default()).unwrap().len(), 4);
     }
