@@ -8,11 +8,17 @@ import assert from 'node:assert/strict';
 import { mkdir, mkdtemp, readFile, writeFile } from 'node:fs/promises';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
+import { execFileSync } from 'node:child_process';
 import { launchChromium, root, serveDist } from './serve.mjs';
 
 const artifacts = join(root, 'tests/e2e/artifacts');
 
 let server, browser, base;
+
+/** The debug `roadid` that `cargo test` built, with `args`; its standard output. */
+const roadid = (...args) => execFileSync(join(root, 'target/debug/roadid'), args, { maxBuffer: 1 << 26 }).toString();
+/** The simulator's joint-braking run at `rate` Hz, written to `path`. */
+const simulateJoint = (path, rate = 200) => roadid('simulate', 'paper-joint-braking', '--rate', String(rate), '--out', path);
 
 before(async () => {
   ({ server, base } = await serveDist());
@@ -109,8 +115,7 @@ test('an MDF4 log from asammdf loads, shows where each signal came from, and ide
 test('a parameter set exported by the CLI imports, and a broken one is refused with its place', async () => {
   const { page, errors } = await openWorkbench();
   const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
-  const { execFileSync } = await import('node:child_process');
-  const json = JSON.parse(execFileSync(join(root, 'target/debug/roadid'), ['config', 'paper']).toString());
+  const json = JSON.parse(roadid('config', 'paper'));
   json.estimator.window_s = 0.5;
   const good = join(dir, 'set.json');
   await writeFile(good, JSON.stringify(json, null, 2));
@@ -129,7 +134,7 @@ test('a parameter set exported by the CLI imports, and a broken one is refused w
   json.estimator.window_s = 0.25;
   await writeFile(dcmSource, JSON.stringify(json, null, 2));
   const dcm = join(dir, 'set.dcm');
-  execFileSync(join(root, 'target/debug/roadid'), ['config', 'export', '--format', 'dcm', '--config', dcmSource, '--out', dcm]);
+  roadid('config', 'export', '--format', 'dcm', '--config', dcmSource, '--out', dcm);
   await page.setInputFiles('#import-config', dcm);
   await page.waitForFunction(() => document.querySelector('#window').value === '0.25');
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-dcm')]);
@@ -144,8 +149,7 @@ test('the joint-braking log from the CLI: each road in turn, and a new T updates
   const { page, errors } = await openWorkbench();
   const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
   const log = join(dir, 'joint.csv');
-  const { execFileSync } = await import('node:child_process');
-  execFileSync(join(root, 'target/debug/roadid'), ['simulate', 'paper-joint-braking', '--rate', '500', '--out', log]);
+  simulateJoint(log, 500);
   await page.setInputFiles('#log-file', log);
   await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('joint.csv'));
   const metric = (label, column) => page.$eval(
@@ -180,10 +184,8 @@ const reportJson = (html) => {
 test('a report from the workbench matches the CLI\'s, opens from file:// offline, and re-opens', async () => {
   const { page, errors } = await openWorkbench();
   const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
-  const { execFileSync } = await import('node:child_process');
-  const roadid = (...args) => execFileSync(join(root, 'target/debug/roadid'), args).toString();
   const log = join(dir, 'winter.csv');
-  roadid('simulate', 'paper-joint-braking', '--rate', '200', '--out', log);
+  simulateJoint(log);
   // A parameter set with a road whose name is markup.
   const set = JSON.parse(roadid('config', 'default'));
   set.estimator.window_s = 0.25;
@@ -239,9 +241,7 @@ test('a report from the workbench matches the CLI\'s, opens from file:// offline
 
 test('hosted under a sub-path: ?log= and ?config= open shared files, a share link restores them', async () => {
   const shared = await mkdtemp(join(tmpdir(), 'roadid-shared-'));
-  const { execFileSync } = await import('node:child_process');
-  const roadid = (...args) => execFileSync(join(root, 'target/debug/roadid'), args).toString();
-  roadid('simulate', 'paper-joint-braking', '--rate', '200', '--out', join(shared, 'joint.csv'));
+  simulateJoint(join(shared, 'joint.csv'));
   const set = JSON.parse(roadid('config', 'default'));
   set.estimator.window_s = 0.3;
   set.roads[0].name = 'Eis <b>glatt</b>';
@@ -293,10 +293,8 @@ test('hosted under a sub-path: ?log= and ?config= open shared files, a share lin
 test('a sweep in the workers: a log without truth is explained; one and two logs score as the CLI does; heat map, Pareto front, Apply; Cancel stops it', async () => {
   const { page, errors } = await openWorkbench();
   const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
-  const { execFileSync } = await import('node:child_process');
-  const roadid = (...args) => execFileSync(join(root, 'target/debug/roadid'), args).toString();
   const log = join(dir, 'joint.csv');
-  roadid('simulate', 'paper-joint-braking', '--rate', '200', '--out', log);
+  simulateJoint(log);
   const fill = async (id, value) => { await page.fill(id, value); await page.press(id, 'Enter'); };
   // The same log without its truth columns: the sweep says why it cannot score it.
   const bare = join(dir, 'bare.csv');
