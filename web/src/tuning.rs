@@ -453,6 +453,7 @@ pub fn TuningPanel(
     view! {
         <fieldset id="tuning">
             <legend>"Tuning: sweep against the logs' truth"</legend>
+            <div class="grid-fields">
             {text_field("sweep-lambda", "λ values (list, or from:to:step)", lambdas)}
             {text_field("sweep-window", "T values [s]", windows)}
             {text_field("sweep-slip", "minimum slip values", slips)}
@@ -462,7 +463,7 @@ pub fn TuningPanel(
                     <option value=*n selected=*n == "weighted">{*n}</option>
                 }).collect_view()}
             </select>
-            <label for="sweep-road">"road coefficient"</label>
+            <label for="sweep-road">"road coefficient of"</label>
             <select id="sweep-road" on:change=move |ev| road_name.set(event_target_value(&ev))>
                 <option value="" selected=move || road_name.with(String::is_empty)>"(none)"</option>
                 {move || config.with(|c| c.roads.iter().map(|r| {
@@ -471,11 +472,13 @@ pub fn TuningPanel(
                     view! { <option value=name.clone() selected=selected>{name.clone()}</option> }
                 }).collect_view())}
             </select>
-            <select id="sweep-coefficient" aria-label="which coefficient"
+            <label for="sweep-coefficient">"its coefficient"</label>
+            <select id="sweep-coefficient"
                 on:change=move |ev| road_coefficient.set(event_target_value(&ev))>
                 {["c1", "c2", "c3"].map(|c| view! { <option value=c>{c}</option> }).into_iter().collect_view()}
             </select>
             {text_field("sweep-road-values", "its values (empty: not swept)", road_values)}
+            </div>
             <p class="hint">"weighted = wrong-road share + 2·|μmax error| median + latency [s] + 0.1·false switches per minute"</p>
             <fieldset id="sweep-logs" class="checks">
                 <legend>"logs with truth"</legend>
