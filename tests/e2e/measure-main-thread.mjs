@@ -8,7 +8,9 @@ import { join } from 'node:path';
 import { tmpdir } from 'node:os';
 import { launchChromium, serveDist } from './serve.mjs';
 
-/** The core benchmark's log (ABS-like slip oscillation), 10 min at 1 kHz, as CSV. */
+/** An ABS-like slip oscillation, 10 min at 1 kHz, as CSV: the core benchmark's log before
+ * 2026-12-16. Nothing on it is identified, which leaves the size of what the workers send
+ * and the page draws unchanged (the result columns are there, NaN where not identified). */
 function bigCsv() {
   const rows = ['time,vx,ax,omega_fl,omega_fr,omega_rl,omega_rr,torque_fl,torque_fr,torque_rl,torque_rr'];
   for (let k = 0; k < 600_000; k++) {

@@ -13,7 +13,7 @@ use wasm_bindgen_test::{wasm_bindgen_bench, wasm_bindgen_test_configure, Criteri
 
 wasm_bindgen_test_configure!(run_in_browser);
 
-/// The core benchmark's log generator (ABS-like slip oscillation), shared, not copied.
+/// The core benchmark's log generator (braking on wet asphalt), shared, not copied.
 #[allow(dead_code)]
 #[path = "../../crates/core/benches/common/mod.rs"]
 mod common;

@@ -10,11 +10,12 @@ use roadid_core::window::{brute_force_mse, RecognitionWindow};
 use roadid_core::{paper_road_table, Config};
 
 mod common;
-use common::{count_identified, synthetic_log, LOG_RATE_HZ, LOG_SECONDS};
+use common::{assert_identifies, count_identified, synthetic_log, LOG_RATE_HZ, LOG_SECONDS};
 
 fn pipeline(c: &mut Criterion) {
     let log = synthetic_log(LOG_SECONDS, LOG_RATE_HZ);
     let config = Config::default();
+    assert_identifies(&log, &config);
     let mut group = c.benchmark_group("pipeline");
     group.sample_size(10);
     group.throughput(Throughput::Elements(4 * log.len() as u64));

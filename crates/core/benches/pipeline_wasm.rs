@@ -11,7 +11,7 @@ use roadid_core::Config;
 use wasm_bindgen_test::{wasm_bindgen_bench, wasm_bindgen_test_configure, Criterion};
 
 mod common;
-use common::{count_identified, synthetic_log, LOG_RATE_HZ, LOG_SECONDS};
+use common::{assert_identifies, count_identified, synthetic_log, LOG_RATE_HZ, LOG_SECONDS};
 
 wasm_bindgen_test_configure!(run_in_browser);
 
@@ -19,6 +19,7 @@ wasm_bindgen_test_configure!(run_in_browser);
 fn pipeline_10min_1khz(c: &mut Criterion) {
     let log = synthetic_log(LOG_SECONDS, LOG_RATE_HZ);
     let config = Config::default();
+    assert_identifies(&log, &config);
     *c = std::mem::take(c)
         .sample_size(10)
         .warm_up_time(Duration::from_secs(1))
