@@ -337,8 +337,13 @@ pub fn TuningPanel(
             match result {
                 Ok(figures) => pending.update_value(|p| p.push((k, l, figures))),
                 Err(e) => {
+                    // One failed job stops the sweep: the rest would be incomplete rows.
+                    analyser.with_value(Analyser::cancel_sweep);
                     flush();
-                    error.set(Some(format!("sweep, cell {k}: {e}")));
+                    let log =
+                        state.with_untracked(|s| s.as_ref().and_then(|s| s.logs.get(l).cloned()));
+                    let log = log.unwrap_or_default();
+                    error.set(Some(format!("sweep stopped: cell {k} on {log}: {e}")));
                     running.set(false);
                     return;
                 }
