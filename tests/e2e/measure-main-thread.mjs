@@ -6,7 +6,7 @@
 import { mkdtemp, writeFile } from 'node:fs/promises';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
-import { launchChromium, serveDist } from './serve.mjs';
+import { launchChromium, observeLongTasks, serveDist } from './serve.mjs';
 
 /** An ABS-like slip oscillation, 10 min at 1 kHz, as CSV: the core benchmark's log before
  * 2026-12-16. Nothing on it is identified, which leaves the size of what the workers send
@@ -26,12 +26,7 @@ function bigCsv() {
 const { server, base } = await serveDist();
 const browser = await launchChromium();
 const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
-await page.addInitScript(() => {
-  window.__longest = 0;
-  new PerformanceObserver((list) => {
-    for (const e of list.getEntries()) window.__longest = Math.max(window.__longest, e.duration);
-  }).observe({ type: 'longtask', buffered: true });
-});
+await observeLongTasks(page);
 const step = async (name, action, done) => {
   await page.evaluate(() => { window.__longest = 0; });
   const start = Date.now();

@@ -11,7 +11,7 @@ import { execFileSync } from 'node:child_process';
 import { mkdir, mkdtemp, readFile, writeFile } from 'node:fs/promises';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
-import { launchChromium, root, serveDist } from './serve.mjs';
+import { launchChromium, observeLongTasks, root, serveDist } from './serve.mjs';
 
 const lambdas = [0.9, 0.92, 0.94, 0.96, 0.98, 0.99];
 const windows = [0.1, 0.15, 0.2, 0.3];
@@ -40,11 +40,8 @@ async function inBrowser(workers, screenshot) {
   const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
   await page.addInitScript((n) => {
     Object.defineProperty(Navigator.prototype, 'hardwareConcurrency', { get: () => n });
-    window.__longest = 0;
-    new PerformanceObserver((list) => {
-      for (const e of list.getEntries()) window.__longest = Math.max(window.__longest, e.duration);
-    }).observe({ type: 'longtask', buffered: true });
   }, workers + 1);
+  await observeLongTasks(page);
   await page.goto(base);
   await page.waitForSelector('#results[data-ready="true"]', { timeout: 60_000 });
   const fill = async (id, value) => { await page.fill(id, value); await page.press(id, 'Enter'); };

@@ -32,6 +32,19 @@ export async function serveDist({ prefix = '/', shared = null } = {}) {
   return { server, base: `http://127.0.0.1:${server.address().port}${prefix}` };
 }
 
+/**
+ * Before `page` loads: keep the longest main-thread task (PerformanceObserver 'longtask',
+ * 50 ms and over) in `window.__longest`, which a measurement resets to 0 before a step.
+ */
+export function observeLongTasks(page) {
+  return page.addInitScript(() => {
+    window.__longest = 0;
+    new PerformanceObserver((list) => {
+      for (const e of list.getEntries()) window.__longest = Math.max(window.__longest, e.duration);
+    }).observe({ type: 'longtask', buffered: true });
+  });
+}
+
 /** Debian's Chromium, headless, as root (--no-sandbox), no background traffic. */
 export function launchChromium() {
   return chromium.launch({

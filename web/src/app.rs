@@ -487,7 +487,7 @@ fn ErrorBox(error: RwSignal<Option<String>>) -> impl IntoView {
     }
 }
 
-fn fmt(v: Option<f64>, digits: usize) -> String {
+pub(crate) fn fmt(v: Option<f64>, digits: usize) -> String {
     v.map_or("–".into(), |x| format!("{x:.digits$}"))
 }
 

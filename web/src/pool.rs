@@ -120,11 +120,7 @@ impl Analyser {
 }
 
 fn score_here(log: &LoadedLog, config: &Config) -> Result<Figures, String> {
-    let scored = roadid_tune::ScoredLog {
-        name: &log.source,
-        log: &log.log,
-        truth: &log.truth,
-    };
+    let scored = log.scored();
     roadid_tune::check_truth(&scored)?;
     roadid_tune::score_log(&scored, config)
 }
@@ -415,13 +411,13 @@ impl Pool {
     }
 
     /// A sweep's job came back: its callback, and the worker's next job.
-    fn cell_done(pool: &Rc<RefCell<Pool>>, job: u32, result: Result<Figures, String>) -> bool {
+    fn cell_done(pool: &Rc<RefCell<Pool>>, job: u32, result: Result<Figures, String>) {
         let mut p = pool.borrow_mut();
         let Some(sweep) = p.sweep.as_mut() else {
-            return false;
+            return;
         };
         let Some(at) = sweep.in_flight.iter().position(|f| f.job == job) else {
-            return false;
+            return;
         };
         let InFlight {
             cell, log, slot, ..
@@ -430,7 +426,6 @@ impl Pool {
         p.next_cell(slot);
         drop(p);
         done(cell, log, result);
-        true
     }
 
     fn start(&mut self, job: Job) {

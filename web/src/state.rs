@@ -73,6 +73,17 @@ pub struct SignalRow {
     pub channel: Option<String>,
 }
 
+impl LoadedLog {
+    /// This log as a sweep scores it: its name, log and truth.
+    pub fn scored(&self) -> roadid_tune::ScoredLog<'_> {
+        roadid_tune::ScoredLog {
+            name: &self.source,
+            log: &self.log,
+            truth: &self.truth,
+        }
+    }
+}
+
 /// A simulator scenario, generated in the browser.
 pub fn scenario_log(name: &str) -> Result<LoadedLog, String> {
     let scenario = roadid_sim::scenario(name).ok_or_else(|| format!("no scenario {name:?}"))?;

@@ -44,36 +44,39 @@ fn column_value(r: &SweepRow, column: usize) -> f64 {
     }
 }
 
-fn show(v: f64, digits: usize) -> String {
-    if v.is_finite() {
-        format!("{v:.digits$}")
-    } else {
-        "–".into()
-    }
+/// A figure to `digits` decimals, "–" when it is not finite (the metrics panel's format).
+pub(crate) fn show(v: f64, digits: usize) -> String {
+    crate::app::fmt(v.is_finite().then_some(v), digits)
 }
 
-/// The cells on the Pareto front of accuracy against latency, by cell index.
-fn front_cells(rows: &[SweepRow]) -> Vec<usize> {
+/// The rows' (accuracy, latency) points and, by row, those on the Pareto front: one
+/// computation for the table's mark and the plot.
+#[derive(Debug, Clone, PartialEq, Default)]
+struct Front {
+    points: Vec<(f64, f64)>,
+    rows: Vec<usize>,
+    cells: Vec<usize>,
+}
+
+fn front_of(rows: &[SweepRow]) -> Front {
     let points: Vec<_> = rows
         .iter()
         .map(|r| accuracy_and_latency(&r.figures))
         .collect();
-    pareto_front(&points)
-        .into_iter()
-        .map(|i| rows[i].index)
-        .collect()
+    let on_front = pareto_front(&points);
+    let cells = on_front.iter().map(|&i| rows[i].index).collect();
+    Front {
+        points,
+        rows: on_front,
+        cells,
+    }
 }
 
 /// The parameters that take more than one value in the sweep.
 fn swept(cells: &[Cell]) -> Vec<Param> {
     Param::ALL
         .into_iter()
-        .filter(|p| {
-            let mut v: Vec<f64> = cells.iter().filter_map(|c| p.of(c)).collect();
-            v.sort_by(f64::total_cmp);
-            v.dedup();
-            v.len() > 1
-        })
+        .filter(|p| p.values(cells).len() > 1)
         .collect()
 }
 
@@ -95,8 +98,9 @@ pub fn SweepResults(
         });
         r
     };
-    let front =
-        Memo::new(move |_| state.with(|s| s.as_ref().map_or(Vec::new(), |s| front_cells(&s.rows))));
+    let front = Memo::new(move |_| {
+        state.with(|s| s.as_ref().map_or(Front::default(), |s| front_of(&s.rows)))
+    });
     let header = move |i: usize, name: String| {
         let pressed = move || {
             let (c, d) = sort.get();
@@ -151,7 +155,7 @@ pub fn SweepResults(
                 </tr></thead>
                 <tbody>
                     {move || {
-                        let on_front = front.get();
+                        let on_front = front.with(|f| f.cells.clone());
                         let many = logs().len() > 1;
                         let road = road_swept();
                         sorted().into_iter().map(|r| {
@@ -186,7 +190,7 @@ pub fn SweepResults(
             </table>
             </div>
             <HeatMapView state=state />
-            <ParetoPlot state=state />
+            <ParetoPlot state=state front=front />
         </div>
     }
 }
@@ -334,7 +338,10 @@ fn heat_table(map: HeatMap) -> impl IntoView {
 }
 
 #[component]
-fn ParetoPlot(state: RwSignal<Option<SweepState>, LocalStorage>) -> impl IntoView {
+fn ParetoPlot(
+    state: RwSignal<Option<SweepState>, LocalStorage>,
+    front: Memo<Front>,
+) -> impl IntoView {
     let canvas = NodeRef::<leptos::html::Canvas>::new();
     Effect::new(move |_| {
         let Some(element) = canvas.get() else {
@@ -344,12 +351,11 @@ fn ParetoPlot(state: RwSignal<Option<SweepState>, LocalStorage>) -> impl IntoVie
             let Some(s) = s.as_ref().filter(|s| !s.rows.is_empty()) else {
                 return;
             };
-            let points: Vec<_> = s
-                .rows
-                .iter()
-                .map(|r| accuracy_and_latency(&r.figures))
-                .collect();
-            let front: Vec<usize> = pareto_front(&points);
+            let Front {
+                points,
+                rows: on_front,
+                ..
+            } = front.get();
             let best = (0..s.rows.len())
                 .filter(|&i| s.rows[i].score.is_finite())
                 .min_by(|&a, &b| {
@@ -374,12 +380,12 @@ fn ParetoPlot(state: RwSignal<Option<SweepState>, LocalStorage>) -> impl IntoVie
             let drawn = roadid_report::pareto::draw_pareto(
                 &root,
                 &points,
-                &front,
+                &on_front,
                 best,
                 (x_label, "latency after a road change [s]"),
             );
             let (key, value) = match drawn {
-                Ok(()) => ("data-front", front.len().to_string()),
+                Ok(()) => ("data-front", on_front.len().to_string()),
                 Err(e) => ("data-error", e),
             };
             element.set_attribute(key, &value).ok();

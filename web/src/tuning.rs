@@ -14,7 +14,7 @@ use roadid_tune::{Cell, Figures, Grid, Objective, RoadCoefficient, Values};
 
 use crate::pool::Analyser;
 use crate::state::{scenario_log, LoadedLog};
-use crate::sweep_results::SweepResults;
+use crate::sweep_results::{show, SweepResults};
 
 /// How often a running sweep's results are redrawn.
 const FLUSH_INTERVAL: std::time::Duration = std::time::Duration::from_millis(250);
@@ -179,14 +179,6 @@ impl SweepState {
     }
 }
 
-fn show(v: f64, digits: usize) -> String {
-    if v.is_finite() {
-        format!("{v:.digits$}")
-    } else {
-        "–".into()
-    }
-}
-
 /// The progress line: cells done of all, and the time left from the jobs' rate so far.
 fn progress_text(state: &SweepState, elapsed_s: f64, running: bool) -> String {
     let (n, of) = (state.rows.len(), state.cells.len());
@@ -203,15 +195,6 @@ fn progress_text(state: &SweepState, elapsed_s: f64, running: bool) -> String {
         f64::NAN
     };
     format!("{n} / {of} cells · about {} s left", show(left, 0))
-}
-
-/// Refuses a log without truth, saying why.
-fn check_truth(log: &LoadedLog) -> Result<(), String> {
-    roadid_tune::check_truth(&roadid_tune::ScoredLog {
-        name: &log.source,
-        log: &log.log,
-        truth: &log.truth,
-    })
 }
 
 /// The logs the sweep scores: the open log if chosen, the chosen files, then the chosen
@@ -240,7 +223,8 @@ fn chosen_logs(
     if logs.is_empty() {
         return Err("sweep: choose at least one log (the open log, a file or a scenario)".into());
     }
-    logs.iter().try_for_each(|l| check_truth(l))?;
+    logs.iter()
+        .try_for_each(|l| roadid_tune::check_truth(&l.scored()))?;
     Ok(logs)
 }
 
@@ -413,7 +397,7 @@ pub fn TuningPanel(
                         .and_then(|(p, sha)| {
                             crate::state::open_parsed(&file_name, p, sha, &config.get_untracked())
                         })
-                        .and_then(|l| check_truth(&l).map(|()| l));
+                        .and_then(|l| roadid_tune::check_truth(&l.scored()).map(|()| l));
                     match loaded {
                         Ok(l) => files.update(|f| f.push((Arc::new(l), true))),
                         Err(e) => error.set(Some(e)),
@@ -580,14 +564,7 @@ mod tests {
             .iter()
             .map(|n| scenario_log(n).unwrap())
             .collect();
-        let scored: Vec<_> = logs
-            .iter()
-            .map(|l| roadid_tune::ScoredLog {
-                name: &l.source,
-                log: &l.log,
-                truth: &l.truth,
-            })
-            .collect();
+        let scored: Vec<_> = logs.iter().map(LoadedLog::scored).collect();
         let grid = grid_of("0.9, 0.98", "0.2", "0.02", NO_ROAD).unwrap();
         let base = Config::default();
         let objective = Objective::Weighted;

@@ -51,6 +51,14 @@ impl Param {
         }
     }
 
+    /// The distinct values `cells` give this parameter, ascending.
+    pub fn values<'a>(self, cells: impl IntoIterator<Item = &'a Cell>) -> Vec<f64> {
+        let mut v: Vec<f64> = cells.into_iter().filter_map(|c| self.of(c)).collect();
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        v
+    }
+
     /// This parameter's value in `cell`; `None` for an unswept road coefficient.
     pub fn of(self, cell: &Cell) -> Option<f64> {
         match self {
@@ -96,13 +104,8 @@ pub fn heat_map(results: &[(Cell, f64)], x: Param, y: Param) -> Option<HeatMap> 
         .filter(|p| *p != x && *p != y)
         .map(|p| (p, p.of(best_cell)))
         .collect();
-    let axis = |p: Param| {
-        let mut v: Vec<f64> = results.iter().filter_map(|(c, _)| p.of(c)).collect();
-        v.sort_by(f64::total_cmp);
-        v.dedup();
-        v
-    };
-    let (xs, ys) = (axis(x), axis(y));
+    let cells = || results.iter().map(|(c, _)| c);
+    let (xs, ys) = (x.values(cells()), y.values(cells()));
     let mut scores = vec![vec![f64::NAN; xs.len()]; ys.len()];
     let on_slice = |c: &Cell| fixed.iter().all(|(p, v)| p.of(c) == *v);
     for (cell, score) in results.iter().filter(|(c, s)| s.is_finite() && on_slice(c)) {
