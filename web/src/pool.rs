@@ -32,6 +32,9 @@ use crate::state::LoadedLog;
 use roadid_io::ParsedLog;
 use roadid_tune::Figures;
 
+/// The most workers the page starts: each holds its own copy of the logs.
+pub const MAX_WORKERS: usize = 8;
+
 /// The worker's loader script, as trunk emits it beside `index.html`.
 pub const WORKER_SCRIPT: &str = "./roadid-worker_loader.js";
 
@@ -63,7 +66,8 @@ impl Analyser {
     /// A pool of `count` workers loaded from `script`, or the main thread if the browser
     /// refuses to create one.
     pub fn workers(script: &str, count: usize) -> Analyser {
-        Pool::spawn(script, count.clamp(1, 4)).map_or(Analyser::MainThread, Analyser::Workers)
+        Pool::spawn(script, count.clamp(1, MAX_WORKERS))
+            .map_or(Analyser::MainThread, Analyser::Workers)
     }
 
     /// How many workers to use here: one per core for a run (at most one per wheel),
@@ -71,7 +75,10 @@ impl Analyser {
     /// of the logs.
     pub fn worker_count() -> usize {
         let cores = cores();
-        cores.clamp(1, 4).max(cores.saturating_sub(1)).min(8)
+        cores
+            .clamp(1, 4)
+            .max(cores.saturating_sub(1))
+            .min(MAX_WORKERS)
     }
 
     pub fn run(&self, log: Arc<LoadedLog>, config: Config, done: Done) {
