@@ -260,8 +260,12 @@ fn HeatMapView(state: RwSignal<Option<SweepState>, LocalStorage>) -> impl IntoVi
         };
         state.with(|s| {
             let s = s.as_ref()?;
+            // In grid order, so that a tie for the best goes to the lowest cell, as the
+            // Pareto plot's ring does, whatever order the workers answered in.
+            let mut rows: Vec<&SweepRow> = s.rows.iter().collect();
+            rows.sort_by_key(|r| r.index);
             let results: Vec<(Cell, f64)> =
-                s.rows.iter().map(|r| (r.cell.clone(), r.score)).collect();
+                rows.iter().map(|r| (r.cell.clone(), r.score)).collect();
             heat_map(&results, x, y)
         })
     });
