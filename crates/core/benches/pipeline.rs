@@ -1,7 +1,10 @@
 //! Throughput of the full pipeline, and the incremental window beside the naive one.
 //!
 //! - `pipeline/10min_1kHz`: a 10-minute, 1 kHz, four-wheel log (2.4 M wheel-samples),
-//!   0.2 s window, default configuration. Throughput is in wheel-samples.
+//!   0.2 s window, default configuration, through `identify_log` (one thread).
+//!   Throughput is in wheel-samples.
+//! - `pipeline/10min_1kHz_by_wheel/{1,N}`: the same through `identify_wheels` (each wheel
+//!   its own sink) on one thread and on one per core, up to four.
 //! - `window/incremental` vs `window/naive`: the same 0.2 s window of samples scored
 //!   against the six roads per new sample, by running sums and by recomputing Eq. (14).
 
@@ -10,7 +13,10 @@ use roadid_core::window::{brute_force_mse, RecognitionWindow};
 use roadid_core::{paper_road_table, Config};
 
 mod common;
-use common::{assert_identifies, count_identified, synthetic_log, LOG_RATE_HZ, LOG_SECONDS};
+use common::{
+    assert_identifies, count_identified, count_identified_by_wheel, synthetic_log, LOG_RATE_HZ,
+    LOG_SECONDS,
+};
 
 fn pipeline(c: &mut Criterion) {
     let log = synthetic_log(LOG_SECONDS, LOG_RATE_HZ);
@@ -20,6 +26,12 @@ fn pipeline(c: &mut Criterion) {
     group.sample_size(10);
     group.throughput(Throughput::Elements(4 * log.len() as u64));
     group.bench_function("10min_1kHz", |b| b.iter(|| count_identified(&log, &config)));
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
+    for threads in [1, cores.min(4)] {
+        group.bench_function(BenchmarkId::new("10min_1kHz_by_wheel", threads), |b| {
+            b.iter(|| count_identified_by_wheel(threads, &log, &config))
+        });
+    }
     group.finish();
 }
 

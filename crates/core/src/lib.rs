@@ -14,6 +14,7 @@
 //!   [`Estimator`] is built.
 //! - No I/O, no clocks, no web: the same code runs natively and in wasm.
 
+pub mod batch;
 pub mod config;
 pub mod curves;
 pub mod error;
@@ -26,11 +27,12 @@ pub mod slip;
 pub mod vehicle;
 pub mod window;
 
+pub use batch::{identify_log, identify_wheel, identify_wheels};
 pub use config::{Config, EstimatorParams, VehicleParams};
 pub use error::ConfigError;
 pub use estimator::{Identification, Wheel, WheelEstimate, WheelEstimator, WheelSample};
 pub use road::{paper_road_table, Road, RoadPeak};
-pub use vehicle::{identify_log, identify_wheel, Estimator, Log, VehicleSample};
+pub use vehicle::{Estimator, Log, VehicleSample};
 
 #[cfg(all(test, target_arch = "wasm32"))]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);

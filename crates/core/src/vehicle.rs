@@ -3,13 +3,7 @@
 //! Contract:
 //! - [`Estimator::new`] validates the configuration: the only fallible step.
 //! - [`Estimator::push`] feeds one log sample to the four wheel estimators.
-//! - [`identify_log`] is the batch API: it drives the same streaming estimator
-//!   over every sample, so batch and streaming give identical results by construction
-//!   (and a test checks it). Results go to a caller's sink, so the caller chooses
-//!   how to store them (CSV rows, plot columns) and the core allocates nothing per sample.
-//! - [`identify_wheel`] runs one wheel's estimator alone. The wheels' estimators share
-//!   nothing, so it gives exactly that wheel's part of [`identify_log`] (a test checks it
-//!   bit for bit); the workbench runs the four wheels in parallel Web Workers with it.
+//! - The batch API over a whole log is [`crate::batch`].
 
 use crate::config::Config;
 use crate::error::ConfigError;
@@ -98,6 +92,38 @@ impl Log {
         })
     }
 
+    /// What wheel `wheel`'s estimator reads of samples `from..` (to the end of the log),
+    /// in order: the batch loops' inner iterator, with no bounds check per sample.
+    pub fn wheel_samples(
+        &self,
+        wheel: Wheel,
+        from: usize,
+    ) -> impl Iterator<Item = WheelSample> + '_ {
+        let w = wheel as usize;
+        fn column(c: &[f64], from: usize) -> std::iter::Copied<std::slice::Iter<'_, f64>> {
+            c.get(from..).unwrap_or_default().iter().copied()
+        }
+        column(&self.time_s, from)
+            .zip(column(&self.vehicle_speed_m_s, from))
+            .zip(column(&self.longitudinal_accel_m_s2, from))
+            .zip(column(&self.wheel_speed_rad_s[w], from))
+            .zip(column(&self.wheel_torque_nm[w], from))
+            .map(
+                |(
+                    (((time_s, vehicle_speed_m_s), longitudinal_accel_m_s2), wheel_speed_rad_s),
+                    torque_nm,
+                )| {
+                    WheelSample {
+                        time_s,
+                        vehicle_speed_m_s,
+                        longitudinal_accel_m_s2,
+                        wheel_speed_rad_s,
+                        torque_nm,
+                    }
+                },
+            )
+    }
+
     /// Sample `i`, or `None` past the end.
     pub fn sample(&self, i: usize) -> Option<VehicleSample> {
         if i >= self.len() {
@@ -141,6 +167,10 @@ impl Estimator {
         std::array::from_fn(|w| self.wheels[w].push(&sample.wheel(w)))
     }
 
+    pub(crate) fn from_wheels(wheels: [WheelEstimator; 4]) -> Self {
+        Self { wheels }
+    }
+
     pub fn wheel(&self, wheel: Wheel) -> &WheelEstimator {
         &self.wheels[wheel as usize]
     }
@@ -149,37 +179,4 @@ impl Estimator {
     pub fn skipped(&self) -> [u64; 4] {
         self.wheels.each_ref().map(WheelEstimator::skipped)
     }
-}
-
-/// Runs the estimator over a whole log, calling `sink(i, estimates)` for each sample.
-pub fn identify_log(
-    log: &Log,
-    config: &Config,
-    mut sink: impl FnMut(usize, &[WheelEstimate; 4]),
-) -> Result<Estimator, ConfigError> {
-    let mut estimator = Estimator::new(config)?;
-    for i in 0..log.len() {
-        if let Some(sample) = log.sample(i) {
-            sink(i, &estimator.push(&sample));
-        }
-    }
-    Ok(estimator)
-}
-
-/// Runs wheel `wheel`'s estimator alone over a whole log, calling `sink(i, estimate)` for
-/// each sample: the same estimates as that wheel's in [`identify_log`].
-pub fn identify_wheel(
-    log: &Log,
-    config: &Config,
-    wheel: Wheel,
-    mut sink: impl FnMut(usize, &WheelEstimate),
-) -> Result<WheelEstimator, ConfigError> {
-    config.validate()?;
-    let mut estimator = WheelEstimator::new(wheel, config);
-    for i in 0..log.len() {
-        if let Some(sample) = log.wheel_sample(i, wheel) {
-            sink(i, &estimator.push(&sample));
-        }
-    }
-    Ok(estimator)
 }

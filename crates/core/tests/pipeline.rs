@@ -113,6 +113,50 @@ fn streaming_and_batch_agree_exactly() {
     }
 }
 
+/// The wheels on any number of threads are the batch's, sample for sample, over a log
+/// with skipped samples (NaN on one wheel, inf on another, a repeated time on all four)
+/// and irregular steps; so is the state returned.
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+fn the_wheels_on_any_number_of_threads_are_the_batch() {
+    let config = Config::default();
+    let n = 6000;
+    let mut log = braking_log(&config, 3, 0.01, 0.2, n, |k| 1e-3 + 1e-4 * (k % 3) as f64);
+    log.wheel_speed_rad_s[1][2500] = f64::NAN;
+    log.wheel_torque_nm[3][4100] = f64::INFINITY;
+    log.time_s[5000] = log.time_s[4999];
+    let batch = run(&log, &config);
+    for threads in 0..=5 {
+        let mut got: [Vec<(usize, WheelEstimate)>; 4] = Default::default();
+        let sinks = got
+            .each_mut()
+            .map(|out| move |i: usize, e: &WheelEstimate| out.push((i, *e)));
+        let end = roadid_core::identify_wheels(threads, &log, &config, sinks).unwrap();
+        for wheel in Wheel::ALL {
+            let got = &got[wheel as usize];
+            assert_eq!(got.len(), n, "{threads} threads, {wheel:?}");
+            for (k, (i, e)) in got.iter().enumerate() {
+                assert_eq!(
+                    (*i, e),
+                    (k, &batch[k][wheel as usize]),
+                    "{threads} threads, {wheel:?}, sample {k}"
+                );
+            }
+            let last = batch[n - 1][wheel as usize].identification;
+            assert_eq!(
+                (end.wheel(wheel).wheel(), end.wheel(wheel).identification()),
+                (wheel, last)
+            );
+        }
+        // The repeated time skips sample 5000 on every wheel; NaN and inf one wheel each.
+        assert_eq!(end.skipped(), [1, 2, 1, 2], "{threads} threads");
+    }
+    let mut bad = config.clone();
+    bad.estimator.window_s = 0.0;
+    let none = |_: usize, _: &WheelEstimate| {};
+    assert!(roadid_core::identify_wheels(2, &log, &bad, [none; 4]).is_err());
+}
+
 #[cfg_attr(not(target_arch = "wasm32"), test)]
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 fn one_wheel_alone_is_that_wheels_part_of_the_batch() {

@@ -2,7 +2,9 @@
 //! benchmarks so that their figures are comparable.
 
 use roadid_core::load::normal_load;
-use roadid_core::{identify_log, paper_road_table, Config, Log, VehicleSample, Wheel};
+use roadid_core::{
+    identify_log, identify_wheels, paper_road_table, Config, Log, VehicleSample, Wheel,
+};
 
 /// A 10-minute log at 1 kHz: 2.4 M wheel-samples.
 pub const LOG_SECONDS: f64 = 600.0;
@@ -65,7 +67,8 @@ pub fn assert_identifies(log: &Log, config: &Config) {
     );
 }
 
-/// The full pipeline over `log`; returns how many wheel-samples carry an identification.
+/// The full pipeline over `log` (`identify_log`); returns how many wheel-samples carry
+/// an identification.
 pub fn count_identified(log: &Log, config: &Config) -> usize {
     let mut identified = 0usize;
     identify_log(log, config, |_, e| {
@@ -73,4 +76,17 @@ pub fn count_identified(log: &Log, config: &Config) -> usize {
     })
     .ok();
     identified
+}
+
+/// The same count from `identify_wheels` on `threads` threads, one counter per wheel.
+#[allow(dead_code)] // the wasm benchmark has no threads to compare
+pub fn count_identified_by_wheel(threads: usize, log: &Log, config: &Config) -> usize {
+    let mut counts = [0usize; 4];
+    let sinks = counts.each_mut().map(|n| {
+        move |_: usize, e: &roadid_core::WheelEstimate| {
+            *n += usize::from(e.identification.is_some())
+        }
+    });
+    identify_wheels(threads, log, config, sinks).ok();
+    counts.iter().sum()
 }
