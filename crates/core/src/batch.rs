@@ -16,6 +16,10 @@
 //!   others. Nothing passes between the threads but the log, read-only: handing every
 //!   estimate to one thread (tried, in blocks over channels) cost more than it saved on
 //!   two cores. In wasm, which has no threads here, the wheels run one after another.
+//!   On the project's 2-core machine two threads measured *slower* than one (criterion,
+//!   `docs/benchmarks.md`: its two virtual cores slow each other down under sustained
+//!   load), so the CLI and the analyses run the wheels one after another; this is for
+//!   machines whose cores do not.
 //! - The only error is an invalid configuration, found before any sample is read.
 
 use crate::config::Config;
