@@ -16,10 +16,8 @@
 //!   others. Nothing passes between the threads but the log, read-only: handing every
 //!   estimate to one thread (tried, in blocks over channels) cost more than it saved on
 //!   two cores. In wasm, which has no threads here, the wheels run one after another.
-//!   On the project's 2-core machine two threads measured *slower* than one (criterion,
-//!   `docs/benchmarks.md`: its two virtual cores slow each other down under sustained
-//!   load), so the CLI and the analyses run the wheels one after another; this is for
-//!   machines whose cores do not.
+//!   On the project's 2-core machine two threads run 1.2–1.6× as fast as one
+//!   (`docs/benchmarks.md`).
 //! - The only error is an invalid configuration, found before any sample is read.
 
 use crate::config::Config;
@@ -61,7 +59,7 @@ fn run_wheel(
     log: &Log,
     sink: &mut impl FnMut(usize, &WheelEstimate),
 ) {
-    for (i, sample) in log.wheel_samples(estimator.wheel(), 0).enumerate() {
+    for (i, sample) in log.wheel_samples(estimator.wheel()).enumerate() {
         sink(i, &estimator.push(&sample));
     }
 }
@@ -72,7 +70,7 @@ fn run_wheel(
 ///
 /// Each wheel's estimator is built on the thread that runs it, so its state does not share
 /// cache lines with another thread's; the sinks should not share them either (four
-/// counters side by side in one array halve the speed of two threads).
+/// counters side by side in one array made two threads slower than one).
 pub fn identify_wheels<S>(
     threads: usize,
     log: &Log,

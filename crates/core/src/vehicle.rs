@@ -77,37 +77,17 @@ impl Log {
         self.len() == 0
     }
 
-    /// What wheel `wheel`'s estimator reads of sample `i`, or `None` past the end.
-    pub fn wheel_sample(&self, i: usize, wheel: Wheel) -> Option<WheelSample> {
+    /// What wheel `wheel`'s estimator reads of each sample, in order, [`Log::len`] of
+    /// them: the batch loops' inner iterator, with no bounds check per sample.
+    pub fn wheel_samples(&self, wheel: Wheel) -> impl Iterator<Item = WheelSample> + '_ {
         let w = wheel as usize;
-        if i >= self.len() {
-            return None;
-        }
-        Some(WheelSample {
-            time_s: self.time_s[i],
-            vehicle_speed_m_s: self.vehicle_speed_m_s[i],
-            longitudinal_accel_m_s2: self.longitudinal_accel_m_s2[i],
-            wheel_speed_rad_s: self.wheel_speed_rad_s[w][i],
-            torque_nm: self.wheel_torque_nm[w][i],
-        })
-    }
-
-    /// What wheel `wheel`'s estimator reads of samples `from..` (to the end of the log),
-    /// in order: the batch loops' inner iterator, with no bounds check per sample.
-    pub fn wheel_samples(
-        &self,
-        wheel: Wheel,
-        from: usize,
-    ) -> impl Iterator<Item = WheelSample> + '_ {
-        let w = wheel as usize;
-        fn column(c: &[f64], from: usize) -> std::iter::Copied<std::slice::Iter<'_, f64>> {
-            c.get(from..).unwrap_or_default().iter().copied()
-        }
-        column(&self.time_s, from)
-            .zip(column(&self.vehicle_speed_m_s, from))
-            .zip(column(&self.longitudinal_accel_m_s2, from))
-            .zip(column(&self.wheel_speed_rad_s[w], from))
-            .zip(column(&self.wheel_torque_nm[w], from))
+        self.time_s
+            .iter()
+            .copied()
+            .zip(self.vehicle_speed_m_s.iter().copied())
+            .zip(self.longitudinal_accel_m_s2.iter().copied())
+            .zip(self.wheel_speed_rad_s[w].iter().copied())
+            .zip(self.wheel_torque_nm[w].iter().copied())
             .map(
                 |(
                     (((time_s, vehicle_speed_m_s), longitudinal_accel_m_s2), wheel_speed_rad_s),

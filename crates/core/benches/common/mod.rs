@@ -78,15 +78,21 @@ pub fn count_identified(log: &Log, config: &Config) -> usize {
     identified
 }
 
+/// A counter alone on its cache lines, so that wheels counting side by side on two
+/// threads do not write to one line.
+#[derive(Default)]
+#[repr(align(128))]
+pub struct Counter(usize);
+
 /// The same count from `identify_wheels` on `threads` threads, one counter per wheel.
 #[allow(dead_code)] // the wasm benchmark has no threads to compare
 pub fn count_identified_by_wheel(threads: usize, log: &Log, config: &Config) -> usize {
-    let mut counts = [0usize; 4];
+    let mut counts: [Counter; 4] = Default::default();
     let sinks = counts.each_mut().map(|n| {
         move |_: usize, e: &roadid_core::WheelEstimate| {
-            *n += usize::from(e.identification.is_some())
+            n.0 += usize::from(e.identification.is_some())
         }
     });
     identify_wheels(threads, log, config, sinks).ok();
-    counts.iter().sum()
+    counts.iter().map(|n| n.0).sum()
 }
