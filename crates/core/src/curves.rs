@@ -9,7 +9,8 @@
 //!   the build enables it, plain arrays otherwise) instead of one libm `exp` per road.
 //!   `wide`'s `exp` is within two ulp of libm on the curves' domain, x = −c2·s ≤ 0 (a
 //!   test checks it); it returns 0 below x ≈ −708, where the true value is under 3e-308.
-//! - Padding lanes (an odd number of roads) have c1 = c2 = c3 = 0, so their curve is 0.
+//! - Padding lanes (an odd number of roads, or the one vector of an empty table) have
+//!   c1 = c2 = c3 = 0, so their curve is 0.
 
 use wide::f64x2;
 
@@ -18,28 +19,54 @@ use crate::road::Road;
 /// Roads per SIMD vector.
 pub const LANES: usize = 2;
 
+/// Two roads' coefficients, one road per lane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RoadPair {
+    c1: f64x2,
+    c2: f64x2,
+    c3: f64x2,
+}
+
+impl RoadPair {
+    /// Both roads' μ at `slip` (a splat of the slip).
+    #[inline]
+    pub fn mu(&self, slip: f64x2) -> f64x2 {
+        self.c1 * (f64x2::ONE - (-self.c2 * slip).exp()) - self.c3 * slip
+    }
+}
+
 /// The coefficients of a road table, two roads per vector.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RoadCurves {
     roads: usize,
-    c1: Vec<f64x2>,
-    c2: Vec<f64x2>,
-    c3: Vec<f64x2>,
+    pairs: Vec<RoadPair>,
 }
 
 impl RoadCurves {
     pub fn new(roads: &[Road]) -> Self {
-        let lanes = |pick: fn(&Road) -> f64| {
-            roads
-                .chunks(LANES)
-                .map(|pair| f64x2::from(std::array::from_fn(|l| pair.get(l).map_or(0.0, pick))))
-                .collect()
+        let lane = |pair: &[Road], pick: fn(&Road) -> f64| {
+            f64x2::from(std::array::from_fn(|l| pair.get(l).map_or(0.0, pick)))
         };
+        let mut pairs: Vec<RoadPair> = roads
+            .chunks(LANES)
+            .map(|pair| RoadPair {
+                c1: lane(pair, |r| r.c1),
+                c2: lane(pair, |r| r.c2),
+                c3: lane(pair, |r| r.c3),
+            })
+            .collect();
+        if pairs.is_empty() {
+            // An empty table still has one (zero) vector, so a sample's values are never
+            // an empty slice.
+            pairs.push(RoadPair {
+                c1: f64x2::ZERO,
+                c2: f64x2::ZERO,
+                c3: f64x2::ZERO,
+            });
+        }
         Self {
             roads: roads.len(),
-            c1: lanes(|r| r.c1),
-            c2: lanes(|r| r.c2),
-            c3: lanes(|r| r.c3),
+            pairs,
         }
     }
 
@@ -52,9 +79,15 @@ impl RoadCurves {
         self.roads == 0
     }
 
-    /// How many vectors hold one sample's curve values: `len / LANES`, rounded up.
+    /// How many vectors hold one sample's curve values: `len / LANES`, rounded up, and
+    /// at least one.
     pub fn vectors(&self) -> usize {
-        self.c1.len()
+        self.pairs.len()
+    }
+
+    /// The roads two by two, road j in lane `j % LANES` of pair `j / LANES`.
+    pub fn pairs(&self) -> &[RoadPair] {
+        &self.pairs
     }
 
     /// Writes every road's μ at `slip` into `out[..self.vectors()]`, road j in lane
@@ -62,9 +95,8 @@ impl RoadCurves {
     #[inline]
     pub fn eval(&self, slip: f64, out: &mut [f64x2]) {
         let s = f64x2::splat(slip);
-        let coefficients = self.c1.iter().zip(&self.c2).zip(&self.c3);
-        for (((&c1, &c2), &c3), out) in coefficients.zip(out.iter_mut()) {
-            *out = c1 * (f64x2::ONE - (-c2 * s).exp()) - c3 * s;
+        for (pair, out) in self.pairs.iter().zip(out.iter_mut()) {
+            *out = pair.mu(s);
         }
     }
 }

@@ -4,8 +4,11 @@
 //! - The single-wheel model `J·ω̇ = T − Fx·R − T_f` (Eq. 3) is discretised as in Eq. (4):
 //!   `y(k) = (ω(k+1) − ω(k))/Δt(k) − T(k)/J + T_f(k)/J = φ·Fx(k)`, with `φ = −R/J`.
 //!   Δt is each interval's own; torque and rolling resistance are held over the interval.
-//! - The update is the paper's form, Eqs. (7)–(9): `Ψ = 1/(1 + φ·Γ·φ)`,
-//!   `F̂ += Ψ·Γ·φ·(y − φ·F̂)`, `Γ ← (Γ − Ψ·Γ·φ·φ·Γ)/λ`. This is standard RLS with
+//! - The update is the paper's, Eqs. (7)–(9): `Ψ = 1/(1 + φ·Γ·φ)`,
+//!   `F̂ += Ψ·Γ·φ·(y − φ·F̂)`, `Γ ← (Γ − Ψ·Γ·φ·φ·Γ)/λ`, with Eq. (9) computed in the
+//!   algebraically equal form `Γ ← Γ/(λ·(1 + φ²Γ))`: one division on the gain's
+//!   serial recursion instead of two, and no cancellation in `Γ − …` (a test checks the
+//!   two forms agree to rounding). This is standard RLS with
 //!   exponential forgetting written for Γ = P/λ; with a constant φ it is exactly the
 //!   exponentially weighted mean of `y/φ` with a prior of weight `λ^(k−1)/Γ(0)` on F̂(0).
 //! - Γ is bounded by `max_gain`, so it cannot wind up when there is no excitation.
@@ -50,10 +53,21 @@ impl ForceRls {
         if !(phi.is_finite() && y.is_finite()) {
             return self.force_n;
         }
-        let psi = 1.0 / (1.0 + phi * self.gain * phi);
-        self.force_n += psi * self.gain * phi * (y - phi * self.force_n);
-        let gain = (self.gain - psi * self.gain * phi * phi * self.gain) / self.forgetting_factor;
-        self.gain = gain.min(self.max_gain);
+        let (gain, lambda, phi2) = (self.gain, self.forgetting_factor, phi * phi);
+        // Ψ·Γ·φ, with Ψ = 1/(1 + φ²Γ): it depends on Γ alone, so the force's own
+        // recursion is a multiply and two adds.
+        let force_gain = gain * phi / (1.0 + phi2 * gain);
+        self.force_n += force_gain * (y - phi * self.force_n);
+        // (Γ − Ψ·Γ·φ²·Γ)/λ = Γ·Ψ/λ = Γ/(λ + λφ²·Γ): one division on Γ's recursion
+        // instead of two in a row.
+        let next = gain / (lambda + lambda * phi2 * gain);
+        // `min` without its NaN branch (a NaN Γ, which finite inputs cannot make, would
+        // give the bound, as `f64::min` does).
+        self.gain = if next < self.max_gain {
+            next
+        } else {
+            self.max_gain
+        };
         self.force_n
     }
 }
@@ -146,6 +160,43 @@ mod tests {
                     (got - want).abs() <= 1e-9 * want.abs().max(1.0),
                     "λ={lambda} k={k}: {got} vs {want}"
                 );
+            }
+        }
+    }
+
+    /// Eqs. (7)–(9) exactly as the paper writes them, one step.
+    fn paper_step(force: f64, gain: f64, phi: f64, y: f64, lambda: f64) -> (f64, f64) {
+        let psi = 1.0 / (1.0 + phi * gain * phi);
+        let force = force + psi * gain * phi * (y - phi * force);
+        (force, (gain - psi * gain * phi * phi * gain) / lambda)
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn the_update_is_the_papers_to_rounding() {
+        // Over φ = −R/J of real wheels and Γ from the initial value down to converged,
+        // each step agrees with the paper's literal form. Γ − ΨΓφ²Γ cancels when φ²Γ is
+        // large, so the literal Γ carries a relative error of about φ²Γ·ε: the tolerance
+        // is 4ε·(1 + φ²Γ).
+        for &phi in &[-0.25, -0.3 / 1.2, -1.0, -3.0] {
+            for &gain in &[1e-6, 1e-3, 0.1, 1.0, 10.0, 1e3] {
+                for &lambda in &[0.9, 0.99, 0.999, 1.0] {
+                    let (force, y) = (1500.0, -0.3 * 2000.0);
+                    let (want_force, want_gain) = paper_step(force, gain, phi, y, lambda);
+                    let mut rls = ForceRls::new(force, gain, lambda, f64::INFINITY);
+                    let got_force = rls.update(phi, y);
+                    let eps = f64::EPSILON * (1.0 + phi * phi * gain);
+                    let case = format!("φ={phi} Γ={gain} λ={lambda}");
+                    assert!(
+                        (rls.gain() - want_gain).abs() <= 4.0 * eps * want_gain,
+                        "{case}: Γ {} vs {want_gain}",
+                        rls.gain()
+                    );
+                    assert!(
+                        (got_force - want_force).abs() <= 4.0 * eps * want_force.abs(),
+                        "{case}: F {got_force} vs {want_force}"
+                    );
+                }
             }
         }
     }

@@ -16,11 +16,9 @@
 //! - The curves and the per-road sums are held two roads per SIMD vector
 //!   ([`crate::curves`]), so a push costs about half the arithmetic of one road at a time.
 
-use std::collections::VecDeque;
-
 use wide::f64x2;
 
-use crate::curves::{lane, RoadCurves, LANES};
+use crate::curves::{RoadCurves, LANES};
 use crate::road::Road;
 
 /// How many pushes between exact recomputations of the running sums.
@@ -54,23 +52,57 @@ pub struct WindowFit {
     pub full: bool,
 }
 
+/// One stored sample: its time and friction magnitude. Its curve values sit in
+/// [`RecognitionWindow`]'s `values`.
+#[derive(Debug, Clone, Copy)]
+struct Stored {
+    time_s: f64,
+    mu: f64,
+}
+
+/// A road pair's running sums over the window: `Σμ·μʲ(s)` and `Σμʲ(s)²`.
+#[derive(Debug, Clone, Copy)]
+struct PairSums {
+    mu_curve: f64x2,
+    curve2: f64x2,
+}
+
+impl PairSums {
+    const ZERO: Self = Self {
+        mu_curve: f64x2::ZERO,
+        curve2: f64x2::ZERO,
+    };
+
+    #[inline]
+    fn add(&mut self, mu: f64x2, curve: f64x2) {
+        self.mu_curve += mu * curve;
+        self.curve2 += curve * curve;
+    }
+
+    #[inline]
+    fn remove(&mut self, mu: f64x2, curve: f64x2) {
+        self.mu_curve -= mu * curve;
+        self.curve2 -= curve * curve;
+    }
+}
+
 #[derive(Debug, Clone)]
 pub struct RecognitionWindow {
     window_s: f64,
     curves: RoadCurves,
-    /// Per sample, oldest first from `start`: its time, its |μ|, and in `values` its
+    /// The samples, oldest first from `start`, and in `values` each one's
     /// `curves.vectors()` vectors of μʲ(s). Compacted when the evicted front outgrows the
     /// live part (amortised O(1) per sample).
-    times: Vec<f64>,
-    mus: Vec<f64>,
+    samples: Vec<Stored>,
     values: Vec<f64x2>,
     start: usize,
     sum_mu2: f64,
-    sum_mu_curve: Vec<f64x2>,
-    sum_curve2: Vec<f64x2>,
+    sums: Vec<PairSums>,
     pushes_since_resync: usize,
-    /// (time, slip) with decreasing slip: the front is the window's largest.
-    slip_maxima: VecDeque<(f64, f64)>,
+    /// (time, slip) with decreasing slip from `maxima_start`: the first is the window's
+    /// largest. Compacted with the samples.
+    slip_maxima: Vec<(f64, f64)>,
+    maxima_start: usize,
     /// Time of the first sample since the window was last empty.
     filling_since_s: Option<f64>,
     newest_s: f64,
@@ -83,83 +115,84 @@ impl RecognitionWindow {
         Self {
             window_s,
             curves,
-            times: Vec::new(),
-            mus: Vec::new(),
+            samples: Vec::new(),
             values: Vec::new(),
             start: 0,
             sum_mu2: 0.0,
-            sum_mu_curve: vec![f64x2::ZERO; vectors],
-            sum_curve2: vec![f64x2::ZERO; vectors],
+            sums: vec![PairSums::ZERO; vectors],
             pushes_since_resync: 0,
-            slip_maxima: VecDeque::new(),
+            slip_maxima: Vec::new(),
+            maxima_start: 0,
             filling_since_s: None,
             newest_s: f64::NEG_INFINITY,
         }
     }
 
     pub fn len(&self) -> usize {
-        self.times.len() - self.start
+        self.samples.len() - self.start
     }
 
     pub fn is_empty(&self) -> bool {
-        self.start == self.times.len()
+        self.start == self.samples.len()
     }
 
     /// Drops samples older than `now_s − T`.
     pub fn evict_before(&mut self, now_s: f64) {
         let oldest_kept = now_s - self.window_s;
         let vectors = self.curves.vectors();
-        while self.times.get(self.start).is_some_and(|&t| t < oldest_kept) {
-            let mu = self.mus[self.start];
-            self.sum_mu2 -= mu * mu;
-            let m = f64x2::splat(mu);
-            let curve = &self.values[self.start * vectors..(self.start + 1) * vectors];
-            let sums = self.sum_mu_curve.iter_mut().zip(&mut self.sum_curve2);
-            for ((smc, sc2), &b) in sums.zip(curve) {
-                *smc -= m * b;
-                *sc2 -= b * b;
+        let live = self.samples[self.start..].iter();
+        let curves = self.values[self.start * vectors..].chunks_exact(vectors);
+        let mut evicted = 0;
+        for (sample, curve) in live.zip(curves) {
+            if sample.time_s >= oldest_kept {
+                break;
             }
-            self.start += 1;
+            self.sum_mu2 -= sample.mu * sample.mu;
+            let m = f64x2::splat(sample.mu);
+            for (sums, &b) in self.sums.iter_mut().zip(curve) {
+                sums.remove(m, b);
+            }
+            evicted += 1;
         }
+        self.start += evicted;
         while self
             .slip_maxima
-            .front()
+            .get(self.maxima_start)
             .is_some_and(|&(t, _)| t < oldest_kept)
         {
-            self.slip_maxima.pop_front();
+            self.maxima_start += 1;
         }
         if self.is_empty() {
             self.filling_since_s = None;
         }
-        if self.start >= COMPACT_MIN_SAMPLES && 2 * self.start >= self.times.len() {
-            self.times.drain(..self.start);
-            self.mus.drain(..self.start);
-            self.values.drain(..self.start * vectors);
-            self.start = 0;
+        if self.start >= COMPACT_MIN_SAMPLES && 2 * self.start >= self.samples.len() {
+            self.compact();
         }
+    }
+
+    /// Drops the evicted front of the buffers.
+    fn compact(&mut self) {
+        self.samples.drain(..self.start);
+        self.values.drain(..self.start * self.curves.vectors());
+        self.slip_maxima.drain(..self.maxima_start);
+        self.start = 0;
+        self.maxima_start = 0;
     }
 
     /// Adds a sample (slip ≥ 0, friction magnitude) at `time_s` and evicts what fell out.
     pub fn push(&mut self, time_s: f64, slip: f64, mu_abs: f64) {
         self.filling_since_s.get_or_insert(time_s);
         self.newest_s = time_s;
-        self.times.push(time_s);
-        self.mus.push(mu_abs);
-        let at = self.values.len();
-        self.values.resize(at + self.curves.vectors(), f64x2::ZERO);
-        let curve = &mut self.values[at..];
-        self.curves.eval(slip, curve);
-        while self.slip_maxima.back().is_some_and(|&(_, s)| s <= slip) {
-            self.slip_maxima.pop_back();
-        }
-        self.slip_maxima.push_back((time_s, slip));
+        self.samples.push(Stored { time_s, mu: mu_abs });
         self.sum_mu2 += mu_abs * mu_abs;
-        let m = f64x2::splat(mu_abs);
-        let sums = self.sum_mu_curve.iter_mut().zip(&mut self.sum_curve2);
-        for ((smc, sc2), &b) in sums.zip(&*curve) {
-            *smc += m * b;
-            *sc2 += b * b;
-        }
+        let (s, m) = (f64x2::splat(slip), f64x2::splat(mu_abs));
+        let pairs = self.curves.pairs().iter().zip(&mut self.sums);
+        self.values.extend(pairs.map(|(pair, sums)| {
+            let curve = pair.mu(s);
+            sums.add(m, curve);
+            curve
+        }));
+        self.push_slip_maximum(time_s, slip);
         self.evict_before(time_s);
         self.pushes_since_resync += 1;
         if self.pushes_since_resync >= RESYNC_INTERVAL {
@@ -167,20 +200,27 @@ impl RecognitionWindow {
         }
     }
 
+    /// The monotonic queue: a new slip retires every earlier one it is not below.
+    fn push_slip_maximum(&mut self, time_s: f64, slip: f64) {
+        while self.slip_maxima.len() > self.maxima_start
+            && self.slip_maxima.last().is_some_and(|&(_, s)| s <= slip)
+        {
+            self.slip_maxima.pop();
+        }
+        self.slip_maxima.push((time_s, slip));
+    }
+
     /// Recomputes the running sums exactly from the stored samples.
     pub fn resync(&mut self) {
         let vectors = self.curves.vectors();
         self.sum_mu2 = 0.0;
-        self.sum_mu_curve.fill(f64x2::ZERO);
-        self.sum_curve2.fill(f64x2::ZERO);
-        let live = self.values[self.start * vectors..].chunks_exact(vectors.max(1));
-        for (&mu, curve) in self.mus[self.start..].iter().zip(live) {
-            self.sum_mu2 += mu * mu;
-            let m = f64x2::splat(mu);
-            let sums = self.sum_mu_curve.iter_mut().zip(&mut self.sum_curve2);
-            for ((smc, sc2), &b) in sums.zip(curve) {
-                *smc += m * b;
-                *sc2 += b * b;
+        self.sums.fill(PairSums::ZERO);
+        let live = self.values[self.start * vectors..].chunks_exact(vectors);
+        for (sample, curve) in self.samples[self.start..].iter().zip(live) {
+            self.sum_mu2 += sample.mu * sample.mu;
+            let m = f64x2::splat(sample.mu);
+            for (sums, &b) in self.sums.iter_mut().zip(curve) {
+                sums.add(m, b);
             }
         }
         self.pushes_since_resync = 0;
@@ -188,7 +228,11 @@ impl RecognitionWindow {
 
     /// `N·(σ²)ʲ`, the un-normalised Eq. (14), from the running sums.
     fn squared_error(&self, road: usize) -> f64 {
-        self.sum_mu2 - 2.0 * lane(&self.sum_mu_curve, road) + lane(&self.sum_curve2, road)
+        let Some(sums) = self.sums.get(road / LANES) else {
+            return f64::NAN;
+        };
+        let l = road % LANES;
+        self.sum_mu2 - 2.0 * sums.mu_curve.as_array_ref()[l] + sums.curve2.as_array_ref()[l]
     }
 
     /// Mean squared error of road `j` over the window (Eq. 14).
@@ -205,22 +249,18 @@ impl RecognitionWindow {
         }
         let (mut best, mut best_e, mut second_e) = (None, f64::INFINITY, f64::INFINITY);
         let mu2 = f64x2::splat(self.sum_mu2);
-        let sums = self.sum_mu_curve.iter().zip(&self.sum_curve2);
-        for (v, (&smc, &sc2)) in sums.enumerate() {
-            let errors = mu2 - smc - smc + sc2;
-            for (l, &e) in errors.as_array_ref().iter().enumerate() {
-                let j = v * LANES + l;
-                if j >= self.curves.len() {
-                    break;
-                }
-                let e = e.max(0.0);
-                if e < best_e {
-                    second_e = best_e;
-                    best_e = e;
-                    best = Some(j);
-                } else if e < second_e {
-                    second_e = e;
-                }
+        let errors = self
+            .sums
+            .iter()
+            .flat_map(|s| (mu2 - s.mu_curve - s.mu_curve + s.curve2).to_array());
+        for (j, e) in errors.take(self.curves.len()).enumerate() {
+            let e = e.max(0.0);
+            if e < best_e {
+                second_e = best_e;
+                best_e = e;
+                best = Some(j);
+            } else if e < second_e {
+                second_e = e;
             }
         }
         let best_road = best?;
@@ -245,11 +285,14 @@ impl RecognitionWindow {
 
     /// The least-squares scale of `road`, its residual and the curve's energy `Σμʲ²`.
     fn scale_fit(&self, road: usize) -> (f64, f64, f64) {
-        let sbb = lane(&self.sum_curve2, road);
+        let Some(sums) = self.sums.get(road / LANES) else {
+            return (1.0, f64::INFINITY, 0.0);
+        };
+        let sbb = sums.curve2.as_array_ref()[road % LANES];
         if sbb <= f64::MIN_POSITIVE {
             return (1.0, f64::INFINITY, sbb);
         }
-        let smb = lane(&self.sum_mu_curve, road);
+        let smb = sums.mu_curve.as_array_ref()[road % LANES];
         let scale = smb / sbb;
         let residual = (self.sum_mu2 - smb * scale).max(0.0);
         (scale, residual, sbb)
@@ -257,7 +300,9 @@ impl RecognitionWindow {
 
     /// The largest slip in the window; 0 when it is empty.
     pub fn max_slip(&self) -> f64 {
-        self.slip_maxima.front().map_or(0.0, |&(_, s)| s)
+        self.slip_maxima
+            .get(self.maxima_start)
+            .map_or(0.0, |&(_, s)| s)
     }
 }
 
@@ -302,6 +347,7 @@ pub fn brute_force_mse(samples: &[(f64, f64)], roads: &[Road]) -> Vec<f64> {
 mod tests {
     use super::*;
     use crate::road::paper_road_table;
+    use std::collections::VecDeque;
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
