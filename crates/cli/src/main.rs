@@ -298,8 +298,8 @@ fn report(path: &Path, config: &Config, out: &Path) -> CliResult {
     let sha256 = roadid_report::html::sha256_hex(&bytes);
     let loaded = roadid_io::load_log(bytes, &path.display().to_string(), config)
         .map_err(|e| e.to_string())?;
-    let analysis =
-        roadid_report::analyse(&loaded.log, &loaded.truth, config).map_err(|e| e.to_string())?;
+    let analysis = roadid_report::analyse_on(cores(), &loaded.log, &loaded.truth, config)
+        .map_err(|e| e.to_string())?;
     let meta = roadid_report::html::LogMeta {
         // The file's name, not its place on this machine: the workbench knows only that.
         file_name: path.file_name().map_or_else(
@@ -378,9 +378,7 @@ fn sweep(
             truth: &l.truth,
         })
         .collect();
-    let jobs = o
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let jobs = o.jobs.unwrap_or_else(cores);
     let rows = roadid_tune::sweep(&logs, base, &grid, objective, jobs, o.cell)?;
     write_out(out, |w| {
         if o.header {
@@ -505,6 +503,11 @@ fn identify(path: &Path, config: &Config, out: Option<&Path>) -> CliResult {
     Ok(())
 }
 
+/// The machine's cores, for the runs that split the wheels across threads.
+fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, usize::from)
+}
+
 fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), |x| format!("{x}"))
 }
@@ -587,8 +590,8 @@ fn plot(path: &Path, config: &Config, wheel: &str, out: &Path) -> CliResult {
         .or((wheel == "all").then_some(roadid_report::plot::ALL_WHEELS))
         .ok_or_else(|| format!("--wheel {wheel:?}: must be one of fl, fr, rl, rr, all"))?;
     let loaded = load_log(path, config)?;
-    let analysis =
-        roadid_report::analyse(&loaded.log, &loaded.truth, config).map_err(|e| e.to_string())?;
+    let analysis = roadid_report::analyse_on(cores(), &loaded.log, &loaded.truth, config)
+        .map_err(|e| e.to_string())?;
     let svg = roadid_report::identification_svg(&analysis, index, (1000, 860))?;
     write_out(Some(out), |w| w.write_all(svg.as_bytes()))
 }

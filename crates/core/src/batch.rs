@@ -17,7 +17,8 @@
 //!   estimate to one thread (tried, in blocks over channels) cost more than it saved on
 //!   two cores. In wasm, which has no threads here, the wheels run one after another.
 //!   On the project's 2-core machine two threads run 1.2–1.6× as fast as one
-//!   (`docs/benchmarks.md`).
+//!   (`docs/benchmarks.md`); the CLI's `plot` and `report` use it, through
+//!   `roadid_report::analyse_on`, on every core.
 //! - The only error is an invalid configuration, found before any sample is read.
 
 use crate::config::Config;

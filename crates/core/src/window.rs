@@ -347,7 +347,6 @@ pub fn brute_force_mse(samples: &[(f64, f64)], roads: &[Road]) -> Vec<f64> {
 mod tests {
     use super::*;
     use crate::road::paper_road_table;
-    use std::collections::VecDeque;
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
@@ -462,7 +461,7 @@ mod tests {
             let roads = paper_road_table();
             let mut window = RecognitionWindow::new(&roads, window_s);
             let mut t = 0.0;
-            let mut kept: VecDeque<(f64, f64, f64)> = VecDeque::new();
+            let mut kept = std::collections::VecDeque::<(f64, f64, f64)>::new();
             for (s, mu, dt) in samples {
                 t += dt;
                 window.push(t, s, mu);

@@ -12,4 +12,6 @@ pub mod series;
 
 pub use metrics::{metrics, ChangeLatency, TruthMetrics, WheelMetrics};
 pub use plot::{draw_identification, identification_svg};
-pub use series::{analyse, analyse_wheel, Analysis, AnalysisBuilder, WheelSeries, WheelSummary};
+pub use series::{
+    analyse, analyse_on, analyse_wheel, Analysis, AnalysisBuilder, WheelSeries, WheelSummary,
+};

@@ -5,7 +5,9 @@
 //! before the first identification). `road` holds the road-table index as f64.
 //! [`Analysis::summary`] is pure arithmetic over those columns.
 
-use roadid_core::{identify_wheel, Config, ConfigError, Log, Road, Wheel, WheelEstimate};
+use roadid_core::{
+    identify_wheel, identify_wheels, Config, ConfigError, Log, Road, Wheel, WheelEstimate,
+};
 use roadid_io::Truth;
 
 use std::sync::OnceLock;
@@ -101,22 +103,51 @@ pub fn analyse_wheel(
     wheel: Wheel,
 ) -> Result<(WheelSeries, u64), ConfigError> {
     let mut series = WheelSeries::with_capacity(log.len());
-    let omega = &log.wheel_speed_rad_s[wheel as usize];
-    let radius = config.vehicle.wheel_radius_m;
-    let estimator = identify_wheel(log, config, wheel, |i, e| {
-        series.push(e, omega.get(i).copied().unwrap_or(NONE) * radius)
-    })?;
+    let sink = series_sink(&mut series, log, config, wheel);
+    let estimator = identify_wheel(log, config, wheel, sink)?;
     Ok((series, estimator.skipped()))
 }
 
-/// Runs the estimator over `log` and collects the per-wheel series.
+/// What records one wheel's estimates into `series`.
+fn series_sink<'a>(
+    series: &'a mut WheelSeries,
+    log: &'a Log,
+    config: &Config,
+    wheel: Wheel,
+) -> impl FnMut(usize, &WheelEstimate) + Send + 'a {
+    let omega = &log.wheel_speed_rad_s[wheel as usize];
+    let radius = config.vehicle.wheel_radius_m;
+    move |i, e| series.push(e, omega.get(i).copied().unwrap_or(NONE) * radius)
+}
+
+/// Runs the estimator over `log` and collects the per-wheel series, on one thread.
 pub fn analyse(log: &Log, truth: &Truth, config: &Config) -> Result<Analysis, ConfigError> {
-    let mut wheels = Vec::with_capacity(4);
-    for wheel in Wheel::ALL {
-        wheels.push(analyse_wheel(log, config, wheel)?);
-    }
-    let mut wheels = wheels.into_iter();
-    let wheels = std::array::from_fn(|_| wheels.next().unwrap_or_default());
+    analyse_on(1, log, truth, config)
+}
+
+/// [`analyse`] with the wheels on `threads` threads ([`roadid_core::identify_wheels`]):
+/// the same analysis, for the CLI's single runs. Sweeps run cells in parallel instead.
+pub fn analyse_on(
+    threads: usize,
+    log: &Log,
+    truth: &Truth,
+    config: &Config,
+) -> Result<Analysis, ConfigError> {
+    // Each wheel's columns in a box of its own, so two threads' pushes share no cache line.
+    let mut series: [Box<WheelSeries>; 4] =
+        std::array::from_fn(|_| Box::new(WheelSeries::with_capacity(log.len())));
+    let [fl, fr, rl, rr] = series.each_mut();
+    let [wfl, wfr, wrl, wrr] = Wheel::ALL;
+    let sinks = [(fl, wfl), (fr, wfr), (rl, wrl), (rr, wrr)]
+        .map(|(s, wheel)| series_sink(s, log, config, wheel));
+    let skipped = identify_wheels(threads, log, config, sinks)?.skipped();
+    let [fl, fr, rl, rr] = series;
+    let wheels = [
+        (*fl, skipped[0]),
+        (*fr, skipped[1]),
+        (*rl, skipped[2]),
+        (*rr, skipped[3]),
+    ];
     Ok(Analysis::assemble(log, truth, config, wheels))
 }
 
@@ -270,6 +301,44 @@ impl Analysis {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The split-μ scenario: every wheel on its own road, so a wheel's columns landing in
+    /// another's place would show.
+    #[test]
+    fn the_wheels_on_threads_give_the_same_analysis() {
+        let sim = roadid_sim::simulate(
+            &roadid_sim::scenario("split-mu-braking").unwrap(),
+            roadid_sim::SimOptions::default(),
+        );
+        let config = Config::default();
+        let one = analyse(&sim.log, &sim.truth(), &config).unwrap();
+        assert_ne!(one.wheels[0].road, one.wheels[1].road);
+        // Bit for bit: the columns hold NaN where there is no value, and NaN ≠ NaN.
+        let bits = |a: &Analysis| -> Vec<Vec<u64>> {
+            let columns = a.wheels.iter().flat_map(|w| {
+                [
+                    &w.slip,
+                    &w.mu,
+                    &w.mu_max,
+                    &w.optimal_slip,
+                    &w.road,
+                    &w.confidence,
+                    &w.rim_speed_m_s,
+                ]
+            });
+            columns
+                .map(|c| c.iter().map(|v| v.to_bits()).collect())
+                .collect()
+        };
+        for threads in [2, 4] {
+            let many = analyse_on(threads, &sim.log, &sim.truth(), &config).unwrap();
+            assert!(bits(&many) == bits(&one), "{threads} threads");
+            assert_eq!((many.skipped, &many.time_s), (one.skipped, &one.time_s));
+        }
+        let mut bad = config;
+        bad.estimator.forgetting_factor = 0.0;
+        assert!(analyse_on(2, &sim.log, &sim.truth(), &bad).is_err());
+    }
 
     #[test]
     fn summary_arithmetic_by_hand() {
