@@ -21,8 +21,8 @@
 //!   grippiest road's s_op (dry asphalt in the paper's table), as the paper says.
 
 use crate::config::{Config, EstimatorParams, VehicleParams};
-use crate::load::normal_load;
-use crate::rls::{wheel_model_regression, ForceRls, WheelInterval};
+use crate::load::WheelLoad;
+use crate::rls::{ForceRls, WheelInterval, WheelModel};
 use crate::road::{grippiest_road, Road, RoadPeak};
 use crate::slip::slip_ratio;
 use crate::window::RecognitionWindow;
@@ -117,7 +117,12 @@ pub struct WheelEstimator {
     params: EstimatorParams,
     peaks: Vec<RoadPeak>,
     default_target_slip: f64,
-    static_load_n: f64,
+    /// Fz as a line in a_x, and the floor below which there is no μ [N].
+    load: WheelLoad,
+    min_load_n: f64,
+    model: WheelModel,
+    /// Rolling-resistance coefficient × wheel radius [m]: T_f = this × Fz.
+    rolling_lever_m: f64,
     rls: ForceRls,
     window: RecognitionWindow,
     previous: Option<Previous>,
@@ -129,6 +134,8 @@ impl WheelEstimator {
     /// `config` must have passed [`Config::validate`]; [`crate::Estimator::new`] checks it.
     pub(crate) fn new(wheel: Wheel, config: &Config) -> Self {
         let p = &config.estimator;
+        let v = &config.vehicle;
+        let load = WheelLoad::new(v, wheel);
         let peaks: Vec<RoadPeak> = config.roads.iter().map(Road::peak).collect();
         let default_target_slip =
             grippiest_road(&config.roads).map_or(0.0, |j| peaks[j].optimal_slip);
@@ -138,7 +145,10 @@ impl WheelEstimator {
             params: p.clone(),
             peaks,
             default_target_slip,
-            static_load_n: axle_load(wheel, &config.vehicle, 0.0),
+            load,
+            min_load_n: MIN_LOAD_FRACTION * load.static_n,
+            model: WheelModel::new(v.wheel_radius_m, v.wheel_inertia_kg_m2),
+            rolling_lever_m: v.rolling_resistance_coeff * v.wheel_radius_m,
             rls: ForceRls::new(
                 p.initial_force_n,
                 p.initial_gain,
@@ -202,12 +212,9 @@ impl WheelEstimator {
             self.skipped += 1;
             return self.held();
         }
-        let radius = self.vehicle.wheel_radius_m;
-        let fz_n = axle_load(self.wheel, &self.vehicle, sample.longitudinal_accel_m_s2);
-        let rolling_torque_nm = self.vehicle.rolling_resistance_coeff
-            * fz_n.max(0.0)
-            * radius
-            * sample.wheel_speed_rad_s.signum();
+        let fz_n = self.load.at(sample.longitudinal_accel_m_s2);
+        let rolling_torque_nm =
+            self.rolling_lever_m * fz_n.max(0.0) * sample.wheel_speed_rad_s.signum();
         let fx_n = self.previous.map(|prev| self.update_force(&prev, sample));
         self.previous = Some(Previous {
             time_s: sample.time_s,
@@ -218,13 +225,11 @@ impl WheelEstimator {
         let slip = slip_ratio(
             sample.wheel_speed_rad_s,
             sample.vehicle_speed_m_s,
-            radius,
+            self.vehicle.wheel_radius_m,
             self.params.min_speed_m_s,
         )
         .map(|s| s.ratio);
-        let mu = fx_n
-            .filter(|_| fz_n > MIN_LOAD_FRACTION * self.static_load_n)
-            .map(|fx| fx / fz_n);
+        let mu = fx_n.filter(|_| fz_n > self.min_load_n).map(|fx| fx / fz_n);
         let updated = self.recognise(sample.time_s, slip, mu);
         WheelEstimate {
             slip,
@@ -245,11 +250,7 @@ impl WheelEstimator {
             torque_nm: prev.torque_nm,
             rolling_torque_nm: prev.rolling_torque_nm,
         };
-        let (phi, y) = wheel_model_regression(
-            &interval,
-            self.vehicle.wheel_radius_m,
-            self.vehicle.wheel_inertia_kg_m2,
-        );
+        let (phi, y) = self.model.regression(&interval);
         self.rls.update(phi, y)
     }
 
@@ -288,8 +289,4 @@ impl WheelEstimator {
         });
         true
     }
-}
-
-fn axle_load(wheel: Wheel, vehicle: &VehicleParams, accel: f64) -> f64 {
-    normal_load(vehicle, accel).of(wheel)
 }

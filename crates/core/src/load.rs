@@ -35,6 +35,42 @@ impl AxleLoads {
     }
 }
 
+/// One wheel's normal load as a straight line in `a_x`: [`normal_load`]'s formula with its
+/// divisions done once, for the estimator's per-sample loop. It agrees with
+/// [`normal_load`] to rounding (a test checks it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelLoad {
+    /// The load at rest [N].
+    pub static_n: f64,
+    /// The load gained per m/s² of `a_x` [N·s²/m]: negative at the front.
+    pub transfer_n_per_m_s2: f64,
+}
+
+impl WheelLoad {
+    pub fn new(vehicle: &VehicleParams, wheel: Wheel) -> Self {
+        let m = vehicle.mass_kg;
+        let two_l = 2.0 * vehicle.wheelbase_m;
+        let transfer = m * vehicle.cg_height_m / two_l;
+        if wheel.is_front() {
+            Self {
+                static_n: m * GRAVITY_M_S2 * vehicle.cg_to_rear_axle_m / two_l,
+                transfer_n_per_m_s2: -transfer,
+            }
+        } else {
+            Self {
+                static_n: m * GRAVITY_M_S2 * vehicle.cg_to_front_axle_m / two_l,
+                transfer_n_per_m_s2: transfer,
+            }
+        }
+    }
+
+    /// Fz at a longitudinal acceleration `a_x` [N].
+    #[inline]
+    pub fn at(&self, longitudinal_accel_m_s2: f64) -> f64 {
+        self.static_n + self.transfer_n_per_m_s2 * longitudinal_accel_m_s2
+    }
+}
+
 /// Normal loads for a longitudinal acceleration `a_x` (positive forwards).
 pub fn normal_load(vehicle: &VehicleParams, longitudinal_accel_m_s2: f64) -> AxleLoads {
     let m = vehicle.mass_kg;
@@ -94,6 +130,24 @@ mod tests {
             let loads = normal_load(&v, ax);
             let total = 2.0 * (loads.front_n + loads.rear_n);
             proptest::prop_assert!((total - v.mass_kg * GRAVITY_M_S2).abs() < 1e-6);
+        }
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn the_per_wheel_line_is_normal_load_to_rounding() {
+        let v = vehicle();
+        for wheel in Wheel::ALL {
+            let line = WheelLoad::new(&v, wheel);
+            for i in -12..=12 {
+                let ax = i as f64;
+                let want = normal_load(&v, ax).of(wheel);
+                // Both round a few times on loads of a few kN: 1e-12 N is far above that.
+                assert!(
+                    (line.at(ax) - want).abs() < 1e-12 * want.abs().max(1.0),
+                    "{wheel:?} a_x = {ax}"
+                );
+            }
         }
     }
 }

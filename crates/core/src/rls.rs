@@ -84,15 +84,30 @@ pub struct WheelInterval {
     pub rolling_torque_nm: f64,
 }
 
-/// The regressor φ = −R/J and output y of Eqs. (5)–(6).
-pub fn wheel_model_regression(
-    interval: &WheelInterval,
-    wheel_radius_m: f64,
-    inertia_kg_m2: f64,
-) -> (f64, f64) {
-    let accel = (interval.wheel_speed_end_rad_s - interval.wheel_speed_start_rad_s) / interval.dt_s;
-    let y = accel - interval.torque_nm / inertia_kg_m2 + interval.rolling_torque_nm / inertia_kg_m2;
-    (-wheel_radius_m / inertia_kg_m2, y)
+/// The single-wheel model's constants: the regressor φ = −R/J and 1/J, divided once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelModel {
+    phi: f64,
+    inverse_inertia: f64,
+}
+
+impl WheelModel {
+    pub fn new(wheel_radius_m: f64, inertia_kg_m2: f64) -> Self {
+        Self {
+            phi: -wheel_radius_m / inertia_kg_m2,
+            inverse_inertia: 1.0 / inertia_kg_m2,
+        }
+    }
+
+    /// The regressor φ and output y of Eqs. (5)–(6) over one interval:
+    /// `y = ω̇ − (T − T_f)/J`.
+    #[inline]
+    pub fn regression(&self, interval: &WheelInterval) -> (f64, f64) {
+        let accel =
+            (interval.wheel_speed_end_rad_s - interval.wheel_speed_start_rad_s) / interval.dt_s;
+        let y = accel - (interval.torque_nm - interval.rolling_torque_nm) * self.inverse_inertia;
+        (self.phi, y)
+    }
 }
 
 #[cfg(test)]
@@ -127,7 +142,7 @@ mod tests {
             torque_nm: -900.0,
             rolling_torque_nm: 0.0,
         };
-        let (phi, y) = wheel_model_regression(&interval, 0.3, 1.0);
+        let (phi, y) = WheelModel::new(0.3, 1.0).regression(&interval);
         assert!((phi + 0.3).abs() < 1e-15);
         let mut rls = ForceRls::new(0.0, 1e3, 0.95, 1e12);
         for _ in 0..1000 {
