@@ -1,6 +1,8 @@
 // Measures, in Debian's Chromium, how long the workbench blocks its main thread: the
 // longest task (PerformanceObserver 'longtask') while it opens on the demo, loads a
-// 10-minute 1 kHz log, and re-runs after an edit of T, with the wall time of each step.
+// 10-minute 1 kHz log, and re-runs three times after an edit of T, with the wall time of
+// each step. For the re-runs it also times, inside the page, the edit itself: from the
+// Enter that commits T to the plot drawn with the new result and to the metrics updated.
 // A measurement, not a test: `node measure-main-thread.mjs` after `trunk build --release`;
 // scripts/bench.sh runs it. Prints one line per step.
 import { mkdtemp, writeFile } from 'node:fs/promises';
@@ -8,17 +10,32 @@ import { join } from 'node:path';
 import { tmpdir } from 'node:os';
 import { launchChromium, observeLongTasks, serveDist } from './serve.mjs';
 
-/** An ABS-like slip oscillation, 10 min at 1 kHz, as CSV: the core benchmark's log before
- * 2026-12-16. Nothing on it is identified, which leaves the size of what the workers send
- * and the page draws unchanged (the result columns are there, NaN where not identified). */
+/** The core benchmark's log (`crates/core/benches/common/mod.rs`, `synthetic_log`), 10 min
+ * at 1 kHz, as CSV: braking on wet asphalt with an ABS-like slip oscillation (0.02–0.14),
+ * each wheel's torque what the single-wheel model needs for wet asphalt's μ at that slip
+ * under that axle's load (default vehicle). The default configuration identifies it, so
+ * the re-runs time the identification updates too. */
 function bigCsv() {
+  const [m, l, lf, lr, h, r, inertia, fr] = [1230, 2.6, 1.04, 1.56, 0.54, 0.298, 0.9, 0.012];
+  const ax = -7;
+  const transfer = (m * ax * h) / (2 * l);
+  const loads = [m * 9.80665 * lr / (2 * l) - transfer, m * 9.80665 * lf / (2 * l) + transfer];
+  const mu = (s) => 0.857 * (1 - Math.exp(-33.82 * s)) - 0.35 * s; // wet asphalt
+  const dt = 1 / 1000;
+  const state = (k) => {
+    const t = k * dt;
+    const v = 30 + 5 * Math.sin(t * 0.01);
+    const slip = 0.08 + 0.06 * Math.sin(t * 10);
+    return [t, v, slip, ((1 - slip) * v) / r];
+  };
   const rows = ['time,vx,ax,omega_fl,omega_fr,omega_rl,omega_rr,torque_fl,torque_fr,torque_rl,torque_rr'];
   for (let k = 0; k < 600_000; k++) {
-    const t = k / 1000;
-    const v = 30 + 5 * Math.sin(t * 0.01);
-    const w = ((1 - (0.08 + 0.06 * Math.sin(t * 40))) * v) / 0.298;
-    const tq = -1400 - 200 * Math.cos(t * 40);
-    rows.push(`${t.toFixed(3)},${v.toFixed(6)},-7,${w.toFixed(4)},${w.toFixed(4)},${w.toFixed(4)},${w.toFixed(4)},${tq.toFixed(3)},${tq.toFixed(3)},${tq.toFixed(3)},${tq.toFixed(3)}`);
+    const [t, v, slip, w] = state(k);
+    const next = state(k + 1)[3];
+    const tq = loads.map((fz) => inertia * (next - w) / dt + fr * fz * r - r * mu(slip) * fz);
+    const [f, b] = tq.map((x) => x.toFixed(3));
+    const ws = w.toFixed(6);
+    rows.push(`${t.toFixed(3)},${v.toFixed(6)},${ax},${ws},${ws},${ws},${ws},${f},${f},${b},${b}`);
   }
   return rows.join('\n') + '\n';
 }
@@ -27,6 +44,22 @@ const { server, base } = await serveDist();
 const browser = await launchChromium();
 const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
 await observeLongTasks(page);
+// In the page: when Enter was pressed, and when the plot (its data-drawn attribute) and the
+// metrics table last changed.
+await page.addInitScript(() => {
+  window.__marks = { commit: 0, sent: 0, drawn: 0, metrics: 0 };
+  document.addEventListener('keydown', (e) => {
+    if (e.key === 'Enter') window.__marks.commit = performance.now();
+  }, true);
+  new MutationObserver((records) => {
+    for (const r of records) {
+      const target = r.target.nodeType === 1 ? r.target : r.target.parentElement;
+      if (target?.id === 'plot' && r.attributeName === 'data-drawn') window.__marks.drawn = performance.now();
+      if (target?.closest?.('#metrics')) window.__marks.metrics = performance.now();
+      if (target?.closest?.('#run-status') && target.textContent.startsWith('identifying')) window.__marks.sent = performance.now();
+    }
+  }).observe(document, { subtree: true, childList: true, characterData: true, attributes: true });
+});
 const step = async (name, action, done) => {
   await page.evaluate(() => { window.__longest = 0; });
   const start = Date.now();
@@ -46,10 +79,17 @@ await writeFile(file, bigCsv());
 await step('load a 10-minute 1 kHz CSV (parse in a worker, map, identify in the workers, draw)', () => page.setInputFiles('#log-file', file),
   () => document.querySelector('#log-source')?.textContent.startsWith('ten-minutes.csv')
     && document.querySelector('#run-status')?.textContent.startsWith('identified'));
-await page.waitForTimeout(500);
-await step('re-run after an edit of T', async () => {
-  await page.fill('#window', '0.3');
-  await page.press('#window', 'Enter');
-}, () => [...document.querySelectorAll('#metrics td.before')].some((td) => td.textContent !== ''));
+for (const [k, T] of ['0.3', '0.25', '0.2'].entries()) {
+  await page.waitForTimeout(500);
+  await step(`re-run ${k + 1} after an edit of T`, async () => {
+    await page.fill('#window', T);
+    await page.press('#window', 'Enter');
+  }, () => document.querySelector('#run-status')?.textContent.startsWith('identified')
+    && window.__marks.drawn > window.__marks.commit && window.__marks.metrics > window.__marks.commit
+    && [...document.querySelectorAll('#metrics td.before')].some((td) => td.textContent !== ''));
+  await page.waitForTimeout(200); // a last redraw or metrics update, if any, lands
+  const m = await page.evaluate(() => window.__marks);
+  console.log(`  in the page, from the Enter: run started after ${Math.round(m.sent - m.commit)} ms, plot drawn after ${Math.round(m.drawn - m.commit)} ms, metrics after ${Math.round(m.metrics - m.commit)} ms`);
+}
 await browser.close();
 server.close();

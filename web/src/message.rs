@@ -21,8 +21,12 @@
 //!
 //! Columns travel as `Float64Array`s whose buffers are transferred, not copied. Reading a
 //! message never panics: a malformed one is an error naming what is missing.
+//!
+//! A result's buffers go back to the worker with the page's next `run`, under `spares`,
+//! once the page has copied the columns out ([`Spares`]): the worker fills them instead
+//! of faulting in a fresh 4.8 MB per column of a 10-minute log.
 
-use js_sys::{Array, Float64Array, Object, Reflect, Uint32Array, Uint8Array};
+use js_sys::{Array, ArrayBuffer, Float64Array, Object, Reflect, Uint32Array, Uint8Array};
 use roadid_core::{Log, Wheel};
 use roadid_io::{Channel, ParsedLog, Table, Truth, Values};
 use roadid_report::WheelSeries;
@@ -137,14 +141,113 @@ fn message(kind: &str) -> Object {
 /// Columns copied out of wasm memory into `Float64Array`s, with their buffers listed for
 /// transfer.
 fn pack(columns: &[&[f64]], transfer: &Array) -> Array {
+    pack_into(columns, transfer, &mut Spares::default())
+}
+
+/// [`pack`] into `spares`' buffers where they fit.
+fn pack_into(columns: &[&[f64]], transfer: &Array, spares: &mut Spares) -> Array {
     columns
         .iter()
         .map(|c| {
-            let array = Float64Array::from(*c);
+            let array = spares.column(c);
             transfer.push(&array.buffer());
             array
         })
         .collect()
+}
+
+/// How many spare buffers a [`Spares`] keeps: two results' columns, and some.
+pub const MAX_SPARES: usize = 16;
+
+/// Emptied column buffers, kept to be filled again instead of allocated.
+#[derive(Debug, Default)]
+pub struct Spares {
+    buffers: Vec<ArrayBuffer>,
+}
+
+impl Spares {
+    pub fn len(&self) -> usize {
+        self.buffers.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.buffers.is_empty()
+    }
+
+    /// Keeps `buffer`, dropping the oldest beyond [`MAX_SPARES`].
+    pub fn keep(&mut self, buffer: ArrayBuffer) {
+        if self.buffers.len() == MAX_SPARES {
+            self.buffers.remove(0);
+        }
+        self.buffers.push(buffer);
+    }
+
+    /// `values` in a `Float64Array` of their length: in a kept buffer that holds them and
+    /// is at most twice their size, or else in a new one.
+    fn column(&mut self, values: &[f64]) -> Float64Array {
+        let bytes = 8 * values.len() as u64;
+        let fits = |b: &ArrayBuffer| {
+            let n = u64::from(b.byte_length());
+            n >= bytes && n <= 2 * bytes.max(8)
+        };
+        let length = values.len() as u32;
+        let array = match self.buffers.iter().position(fits) {
+            Some(i) => {
+                let buffer = self.buffers.swap_remove(i);
+                Float64Array::new_with_byte_offset_and_length(&buffer, 0, length)
+            }
+            None => Float64Array::new_with_length(length),
+        };
+        array.copy_from(values);
+        array
+    }
+
+    /// Keeps the buffers a received message carries under `spares` (a page's `run`).
+    pub fn receive(&mut self, message: &JsValue) {
+        self.keep_all(message, "spares");
+    }
+
+    /// Keeps the column buffers of a received `result`, which [`Reply::decode`] has
+    /// copied out.
+    pub fn reclaim_result(&mut self, message: &JsValue) {
+        if kind(message).is_ok_and(|k| k == "result") {
+            self.keep_all(message, "columns");
+        }
+    }
+
+    fn keep_all(&mut self, message: &JsValue, key: &str) {
+        let Ok(list) = get(message, key).and_then(|v| {
+            v.dyn_into::<Array>()
+                .map_err(|_| format!("worker message: `{key}` is not an array"))
+        }) else {
+            return;
+        };
+        for item in list.iter() {
+            let buffer = match item.dyn_into::<Float64Array>() {
+                Ok(column) => column.buffer(),
+                Err(other) => match other.dyn_into::<ArrayBuffer>() {
+                    Ok(buffer) => buffer,
+                    Err(_) => continue,
+                },
+            };
+            self.keep(buffer);
+        }
+    }
+
+    /// Hands every kept buffer to `out`, under `spares`, for transfer.
+    pub fn attach(&mut self, out: &Outgoing) {
+        if self.buffers.is_empty() {
+            return;
+        }
+        let list = Array::new();
+        for buffer in self.buffers.drain(..) {
+            out.transfer.push(&buffer);
+            list.push(&buffer);
+        }
+        if let Some(object) = out.message.dyn_ref::<Object>() {
+            set(object, "spares", &list);
+        }
+    }
 }
 
 fn unpack<const N: usize>(object: &JsValue) -> Result<[Vec<f64>; N], String> {
@@ -464,6 +567,11 @@ impl Request {
 
 impl Reply {
     pub fn encode(&self) -> Outgoing {
+        self.encode_with(&mut Spares::default())
+    }
+
+    /// [`Reply::encode`], a result's columns in `spares`' buffers where they fit.
+    pub fn encode_with(&self, spares: &mut Spares) -> Outgoing {
         let transfer = Array::new();
         let object = match self {
             Reply::Ready => message("ready"),
@@ -486,7 +594,7 @@ impl Reply {
                     &s.confidence,
                     &s.rim_speed_m_s,
                 ];
-                set(&object, "columns", &pack(&columns, &transfer));
+                set(&object, "columns", &pack_into(&columns, &transfer, spares));
                 object
             }
             Reply::Parsed {

@@ -16,6 +16,9 @@
 //!   sends no more and drops the answers still on their way.
 //! - If a worker cannot start (its script is missing, say on a page served without it),
 //!   the pool falls back to the main thread for good and says so in [`Finished::place`].
+//! - A result's column buffers, once decoded (copied into the page's memory), go back
+//!   to the worker that sent them with its next run ([`crate::message::Spares`]): it fills
+//!   them rather than fault in fresh memory (a 10-minute log's result is 34 MB a wheel).
 //! - [`Analyser::parse`] reads a file in a worker too: its bytes are transferred there,
 //!   parsed and hashed, and the table comes back.
 
@@ -27,7 +30,7 @@ use roadid_core::{Config, Wheel};
 use roadid_report::{analyse_wheel, Analysis, WheelSeries};
 use wasm_bindgen::prelude::*;
 
-use crate::message::{log_request, parse_request, Reply, Request};
+use crate::message::{log_request, parse_request, Reply, Request, Spares};
 use crate::state::LoadedLog;
 use roadid_io::ParsedLog;
 use roadid_tune::Figures;
@@ -222,6 +225,8 @@ struct Slot {
     ready: bool,
     /// Messages posted before the worker said it was listening.
     outbox: Vec<crate::message::Outgoing>,
+    /// The buffers of this worker's results, emptied, for its next run.
+    spares: Spares,
 }
 
 /// The workers and the one run in flight.
@@ -268,7 +273,12 @@ impl Pool {
                         .map(|e| e.data())
                         .unwrap_or(JsValue::UNDEFINED);
                     if let Some(pool) = pool.upgrade() {
-                        Pool::receive(&pool, index, Reply::decode(&data));
+                        let reply = Reply::decode(&data);
+                        // Copied out: the buffers go back to the worker with its next run.
+                        if let Some(slot) = pool.borrow_mut().slots.get_mut(index) {
+                            slot.spares.reclaim_result(&data);
+                        }
+                        Pool::receive(&pool, index, reply);
                     }
                 })
             };
@@ -291,6 +301,7 @@ impl Pool {
                 worker,
                 ready: false,
                 outbox: Vec::new(),
+                spares: Spares::default(),
             });
         }
         Some(pool)
@@ -449,7 +460,12 @@ impl Pool {
                 wheel,
                 config_json: config_json.clone(),
             };
-            self.post(wheel as usize % self.run_slots(), request);
+            let slot = wheel as usize % self.run_slots();
+            let out = request.encode();
+            if let Some(s) = self.slots.get_mut(slot) {
+                s.spares.attach(&out);
+            }
+            self.send(slot, out);
         }
         self.running = Some(Running {
             id,

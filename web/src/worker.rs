@@ -13,7 +13,7 @@
 use roadid_core::Log;
 use roadid_report::analyse_wheel;
 
-use crate::message::{Reply, Request};
+use crate::message::{Reply, Request, Spares};
 
 /// What a worker holds between messages: logs and their truth, by generation.
 #[derive(Debug, Default)]
@@ -123,8 +123,7 @@ pub fn start() {
     console_error_panic_hook::set_once();
     let scope: web_sys::DedicatedWorkerGlobalScope = js_sys::global().unchecked_into();
     let reply_to = scope.clone();
-    let post = move |reply: Reply| {
-        let out = reply.encode();
+    let post = move |out: crate::message::Outgoing| {
         if reply_to
             .post_message_with_transfer(&out.message, &out.transfer)
             .is_err()
@@ -134,12 +133,16 @@ pub fn start() {
     };
     let post_ready = post.clone();
     let mut worker = Worker::default();
+    // The page's emptied result buffers, filled again by the next results.
+    let mut spares = Spares::default();
     let on_message =
         Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |ev: web_sys::MessageEvent| {
-            match Request::decode(&ev.data()) {
+            let data = ev.data();
+            spares.receive(&data);
+            match Request::decode(&data) {
                 Ok(request) => {
                     if let Some(reply) = worker.handle(request) {
-                        post(reply);
+                        post(reply.encode_with(&mut spares));
                     }
                 }
                 Err(e) => web_sys::console::error_1(&e.into()),
@@ -148,5 +151,5 @@ pub fn start() {
     scope.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
     // The worker lives as long as the page: its handler is never dropped.
     on_message.forget();
-    post_ready(Reply::Ready);
+    post_ready(Reply::Ready.encode());
 }

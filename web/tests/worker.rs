@@ -7,9 +7,9 @@
 use js_sys::{Array, Float64Array, Object, Reflect};
 use roadid_core::{Config, Log, Wheel};
 use roadid_report::WheelSeries;
-use roadid_web::message::{Reply, Request};
+use roadid_web::message::{Reply, Request, Spares, MAX_SPARES};
 use roadid_web::worker::Worker;
-use wasm_bindgen::JsValue;
+use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
 
 wasm_bindgen_test_configure!(run_in_browser);
@@ -395,4 +395,83 @@ fn a_worker_parses_a_file_as_the_page_would() {
         matches!(&bad, Some(Reply::Error { job: 12, message }) if message.contains("notes.csv")),
         "{bad:?}"
     );
+}
+
+/// The buffers listed for transfer in `out`.
+fn transferred(out: &roadid_web::message::Outgoing) -> Vec<js_sys::ArrayBuffer> {
+    out.transfer
+        .iter()
+        .map(|b| b.dyn_into::<js_sys::ArrayBuffer>().unwrap())
+        .collect()
+}
+
+fn is_one_of(buffer: &js_sys::ArrayBuffer, among: &[js_sys::ArrayBuffer]) -> bool {
+    among.iter().any(|b| Object::is(b, buffer))
+}
+
+#[wasm_bindgen_test]
+fn a_results_buffers_are_filled_again_not_allocated() {
+    let log = demo();
+    let config = Config::default();
+    let (series, skipped) =
+        roadid_report::analyse_wheel(&log.log, &config, Wheel::RearLeft).unwrap();
+    let reply = Reply::Result {
+        job: 3,
+        wheel: Wheel::RearLeft,
+        series: series.clone(),
+        skipped,
+    };
+    let first = reply.encode();
+    let first_buffers = transferred(&first);
+    // The page has copied the columns out: it keeps the buffers ...
+    assert!(Reply::decode(&first.message).is_ok());
+    let mut page = Spares::default();
+    page.reclaim_result(&first.message);
+    assert_eq!(page.len(), 7);
+    // ... and hands them back with the next run, which still reads as that run.
+    let run = Request::Run {
+        job: 4,
+        generation: 1,
+        wheel: Wheel::RearLeft,
+        config_json: roadid_io::write_config(&config),
+    };
+    let out = run.encode();
+    page.attach(&out);
+    assert!(page.is_empty());
+    assert_eq!(out.transfer.length(), 7);
+    assert_eq!(Request::decode(&out.message), Ok(run));
+    let mut worker = Spares::default();
+    worker.receive(&out.message);
+    assert_eq!(worker.len(), 7);
+    // Plus one buffer too small for any column, which must not be used.
+    let small = js_sys::ArrayBuffer::new(8);
+    worker.keep(small.clone());
+    let second = reply.encode_with(&mut worker);
+    let second_buffers = transferred(&second);
+    assert_eq!(second_buffers.len(), 7);
+    assert!(second_buffers.iter().all(|b| is_one_of(b, &first_buffers)));
+    assert!(!is_one_of(&small, &second_buffers));
+    assert_eq!(worker.len(), 1);
+    match Reply::decode(&second.message) {
+        Ok(Reply::Result { series: back, .. }) => assert!(same_series(&back, &series)),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[wasm_bindgen_test]
+fn spares_are_bounded_and_other_messages_give_none() {
+    let mut spares = Spares::default();
+    for _ in 0..MAX_SPARES + 5 {
+        spares.keep(js_sys::ArrayBuffer::new(64));
+    }
+    assert_eq!(spares.len(), MAX_SPARES);
+    // An error reply and a run without spares carry no buffers to keep.
+    let mut none = Spares::default();
+    let error = Reply::Error {
+        job: 1,
+        message: "no".into(),
+    };
+    none.reclaim_result(&error.encode().message);
+    none.receive(&error.encode().message);
+    assert!(none.is_empty());
 }
