@@ -159,7 +159,10 @@ fn pack_into(columns: &[&[f64]], transfer: &Array, spares: &mut Spares) -> Array
 /// How many spare buffers a [`Spares`] keeps: two results' columns, and some.
 pub const MAX_SPARES: usize = 16;
 
-/// Emptied column buffers, kept to be filled again instead of allocated.
+/// Emptied column buffers, kept to be filled again instead of allocated. The cost is
+/// memory held between runs: at most [`MAX_SPARES`] buffers on each side of each worker,
+/// on a 10-minute 1 kHz log 16 × 4.8 MB = 77 MB, which without them would be garbage
+/// waiting for the collector.
 #[derive(Debug, Default)]
 pub struct Spares {
     buffers: Vec<ArrayBuffer>,

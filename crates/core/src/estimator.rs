@@ -20,7 +20,7 @@
 //!   Before the first, `identification` is `None` and `target_slip` is the
 //!   grippiest road's s_op (dry asphalt in the paper's table), as the paper says.
 
-use crate::config::{Config, EstimatorParams, VehicleParams};
+use crate::config::{Config, EstimatorParams};
 use crate::load::WheelLoad;
 use crate::rls::{ForceRls, WheelInterval, WheelModel};
 use crate::road::{grippiest_road, Road, RoadPeak};
@@ -113,7 +113,7 @@ struct Previous {
 #[derive(Debug, Clone)]
 pub struct WheelEstimator {
     wheel: Wheel,
-    vehicle: VehicleParams,
+    wheel_radius_m: f64,
     params: EstimatorParams,
     peaks: Vec<RoadPeak>,
     default_target_slip: f64,
@@ -141,7 +141,7 @@ impl WheelEstimator {
             grippiest_road(&config.roads).map_or(0.0, |j| peaks[j].optimal_slip);
         Self {
             wheel,
-            vehicle: config.vehicle.clone(),
+            wheel_radius_m: v.wheel_radius_m,
             params: p.clone(),
             peaks,
             default_target_slip,
@@ -225,7 +225,7 @@ impl WheelEstimator {
         let slip = slip_ratio(
             sample.wheel_speed_rad_s,
             sample.vehicle_speed_m_s,
-            self.vehicle.wheel_radius_m,
+            self.wheel_radius_m,
             self.params.min_speed_m_s,
         )
         .map(|s| s.ratio);
