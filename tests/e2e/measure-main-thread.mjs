@@ -47,14 +47,18 @@ await observeLongTasks(page);
 // In the page: when Enter was pressed, and when the plot (its data-drawn attribute) and the
 // metrics table last changed.
 await page.addInitScript(() => {
-  window.__marks = { commit: 0, sent: 0, drawn: 0, metrics: 0 };
+  window.__marks = { commit: 0, sent: 0, firstDrawn: 0, drawn: 0, metrics: 0 };
   document.addEventListener('keydown', (e) => {
     if (e.key === 'Enter') window.__marks.commit = performance.now();
   }, true);
   new MutationObserver((records) => {
     for (const r of records) {
       const target = r.target.nodeType === 1 ? r.target : r.target.parentElement;
-      if (target?.id === 'plot' && r.attributeName === 'data-drawn') window.__marks.drawn = performance.now();
+      if (target?.id === 'plot' && r.attributeName === 'data-drawn') {
+        const marks = window.__marks;
+        marks.drawn = performance.now();
+        if (marks.firstDrawn < marks.commit) marks.firstDrawn = marks.drawn;
+      }
       if (target?.closest?.('#metrics')) window.__marks.metrics = performance.now();
       if (target?.closest?.('#run-status') && target.textContent.startsWith('identifying')) window.__marks.sent = performance.now();
     }
@@ -89,7 +93,7 @@ for (const [k, T] of ['0.3', '0.25', '0.2'].entries()) {
     && [...document.querySelectorAll('#metrics td.before')].some((td) => td.textContent !== ''));
   await page.waitForTimeout(200); // a last redraw or metrics update, if any, lands
   const m = await page.evaluate(() => window.__marks);
-  console.log(`  in the page, from the Enter: run started after ${Math.round(m.sent - m.commit)} ms, plot drawn after ${Math.round(m.drawn - m.commit)} ms, metrics after ${Math.round(m.metrics - m.commit)} ms`);
+  console.log(`  in the page, from the Enter: run started after ${Math.round(m.sent - m.commit)} ms, plot first redrawn after ${Math.round(m.firstDrawn - m.commit)} ms, last ${Math.round(m.drawn - m.commit)} ms, metrics after ${Math.round(m.metrics - m.commit)} ms`);
 }
 await browser.close();
 server.close();

@@ -207,6 +207,8 @@ pub fn App(analyser: Analyser) -> impl IntoView {
         }
     });
     let results: RwSignal<Option<Arc<Analysis>>> = RwSignal::new(None);
+    // The run in flight's analysis of the plotted wheel alone (its index), for the plot.
+    let preview: RwSignal<Option<(usize, Arc<Analysis>)>> = RwSignal::new(None);
     // The result before the last edit on the same log: the "B" of the A/B comparison.
     let previous: RwSignal<Option<Arc<Analysis>>> = RwSignal::new(None);
     let analysed: StoredValue<Option<Arc<LoadedLog>>> = StoredValue::new(None);
@@ -220,8 +222,18 @@ pub fn App(analyser: Analyser) -> impl IntoView {
         let config = config.get();
         status.set(Some("identifying…".into()));
         let sent = current.clone();
+        let plotted = wheel.get_untracked();
+        let shown = Wheel::ALL.get(plotted).map(|&w| {
+            let call = move |a: Analysis| preview.set(Some((plotted, Arc::new(a))));
+            (w, Box::new(call) as Box<dyn FnOnce(Analysis)>)
+        });
         let done = move |outcome: Result<Finished, String>| match outcome {
             Ok(f) => {
+                let mut analysis = f.analysis;
+                // The preview drew this run's wheel already: its block indexes stand.
+                if let Some((w, p)) = preview.get_untracked() {
+                    analysis.adopt_block_indexes(&p, w);
+                }
                 // The same log: the same file parse (by pointer, not by content) or scenario.
                 let same_log = analysed.get_value().is_some_and(|l| same_log(&l, &current));
                 previous.set(if same_log {
@@ -234,14 +246,16 @@ pub fn App(analyser: Analyser) -> impl IntoView {
                     "identified in {:.0} ms in {}",
                     f.elapsed_ms, f.place
                 )));
-                results.set(Some(Arc::new(f.analysis)));
+                results.set(Some(Arc::new(analysis)));
+                preview.set(None);
             }
             Err(e) => {
+                preview.set(None);
                 status.set(None);
                 error.set(Some(e));
             }
         };
-        analyser.with_value(|a| a.run(sent, config, Box::new(done)));
+        analyser.with_value(|a| a.run(sent, config, shown, Box::new(done)));
     });
 
     view! {
@@ -272,7 +286,7 @@ pub fn App(analyser: Analyser) -> impl IntoView {
                     <ShareButton log=log config=config />
                 </div>
                 <ResultTable results=results log=log />
-                <PlotPanel results=results wheel=wheel />
+                <PlotPanel results=results preview=preview wheel=wheel />
                 <ReplayPanel log=log config=config results=results error=error />
                 <MetricsPanel results=results previous=previous wheel=wheel />
                 <RoadPanel config=config error=error />
@@ -677,20 +691,31 @@ fn MetricsPanel(
 /// panels sets the cursor, shown on every panel and read out below; the μ-s plane then
 /// shows the window at the cursor.
 #[component]
-fn PlotPanel(results: RwSignal<Option<Arc<Analysis>>>, wheel: RwSignal<usize>) -> impl IntoView {
+fn PlotPanel(
+    results: RwSignal<Option<Arc<Analysis>>>,
+    preview: RwSignal<Option<(usize, Arc<Analysis>)>>,
+    wheel: RwSignal<usize>,
+) -> impl IntoView {
+    // What the plot and its read-out show: the run in flight's preview of the plotted wheel
+    // while there is one, else the result.
+    let shown = move || {
+        let ahead = preview.get().filter(|(w, _)| *w == wheel.get());
+        ahead.map(|(_, a)| a).or_else(|| results.get())
+    };
+    let shown_untracked = move || {
+        let ahead = preview.get_untracked();
+        let ahead = ahead.filter(|(w, _)| *w == wheel.get_untracked());
+        ahead.map(|(_, a)| a).or_else(|| results.get_untracked())
+    };
     let canvas = NodeRef::<html::Canvas>::new();
     let view_s: RwSignal<Option<(f64, f64)>> = RwSignal::new(None);
     let cursor_s: RwSignal<Option<f64>> = RwSignal::new(None);
     let drag_from: StoredValue<Option<(f64, (f64, f64))>> = StoredValue::new(None);
-    let full = move || {
-        results
-            .get_untracked()
-            .map_or((0.0, 1.0), |a| full_range(&a))
-    };
+    let full = move || shown_untracked().map_or((0.0, 1.0), |a| full_range(&a));
     let view = move || view_s.get().unwrap_or_else(full);
     // A new result (another log, another edit) keeps the view if it still fits.
     Effect::new(move |_| {
-        results.track();
+        shown();
         if let Some(v) = view_s.get_untracked() {
             let f = full();
             if v.0 < f.0 || v.1 > f.1 {
@@ -699,7 +724,7 @@ fn PlotPanel(results: RwSignal<Option<Arc<Analysis>>>, wheel: RwSignal<usize>) -
         }
     });
     Effect::new(move |_| {
-        let (Some(element), Some(analysis)) = (canvas.get(), results.get()) else {
+        let (Some(element), Some(analysis)) = (canvas.get(), shown()) else {
             return;
         };
         let Some(backend) = CanvasBackend::with_canvas_object(element.clone()) else {
@@ -780,7 +805,7 @@ fn PlotPanel(results: RwSignal<Option<Arc<Analysis>>>, wheel: RwSignal<usize>) -
         }
     };
     let readout = move || {
-        let (a, c) = (results.get()?, cursor_s.get()?);
+        let (a, c) = (shown()?, cursor_s.get()?);
         let i = a.sample_at(c)?;
         let s = &a.wheels[figures_wheel(wheel.get())];
         let road = s

@@ -5,6 +5,10 @@
 //!   the main thread, with the assembled [`Analysis`] or an error message. The four
 //!   wheels are independent ([`roadid_core::identify_wheel`]), so they are four jobs,
 //!   spread over the workers.
+//! - A run can name the wheel on show: that wheel is sent first, and `preview` is called
+//!   once with an analysis of that wheel alone (the others empty) as soon as it is in,
+//!   before `done` (not at all if it comes in last, or the run falls back to the main
+//!   thread). The plot can then redraw while the other wheels are still running.
 //! - Latest wins: while a run is in flight, a newer request waits, and replaces any
 //!   request that was already waiting (its `done` is dropped, never called). An edit
 //!   typed quickly therefore costs one run, not one per keystroke.
@@ -52,6 +56,8 @@ pub struct Finished {
 }
 
 pub type Done = Box<dyn FnOnce(Result<Finished, String>)>;
+/// The wheel on show and what to call with its analysis alone, ahead of the whole run.
+pub type Preview = (Wheel, Box<dyn FnOnce(Analysis)>);
 /// A parsed file and its SHA-256, or why not.
 pub type ParseDone = Box<dyn FnOnce(Result<(ParsedLog, String), String>)>;
 /// One (cell, log) pair of a sweep scored, by their indexes, or why not.
@@ -84,10 +90,18 @@ impl Analyser {
             .min(MAX_WORKERS)
     }
 
-    pub fn run(&self, log: Arc<LoadedLog>, config: Config, done: Done) {
+    pub fn run(&self, log: Arc<LoadedLog>, config: Config, shown: Option<Preview>, done: Done) {
         match self {
             Analyser::MainThread => done(on_main_thread(&log, &config, now_ms())),
-            Analyser::Workers(pool) => Pool::request(pool, Job { log, config, done }),
+            Analyser::Workers(pool) => Pool::request(
+                pool,
+                Job {
+                    log,
+                    config,
+                    shown,
+                    done,
+                },
+            ),
         }
     }
 
@@ -192,7 +206,17 @@ fn finish(
 struct Job {
     log: Arc<LoadedLog>,
     config: Config,
+    shown: Option<Preview>,
     done: Done,
+}
+
+/// The order a run sends its wheels in: the one on show first, then the others in order.
+pub fn run_order(shown: Option<Wheel>) -> [Wheel; 4] {
+    let mut order = Wheel::ALL;
+    if let Some(at) = shown.and_then(|w| order.iter().position(|&o| o == w)) {
+        order[..=at].rotate_right(1);
+    }
+    order
 }
 
 struct Running {
@@ -453,14 +477,15 @@ impl Pool {
         self.next_id += 1;
         let id = self.next_id;
         let config_json = roadid_io::write_config(&job.config);
-        for wheel in Wheel::ALL {
+        let order = run_order(job.shown.as_ref().map(|(w, _)| *w));
+        for (k, wheel) in order.into_iter().enumerate() {
             let request = Request::Run {
                 job: id,
                 generation,
                 wheel,
                 config_json: config_json.clone(),
             };
-            let slot = wheel as usize % self.run_slots();
+            let slot = k % self.run_slots();
             let out = request.encode();
             if let Some(s) = self.slots.get_mut(slot) {
                 s.spares.attach(&out);
@@ -520,6 +545,22 @@ impl Pool {
                 };
                 running.wheels[wheel as usize] = Some((series, skipped));
                 if running.wheels.iter().any(Option::is_none) {
+                    let preview = running.job.shown.take_if(|(w, _)| *w == wheel);
+                    let ahead = preview.map(|(_, call)| {
+                        let mut wheels: Wheels = Default::default();
+                        wheels[wheel as usize] =
+                            running.wheels[wheel as usize].clone().unwrap_or_default();
+                        (
+                            call,
+                            running.job.log.clone(),
+                            running.job.config.clone(),
+                            wheels,
+                        )
+                    });
+                    drop(p);
+                    if let Some((call, log, config, wheels)) = ahead {
+                        call(Analysis::assemble(&log.log, &log.truth, &config, wheels));
+                    }
                     return;
                 }
                 let count = p.run_slots();

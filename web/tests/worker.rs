@@ -475,3 +475,13 @@ fn spares_are_bounded_and_other_messages_give_none() {
     none.receive(&error.encode().message);
     assert!(none.is_empty());
 }
+
+#[wasm_bindgen_test]
+fn a_run_sends_the_wheel_on_show_first() {
+    use roadid_web::pool::run_order;
+    use Wheel::{FrontLeft as Fl, FrontRight as Fr, RearLeft as Rl, RearRight as Rr};
+    assert_eq!(run_order(None), [Fl, Fr, Rl, Rr]);
+    assert_eq!(run_order(Some(Fl)), [Fl, Fr, Rl, Rr]);
+    assert_eq!(run_order(Some(Rl)), [Rl, Fl, Fr, Rr]);
+    assert_eq!(run_order(Some(Rr)), [Rr, Fl, Fr, Rl]);
+}

@@ -248,6 +248,17 @@ impl Analysis {
         }
     }
 
+    /// Takes `from`'s block indexes of `wheel` if it has built them and this analysis has
+    /// not: for the complete analysis of a run whose preview (that wheel alone, the same
+    /// series) was drawn already. The caller vouches that the series are the same.
+    pub fn adopt_block_indexes(&mut self, from: &Analysis, wheel: usize) {
+        let w = wheel.min(3);
+        if let Some(blocks) = from.derived.blocks[w].get() {
+            // Unset here, so this cannot fail; if it were set, the indexes stand.
+            let _ = self.derived.blocks[w].set(blocks.clone());
+        }
+    }
+
     /// The last sample at or before `time_s` (time is non-decreasing), if any.
     pub fn sample_at(&self, time_s: f64) -> Option<usize> {
         self.time_s.partition_point(|&t| t <= time_s).checked_sub(1)
@@ -338,6 +349,42 @@ mod tests {
         let mut bad = config;
         bad.estimator.forgetting_factor = 0.0;
         assert!(analyse_on(2, &sim.log, &sim.truth(), &bad).is_err());
+    }
+
+    /// A run's preview (its shown wheel alone) draws exactly what the complete analysis
+    /// draws for that wheel, and lends it its block indexes.
+    #[test]
+    fn a_preview_of_one_wheel_draws_as_the_whole_analysis() {
+        let sim = roadid_sim::simulate(
+            &roadid_sim::scenario("paper-joint-braking").unwrap(),
+            roadid_sim::SimOptions::default(),
+        );
+        let config = Config::default();
+        let truth = sim.truth();
+        let full = analyse(&sim.log, &truth, &config).unwrap();
+        let svg = |a: &Analysis, wheel: usize| {
+            use plotters::prelude::{IntoDrawingArea, SVGBackend};
+            let mut out = String::new();
+            {
+                let root = SVGBackend::with_string(&mut out, (800, 600)).into_drawing_area();
+                let view = (a.time_s[0], a.time_s[a.time_s.len() - 1]);
+                crate::plot::draw_identification(&root, a, wheel, view, Some(view.1 / 2.0))
+                    .unwrap();
+                root.present().unwrap();
+            }
+            out
+        };
+        for wheel in Wheel::ALL {
+            let w = wheel as usize;
+            let mut wheels: [(WheelSeries, u64); 4] = Default::default();
+            wheels[w] = (full.wheels[w].clone(), full.skipped[w]);
+            let preview = Analysis::assemble(&sim.log, &truth, &config, wheels);
+            assert_eq!(svg(&preview, w), svg(&full, w), "{wheel:?}");
+            let mut complete = analyse(&sim.log, &truth, &config).unwrap();
+            complete.adopt_block_indexes(&preview, w);
+            assert!(complete.derived.blocks[w].get() == full.derived.blocks[w].get());
+            assert!(complete.derived.blocks[(w + 1) % 4].get().is_none());
+        }
     }
 
     #[test]
