@@ -207,8 +207,9 @@ pub fn App(analyser: Analyser) -> impl IntoView {
         }
     });
     let results: RwSignal<Option<Arc<Analysis>>> = RwSignal::new(None);
-    // The run in flight's analysis of the plotted wheel alone (its index), for the plot.
-    let preview: RwSignal<Option<(usize, Arc<Analysis>)>> = RwSignal::new(None);
+    // The plotted wheel alone, from the last run that sent it ahead of the others.
+    let preview: RwSignal<Option<Preview>> = RwSignal::new(None);
+    let runs = StoredValue::new(0u64);
     // The result before the last edit on the same log: the "B" of the A/B comparison.
     let previous: RwSignal<Option<Arc<Analysis>>> = RwSignal::new(None);
     let analysed: StoredValue<Option<Arc<LoadedLog>>> = StoredValue::new(None);
@@ -223,16 +224,27 @@ pub fn App(analyser: Analyser) -> impl IntoView {
         status.set(Some("identifying…".into()));
         let sent = current.clone();
         let plotted = wheel.get_untracked();
+        let run = runs.get_value() + 1;
+        runs.set_value(run);
         let shown = Wheel::ALL.get(plotted).map(|&w| {
-            let call = move |a: Analysis| preview.set(Some((plotted, Arc::new(a))));
+            let call = move |a: Analysis| {
+                let analysis = Arc::new(a);
+                preview.set(Some(Preview {
+                    run,
+                    wheel: plotted,
+                    analysis,
+                    result: None,
+                }))
+            };
             (w, Box::new(call) as Box<dyn FnOnce(Analysis)>)
         });
         let done = move |outcome: Result<Finished, String>| match outcome {
             Ok(f) => {
                 let mut analysis = f.analysis;
-                // The preview drew this run's wheel already: its block indexes stand.
-                if let Some((w, p)) = preview.get_untracked() {
-                    analysis.adopt_block_indexes(&p, w);
+                // This run's preview drew its wheel already: its block indexes stand.
+                let ours = preview.get_untracked().filter(|p| p.run == run);
+                if let Some(p) = &ours {
+                    analysis.adopt_block_indexes(&p.analysis, p.wheel);
                 }
                 // The same log: the same file parse (by pointer, not by content) or scenario.
                 let same_log = analysed.get_value().is_some_and(|l| same_log(&l, &current));
@@ -246,8 +258,19 @@ pub fn App(analyser: Analyser) -> impl IntoView {
                     "identified in {:.0} ms in {}",
                     f.elapsed_ms, f.place
                 )));
-                results.set(Some(Arc::new(analysis)));
-                preview.set(None);
+                let analysis = Arc::new(analysis);
+                results.set(Some(analysis.clone()));
+                // This run's preview stays on the plot while the result is this run's: its
+                // wheel is the result's, so the plot need not redraw. An earlier run's goes.
+                if ours.is_some() {
+                    preview.update(|p| {
+                        if let Some(p) = p {
+                            p.result = Some(analysis);
+                        }
+                    });
+                } else {
+                    preview.set(None);
+                }
             }
             Err(e) => {
                 preview.set(None);
@@ -294,6 +317,17 @@ pub fn App(analyser: Analyser) -> impl IntoView {
             </section>
         </main>
     }
+}
+
+/// A run's analysis of the plotted wheel alone, sent ahead of the others: the plot shows
+/// it while it is that run's and that wheel is plotted.
+#[derive(Clone)]
+struct Preview {
+    run: u64,
+    wheel: usize,
+    analysis: Arc<Analysis>,
+    /// The run's complete result, once in.
+    result: Option<Arc<Analysis>>,
 }
 
 /// "Export report": the static HTML report of the result on screen, as `roadid report`
@@ -693,19 +727,27 @@ fn MetricsPanel(
 #[component]
 fn PlotPanel(
     results: RwSignal<Option<Arc<Analysis>>>,
-    preview: RwSignal<Option<(usize, Arc<Analysis>)>>,
+    preview: RwSignal<Option<Preview>>,
     wheel: RwSignal<usize>,
 ) -> impl IntoView {
-    // What the plot and its read-out show: the run in flight's preview of the plotted wheel
-    // while there is one, else the result.
-    let shown = move || {
-        let ahead = preview.get().filter(|(w, _)| *w == wheel.get());
-        ahead.map(|(_, a)| a).or_else(|| results.get())
+    // What the plot and its read-out show: the preview of the plotted wheel while its run
+    // is in flight, and after it while the result is still that run's; else the result.
+    let pick = |p: Option<Preview>, result: Option<Arc<Analysis>>, plotted: usize| {
+        let agrees = |p: &Preview| match (&p.result, &result) {
+            (None, _) => true,
+            (Some(r), Some(now)) => Arc::ptr_eq(r, now),
+            (Some(_), None) => false,
+        };
+        let ahead = p.filter(|p| p.wheel == plotted && agrees(p));
+        ahead.map(|p| p.analysis).or(result)
     };
+    let shown = move || pick(preview.get(), results.get(), wheel.get());
     let shown_untracked = move || {
-        let ahead = preview.get_untracked();
-        let ahead = ahead.filter(|(w, _)| *w == wheel.get_untracked());
-        ahead.map(|(_, a)| a).or_else(|| results.get_untracked())
+        pick(
+            preview.get_untracked(),
+            results.get_untracked(),
+            wheel.get_untracked(),
+        )
     };
     let canvas = NodeRef::<html::Canvas>::new();
     let view_s: RwSignal<Option<(f64, f64)>> = RwSignal::new(None);
@@ -723,10 +765,24 @@ fn PlotPanel(
             }
         }
     });
+    // What was drawn last, to skip a redraw of the same picture (a preview's result in).
+    // It holds the analysis, so that no other can take its address.
+    type Picture = (Arc<Analysis>, usize, (f64, f64), Option<f64>);
+    let drawn: StoredValue<Option<Picture>> = StoredValue::new(None);
     Effect::new(move |_| {
         let (Some(element), Some(analysis)) = (canvas.get(), shown()) else {
             return;
         };
+        let picture = (analysis.clone(), wheel.get(), view(), cursor_s.get());
+        let same = drawn.with_value(|d| {
+            d.as_ref().is_some_and(|d| {
+                Arc::ptr_eq(&d.0, &picture.0)
+                    && (d.1, d.2, d.3) == (picture.1, picture.2, picture.3)
+            })
+        });
+        if same {
+            return;
+        }
         let Some(backend) = CanvasBackend::with_canvas_object(element.clone()) else {
             return;
         };
@@ -738,6 +794,7 @@ fn PlotPanel(
                 element
                     .set_attribute("data-view", &format!("{:.4} {:.4}", v.0, v.1))
                     .ok();
+                drawn.set_value(Some(picture));
                 element.set_attribute("data-drawn", "true").ok()
             }
         };
