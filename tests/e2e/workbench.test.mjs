@@ -174,6 +174,45 @@ test('the joint-braking log from the CLI: each road in turn, and a new T updates
   await page.close();
 });
 
+test('an edit redraws the plotted wheel once, as its result draws it, and a replay after it still draws', async () => {
+  const { page, errors } = await openWorkbench();
+  const countDraws = () => page.evaluate(() => {
+    window.__draws = 0;
+    new MutationObserver((records) => { window.__draws += records.length; })
+      .observe(document.querySelector('#plot'), { attributes: true, attributeFilter: ['data-drawn'] });
+  });
+  const picture = () => page.$eval('#plot', (c) => c.toDataURL());
+  await countDraws();
+  await page.selectOption('#wheel', '2'); // rear left: not the first wheel, so it is sent first
+  await page.waitForFunction(() => window.__draws >= 1);
+  const before = await picture();
+  await page.evaluate(() => { window.__draws = 0; });
+  await page.fill('#window', '0.6');
+  await page.press('#window', 'Enter');
+  await page.waitForFunction(() => [...document.querySelectorAll('#metrics td.before')].some((td) => td.textContent !== ''));
+  await page.waitForTimeout(500); // a second redraw, if there were one, lands
+  assert.equal(await page.evaluate(() => window.__draws), 1, 'one redraw per edit');
+  const edited = await picture();
+  assert.notEqual(edited, before, 'the plot shows the new T');
+  // A replay replaces the result: the plot follows it, not the run's preview.
+  await page.evaluate(() => { window.__draws = 0; });
+  await page.selectOption('#replay-speed', '10'); // the 10 s demo in 20 ticks of 50 ms
+  await page.click('#replay-play');
+  await page.waitForFunction(() => document.querySelector('#replay')?.dataset.status === 'done', null, { timeout: 60_000 });
+  assert.ok(await page.evaluate(() => window.__draws) > 1, 'the replay redraws the plot');
+  // The same configuration after a reload (it is stored), drawn from the whole result:
+  // the same picture of the rear left wheel as the preview drew.
+  await page.reload();
+  await page.waitForSelector('#plot[data-drawn="true"]', { timeout: 30_000 });
+  assert.equal(await page.inputValue('#window'), '0.6');
+  await countDraws();
+  await page.selectOption('#wheel', '2');
+  await page.waitForFunction(() => window.__draws >= 1);
+  assert.equal(await picture(), edited, 'the preview drew what the result draws');
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 /** The JSON a roadid report embeds. */
 const reportJson = (html) => {
   const open = '<script type="application/json" id="roadid-report">';
