@@ -313,14 +313,19 @@ impl Analysis {
 mod tests {
     use super::*;
 
+    /// The simulator's scenario `name` at its default options.
+    fn simulated(name: &str) -> roadid_sim::SimLog {
+        roadid_sim::simulate(
+            &roadid_sim::scenario(name).unwrap(),
+            roadid_sim::SimOptions::default(),
+        )
+    }
+
     /// The split-μ scenario: every wheel on its own road, so a wheel's columns landing in
     /// another's place would show.
     #[test]
     fn the_wheels_on_threads_give_the_same_analysis() {
-        let sim = roadid_sim::simulate(
-            &roadid_sim::scenario("split-mu-braking").unwrap(),
-            roadid_sim::SimOptions::default(),
-        );
+        let sim = simulated("split-mu-braking");
         let config = Config::default();
         let one = analyse(&sim.log, &sim.truth(), &config).unwrap();
         assert_ne!(one.wheels[0].road, one.wheels[1].road);
@@ -355,10 +360,7 @@ mod tests {
     /// draws for that wheel, and lends it its block indexes.
     #[test]
     fn a_preview_of_one_wheel_draws_as_the_whole_analysis() {
-        let sim = roadid_sim::simulate(
-            &roadid_sim::scenario("paper-joint-braking").unwrap(),
-            roadid_sim::SimOptions::default(),
-        );
+        let sim = simulated("paper-joint-braking");
         let config = Config::default();
         let truth = sim.truth();
         let full = analyse(&sim.log, &truth, &config).unwrap();
