@@ -33,6 +33,10 @@ naive=$(median_ms "$native" 'window/naive/200')
 echo
 echo "pipeline native: $n ms, wasm (headless Chromium): $w ms, wasm/native: $(awk -v a="$w" -v b="$n" 'BEGIN { printf "%.2f", a / b }')"
 echo "pipeline native throughput: $(awk -v t="$n" 'BEGIN { printf "%.2f", 2.4 / (t / 1000) }') M wheel-samples/s"
+for threads in 1 2; do
+  t=$(median_ms "$native" "pipeline/10min_1kHz_by_wheel/$threads")
+  echo "  one wheel after another on $threads thread(s), as the CLI's plot and report run: $t ms, $(awk -v t="$t" 'BEGIN { printf "%.2f", 2.4 / (t / 1000) }') M wheel-samples/s"
+done
 echo "window: incremental $inc ms, naive $naive ms, naive/incremental: $(awk -v a="$naive" -v b="$inc" 'BEGIN { printf "%.0f", a / b }')"
 mb=$(sed 's/\x1b\[[0-9;]*m//g' "$csv_wasm" | grep -o 'input: [0-9]*' | awk '{ print $2 / 1e6 }')
 cn=$(median_ms "$csv_native" 'csv/read_csv/100MB')
