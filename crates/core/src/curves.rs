@@ -1,7 +1,7 @@
 //! The road table's Burckhardt curves (Eq. 13), evaluated for all roads at once.
 //!
 //! Contract:
-//! - [`RoadCurves::eval`] gives `μʲ(s) = c1ʲ·(1 − e^(−c2ʲ·s)) − c3ʲ·s` for every road j,
+//! - [`RoadPair::mu`], over [`RoadCurves::pairs`], gives `μʲ(s) = c1ʲ·(1 − e^(−c2ʲ·s)) − c3ʲ·s` for every road j,
 //!   two roads per [`f64x2`] lane pair, agreeing with [`crate::Road::mu`] to a relative
 //!   1e-15 (a test sweeps the paper's table, and an extra road, over the slip range).
 //! - It is the recognition window's inner loop: one curve value per road per sample.
@@ -28,6 +28,13 @@ pub struct RoadPair {
 }
 
 impl RoadPair {
+    /// Two padding lanes: their curve is 0.
+    const ZERO: Self = Self {
+        c1: f64x2::ZERO,
+        c2: f64x2::ZERO,
+        c3: f64x2::ZERO,
+    };
+
     /// Both roads' μ at `slip` (a splat of the slip).
     #[inline]
     pub fn mu(&self, slip: f64x2) -> f64x2 {
@@ -58,11 +65,7 @@ impl RoadCurves {
         if pairs.is_empty() {
             // An empty table still has one (zero) vector, so a sample's values are never
             // an empty slice.
-            pairs.push(RoadPair {
-                c1: f64x2::ZERO,
-                c2: f64x2::ZERO,
-                c3: f64x2::ZERO,
-            });
+            pairs.push(RoadPair::ZERO);
         }
         Self {
             roads: roads.len(),
@@ -89,30 +92,19 @@ impl RoadCurves {
     pub fn pairs(&self) -> &[RoadPair] {
         &self.pairs
     }
-
-    /// Writes every road's μ at `slip` into `out[..self.vectors()]`, road j in lane
-    /// `j % LANES` of vector `j / LANES`.
-    #[inline]
-    pub fn eval(&self, slip: f64, out: &mut [f64x2]) {
-        let s = f64x2::splat(slip);
-        for (pair, out) in self.pairs.iter().zip(out.iter_mut()) {
-            *out = pair.mu(s);
-        }
-    }
-}
-
-/// Road j's value in a vector layout: lane `j % LANES` of vector `j / LANES`.
-#[inline]
-pub fn lane(values: &[f64x2], road: usize) -> f64 {
-    values
-        .get(road / LANES)
-        .map_or(f64::NAN, |v| v.as_array_ref()[road % LANES])
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::road::paper_road_table;
+
+    /// Road j's value in a vector layout: lane `j % LANES` of vector `j / LANES`.
+    fn lane(values: &[f64x2], road: usize) -> f64 {
+        values
+            .get(road / LANES)
+            .map_or(f64::NAN, |v| v.as_array_ref()[road % LANES])
+    }
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
@@ -141,10 +133,12 @@ mod tests {
         roads.push(Road::new("sticky", 1.5, 4000.0, 0.9));
         let curves = RoadCurves::new(&roads);
         assert_eq!((curves.len(), curves.vectors()), (7, 4));
-        let mut out = [f64x2::splat(f64::NAN); 5];
+        // The window's path: each pair's curves at a splat of the slip.
+        let pairs = curves.pairs();
+        assert_eq!(pairs.len(), 4);
         for i in 0..=1000 {
             let s = i as f64 / 1000.0;
-            curves.eval(s, &mut out);
+            let out: Vec<f64x2> = pairs.iter().map(|p| p.mu(f64x2::splat(s))).collect();
             for (j, road) in roads.iter().enumerate() {
                 let want = road.mu(s);
                 let tolerance = 1e-15 * want.abs().max(road.c1);
@@ -154,7 +148,7 @@ mod tests {
                     road.name
                 );
             }
-            // The padding lane is 0, and nothing is written past the table.
+            // The padding lane is 0, and there is nothing past the table.
             assert_eq!(lane(&out, 7), 0.0);
             assert!(lane(&out, 8).is_nan());
         }

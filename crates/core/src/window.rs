@@ -226,13 +226,20 @@ impl RecognitionWindow {
         self.pushes_since_resync = 0;
     }
 
+    /// Road j's `(Σμ·μʲ, Σμʲ²)`: lane `j % LANES` of pair `j / LANES`.
+    fn road_sums(&self, road: usize) -> Option<(f64, f64)> {
+        let sums = self.sums.get(road / LANES)?;
+        let l = road % LANES;
+        Some((
+            sums.mu_curve.as_array_ref()[l],
+            sums.curve2.as_array_ref()[l],
+        ))
+    }
+
     /// `N·(σ²)ʲ`, the un-normalised Eq. (14), from the running sums.
     fn squared_error(&self, road: usize) -> f64 {
-        let Some(sums) = self.sums.get(road / LANES) else {
-            return f64::NAN;
-        };
-        let l = road % LANES;
-        self.sum_mu2 - 2.0 * sums.mu_curve.as_array_ref()[l] + sums.curve2.as_array_ref()[l]
+        self.road_sums(road)
+            .map_or(f64::NAN, |(smb, sbb)| self.sum_mu2 - 2.0 * smb + sbb)
     }
 
     /// Mean squared error of road `j` over the window (Eq. 14).
@@ -285,14 +292,12 @@ impl RecognitionWindow {
 
     /// The least-squares scale of `road`, its residual and the curve's energy `Σμʲ²`.
     fn scale_fit(&self, road: usize) -> (f64, f64, f64) {
-        let Some(sums) = self.sums.get(road / LANES) else {
+        let Some((smb, sbb)) = self.road_sums(road) else {
             return (1.0, f64::INFINITY, 0.0);
         };
-        let sbb = sums.curve2.as_array_ref()[road % LANES];
         if sbb <= f64::MIN_POSITIVE {
             return (1.0, f64::INFINITY, sbb);
         }
-        let smb = sums.mu_curve.as_array_ref()[road % LANES];
         let scale = smb / sbb;
         let residual = (self.sum_mu2 - smb * scale).max(0.0);
         (scale, residual, sbb)
