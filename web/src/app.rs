@@ -742,13 +742,7 @@ fn PlotPanel(
         ahead.map(|p| p.analysis).or(result)
     };
     let shown = move || pick(preview.get(), results.get(), wheel.get());
-    let shown_untracked = move || {
-        pick(
-            preview.get_untracked(),
-            results.get_untracked(),
-            wheel.get_untracked(),
-        )
-    };
+    let shown_untracked = move || untrack(shown);
     let canvas = NodeRef::<html::Canvas>::new();
     let view_s: RwSignal<Option<(f64, f64)>> = RwSignal::new(None);
     let cursor_s: RwSignal<Option<f64>> = RwSignal::new(None);

@@ -31,7 +31,7 @@ use std::rc::Rc;
 use std::sync::Arc;
 
 use roadid_core::{Config, Wheel};
-use roadid_report::{analyse_wheel, Analysis, WheelSeries};
+use roadid_report::{analyse, Analysis, WheelSeries};
 use wasm_bindgen::prelude::*;
 
 use crate::message::{log_request, parse_request, Reply, Request, Spares};
@@ -174,19 +174,12 @@ fn now_ms() -> f64 {
 
 /// The four wheels identified here, on the main thread.
 fn on_main_thread(log: &LoadedLog, config: &Config, started: f64) -> Result<Finished, String> {
-    let mut wheels = Vec::with_capacity(4);
-    for wheel in Wheel::ALL {
-        wheels.push(analyse_wheel(&log.log, config, wheel).map_err(|e| e.to_string())?);
-    }
-    let mut wheels = wheels.into_iter();
-    let wheels: Wheels = std::array::from_fn(|_| wheels.next().unwrap_or_default());
-    Ok(finish(
-        log,
-        config,
-        wheels,
-        started,
-        "the main thread".into(),
-    ))
+    let analysis = analyse(&log.log, &log.truth, config).map_err(|e| e.to_string())?;
+    Ok(Finished {
+        analysis,
+        elapsed_ms: now_ms() - started,
+        place: "the main thread".into(),
+    })
 }
 
 fn finish(
