@@ -140,21 +140,21 @@ impl RecognitionWindow {
     pub fn evict_before(&mut self, now_s: f64) {
         let oldest_kept = now_s - self.window_s;
         let vectors = self.curves.vectors();
-        let live = self.samples[self.start..].iter();
-        let curves = self.values[self.start * vectors..].chunks_exact(vectors);
-        let mut evicted = 0;
-        for (sample, curve) in live.zip(curves) {
+        // Sample i's curve values are `values[i·vectors..][..vectors]`, found by a product:
+        // `chunks_exact` would divide for its length on every call, once per sample.
+        while let Some(sample) = self.samples.get(self.start) {
             if sample.time_s >= oldest_kept {
                 break;
             }
             self.sum_mu2 -= sample.mu * sample.mu;
             let m = f64x2::splat(sample.mu);
+            let from = self.start * vectors;
+            let curve = self.values.get(from..from + vectors).unwrap_or_default();
             for (sums, &b) in self.sums.iter_mut().zip(curve) {
                 sums.remove(m, b);
             }
-            evicted += 1;
+            self.start += 1;
         }
-        self.start += evicted;
         while self
             .slip_maxima
             .get(self.maxima_start)
