@@ -8,6 +8,7 @@ use std::time::Duration;
 use plotters::prelude::IntoDrawingArea;
 use plotters_canvas::CanvasBackend;
 use roadid_core::Config;
+use roadid_report::downsample::BlockIndex;
 use wasm_bindgen::JsCast;
 use wasm_bindgen_test::{wasm_bindgen_bench, wasm_bindgen_test_configure, Criterion};
 
@@ -28,6 +29,52 @@ fn redraw_after_zoom(c: &mut Criterion) {
     ] {
         redraw(c, samples, name);
     }
+}
+
+/// What the page computes from one wheel's new result before the plot and the metrics show
+/// it, on a 10-minute 1 kHz log: the plotted series' block indexes and the wheel's metrics.
+#[wasm_bindgen_bench]
+fn derive_one_wheel(c: &mut Criterion) {
+    let log = common::synthetic_log(600.0, 1000.0);
+    let mut analysis = roadid_report::analyse(&log, &Default::default(), &Config::default())
+        .expect("valid configuration");
+    *c = std::mem::take(c)
+        .sample_size(20)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(5));
+    c.bench_function(
+        "plot/block indexes of one wheel, 600k samples (wasm)",
+        |b| {
+            b.iter(|| {
+                analysis.derived = Default::default();
+                analysis.block_indexes(0)[0].max(|i| analysis.wheels[0].slip[i])
+            })
+        },
+    );
+    // The same seven series (the log has no truth) through the one-pass reference, side
+    // by side.
+    let s = &analysis.wheels[0];
+    let columns = [
+        &s.slip,
+        &s.optimal_slip,
+        &s.road,
+        &s.mu_max,
+        &s.rim_speed_m_s,
+        &analysis.vehicle_speed_m_s,
+    ];
+    c.bench_function("plot/block indexes one pass, 600k samples (wasm)", |b| {
+        b.iter(|| {
+            let mu = BlockIndex::one_pass(s.mu.len(), |i| s.mu[i].abs());
+            let rest = columns.map(|y| BlockIndex::one_pass(y.len(), |i| y[i]));
+            (
+                mu.max(|i| s.mu[i].abs()),
+                rest.map(|index| index.max(|i| s.slip[i])),
+            )
+        })
+    });
+    c.bench_function("plot/metrics of one wheel, 600k samples (wasm)", |b| {
+        b.iter(|| roadid_report::metrics(&analysis, 0).switches)
+    });
 }
 
 fn redraw(c: &mut Criterion, samples: usize, name: &str) {

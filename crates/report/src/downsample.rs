@@ -10,6 +10,8 @@
 //!   refuses time that does not increase). The visible range is then found by binary
 //!   search, so a zoomed-in redraw costs the samples in view, not the whole log.
 
+use wide::{f64x2, CmpGt, CmpLt, CmpNe};
+
 /// Samples per block of a [`BlockIndex`].
 pub const BLOCK: usize = 64;
 const NO: u32 = u32::MAX;
@@ -83,7 +85,29 @@ impl Extremes {
 }
 
 impl BlockIndex {
-    pub fn new(len: usize, value: impl Fn(usize) -> f64) -> Self {
+    /// The index of `values`.
+    pub fn new(values: &[f64]) -> Self {
+        Self::build::<false>(values)
+    }
+
+    /// The index of `values`' magnitudes |v|, without a copy of them.
+    pub fn of_magnitudes(values: &[f64]) -> Self {
+        Self::build::<true>(values)
+    }
+
+    fn build<const MAGNITUDE: bool>(values: &[f64]) -> Self {
+        let blocks = values
+            .chunks(BLOCK)
+            .enumerate()
+            .map(|(k, block)| block_extremes::<MAGNITUDE>(block, k * BLOCK))
+            .collect();
+        Self { blocks }
+    }
+
+    /// The same index by one branching pass of [`Extremes::sample`] per block: the
+    /// reference [`BlockIndex::new`] must equal (a test checks it), and the baseline its
+    /// benchmark is measured beside.
+    pub fn one_pass(len: usize, value: impl Fn(usize) -> f64) -> Self {
         let blocks = (0..len)
             .step_by(BLOCK)
             .map(|start| {
@@ -118,6 +142,56 @@ impl BlockIndex {
         (tail_start..b).for_each(|i| e.sample(i, value(i)));
         e
     }
+}
+
+/// One block's `[min, max, first NaN]` (of |v| with `MAGNITUDE`), its first sample being
+/// sample `offset`, as [`Extremes::sample`] over it would give them. Two passes: the
+/// extreme values two samples per SIMD vector (`wide`: SSE2 natively, simd128 in wasm)
+/// without a branch per sample, then where each first occurs. In wasm it takes 0.39 of
+/// the time of one branching pass ([`BlockIndex::one_pass`]), natively 0.67
+/// (`docs/benchmarks.md`).
+fn block_extremes<const MAGNITUDE: bool>(block: &[f64], offset: usize) -> [u32; 3] {
+    let value = |v: f64| if MAGNITUDE { v.abs() } else { v };
+    let (mut low, mut high) = (f64x2::splat(f64::INFINITY), f64x2::splat(f64::NEG_INFINITY));
+    let mut nan = f64x2::ZERO;
+    let pairs = block.chunks_exact(2);
+    let last = pairs.remainder().first().copied();
+    let mut take = |v: f64x2| {
+        let v = if MAGNITUDE { v.abs() } else { v };
+        // NaN compares false both ways: it moves neither extreme, and only marks `nan`.
+        low = v.cmp_lt(low).blend(v, low);
+        high = v.cmp_gt(high).blend(v, high);
+        nan |= v.cmp_ne(v);
+    };
+    for pair in pairs {
+        take(f64x2::from([pair[0], pair[1]]));
+    }
+    if let Some(v) = last {
+        take(f64x2::splat(v));
+    }
+    let [l0, l1] = low.to_array();
+    let [h0, h1] = high.to_array();
+    let (low, high) = (l0.min(l1), h0.max(h1));
+    // The first sample equal to an extreme is the one a strict comparison keeps (0 and −0
+    // are equal, so either finds the first of them); ±∞ are found the same way, and a
+    // block of NaN alone has neither.
+    [
+        first_where(block, offset, |v| value(v) == low),
+        first_where(block, offset, |v| value(v) == high),
+        if nan.any() {
+            first_where(block, offset, f64::is_nan)
+        } else {
+            NO
+        },
+    ]
+}
+
+/// Sample `offset + i` for the first `block[i]` that passes `hit`, or [`NO`].
+fn first_where(block: &[f64], offset: usize, hit: impl Fn(f64) -> bool) -> u32 {
+    block
+        .iter()
+        .position(|&v| hit(v))
+        .map_or(NO, |i| (offset + i) as u32)
 }
 
 /// The samples of each pixel column over `[t0, t1]`, binned exactly as [`min_max`] bins:
@@ -305,7 +379,7 @@ mod tests {
         y[777] = f64::NAN;
         y[12_345..12_400].iter_mut().for_each(|v| *v = f64::NAN);
         let value = |i: usize| y[i];
-        let index = BlockIndex::new(y.len(), value);
+        let index = BlockIndex::new(&y);
         for (t0, t1, columns) in [
             (0.0, 100.0, 500),
             (3.3, 41.7, 666),
@@ -328,10 +402,44 @@ mod tests {
     #[test]
     fn the_index_knows_the_maximum() {
         let y = [1.0, f64::NAN, 3.0, -2.0].repeat(100);
-        let index = BlockIndex::new(y.len(), |i| y[i]);
+        let index = BlockIndex::new(&y);
         assert_eq!(index.max(|i| y[i]), Some(3.0));
         let nan = [f64::NAN; 10];
-        assert_eq!(BlockIndex::new(10, |i| nan[i]).max(|i| nan[i]), None);
+        assert_eq!(BlockIndex::new(&nan).max(|i| nan[i]), None);
+    }
+
+    fn reference_blocks(y: &[f64]) -> Vec<[u32; 3]> {
+        BlockIndex::one_pass(y.len(), |i| y[i]).blocks
+    }
+
+    #[test]
+    fn blocks_equal_one_pass_over_ties_zeros_infinities_and_nan() {
+        let (inf, nan) = (f64::INFINITY, f64::NAN);
+        // Each pattern repeated past a block and a partial one (a length not a multiple of
+        // the four lanes either): ties of the extremes, +0 beside −0 in both orders,
+        // infinities as extremes, NaN first, last and alone.
+        let patterns: [&[f64]; 7] = [
+            &[2.0, 1.0, 2.0, 1.0, 0.5, 3.0, 3.0, 0.5],
+            &[0.0, -0.0, 1.0, -0.0, 0.0],
+            &[-0.0, 0.0, -1.0, -1.0],
+            &[inf, 1.0, -inf, inf, -inf],
+            &[inf, inf, inf],
+            &[nan, 4.0, nan, -4.0, 7.0],
+            &[nan, nan, nan],
+        ];
+        for pattern in patterns {
+            for len in [1, 3, 63, 64, 65, 130, 259] {
+                let y: Vec<f64> = pattern.iter().copied().cycle().take(len).collect();
+                let index = BlockIndex::new(&y);
+                assert_eq!(index.blocks, reference_blocks(&y), "{pattern:?} × {len}");
+                let magnitudes = BlockIndex::one_pass(len, |i| y[i].abs());
+                assert_eq!(
+                    BlockIndex::of_magnitudes(&y),
+                    magnitudes,
+                    "|{pattern:?}| × {len}"
+                );
+            }
+        }
     }
 
     /// Point for point, NaN equal to NaN (a gap is a gap).
@@ -354,10 +462,11 @@ mod tests {
             let t0 = from * y.len() as f64 * 0.01;
             let t1 = t0 + share * y.len() as f64 * 0.01;
             let value = |i: usize| y[i];
-            let index = BlockIndex::new(y.len(), value);
+            let index = BlockIndex::new(&y);
             let a = min_max_indexed(&t, value, &index, t0, t1, cols);
             let b = min_max(&t, &y, t0, t1, cols);
             proptest::prop_assert!(same(&a, &b));
+            proptest::prop_assert_eq!(index.blocks, reference_blocks(&y));
         }
 
         #[test]

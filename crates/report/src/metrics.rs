@@ -152,8 +152,9 @@ mod tests {
             skipped: [0; 4],
         };
         //                 0     1    2    3    4    5    6    7    8    9
-        a.wheels[0].road = vec![NONE, 1.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0];
-        a.wheels[0].mu_max = vec![NONE, 0.2, 0.05, 0.2, 0.2, 0.2, 0.2, 0.05, 0.05, 0.06];
+        let fl = std::sync::Arc::make_mut(&mut a.wheels[0]);
+        fl.road = vec![NONE, 1.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0];
+        fl.mu_max = vec![NONE, 0.2, 0.05, 0.2, 0.2, 0.2, 0.2, 0.05, 0.05, 0.06];
         let truth_road: Vec<String> = (0..10)
             .map(|i| if i < 5 { "snow" } else { "ice" }.to_string())
             .collect();

@@ -10,7 +10,7 @@ use roadid_core::{
 };
 use roadid_io::Truth;
 
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
 
 use crate::downsample::BlockIndex;
 use crate::metrics::WheelMetrics;
@@ -31,7 +31,9 @@ pub struct WheelSeries {
 pub struct Analysis {
     pub time_s: Vec<f64>,
     pub vehicle_speed_m_s: Vec<f64>,
-    pub wheels: [WheelSeries; 4],
+    /// Shared, not copied: a run's preview of one wheel and its complete analysis hold
+    /// the same columns (34 MB a wheel on a 10-minute 1 kHz log).
+    pub wheels: [Arc<WheelSeries>; 4],
     /// The road table the analysis used.
     pub roads: Vec<Road>,
     /// The recognition window T it used [s].
@@ -143,10 +145,10 @@ pub fn analyse_on(
     let skipped = identify_wheels(threads, log, config, sinks)?.skipped();
     let [fl, fr, rl, rr] = series;
     let wheels = [
-        (*fl, skipped[0]),
-        (*fr, skipped[1]),
-        (*rl, skipped[2]),
-        (*rr, skipped[3]),
+        (Arc::new(*fl), skipped[0]),
+        (Arc::new(*fr), skipped[1]),
+        (Arc::new(*rl), skipped[2]),
+        (Arc::new(*rr), skipped[3]),
     ];
     Ok(Analysis::assemble(log, truth, config, wheels))
 }
@@ -199,7 +201,7 @@ impl AnalysisBuilder {
         Analysis {
             time_s: self.time_s.clone(),
             vehicle_speed_m_s: self.vehicle_speed_m_s.clone(),
-            wheels: self.wheels.clone(),
+            wheels: self.wheels.clone().map(Arc::new),
             roads: self.roads.clone(),
             window_s: self.window_s,
             derived: Derived::default(),
@@ -232,7 +234,7 @@ impl Analysis {
         log: &Log,
         truth: &Truth,
         config: &Config,
-        wheels: [(WheelSeries, u64); 4],
+        wheels: [(Arc<WheelSeries>, u64); 4],
     ) -> Analysis {
         let n = log.len();
         let skipped = wheels.each_ref().map(|(_, s)| *s);
@@ -270,11 +272,11 @@ impl Analysis {
         self.derived.blocks[w].get_or_init(|| {
             let s = &self.wheels[w];
             let truth = self.truth.mu_max[w].as_deref().unwrap_or(&[]);
-            let index = |v: &[f64]| BlockIndex::new(v.len(), |i| v[i]);
+            let index = BlockIndex::new;
             [
                 index(&s.slip),
                 index(&s.optimal_slip),
-                BlockIndex::new(s.mu.len(), |i| s.mu[i].abs()),
+                BlockIndex::of_magnitudes(&s.mu),
                 index(&s.road),
                 index(&s.mu_max),
                 index(truth),
@@ -378,7 +380,7 @@ mod tests {
         };
         for wheel in Wheel::ALL {
             let w = wheel as usize;
-            let mut wheels: [(WheelSeries, u64); 4] = Default::default();
+            let mut wheels: [(Arc<WheelSeries>, u64); 4] = Default::default();
             wheels[w] = (full.wheels[w].clone(), full.skipped[w]);
             let preview = Analysis::assemble(&sim.log, &truth, &config, wheels);
             assert_eq!(svg(&preview, w), svg(&full, w), "{wheel:?}");
@@ -401,11 +403,12 @@ mod tests {
             truth: Truth::default(),
             skipped: [0; 4],
         };
-        a.wheels[0].road = vec![NONE, 0.0, 1.0, 1.0];
+        let fl = Arc::make_mut(&mut a.wheels[0]);
+        fl.road = vec![NONE, 0.0, 1.0, 1.0];
+        fl.mu_max = vec![NONE, 0.05, 0.19, 0.19];
+        fl.optimal_slip = vec![NONE, 0.031, 0.06, 0.06];
         // A wheel whose other columns are missing: the summary still answers.
-        a.wheels[1].road = vec![1.0, NONE, 0.0, 1.0];
-        a.wheels[0].mu_max = vec![NONE, 0.05, 0.19, 0.19];
-        a.wheels[0].optimal_slip = vec![NONE, 0.031, 0.06, 0.06];
+        Arc::make_mut(&mut a.wheels[1]).road = vec![1.0, NONE, 0.0, 1.0];
         a.truth.road[0] = Some(vec!["snow".into(); 4]);
         a.truth.mu_max[0] = Some(vec![0.2; 4]);
         let s = a.summary(Wheel::FrontLeft);
