@@ -170,6 +170,15 @@ test('the joint-braking log from the CLI: each road in turn, and a new T updates
     return td && td.querySelector('td.now').textContent !== old;
   }, before);
   assert.equal(await metric('latency after each road change', 'before'), before);
+  // With all four wheels plotted the metrics are the front left's, as their caption says.
+  const nowColumn = () => page.$$eval('#metrics td.now', (tds) => tds.map((td) => td.textContent).join(' | '));
+  const frontLeft = await nowColumn();
+  await page.selectOption('#wheel', '3');
+  await page.waitForFunction((old) => [...document.querySelectorAll('#metrics td.now')].map((td) => td.textContent).join(' | ') !== old, frontLeft);
+  const rearRight = await nowColumn();
+  await page.selectOption('#wheel', '4');
+  await page.waitForFunction((old) => [...document.querySelectorAll('#metrics td.now')].map((td) => td.textContent).join(' | ') !== old, rearRight);
+  assert.equal(await nowColumn(), frontLeft, 'all four plotted: the front left wheel\'s metrics');
   assert.deepEqual(errors, []);
   await page.close();
 });
@@ -182,16 +191,36 @@ test('an edit redraws the plotted wheel once, as its result draws it, and a repl
       .observe(document.querySelector('#plot'), { attributes: true, attributeFilter: ['data-drawn'] });
   });
   const picture = () => page.$eval('#plot', (c) => c.toDataURL());
+  // The metrics' "now" column each time it changes.
+  const figuresNow = () => page.$$eval('#metrics td.now', (tds) => tds.map((td) => td.textContent).join(' | '));
+  const watchFigures = () => page.evaluate(() => {
+    const now = () => [...document.querySelectorAll('#metrics td.now')].map((td) => td.textContent).join(' | ');
+    window.__figures = [];
+    let last = now();
+    new MutationObserver(() => {
+      if (now() !== last) {
+        last = now();
+        window.__figures.push(document.querySelector('#run-status').textContent);
+      }
+    }).observe(document.querySelector('#metrics'), { subtree: true, childList: true, characterData: true });
+  });
   await countDraws();
   await page.selectOption('#wheel', '2'); // rear left: not the first wheel, so it is sent first
   await page.waitForFunction(() => window.__draws >= 1);
   const before = await picture();
   await page.evaluate(() => { window.__draws = 0; });
+  await watchFigures();
   await page.fill('#window', '0.6');
   await page.press('#window', 'Enter');
   await page.waitForFunction(() => [...document.querySelectorAll('#metrics td.before')].some((td) => td.textContent !== ''));
   await page.waitForTimeout(500); // a second redraw, if there were one, lands
   assert.equal(await page.evaluate(() => window.__draws), 1, 'one redraw per edit');
+  // The metrics follow the preview, before the other wheels are in, and the complete
+  // result, whose figures are the same, does not change them again.
+  const updates = await page.evaluate(() => window.__figures);
+  assert.equal(updates.length, 1, 'one metrics update per edit');
+  assert.match(updates[0], /^identifying/, 'the metrics update while the run is in flight');
+  const editedFigures = await figuresNow();
   const edited = await picture();
   assert.notEqual(edited, before, 'the plot shows the new T');
   // A replay replaces the result: the plot follows it, not the run's preview.
@@ -209,6 +238,7 @@ test('an edit redraws the plotted wheel once, as its result draws it, and a repl
   await page.selectOption('#wheel', '2');
   await page.waitForFunction(() => window.__draws >= 1);
   assert.equal(await picture(), edited, 'the preview drew what the result draws');
+  assert.equal(await figuresNow(), editedFigures, "the preview's metrics are the result's");
   assert.deepEqual(errors, []);
   await page.close();
 });

@@ -226,13 +226,24 @@ pub fn App(analyser: Analyser) -> impl IntoView {
         let plotted = wheel.get_untracked();
         let run = runs.get_value() + 1;
         runs.set_value(run);
+        let previewed = current.clone();
         let shown = Wheel::ALL.get(plotted).map(|&w| {
             let call = move |a: Analysis| {
                 let analysis = Arc::new(a);
+                // What the complete result will be compared with, as `done` decides it.
+                let same_log = analysed
+                    .get_value()
+                    .is_some_and(|l| same_log(&l, &previewed));
+                let before = if same_log {
+                    results.get_untracked()
+                } else {
+                    None
+                };
                 preview.set(Some(Preview {
                     run,
                     wheel: plotted,
                     analysis,
+                    before,
                     result: None,
                 }))
             };
@@ -311,7 +322,7 @@ pub fn App(analyser: Analyser) -> impl IntoView {
                 <ResultTable results=results log=log />
                 <PlotPanel results=results preview=preview wheel=wheel />
                 <ReplayPanel log=log config=config results=results error=error />
-                <MetricsPanel results=results previous=previous wheel=wheel />
+                <MetricsPanel results=results preview=preview previous=previous wheel=wheel />
                 <RoadPanel config=config error=error />
                 <crate::tuning::TuningPanel analyser=analyser log=log config=config error=error />
             </section>
@@ -319,15 +330,34 @@ pub fn App(analyser: Analyser) -> impl IntoView {
     }
 }
 
-/// A run's analysis of the plotted wheel alone, sent ahead of the others: the plot shows
-/// it while it is that run's and that wheel is plotted.
+/// A run's analysis of the plotted wheel alone, sent ahead of the others: the plot and
+/// the metrics show it while it is that run's and that wheel is plotted.
 #[derive(Clone)]
 struct Preview {
     run: u64,
     wheel: usize,
     analysis: Arc<Analysis>,
+    /// The result it is compared with (the A/B's "before"), while the run is in flight.
+    before: Option<Arc<Analysis>>,
     /// The run's complete result, once in.
     result: Option<Arc<Analysis>>,
+}
+
+impl Preview {
+    /// The preview while it stands for `result` on the `plotted` wheel: its run is in
+    /// flight, or in and still the result.
+    fn ahead(
+        p: Option<Preview>,
+        result: &Option<Arc<Analysis>>,
+        plotted: usize,
+    ) -> Option<Preview> {
+        let agrees = |p: &Preview| match (&p.result, result) {
+            (None, _) => true,
+            (Some(r), Some(now)) => Arc::ptr_eq(r, now),
+            (Some(_), None) => false,
+        };
+        p.filter(|p| p.wheel == plotted && agrees(p))
+    }
 }
 
 /// "Export report": the static HTML report of the result on screen, as `roadid report`
@@ -665,13 +695,28 @@ fn figures_wheel(plotted: usize) -> usize {
 #[component]
 fn MetricsPanel(
     results: RwSignal<Option<Arc<Analysis>>>,
+    preview: RwSignal<Option<Preview>>,
     previous: RwSignal<Option<Arc<Analysis>>>,
     wheel: RwSignal<usize>,
 ) -> impl IntoView {
     let share = |v: Option<f64>| v.map_or("–".into(), |x| format!("{:.0} %", 100.0 * x));
+    // The figures now and before, from the preview while it is ahead (as on the plot). A
+    // memo: the complete result, whose figures are the preview's, does not redraw them.
+    let figures = Memo::new(move |_| {
+        let result = results.get();
+        let (now, before) = match Preview::ahead(preview.get(), &result, wheel.get()) {
+            Some(p) if p.result.is_none() => (Some(p.analysis), p.before),
+            Some(p) => (Some(p.analysis), previous.get()),
+            None => (result, previous.get()),
+        };
+        let w = figures_wheel(wheel.get());
+        Some((
+            now?.metrics(w).clone(),
+            before.map(|a| a.metrics(w).clone()),
+        ))
+    });
     let rows = move || {
-        let now = results.get().map(|a| a.metrics(wheel.get()).clone())?;
-        let before = previous.get().map(|a| a.metrics(wheel.get()).clone());
+        let (now, before) = figures.get()?;
         let truth = |m: &roadid_report::WheelMetrics| m.truth.clone().unwrap_or_default();
         let row = |label: &'static str, f: &dyn Fn(&roadid_report::WheelMetrics) -> String| {
             let b = before.as_ref().map_or(String::new(), f);
@@ -733,13 +778,9 @@ fn PlotPanel(
     // What the plot and its read-out show: the preview of the plotted wheel while its run
     // is in flight, and after it while the result is still that run's; else the result.
     let pick = |p: Option<Preview>, result: Option<Arc<Analysis>>, plotted: usize| {
-        let agrees = |p: &Preview| match (&p.result, &result) {
-            (None, _) => true,
-            (Some(r), Some(now)) => Arc::ptr_eq(r, now),
-            (Some(_), None) => false,
-        };
-        let ahead = p.filter(|p| p.wheel == plotted && agrees(p));
-        ahead.map(|p| p.analysis).or(result)
+        Preview::ahead(p, &result, plotted)
+            .map(|p| p.analysis)
+            .or(result)
     };
     let shown = move || pick(preview.get(), results.get(), wheel.get());
     let shown_untracked = move || untrack(shown);

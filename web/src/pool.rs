@@ -62,7 +62,8 @@ pub type Preview = (Wheel, Box<dyn FnOnce(Analysis)>);
 pub type ParseDone = Box<dyn FnOnce(Result<(ParsedLog, String), String>)>;
 /// One (cell, log) pair of a sweep scored, by their indexes, or why not.
 pub type CellDone = Rc<dyn Fn(usize, usize, Result<Figures, String>)>;
-type Wheels = [(WheelSeries, u64); 4];
+/// The four wheels' series, shared by a run's preview and its complete analysis.
+type Wheels = [(Arc<WheelSeries>, u64); 4];
 
 /// Runs identifications, in workers when it can.
 #[derive(Clone)]
@@ -216,7 +217,7 @@ struct Running {
     id: u32,
     job: Job,
     started: f64,
-    wheels: [Option<(WheelSeries, u64)>; 4],
+    wheels: [Option<(Arc<WheelSeries>, u64)>; 4],
 }
 
 /// A sweep in flight: its logs (and their generations in the workers), its cells'
@@ -536,7 +537,7 @@ impl Pool {
                 let Some(running) = p.running.as_mut().filter(|r| r.id == job) else {
                     return;
                 };
-                running.wheels[wheel as usize] = Some((series, skipped));
+                running.wheels[wheel as usize] = Some((Arc::new(series), skipped));
                 if running.wheels.iter().any(Option::is_none) {
                     let preview = running.job.shown.take_if(|(w, _)| *w == wheel);
                     let ahead = preview.map(|(_, call)| {
