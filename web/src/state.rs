@@ -21,7 +21,8 @@ pub const DEMO_SCENARIO: &str = "paper-joint-braking";
 pub struct LoadedLog {
     pub source: String,
     pub log: Log,
-    pub truth: Truth,
+    /// Shared with every analysis of the whole log.
+    pub truth: Arc<Truth>,
     /// For a file: each signal, where it came from, and the log channel it reads (if any);
     /// empty for a simulated log, whose signals are the simulator's own.
     pub signals: Vec<SignalRow>,
@@ -90,7 +91,7 @@ pub fn scenario_log(name: &str) -> Result<LoadedLog, String> {
     let sim = simulate(&scenario, SimOptions::default());
     Ok(LoadedLog {
         source: format!("scenario {name}"),
-        truth: sim.truth(),
+        truth: Arc::new(sim.truth()),
         summary: roadid_io::summarise(&sim.log, Vec::new(), &[]),
         log: sim.log,
         signals: Vec::new(),
@@ -138,7 +139,7 @@ pub fn map_file(
     Ok(LoadedLog {
         source: name.to_string(),
         log: loaded.log,
-        truth: loaded.truth,
+        truth: Arc::new(loaded.truth),
         signals: loaded
             .signals
             .iter()

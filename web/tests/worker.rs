@@ -190,7 +190,7 @@ fn a_worker_answers_each_wheel_as_the_batch_analysis_does() {
         worker.handle(Request::Log {
             generation: 1,
             log: Box::new(log.log.clone()),
-            truth: Box::new(log.truth.clone()),
+            truth: Box::new((*log.truth).clone()),
         }),
         None
     );
@@ -288,7 +288,7 @@ fn a_worker_holds_several_logs_until_told_to_forget_one() {
         let request = Request::Log {
             generation,
             log: Box::new(log.log.clone()),
-            truth: Box::new(log.truth.clone()),
+            truth: Box::new((*log.truth).clone()),
         };
         assert_eq!(worker.handle(request), None);
     }

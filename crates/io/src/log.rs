@@ -38,6 +38,20 @@ impl Truth {
         self.mu_max.iter().all(Option::is_none) && self.road.iter().all(Option::is_none)
     }
 
+    /// The truth of the first `n` samples: `truth` itself when no column is longer, else
+    /// a copy cut to `n`.
+    pub fn share_first(truth: &std::sync::Arc<Truth>, n: usize) -> std::sync::Arc<Truth> {
+        let columns = truth.mu_max.iter().flatten().map(Vec::len);
+        let longest = columns
+            .chain(truth.road.iter().flatten().map(Vec::len))
+            .max();
+        if longest.is_none_or(|len| len <= n) {
+            truth.clone()
+        } else {
+            std::sync::Arc::new(truth.cut(n))
+        }
+    }
+
     /// The truth of the first `n` samples.
     pub fn cut(&self, n: usize) -> Truth {
         fn first<T: Clone>(v: &Option<Vec<T>>, n: usize) -> Option<Vec<T>> {
@@ -488,6 +502,30 @@ mod tests {
 
     fn load(text: impl AsRef<str>, file: &str) -> Result<LoadedLog, LogError> {
         load_log(text.as_ref().as_bytes().to_vec(), file, &Config::default())
+    }
+
+    #[test]
+    fn truth_is_shared_when_it_fits_and_cut_when_longer() {
+        use std::sync::Arc;
+        let mut truth = Truth::default();
+        truth.mu_max[0] = Some(vec![0.8, 0.8, 0.3]);
+        truth.road[2] = Some(vec!["wet".into(), "wet".into(), "snow".into()]);
+        let truth = Arc::new(truth);
+        for n in [3, 5] {
+            assert!(
+                Arc::ptr_eq(&Truth::share_first(&truth, n), &truth),
+                "n = {n}"
+            );
+        }
+        let first = Truth::share_first(&truth, 2);
+        assert!(!Arc::ptr_eq(&first, &truth));
+        assert_eq!(*first, truth.cut(2));
+        assert_eq!(
+            first.road[2].as_deref(),
+            Some(&["wet".to_string(), "wet".into()][..])
+        );
+        let none = Arc::new(Truth::default());
+        assert!(Arc::ptr_eq(&Truth::share_first(&none, 0), &none));
     }
 
     fn header() -> String {

@@ -40,11 +40,16 @@ pub struct WheelMetrics {
     pub truth: Option<TruthMetrics>,
 }
 
-/// The `q` quantile (nearest rank) of `values`, sorted here.
-fn quantile(mut values: Vec<f64>, q: f64) -> Option<f64> {
-    values.sort_by(f64::total_cmp);
+/// The `q` quantile (nearest rank) of `values`, which it reorders: the value a sort would
+/// put at that rank, found by selection in O(n) (sorting a 10-minute log's 600 000 errors
+/// twice per wheel was most of a re-run's page time on a log with truth).
+fn quantile(values: &mut [f64], q: f64) -> Option<f64> {
     let rank = ((q * values.len() as f64).ceil() as usize).clamp(1, values.len().max(1)) - 1;
-    values.get(rank).copied()
+    if rank >= values.len() {
+        return None;
+    }
+    let (_, &mut at, _) = values.select_nth_unstable_by(rank, f64::total_cmp);
+    Some(at)
 }
 
 pub fn metrics(analysis: &Analysis, wheel: usize) -> WheelMetrics {
@@ -85,7 +90,7 @@ pub fn metrics(analysis: &Analysis, wheel: usize) -> WheelMetrics {
             let truth = true_road.and_then(|r| r.get(i)).map(String::as_str);
             road(i).and_then(name).is_some_and(|r| Some(r) == truth)
         };
-        let errors: Vec<f64> = true_mu.map_or(Vec::new(), |mu| {
+        let mut errors: Vec<f64> = true_mu.map_or(Vec::new(), |mu| {
             (0..n)
                 .filter_map(|i| {
                     Some((s.mu_max.get(i)? - mu.get(i)?).abs()).filter(|e| e.is_finite())
@@ -95,8 +100,8 @@ pub fn metrics(analysis: &Analysis, wheel: usize) -> WheelMetrics {
         TruthMetrics {
             correct_road_share: true_road
                 .map(|_| (0..n).filter(|&i| is_true(i)).count() as f64 / n.max(1) as f64),
-            mu_max_error_median: quantile(errors.clone(), 0.5),
-            mu_max_error_p95: quantile(errors, 0.95),
+            mu_max_error_median: quantile(&mut errors, 0.5),
+            mu_max_error_p95: quantile(&mut errors, 0.95),
             changes: true_road.map_or(Vec::new(), |r| latencies(t, r, n, &is_true)),
             false_switches: true_road.map(|_| switch_at.iter().filter(|&&i| !is_true(i)).count()),
         }
@@ -135,7 +140,6 @@ fn latencies(
 mod tests {
     use super::*;
     use roadid_core::paper_road_table;
-    use roadid_io::Truth;
 
     const NONE: f64 = f64::NAN;
 
@@ -148,7 +152,7 @@ mod tests {
             roads: paper_road_table(),
             window_s: 0.2,
             derived: Default::default(),
-            truth: Truth::default(),
+            truth: Default::default(),
             skipped: [0; 4],
         };
         //                 0     1    2    3    4    5    6    7    8    9
@@ -158,8 +162,9 @@ mod tests {
         let truth_road: Vec<String> = (0..10)
             .map(|i| if i < 5 { "snow" } else { "ice" }.to_string())
             .collect();
-        a.truth.road[0] = Some(truth_road);
-        a.truth.mu_max[0] = Some((0..10).map(|i| if i < 5 { 0.19 } else { 0.05 }).collect());
+        let truth = std::sync::Arc::make_mut(&mut a.truth);
+        truth.road[0] = Some(truth_road);
+        truth.mu_max[0] = Some((0..10).map(|i| if i < 5 { 0.19 } else { 0.05 }).collect());
         a
     }
 
@@ -193,10 +198,30 @@ mod tests {
     #[test]
     fn without_truth_only_the_plain_figures() {
         let mut a = analysis();
-        a.truth = Truth::default();
+        a.truth = Default::default();
         let m = metrics(&a, 0);
         assert_eq!(m.truth, None);
         assert_eq!(m.switches, 3);
-        assert_eq!(quantile(vec![], 0.5), None);
+        assert_eq!(quantile(&mut [], 0.5), None);
+    }
+
+    #[test]
+    fn quantiles_are_the_sorted_values_at_their_nearest_rank() {
+        // Nearest rank by hand: of 1..=20, the median is the 10th value and the 95th
+        // percentile the 19th, whatever order they come in.
+        let mut values: Vec<f64> = (1..=20).rev().map(f64::from).collect();
+        assert_eq!(quantile(&mut values, 0.5), Some(10.0));
+        assert_eq!(quantile(&mut values, 0.95), Some(19.0));
+        // Beside a sort, over shuffled values with ties, one call after another on the
+        // same (reordered) values as `metrics` makes them.
+        let mut values: Vec<f64> = (0..1001)
+            .map(|i| f64::from((i * 7919) % 293) * 0.25)
+            .collect();
+        let mut sorted = values.clone();
+        sorted.sort_by(f64::total_cmp);
+        for q in [0.5, 0.95, 0.0, 1.0, 0.01] {
+            let rank = ((q * 1001.0_f64).ceil() as usize).clamp(1, 1001) - 1;
+            assert_eq!(quantile(&mut values, q), Some(sorted[rank]), "q = {q}");
+        }
     }
 }

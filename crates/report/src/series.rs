@@ -40,7 +40,9 @@ pub struct Analysis {
     pub window_s: f64,
     /// Block indexes and metrics, built on first use per wheel.
     pub derived: Derived,
-    pub truth: Truth,
+    /// The log's truth, shared with the caller's when the analysis covers the whole log
+    /// (a 10-minute log's road labels are 2.4 million strings).
+    pub truth: Arc<Truth>,
     pub skipped: [u64; 4],
 }
 
@@ -150,7 +152,12 @@ pub fn analyse_on(
         (Arc::new(*rl), skipped[2]),
         (Arc::new(*rr), skipped[3]),
     ];
-    Ok(Analysis::assemble(log, truth, config, wheels))
+    Ok(Analysis::assemble(
+        log,
+        &Arc::new(truth.cut(log.len())),
+        config,
+        wheels,
+    ))
 }
 
 /// An [`Analysis`] grown sample by sample, as the streaming estimator produces it: what
@@ -196,8 +203,9 @@ impl AnalysisBuilder {
         }
     }
 
-    /// The analysis so far, with `truth` cut to the samples recorded.
-    pub fn snapshot(&self, truth: &Truth, skipped: [u64; 4]) -> Analysis {
+    /// The analysis so far, with `truth` cut to the samples recorded (shared once they
+    /// are all of it).
+    pub fn snapshot(&self, truth: &Arc<Truth>, skipped: [u64; 4]) -> Analysis {
         Analysis {
             time_s: self.time_s.clone(),
             vehicle_speed_m_s: self.vehicle_speed_m_s.clone(),
@@ -205,7 +213,7 @@ impl AnalysisBuilder {
             roads: self.roads.clone(),
             window_s: self.window_s,
             derived: Derived::default(),
-            truth: truth.cut(self.len()),
+            truth: Truth::share_first(truth, self.len()),
             skipped,
         }
     }
@@ -232,7 +240,7 @@ impl Analysis {
     /// [`analyse_wheel`] gives them (in [`Wheel::ALL`] order).
     pub fn assemble(
         log: &Log,
-        truth: &Truth,
+        truth: &Arc<Truth>,
         config: &Config,
         wheels: [(Arc<WheelSeries>, u64); 4],
     ) -> Analysis {
@@ -245,7 +253,7 @@ impl Analysis {
             roads: config.roads.clone(),
             window_s: config.estimator.window_s,
             derived: Derived::default(),
-            truth: truth.cut(n),
+            truth: Truth::share_first(truth, n),
             skipped,
         }
     }
@@ -382,7 +390,7 @@ mod tests {
             let w = wheel as usize;
             let mut wheels: [(Arc<WheelSeries>, u64); 4] = Default::default();
             wheels[w] = (full.wheels[w].clone(), full.skipped[w]);
-            let preview = Analysis::assemble(&sim.log, &truth, &config, wheels);
+            let preview = Analysis::assemble(&sim.log, &Arc::new(truth.clone()), &config, wheels);
             assert_eq!(svg(&preview, w), svg(&full, w), "{wheel:?}");
             let mut complete = analyse(&sim.log, &truth, &config).unwrap();
             complete.adopt_block_indexes(&preview, w);
@@ -400,7 +408,7 @@ mod tests {
             roads: roadid_core::paper_road_table()[..2].to_vec(),
             window_s: 0.2,
             derived: Derived::default(),
-            truth: Truth::default(),
+            truth: Default::default(),
             skipped: [0; 4],
         };
         let fl = Arc::make_mut(&mut a.wheels[0]);
@@ -409,8 +417,9 @@ mod tests {
         fl.optimal_slip = vec![NONE, 0.031, 0.06, 0.06];
         // A wheel whose other columns are missing: the summary still answers.
         Arc::make_mut(&mut a.wheels[1]).road = vec![1.0, NONE, 0.0, 1.0];
-        a.truth.road[0] = Some(vec!["snow".into(); 4]);
-        a.truth.mu_max[0] = Some(vec![0.2; 4]);
+        let truth = Arc::make_mut(&mut a.truth);
+        truth.road[0] = Some(vec!["snow".into(); 4]);
+        truth.mu_max[0] = Some(vec![0.2; 4]);
         let s = a.summary(Wheel::FrontLeft);
         assert_eq!(s.final_road.as_deref(), Some("snow"));
         assert_eq!(s.identified_share, 0.75);
