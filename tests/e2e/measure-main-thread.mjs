@@ -2,7 +2,8 @@
 // longest task (PerformanceObserver 'longtask') while it opens on the demo, loads a
 // 10-minute 1 kHz log, and re-runs three times after an edit of T, with the wall time of
 // each step. For the re-runs it also times, inside the page, the edit itself: from the
-// Enter that commits T to the plot drawn with the new result and to the metrics updated.
+// Enter that commits T to the plot drawn with the new result, to the metrics updated and
+// to the whole run in (all four wheels: the result table and the status line).
 // A measurement, not a test: `node measure-main-thread.mjs` after `trunk build --release`;
 // scripts/bench.sh runs it. Prints one line per step.
 import { mkdtemp, writeFile } from 'node:fs/promises';
@@ -28,14 +29,17 @@ function bigCsv() {
     const slip = 0.08 + 0.06 * Math.sin(t * 10);
     return [t, v, slip, ((1 - slip) * v) / r];
   };
-  const rows = ['time,vx,ax,omega_fl,omega_fr,omega_rl,omega_rr,torque_fl,torque_fr,torque_rl,torque_rr'];
+  // With TRUTH=1 the log carries its truth too (mu_max_true, road_true), as a simulated
+  // or reference-measured log does, so the metrics have their truth figures.
+  const truth = process.env.TRUTH ? ',0.801,wet asphalt' : '';
+  const rows = ['time,vx,ax,omega_fl,omega_fr,omega_rl,omega_rr,torque_fl,torque_fr,torque_rl,torque_rr' + (truth ? ',mu_max_true,road_true' : '')];
   for (let k = 0; k < 600_000; k++) {
     const [t, v, slip, w] = state(k);
     const next = state(k + 1)[3];
     const tq = loads.map((fz) => inertia * (next - w) / dt + fr * fz * r - r * mu(slip) * fz);
     const [f, b] = tq.map((x) => x.toFixed(3));
     const ws = w.toFixed(6);
-    rows.push(`${t.toFixed(3)},${v.toFixed(6)},${ax},${ws},${ws},${ws},${ws},${f},${f},${b},${b}`);
+    rows.push(`${t.toFixed(3)},${v.toFixed(6)},${ax},${ws},${ws},${ws},${ws},${f},${f},${b},${b}${truth}`);
   }
   return rows.join('\n') + '\n';
 }
@@ -44,10 +48,10 @@ const { server, base } = await serveDist();
 const browser = await launchChromium();
 const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
 await observeLongTasks(page);
-// In the page: when Enter was pressed, and when the plot (its data-drawn attribute) and the
-// metrics table last changed.
+// In the page: when Enter was pressed, when the plot (its data-drawn attribute) and the
+// metrics last changed, and when the status line said the run was complete.
 await page.addInitScript(() => {
-  window.__marks = { commit: 0, sent: 0, firstDrawn: 0, drawn: 0, metrics: 0 };
+  window.__marks = { commit: 0, sent: 0, firstDrawn: 0, drawn: 0, metrics: 0, complete: 0 };
   document.addEventListener('keydown', (e) => {
     if (e.key === 'Enter') window.__marks.commit = performance.now();
   }, true);
@@ -60,6 +64,7 @@ await page.addInitScript(() => {
         if (marks.firstDrawn < marks.commit) marks.firstDrawn = marks.drawn;
       }
       if (target?.closest?.('#metrics')) window.__marks.metrics = performance.now();
+      if (target?.closest?.('#run-status') && target.textContent.startsWith('identified in')) window.__marks.complete = performance.now();
       if (target?.closest?.('#run-status') && target.textContent.startsWith('identifying')) window.__marks.sent = performance.now();
     }
   }).observe(document, { subtree: true, childList: true, characterData: true, attributes: true });
@@ -83,7 +88,9 @@ await writeFile(file, bigCsv());
 await step('load a 10-minute 1 kHz CSV (parse in a worker, map, identify in the workers, draw)', () => page.setInputFiles('#log-file', file),
   () => document.querySelector('#log-source')?.textContent.startsWith('ten-minutes.csv')
     && document.querySelector('#run-status')?.textContent.startsWith('identified'));
-for (const [k, T] of ['0.3', '0.25', '0.2'].entries()) {
+// The windows T to re-run with, in turn (RERUN_T=0.3,0.25,... for more re-runs).
+const windows = (process.env.RERUN_T ?? '0.3,0.25,0.2').split(',');
+for (const [k, T] of windows.entries()) {
   await page.waitForTimeout(500);
   await step(`re-run ${k + 1} after an edit of T`, async () => {
     await page.fill('#window', T);
@@ -93,7 +100,7 @@ for (const [k, T] of ['0.3', '0.25', '0.2'].entries()) {
     && [...document.querySelectorAll('#metrics td.before')].some((td) => td.textContent !== ''));
   await page.waitForTimeout(200); // a last redraw or metrics update, if any, lands
   const m = await page.evaluate(() => window.__marks);
-  console.log(`  in the page, from the Enter: run started after ${Math.round(m.sent - m.commit)} ms, plot first redrawn after ${Math.round(m.firstDrawn - m.commit)} ms, last ${Math.round(m.drawn - m.commit)} ms, metrics after ${Math.round(m.metrics - m.commit)} ms`);
+  console.log(`  in the page, from the Enter: run started after ${Math.round(m.sent - m.commit)} ms, plot first redrawn after ${Math.round(m.firstDrawn - m.commit)} ms, last ${Math.round(m.drawn - m.commit)} ms, metrics after ${Math.round(m.metrics - m.commit)} ms, all four wheels in after ${Math.round(m.complete - m.commit)} ms`);
 }
 await browser.close();
 server.close();
