@@ -252,10 +252,11 @@ pub fn App(analyser: Analyser) -> impl IntoView {
         let done = move |outcome: Result<Finished, String>| match outcome {
             Ok(f) => {
                 let mut analysis = f.analysis;
-                // This run's preview drew its wheel already: its block indexes stand.
+                // This run's preview drew its wheel already: its block indexes and metrics
+                // stand.
                 let ours = preview.get_untracked().filter(|p| p.run == run);
                 if let Some(p) = &ours {
-                    analysis.adopt_block_indexes(&p.analysis, p.wheel);
+                    analysis.adopt_derived(&p.analysis, p.wheel);
                 }
                 // The same log: the same file parse (by pointer, not by content) or scenario.
                 let same_log = analysed.get_value().is_some_and(|l| same_log(&l, &current));

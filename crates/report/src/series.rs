@@ -258,14 +258,18 @@ impl Analysis {
         }
     }
 
-    /// Takes `from`'s block indexes of `wheel` if it has built them and this analysis has
-    /// not: for the complete analysis of a run whose preview (that wheel alone, the same
-    /// series) was drawn already. The caller vouches that the series are the same.
-    pub fn adopt_block_indexes(&mut self, from: &Analysis, wheel: usize) {
+    /// Takes `from`'s block indexes and metrics of `wheel`, those it has computed and this
+    /// analysis has not: for the complete analysis of a run whose preview (that wheel
+    /// alone, the same series, log and truth) was drawn already. The caller vouches that
+    /// they are the same.
+    pub fn adopt_derived(&mut self, from: &Analysis, wheel: usize) {
         let w = wheel.min(3);
+        // Unset here, so these cannot fail; where one was set, it stands.
         if let Some(blocks) = from.derived.blocks[w].get() {
-            // Unset here, so this cannot fail; if it were set, the indexes stand.
             let _ = self.derived.blocks[w].set(blocks.clone());
+        }
+        if let Some(metrics) = from.derived.metrics[w].get() {
+            let _ = self.derived.metrics[w].set(metrics.clone());
         }
     }
 
@@ -367,7 +371,7 @@ mod tests {
     }
 
     /// A run's preview (its shown wheel alone) draws exactly what the complete analysis
-    /// draws for that wheel, and lends it its block indexes.
+    /// draws for that wheel, has its metrics, and lends it its block indexes and metrics.
     #[test]
     fn a_preview_of_one_wheel_draws_as_the_whole_analysis() {
         let sim = simulated("paper-joint-braking");
@@ -392,10 +396,14 @@ mod tests {
             wheels[w] = (full.wheels[w].clone(), full.skipped[w]);
             let preview = Analysis::assemble(&sim.log, &Arc::new(truth.clone()), &config, wheels);
             assert_eq!(svg(&preview, w), svg(&full, w), "{wheel:?}");
+            assert_eq!(preview.metrics(w), full.metrics(w), "{wheel:?}");
             let mut complete = analyse(&sim.log, &truth, &config).unwrap();
-            complete.adopt_block_indexes(&preview, w);
+            complete.adopt_derived(&preview, w);
             assert!(complete.derived.blocks[w].get() == full.derived.blocks[w].get());
-            assert!(complete.derived.blocks[(w + 1) % 4].get().is_none());
+            assert!(complete.derived.metrics[w].get() == Some(full.metrics(w)));
+            let other = (w + 1) % 4;
+            assert!(complete.derived.blocks[other].get().is_none());
+            assert!(complete.derived.metrics[other].get().is_none());
         }
     }
 
