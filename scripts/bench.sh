@@ -3,7 +3,8 @@
 #   criterion natively (pipeline, incremental vs naive window), then the same pipeline
 #   in wasm in headless Chromium (wasm-bindgen-test's bench harness), then the ratio;
 #   then the simulator generating each scenario at 1 kHz, natively and in wasm; the CSV
-#   parse rate, natively and in wasm; a plot redraw after a zoom, in wasm; and the
+#   parse rate, natively and in wasm; a plot redraw after a zoom, one wheel's block
+#   indexes (beside the one-pass reference) and metrics, in wasm; and the
 #   workbench's longest main-thread task in Chromium (tests/e2e/measure-main-thread.mjs);
 #   sweep throughput natively (1 and 2 threads) and in 1 and 2 Web Workers
 #   (tests/e2e/measure-sweep.mjs).
@@ -44,6 +45,7 @@ cw=$(median_ms "$csv_wasm" 'csv/read_csv/100MB (wasm)')
 ln=$(median_ms "$csv_native" 'csv/load_log/100MB')
 echo "read_csv of $mb MB: native $cn ms ($(awk -v m="$mb" -v t="$cn" 'BEGIN { printf "%.0f", m / (t / 1000) }') MB/s), wasm $cw ms ($(awk -v m="$mb" -v t="$cw" 'BEGIN { printf "%.0f", m / (t / 1000) }') MB/s), wasm/native $(awk -v a="$cw" -v b="$cn" 'BEGIN { printf "%.2f", a / b }'); load_log native $ln ms"
 echo "plot redraw after a zoom (wasm): 10k samples $(median_ms "$redraw" 'redraw 10k samples') ms, 1M samples $(median_ms "$redraw" 'redraw 1M samples') ms"
+echo "one wheel's block indexes, 600k samples (wasm): $(median_ms "$redraw" 'block indexes of one wheel') ms, one-pass reference $(median_ms "$redraw" 'block indexes one pass') ms; its metrics $(median_ms "$redraw" 'metrics of one wheel') ms"
 echo "simulate, 1 kHz (ms): scenario, native, wasm, wasm/native"
 for name in $(cargo run -q --release --locked -p roadid-cli -- simulate --list | awk '{ print $1 }'); do
   a=$(median_ms "$sim_native" "simulate/$name\b")
