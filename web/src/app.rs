@@ -165,6 +165,17 @@ fn ShareButton(log: RwSignal<Option<Arc<LoadedLog>>>, config: RwSignal<Config>) 
     }
 }
 
+/// The result an edit's result on `log` is compared with (the A/B's "before"): the one on
+/// show, when it is of the same log as the last run's.
+fn before_edit(
+    analysed: StoredValue<Option<Arc<LoadedLog>>>,
+    results: RwSignal<Option<Arc<Analysis>>>,
+    log: &LoadedLog,
+) -> Option<Arc<Analysis>> {
+    let same = analysed.get_value().is_some_and(|l| same_log(&l, log));
+    same.then(|| results.get_untracked()).flatten()
+}
+
 /// Whether `a` and `b` are the same log: the same file parse (by pointer, not by
 /// content) or the same scenario.
 fn same_log(a: &LoadedLog, b: &LoadedLog) -> bool {
@@ -231,14 +242,7 @@ pub fn App(analyser: Analyser) -> impl IntoView {
             let call = move |a: Analysis| {
                 let analysis = Arc::new(a);
                 // What the complete result will be compared with, as `done` decides it.
-                let same_log = analysed
-                    .get_value()
-                    .is_some_and(|l| same_log(&l, &previewed));
-                let before = if same_log {
-                    results.get_untracked()
-                } else {
-                    None
-                };
+                let before = before_edit(analysed, results, &previewed);
                 preview.set(Some(Preview {
                     run,
                     wheel: plotted,
@@ -258,13 +262,7 @@ pub fn App(analyser: Analyser) -> impl IntoView {
                 if let Some(p) = &ours {
                     analysis.adopt_derived(&p.analysis, p.wheel);
                 }
-                // The same log: the same file parse (by pointer, not by content) or scenario.
-                let same_log = analysed.get_value().is_some_and(|l| same_log(&l, &current));
-                previous.set(if same_log {
-                    results.get_untracked()
-                } else {
-                    None
-                });
+                previous.set(before_edit(analysed, results, &current));
                 analysed.set_value(Some(current));
                 status.set(Some(format!(
                     "identified in {:.0} ms in {}",

@@ -415,9 +415,9 @@ mod tests {
     #[test]
     fn blocks_equal_one_pass_over_ties_zeros_infinities_and_nan() {
         let (inf, nan) = (f64::INFINITY, f64::NAN);
-        // Each pattern repeated past a block and a partial one (a length not a multiple of
-        // the four lanes either): ties of the extremes, +0 beside −0 in both orders,
-        // infinities as extremes, NaN first, last and alone.
+        // Each pattern repeated past a block and a partial one, and to odd lengths (a
+        // last sample without a partner in its vector): ties of the extremes, +0 beside
+        // −0 in both orders, infinities as extremes, NaN first, last and alone.
         let patterns: [&[f64]; 7] = [
             &[2.0, 1.0, 2.0, 1.0, 0.5, 3.0, 3.0, 0.5],
             &[0.0, -0.0, 1.0, -0.0, 0.0],
