@@ -28,7 +28,7 @@
 
 use js_sys::{Array, ArrayBuffer, Float64Array, Object, Reflect, Uint32Array, Uint8Array};
 use roadid_core::{Log, Wheel};
-use roadid_io::{Channel, ParsedLog, Table, Truth, Values};
+use roadid_io::{Channel, Labels, ParsedLog, Table, Truth, Values};
 use roadid_report::WheelSeries;
 use roadid_tune::Figures;
 use wasm_bindgen::{JsCast, JsValue};
@@ -301,25 +301,23 @@ fn pack_channels(table: &Table, transfer: &Array) -> Array {
 
 /// Text as its distinct labels and one code per row, on `object` as `labels` and `codes`.
 fn pack_text(object: &Object, text: &[String], transfer: &Array) {
-    let mut labels: Vec<&str> = Vec::new();
-    let mut seen = std::collections::HashMap::new();
-    let codes: Vec<u32> = text
+    pack_labels(object, &Labels::from_texts(text), transfer);
+}
+
+fn pack_labels(object: &Object, column: &Labels, transfer: &Array) {
+    let labels: Array = column
+        .labels()
         .iter()
-        .map(|t| {
-            *seen.entry(t.as_str()).or_insert_with(|| {
-                labels.push(t);
-                labels.len() as u32 - 1
-            })
-        })
+        .map(|l| JsValue::from_str(l))
         .collect();
-    let labels: Array = labels.iter().map(|l| JsValue::from_str(l)).collect();
-    let codes = Uint32Array::from(codes.as_slice());
+    let codes = Uint32Array::from(column.codes());
     transfer.push(&codes.buffer());
     set(object, "labels", &labels);
     set(object, "codes", &codes);
 }
 
-fn unpack_text(object: &JsValue, name: &str) -> Result<Vec<String>, String> {
+/// What [`pack_labels`] put on `object`; `name` says whose it is in an error.
+fn unpack_labels(object: &JsValue, name: &str) -> Result<Labels, String> {
     let labels: Array = get(object, "labels")?
         .dyn_into()
         .map_err(|_| format!("worker message: {name} has no labels"))?;
@@ -330,16 +328,8 @@ fn unpack_text(object: &JsValue, name: &str) -> Result<Vec<String>, String> {
     let codes: Uint32Array = get(object, "codes")?
         .dyn_into()
         .map_err(|_| format!("worker message: {name} has no codes"))?;
-    codes
-        .to_vec()
-        .into_iter()
-        .map(|k| {
-            labels
-                .get(k as usize)
-                .cloned()
-                .ok_or_else(|| format!("worker message: {name}: code {k} has no label"))
-        })
-        .collect()
+    Labels::from_parts(labels, codes.to_vec())
+        .ok_or_else(|| format!("worker message: {name}: a code without a label, or a label twice"))
 }
 
 /// Per wheel, truth's μmax (a column or null) and road (labels and codes, or null).
@@ -358,7 +348,7 @@ fn pack_truth(object: &Object, truth: &Truth, transfer: &Array) {
         .map(|c| {
             c.as_ref().map_or(JsValue::NULL, |v| {
                 let o = Object::new();
-                pack_text(&o, v, transfer);
+                pack_labels(&o, v, transfer);
                 o.into()
             })
         })
@@ -389,7 +379,7 @@ fn unpack_truth(object: &JsValue) -> Result<Truth, String> {
         }
         let r = road.get(w as u32);
         if !r.is_null() {
-            truth.road[w] = Some(unpack_text(&r, "truth road")?);
+            truth.road[w] = Some(unpack_labels(&r, "truth road")?);
         }
     }
     Ok(truth)
@@ -409,26 +399,13 @@ fn unpack_channels(value: &JsValue) -> Result<Table, String> {
                 .map_err(|_| format!("worker message: channel {name} is not numbers"))?;
             Values::Number(numbers.to_vec())
         } else {
-            let labels: Array = get(&c, "labels")?
-                .dyn_into()
-                .map_err(|_| format!("worker message: channel {name} has no labels"))?;
-            let labels: Vec<String> = labels
-                .iter()
-                .map(|l| l.as_string().unwrap_or_default())
-                .collect();
-            let codes: Uint32Array = get(&c, "codes")?
-                .dyn_into()
-                .map_err(|_| format!("worker message: channel {name} has no codes"))?;
-            let text = codes
-                .to_vec()
-                .into_iter()
-                .map(|k| {
-                    labels.get(k as usize).cloned().ok_or_else(|| {
-                        format!("worker message: channel {name}: code {k} has no label")
-                    })
-                })
-                .collect::<Result<Vec<_>, _>>()?;
-            Values::Text(text)
+            let column = unpack_labels(&c, &format!("channel {name}"))?;
+            Values::Text(
+                (0..column.len())
+                    .filter_map(|i| column.get(i))
+                    .map(String::from)
+                    .collect(),
+            )
         };
         table.channels.push(Channel { name, unit, values });
     }

@@ -60,11 +60,13 @@ fn requests_survive_the_trip() {
     let log = distinct_log();
     let mut truth = roadid_io::Truth::default();
     truth.mu_max[1] = Some(vec![0.3, f64::NAN, 0.4, 0.4, 1.1]);
-    truth.road[3] = Some(
-        ["snow", "ice", "snow", "snow", "dry asphalt"]
-            .map(String::from)
-            .to_vec(),
-    );
+    truth.road[3] = Some(roadid_io::Labels::from_texts(&[
+        "snow",
+        "ice",
+        "snow",
+        "snow",
+        "dry asphalt",
+    ]));
     let out = Request::Log {
         generation: 7,
         log: Box::new(log.clone()),

@@ -22,7 +22,7 @@ pub use config_json::{read_config, write_config};
 pub use csv_log::{check_size, read_csv, write_csv, CsvTable, MAX_LOG_BYTES};
 pub use error::LogError;
 pub use log::{
-    load_log, log_from_table, parse_log, summarise, LoadedLog, LogSummary, Origin, ParsedLog,
-    SignalOrigin, Truth,
+    load_log, log_from_table, parse_log, summarise, Labels, LoadedLog, LogSummary, Origin,
+    ParsedLog, SignalOrigin, Truth,
 };
 pub use table::{Channel, Table, Values};

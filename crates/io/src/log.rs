@@ -30,7 +30,89 @@ use crate::units::{to_si, Quantity};
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Truth {
     pub mu_max: [Option<Vec<f64>>; 4],
-    pub road: [Option<Vec<String>>; 4],
+    pub road: [Option<Labels>; 4],
+}
+
+/// A text column as its distinct labels and one code per sample: a road truth column
+/// holds a handful of names over a whole log, so it is kept, copied, sent to the workers
+/// and compared as codes (a 10-minute 1 kHz log: 600 000 `u32`s per wheel, not 600 000
+/// `String`s).
+///
+/// Contract: every code indexes the labels, and the labels are distinct, so two samples
+/// have the same text exactly when they have the same code.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Labels {
+    labels: Vec<String>,
+    codes: Vec<u32>,
+}
+
+impl Labels {
+    /// The column of `texts`, its labels in order of first appearance. A sample with its
+    /// predecessor's text (most of them, in a road column) is coded without a lookup.
+    pub fn from_texts<S: AsRef<str>>(texts: &[S]) -> Labels {
+        let mut labels: Vec<String> = Vec::new();
+        let mut seen = std::collections::HashMap::new();
+        let mut last: Option<(&str, u32)> = None;
+        let codes = texts
+            .iter()
+            .map(|t| {
+                let t = t.as_ref();
+                if let Some((_, code)) = last.filter(|&(text, _)| text == t) {
+                    return code;
+                }
+                let code = *seen.entry(t).or_insert_with(|| {
+                    labels.push(t.to_string());
+                    labels.len() as u32 - 1
+                });
+                last = Some((t, code));
+                code
+            })
+            .collect();
+        Labels { labels, codes }
+    }
+
+    /// The column of `codes` into `labels`, as a message carries it; `None` when a code
+    /// has no label or two labels are the same.
+    pub fn from_parts(labels: Vec<String>, codes: Vec<u32>) -> Option<Labels> {
+        let distinct = labels
+            .iter()
+            .collect::<std::collections::HashSet<_>>()
+            .len();
+        let indexed = codes.iter().all(|&k| (k as usize) < labels.len());
+        (distinct == labels.len() && indexed).then_some(Labels { labels, codes })
+    }
+
+    pub fn len(&self) -> usize {
+        self.codes.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.codes.is_empty()
+    }
+
+    /// The distinct labels.
+    pub fn labels(&self) -> &[String] {
+        &self.labels
+    }
+
+    /// Each sample's label, as an index into [`Labels::labels`].
+    pub fn codes(&self) -> &[u32] {
+        &self.codes
+    }
+
+    /// Sample `i`'s text.
+    pub fn get(&self, i: usize) -> Option<&str> {
+        let code = *self.codes.get(i)?;
+        self.labels.get(code as usize).map(String::as_str)
+    }
+
+    /// The first `n` samples (the labels kept whole).
+    fn first(&self, n: usize) -> Labels {
+        Labels {
+            labels: self.labels.clone(),
+            codes: self.codes[..n.min(self.codes.len())].to_vec(),
+        }
+    }
 }
 
 impl Truth {
@@ -43,7 +125,7 @@ impl Truth {
     pub fn share_first(truth: &std::sync::Arc<Truth>, n: usize) -> std::sync::Arc<Truth> {
         let columns = truth.mu_max.iter().flatten().map(Vec::len);
         let longest = columns
-            .chain(truth.road.iter().flatten().map(Vec::len))
+            .chain(truth.road.iter().flatten().map(Labels::len))
             .max();
         if longest.is_none_or(|len| len <= n) {
             truth.clone()
@@ -54,12 +136,12 @@ impl Truth {
 
     /// The truth of the first `n` samples.
     pub fn cut(&self, n: usize) -> Truth {
-        fn first<T: Clone>(v: &Option<Vec<T>>, n: usize) -> Option<Vec<T>> {
+        fn first(v: &Option<Vec<f64>>, n: usize) -> Option<Vec<f64>> {
             v.as_ref().map(|v| v[..n.min(v.len())].to_vec())
         }
         Truth {
             mu_max: std::array::from_fn(|w| first(&self.mu_max[w], n)),
-            road: std::array::from_fn(|w| first(&self.road[w], n)),
+            road: std::array::from_fn(|w| self.road[w].as_ref().map(|r| r.first(n))),
         }
     }
 }
@@ -424,16 +506,21 @@ fn truth(table: &Table) -> Truth {
             .map(<[f64]>::to_vec)
     };
     let texts = |name: &str| match table.channel(name).map(|c| &c.values) {
-        Some(Values::Text(v)) => Some(v.clone()),
-        Some(Values::Number(v)) => Some(v.iter().map(|x| format!("{x}")).collect()),
+        Some(Values::Text(v)) => Some(Labels::from_texts(v)),
+        Some(Values::Number(v)) => {
+            let texts: Vec<String> = v.iter().map(|x| format!("{x}")).collect();
+            Some(Labels::from_texts(&texts))
+        }
         None => None,
     };
+    // The four wheels' shared column, coded once.
+    let shared = texts("road_true");
     Truth {
         mu_max: Wheel::ALL.map(|w| {
             numbers(&format!("mu_max_true_{}", w.code())).or_else(|| numbers("mu_max_true"))
         }),
         road: Wheel::ALL
-            .map(|w| texts(&format!("road_true_{}", w.code())).or_else(|| texts("road_true"))),
+            .map(|w| texts(&format!("road_true_{}", w.code())).or_else(|| shared.clone())),
     }
 }
 
@@ -505,11 +592,35 @@ mod tests {
     }
 
     #[test]
+    fn labels_code_each_distinct_text_once() {
+        let texts = ["dry", "dry", "wet", "dry", "snow", "snow", "wet"];
+        let column = Labels::from_texts(&texts);
+        assert_eq!(column.labels(), ["dry", "wet", "snow"]);
+        assert_eq!(column.codes(), [0, 0, 1, 0, 2, 2, 1]);
+        let back: Vec<&str> = (0..column.len()).filter_map(|i| column.get(i)).collect();
+        assert_eq!(back, texts);
+        assert_eq!(column.get(7), None);
+        // As a message carries them: codes that index distinct labels, else refused.
+        let parts = |labels: &[&str], codes: &[u32]| {
+            Labels::from_parts(
+                labels.iter().map(|l| l.to_string()).collect(),
+                codes.to_vec(),
+            )
+        };
+        assert_eq!(
+            parts(&["dry", "wet", "snow"], &[0, 0, 1, 0, 2, 2, 1]),
+            Some(column)
+        );
+        assert_eq!(parts(&["dry"], &[0, 1]), None);
+        assert_eq!(parts(&["dry", "dry"], &[0, 1]), None);
+    }
+
+    #[test]
     fn truth_is_shared_when_it_fits_and_cut_when_longer() {
         use std::sync::Arc;
         let mut truth = Truth::default();
         truth.mu_max[0] = Some(vec![0.8, 0.8, 0.3]);
-        truth.road[2] = Some(vec!["wet".into(), "wet".into(), "snow".into()]);
+        truth.road[2] = Some(Labels::from_texts(&["wet", "wet", "snow"]));
         let truth = Arc::new(truth);
         for n in [3, 5] {
             assert!(
@@ -520,10 +631,10 @@ mod tests {
         let first = Truth::share_first(&truth, 2);
         assert!(!Arc::ptr_eq(&first, &truth));
         assert_eq!(*first, truth.cut(2));
-        assert_eq!(
-            first.road[2].as_deref(),
-            Some(&["wet".to_string(), "wet".into()][..])
-        );
+        let road = first.road[2]
+            .as_ref()
+            .map(|r| (r.len(), r.get(0), r.get(1), r.get(2)));
+        assert_eq!(road, Some((2, Some("wet"), Some("wet"), None)));
         let none = Arc::new(Truth::default());
         assert!(Arc::ptr_eq(&Truth::share_first(&none, 0), &none));
     }
@@ -542,7 +653,10 @@ mod tests {
             (loaded.log.wheel_speed_rad_s[2][0] - 600.0 * std::f64::consts::TAU / 60.0).abs()
                 < 1e-12
         );
-        assert_eq!(loaded.truth.road[3].as_deref().unwrap()[3], "wet");
+        assert_eq!(
+            loaded.truth.road[3].as_ref().and_then(|r| r.get(3)),
+            Some("wet")
+        );
         assert_eq!(loaded.summary.samples, 4);
         assert_eq!(loaded.summary.non_finite_samples, 1);
         assert_eq!(

@@ -11,6 +11,8 @@
 //!     recognising the new road before the next change (`None`: not recognised);
 //!   - false switches: switches to a road that is not the true one at that sample.
 
+use roadid_io::Labels;
+
 use crate::series::Analysis;
 
 /// One road change of the truth and how long the identification took to follow it.
@@ -83,12 +85,23 @@ pub fn metrics(analysis: &Analysis, wheel: usize) -> WheelMetrics {
         .filter_map(|(j, &s)| Some((name(j)?.to_string(), s)))
         .collect();
 
-    let true_road = analysis.truth.road[w].as_deref();
+    let true_road = analysis.truth.road[w].as_ref();
     let true_mu = analysis.truth.mu_max[w].as_deref();
+    // Each table road's label in the truth, if it has one: the names are compared once
+    // per road, and then each sample's codes (the labels are distinct, so the names are
+    // equal exactly when the codes are).
+    let label_of_road: Vec<Option<u32>> = (0..analysis.roads.len())
+        .map(|j| {
+            let labels = true_road.map_or(&[][..], |r| r.labels());
+            let at = labels.iter().position(|l| Some(l.as_str()) == name(j));
+            at.map(|k| k as u32)
+        })
+        .collect();
     let truth = (true_road.is_some() || true_mu.is_some()).then(|| {
         let is_true = |i: usize| -> bool {
-            let truth = true_road.and_then(|r| r.get(i)).map(String::as_str);
-            road(i).and_then(name).is_some_and(|r| Some(r) == truth)
+            let truth = true_road.and_then(|r| r.codes().get(i));
+            let label = road(i).and_then(|j| label_of_road.get(j).copied().flatten());
+            label.is_some_and(|k| Some(&k) == truth)
         };
         let mut errors: Vec<f64> = true_mu.map_or(Vec::new(), |mu| {
             (0..n)
@@ -116,12 +129,13 @@ pub fn metrics(analysis: &Analysis, wheel: usize) -> WheelMetrics {
 
 fn latencies(
     t: &[f64],
-    truth: &[String],
+    truth: &Labels,
     n: usize,
     is_true: &dyn Fn(usize) -> bool,
 ) -> Vec<ChangeLatency> {
-    let n = n.min(truth.len());
-    let changes: Vec<usize> = (1..n).filter(|&i| truth[i] != truth[i - 1]).collect();
+    let codes = truth.codes();
+    let n = n.min(codes.len());
+    let changes: Vec<usize> = (1..n).filter(|&i| codes[i] != codes[i - 1]).collect();
     changes
         .iter()
         .enumerate()
@@ -129,7 +143,7 @@ fn latencies(
             let end = changes.get(k + 1).copied().unwrap_or(n);
             ChangeLatency {
                 time_s: t[i],
-                road: truth[i].clone(),
+                road: truth.get(i).unwrap_or_default().to_string(),
                 latency_s: (i..end).find(|&j| is_true(j)).map(|j| t[j] - t[i]),
             }
         })
@@ -159,11 +173,11 @@ mod tests {
         let fl = std::sync::Arc::make_mut(&mut a.wheels[0]);
         fl.road = vec![NONE, 1.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0];
         fl.mu_max = vec![NONE, 0.2, 0.05, 0.2, 0.2, 0.2, 0.2, 0.05, 0.05, 0.06];
-        let truth_road: Vec<String> = (0..10)
-            .map(|i| if i < 5 { "snow" } else { "ice" }.to_string())
+        let truth_road: Vec<&str> = (0..10)
+            .map(|i| if i < 5 { "snow" } else { "ice" })
             .collect();
         let truth = std::sync::Arc::make_mut(&mut a.truth);
-        truth.road[0] = Some(truth_road);
+        truth.road[0] = Some(Labels::from_texts(&truth_road));
         truth.mu_max[0] = Some((0..10).map(|i| if i < 5 { 0.19 } else { 0.05 }).collect());
         a
     }

@@ -426,7 +426,7 @@ mod tests {
         // A wheel whose other columns are missing: the summary still answers.
         Arc::make_mut(&mut a.wheels[1]).road = vec![1.0, NONE, 0.0, 1.0];
         let truth = Arc::make_mut(&mut a.truth);
-        truth.road[0] = Some(vec!["snow".into(); 4]);
+        truth.road[0] = Some(roadid_io::Labels::from_texts(&["snow"; 4]));
         truth.mu_max[0] = Some(vec![0.2; 4]);
         let s = a.summary(Wheel::FrontLeft);
         assert_eq!(s.final_road.as_deref(), Some("snow"));

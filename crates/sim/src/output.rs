@@ -2,7 +2,7 @@
 //! input), with truth and driveline signals after the required channels.
 
 use roadid_core::Wheel;
-use roadid_io::{Channel, Table, Truth};
+use roadid_io::{Channel, Labels, Table, Truth};
 
 use crate::run::SimLog;
 
@@ -78,7 +78,7 @@ impl SimLog {
     pub fn truth(&self) -> Truth {
         Truth {
             mu_max: std::array::from_fn(|w| Some(self.truth[w].mu_max.clone())),
-            road: std::array::from_fn(|w| Some(self.road_names(w))),
+            road: std::array::from_fn(|w| Some(Labels::from_texts(&self.road_names(w)))),
         }
     }
 
@@ -110,7 +110,7 @@ mod tests {
         assert_eq!(loaded.log, sim.log);
         assert_eq!(loaded.truth, sim.truth());
         let right = sim.truth().road[1].clone().unwrap();
-        assert_eq!(right.first().map(String::as_str), Some("wet asphalt"));
-        assert_eq!(right.last().map(String::as_str), Some("snow"));
+        assert_eq!(right.get(0), Some("wet asphalt"));
+        assert_eq!(right.get(right.len() - 1), Some("snow"));
     }
 }
