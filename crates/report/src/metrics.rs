@@ -42,16 +42,30 @@ pub struct WheelMetrics {
     pub truth: Option<TruthMetrics>,
 }
 
-/// The `q` quantile (nearest rank) of `values`, which it reorders: the value a sort would
-/// put at that rank, found by selection in O(n) (sorting a 10-minute log's 600 000 errors
-/// twice per wheel was most of a re-run's page time on a log with truth).
-fn quantile(values: &mut [f64], q: f64) -> Option<f64> {
-    let rank = ((q * values.len() as f64).ceil() as usize).clamp(1, values.len().max(1)) - 1;
-    if rank >= values.len() {
-        return None;
-    }
-    let (_, &mut at, _) = values.select_nth_unstable_by(rank, f64::total_cmp);
-    Some(at)
+/// The quantiles `qs` (ascending, nearest rank) of `values`, which it reorders: the
+/// values a sort would put at those ranks, found by selection in O(n) (sorting a 10-minute
+/// log's 600 000 errors twice per wheel was most of a re-run's page time on a log with
+/// truth). Each is selected among the values above the one before, so the second costs
+/// what is left of the first's selection, not a second pass over everything.
+fn quantiles<const N: usize>(values: &mut [f64], qs: [f64; N]) -> [Option<f64>; N] {
+    let n = values.len();
+    let mut from = 0;
+    qs.map(|q| {
+        let rank = ((q * n as f64).ceil() as usize).clamp(1, n.max(1)) - 1;
+        if rank >= n {
+            return None;
+        }
+        // Everything from `from` on is at least every value selected so far.
+        let at = if rank < from {
+            values[from - 1]
+        } else {
+            let (_, &mut at, _) =
+                values[from..].select_nth_unstable_by(rank - from, f64::total_cmp);
+            at
+        };
+        from = from.max(rank + 1);
+        Some(at)
+    })
 }
 
 pub fn metrics(analysis: &Analysis, wheel: usize) -> WheelMetrics {
@@ -110,11 +124,12 @@ pub fn metrics(analysis: &Analysis, wheel: usize) -> WheelMetrics {
                 })
                 .collect()
         });
+        let [median, p95] = quantiles(&mut errors, [0.5, 0.95]);
         TruthMetrics {
             correct_road_share: true_road
                 .map(|_| (0..n).filter(|&i| is_true(i)).count() as f64 / n.max(1) as f64),
-            mu_max_error_median: quantile(&mut errors, 0.5),
-            mu_max_error_p95: quantile(&mut errors, 0.95),
+            mu_max_error_median: median,
+            mu_max_error_p95: p95,
             changes: true_road.map_or(Vec::new(), |r| latencies(t, r, n, &is_true)),
             false_switches: true_road.map(|_| switch_at.iter().filter(|&&i| !is_true(i)).count()),
         }
@@ -216,7 +231,7 @@ mod tests {
         let m = metrics(&a, 0);
         assert_eq!(m.truth, None);
         assert_eq!(m.switches, 3);
-        assert_eq!(quantile(&mut [], 0.5), None);
+        assert_eq!(quantiles(&mut [], [0.5]), [None]);
     }
 
     #[test]
@@ -224,8 +239,8 @@ mod tests {
         // Nearest rank by hand: of 1..=20, the median is the 10th value and the 95th
         // percentile the 19th, whatever order they come in.
         let mut values: Vec<f64> = (1..=20).rev().map(f64::from).collect();
-        assert_eq!(quantile(&mut values, 0.5), Some(10.0));
-        assert_eq!(quantile(&mut values, 0.95), Some(19.0));
+        assert_eq!(quantiles(&mut values, [0.5]), [Some(10.0)]);
+        assert_eq!(quantiles(&mut values, [0.95]), [Some(19.0)]);
         // Beside a sort, over shuffled values with ties, one call after another on the
         // same (reordered) values as `metrics` makes them.
         let mut values: Vec<f64> = (0..1001)
@@ -233,9 +248,22 @@ mod tests {
             .collect();
         let mut sorted = values.clone();
         sorted.sort_by(f64::total_cmp);
+        let rank = |q: f64| ((q * 1001.0_f64).ceil() as usize).clamp(1, 1001) - 1;
         for q in [0.5, 0.95, 0.0, 1.0, 0.01] {
-            let rank = ((q * 1001.0_f64).ceil() as usize).clamp(1, 1001) - 1;
-            assert_eq!(quantile(&mut values, q), Some(sorted[rank]), "q = {q}");
+            assert_eq!(
+                quantiles(&mut values, [q]),
+                [Some(sorted[rank(q)])],
+                "q = {q}"
+            );
         }
+        // Several at once, each selected above the one before (equal ranks too).
+        let qs = [0.0, 0.01, 0.5, 0.5, 0.95, 1.0];
+        let want = qs.map(|q| Some(sorted[rank(q)]));
+        assert_eq!(quantiles(&mut values, qs), want);
+        let mut fresh: Vec<f64> = (0..1001)
+            .map(|i| f64::from((i * 7919) % 293) * 0.25)
+            .collect();
+        assert_eq!(quantiles(&mut fresh, qs), want);
+        assert_eq!(quantiles(&mut [], [0.5, 0.95]), [None, None]);
     }
 }
