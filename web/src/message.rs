@@ -15,7 +15,8 @@
 //! - `forget` (page → worker): a log generation the worker may drop. A worker holds every
 //!   log it is sent until then; the page decides which (see `pool`).
 //! - `ready`, `result`, `parsed`, `error` (worker → page): the worker is listening; one
-//!   wheel's series (seven columns) and skipped count; a parsed file (its channels, each
+//!   wheel's series (seven columns), skipped count and metrics (as JSON, computed beside
+//!   the series so that the page need not); a parsed file (its channels, each
 //!   numbers or text, text as distinct labels and one code per row, its rows' CSV lines
 //!   and the file's SHA-256); or why a job failed.
 //!
@@ -29,7 +30,7 @@
 use js_sys::{Array, ArrayBuffer, Float64Array, Object, Reflect, Uint32Array, Uint8Array};
 use roadid_core::{Log, Wheel};
 use roadid_io::{Channel, Labels, ParsedLog, Table, Truth, Values};
-use roadid_report::WheelSeries;
+use roadid_report::{WheelMetrics, WheelSeries};
 use roadid_tune::Figures;
 use wasm_bindgen::{JsCast, JsValue};
 
@@ -48,6 +49,9 @@ pub enum Reply {
         wheel: Wheel,
         series: WheelSeries,
         skipped: u64,
+        /// The wheel's metrics, computed in the worker beside its series. A cache: `None`
+        /// when they did not come through (the page then computes them).
+        metrics: Option<Box<WheelMetrics>>,
     },
     Parsed {
         job: u32,
@@ -560,11 +564,16 @@ impl Reply {
                 wheel,
                 series: s,
                 skipped,
+                metrics,
             } => {
                 let object = message("result");
                 set(&object, "job", &(*job).into());
                 set(&object, "wheel", &(*wheel as u32).into());
                 set(&object, "skipped", &(*skipped as f64).into());
+                // A few figures and names: as JSON (numbers round-trip exactly).
+                if let Some(json) = metrics.as_ref().and_then(|m| serde_json::to_string(m).ok()) {
+                    set(&object, "metrics", &JsValue::from_str(&json));
+                }
                 let columns: [&[f64]; 7] = [
                     &s.slip,
                     &s.mu,
@@ -630,6 +639,9 @@ impl Reply {
                     job: index(object, "job")?,
                     wheel: wheel(object)?,
                     skipped: number(object, "skipped")? as u64,
+                    metrics: text(object, "metrics")
+                        .ok()
+                        .and_then(|json| serde_json::from_str(&json).ok()),
                     series: WheelSeries {
                         slip,
                         mu,

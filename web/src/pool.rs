@@ -31,7 +31,7 @@ use std::rc::Rc;
 use std::sync::Arc;
 
 use roadid_core::{Config, Wheel};
-use roadid_report::{analyse, Analysis, WheelSeries};
+use roadid_report::{analyse, Analysis, WheelMetrics, WheelSeries};
 use wasm_bindgen::prelude::*;
 
 use crate::message::{log_request, parse_request, Reply, Request, Spares};
@@ -64,6 +64,8 @@ pub type ParseDone = Box<dyn FnOnce(Result<(ParsedLog, String), String>)>;
 pub type CellDone = Rc<dyn Fn(usize, usize, Result<Figures, String>)>;
 /// The four wheels' series, shared by a run's preview and its complete analysis.
 type Wheels = [(Arc<WheelSeries>, u64); 4];
+/// The four wheels' metrics, where a worker computed them.
+type Metrics = [Option<WheelMetrics>; 4];
 
 /// Runs identifications, in workers when it can.
 #[derive(Clone)]
@@ -186,15 +188,26 @@ fn on_main_thread(log: &LoadedLog, config: &Config, started: f64) -> Result<Fini
 fn finish(
     log: &LoadedLog,
     config: &Config,
-    wheels: Wheels,
+    (wheels, metrics): (Wheels, Metrics),
     started: f64,
     place: String,
 ) -> Finished {
     Finished {
-        analysis: Analysis::assemble(&log.log, &log.truth, config, wheels),
+        analysis: assemble(log, config, wheels, metrics),
         elapsed_ms: now_ms() - started,
         place,
     }
+}
+
+/// The analysis of the wheels in, with the metrics the workers computed beside them.
+fn assemble(log: &LoadedLog, config: &Config, wheels: Wheels, metrics: Metrics) -> Analysis {
+    let mut analysis = Analysis::assemble(&log.log, &log.truth, config, wheels);
+    for (w, m) in metrics.into_iter().enumerate() {
+        if let Some(m) = m {
+            analysis.set_metrics(w, m);
+        }
+    }
+    analysis
 }
 
 struct Job {
@@ -218,6 +231,7 @@ struct Running {
     job: Job,
     started: f64,
     wheels: [Option<(Arc<WheelSeries>, u64)>; 4],
+    metrics: Metrics,
 }
 
 /// A sweep in flight: its logs (and their generations in the workers), its cells'
@@ -491,6 +505,7 @@ impl Pool {
             job,
             started,
             wheels: Default::default(),
+            metrics: Default::default(),
         });
     }
 
@@ -533,33 +548,32 @@ impl Pool {
                 wheel,
                 series,
                 skipped,
+                metrics,
             }) => {
                 let Some(running) = p.running.as_mut().filter(|r| r.id == job) else {
                     return;
                 };
                 running.wheels[wheel as usize] = Some((Arc::new(series), skipped));
+                running.metrics[wheel as usize] = metrics.map(|m| *m);
                 if running.wheels.iter().any(Option::is_none) {
                     let preview = running.job.shown.take_if(|(w, _)| *w == wheel);
                     let ahead = preview.map(|(_, call)| {
-                        let mut wheels: Wheels = Default::default();
-                        wheels[wheel as usize] =
-                            running.wheels[wheel as usize].clone().unwrap_or_default();
-                        (
-                            call,
-                            running.job.log.clone(),
-                            running.job.config.clone(),
-                            wheels,
-                        )
+                        let w = wheel as usize;
+                        let (mut wheels, mut metrics): (Wheels, Metrics) = Default::default();
+                        wheels[w] = running.wheels[w].clone().unwrap_or_default();
+                        metrics[w] = running.metrics[w].clone();
+                        let parts = (running.job.log.clone(), running.job.config.clone());
+                        (call, parts, wheels, metrics)
                     });
                     drop(p);
-                    if let Some((call, log, config, wheels)) = ahead {
-                        call(Analysis::assemble(&log.log, &log.truth, &config, wheels));
+                    if let Some((call, (log, config), wheels, metrics)) = ahead {
+                        call(assemble(&log, &config, wheels, metrics));
                     }
                     return;
                 }
                 let count = p.run_slots();
                 p.running.take().map(|r| {
-                    let wheels = r.wheels.map(Option::unwrap_or_default);
+                    let wheels = (r.wheels.map(Option::unwrap_or_default), r.metrics);
                     let place = format!("{count} Web Worker{}", if count == 1 { "" } else { "s" });
                     let result = finish(&r.job.log, &r.job.config, wheels, r.started, place);
                     (r.job.done, Ok(result))

@@ -3,15 +3,16 @@
 //! Contract: [`start`] is the whole worker program (the `roadid-worker` binary, which
 //! trunk builds as a worker with a loader shim). It keeps every log it is sent, by
 //! generation, until the page says `forget` (the page bounds how many), and answers
-//! each `run` with that wheel's series, computed by the same
-//! [`roadid_report::analyse_wheel`] the CLI and the page use, and each `parse` with the
+//! each `run` with that wheel's series and metrics, computed by the same
+//! [`roadid_report::analyse_wheel`] and [`roadid_report::wheel_metrics`] the CLI and the
+//! page use, and each `parse` with the
 //! file parsed by the same [`roadid_io::parse_log`], and each `score` with a sweep
 //! cell's figures by the same [`roadid_tune::score_log`] as `roadid sweep`.
 //! [`Worker::handle`] is the
 //! logic, free of the messaging, so the page's tests drive it directly.
 
-use roadid_core::Log;
-use roadid_report::analyse_wheel;
+use roadid_core::{Config, Log, Wheel};
+use roadid_report::{analyse_wheel, wheel_metrics, WheelMetrics, WheelParts, WheelSeries};
 
 use crate::message::{Reply, Request, Spares};
 
@@ -68,7 +69,7 @@ impl Worker {
 
     fn run(&self, job: u32, generation: u32, wheel: roadid_core::Wheel, json: &str) -> Reply {
         let error = |message: String| Reply::Error { job, message };
-        let Some((_, log, _)) = self.held(generation) else {
+        let Some((_, log, truth)) = self.held(generation) else {
             return error(format!("the worker does not hold log {generation}"));
         };
         let config = match roadid_io::read_config(json, "the worker's job") {
@@ -79,6 +80,7 @@ impl Worker {
             Ok((series, skipped)) => Reply::Result {
                 job,
                 wheel,
+                metrics: Some(Box::new(metrics_of(&series, log, truth, &config, wheel))),
                 series,
                 skipped,
             },
@@ -115,6 +117,25 @@ impl Worker {
             Err(e) => error(e),
         }
     }
+}
+
+/// A wheel's metrics over the log's time and truth, computed beside its series, in
+/// parallel with the other worker, instead of on the page.
+fn metrics_of(
+    series: &WheelSeries,
+    log: &Log,
+    truth: &roadid_io::Truth,
+    config: &Config,
+    wheel: Wheel,
+) -> WheelMetrics {
+    let w = wheel as usize;
+    wheel_metrics(&WheelParts {
+        series,
+        time_s: &log.time_s,
+        roads: &config.roads,
+        true_road: truth.road[w].as_ref(),
+        true_mu_max: truth.mu_max[w].as_deref(),
+    })
 }
 
 /// The worker's program: listen, answer, and say when it is listening.

@@ -104,25 +104,37 @@ fn replies_survive_the_trip() {
     let log = demo();
     let (series, skipped) =
         roadid_report::analyse_wheel(&log.log, &Config::default(), Wheel::FrontRight).unwrap();
-    let out = Reply::Result {
-        job: 9,
-        wheel: Wheel::FrontRight,
-        series: series.clone(),
-        skipped,
-    }
-    .encode();
-    assert_eq!(out.transfer.length(), 7);
-    match Reply::decode(&out.message) {
-        Ok(Reply::Result {
-            job,
-            wheel,
-            series: back,
-            skipped: s,
-        }) => {
-            assert_eq!((job, wheel, s), (9, Wheel::FrontRight, skipped));
-            assert!(same_series(&back, &series));
+    // The demo has truth: its metrics have every part (road changes and their latencies).
+    let analysis = roadid_report::analyse(&log.log, &log.truth, &Config::default()).unwrap();
+    let metrics = roadid_report::metrics(&analysis, Wheel::FrontRight as usize);
+    assert!(metrics
+        .truth
+        .as_ref()
+        .is_some_and(|t| !t.changes.is_empty()));
+    for sent in [Some(Box::new(metrics)), None] {
+        let out = Reply::Result {
+            job: 9,
+            wheel: Wheel::FrontRight,
+            series: series.clone(),
+            skipped,
+            metrics: sent.clone(),
         }
-        other => panic!("{other:?}"),
+        .encode();
+        assert_eq!(out.transfer.length(), 7);
+        match Reply::decode(&out.message) {
+            Ok(Reply::Result {
+                job,
+                wheel,
+                series: back,
+                skipped: s,
+                metrics: back_metrics,
+            }) => {
+                assert_eq!((job, wheel, s), (9, Wheel::FrontRight, skipped));
+                assert!(same_series(&back, &series));
+                assert_eq!(back_metrics, sent);
+            }
+            other => panic!("{other:?}"),
+        }
     }
     let error = Reply::Error {
         job: 2,
@@ -209,8 +221,11 @@ fn a_worker_answers_each_wheel_as_the_batch_analysis_does() {
                 wheel: w,
                 series,
                 skipped,
+                metrics,
             }) => {
                 assert_eq!(w, wheel);
+                // Computed beside the series over the held truth: the batch's metrics.
+                assert_eq!(metrics.as_deref(), Some(batch.metrics(wheel as usize)));
                 assert!(
                     same_series(&series, &batch.wheels[wheel as usize]),
                     "{wheel:?}"
@@ -422,6 +437,7 @@ fn a_results_buffers_are_filled_again_not_allocated() {
         wheel: Wheel::RearLeft,
         series: series.clone(),
         skipped,
+        metrics: None,
     };
     let first = reply.encode();
     let first_buffers = transferred(&first);

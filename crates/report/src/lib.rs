@@ -10,7 +10,7 @@ pub mod pareto;
 pub mod plot;
 pub mod series;
 
-pub use metrics::{metrics, ChangeLatency, TruthMetrics, WheelMetrics};
+pub use metrics::{metrics, wheel_metrics, ChangeLatency, TruthMetrics, WheelMetrics, WheelParts};
 pub use plot::{draw_identification, identification_svg};
 pub use series::{
     analyse, analyse_on, analyse_wheel, Analysis, AnalysisBuilder, WheelSeries, WheelSummary,

@@ -11,19 +11,21 @@
 //!     recognising the new road before the next change (`None`: not recognised);
 //!   - false switches: switches to a road that is not the true one at that sample.
 
+use roadid_core::Road;
 use roadid_io::Labels;
+use serde::{Deserialize, Serialize};
 
-use crate::series::Analysis;
+use crate::series::{Analysis, WheelSeries};
 
 /// One road change of the truth and how long the identification took to follow it.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ChangeLatency {
     pub time_s: f64,
     pub road: String,
     pub latency_s: Option<f64>,
 }
 
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct TruthMetrics {
     pub correct_road_share: Option<f64>,
     pub mu_max_error_median: Option<f64>,
@@ -32,7 +34,7 @@ pub struct TruthMetrics {
     pub false_switches: Option<usize>,
 }
 
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct WheelMetrics {
     pub identified_share: f64,
     pub switches: usize,
@@ -70,14 +72,36 @@ fn quantiles<const N: usize>(values: &mut [f64], qs: [f64; N]) -> [Option<f64>; 
 
 pub fn metrics(analysis: &Analysis, wheel: usize) -> WheelMetrics {
     let w = wheel.min(3);
-    let s = &analysis.wheels[w];
-    let t = &analysis.time_s;
+    let wheel = WheelParts {
+        series: &analysis.wheels[w],
+        time_s: &analysis.time_s,
+        roads: &analysis.roads,
+        true_road: analysis.truth.road[w].as_ref(),
+        true_mu_max: analysis.truth.mu_max[w].as_deref(),
+    };
+    wheel_metrics(&wheel)
+}
+
+/// What one wheel's metrics are computed from: its series, the log's time, the road table
+/// and the wheel's truth. A Web Worker that has just computed the series has them all.
+pub struct WheelParts<'a> {
+    pub series: &'a WheelSeries,
+    pub time_s: &'a [f64],
+    pub roads: &'a [Road],
+    pub true_road: Option<&'a Labels>,
+    pub true_mu_max: Option<&'a [f64]>,
+}
+
+/// [`metrics`] of one wheel from its parts.
+pub fn wheel_metrics(parts: &WheelParts) -> WheelMetrics {
+    let s = parts.series;
+    let t = parts.time_s;
     let n = s.road.len().min(t.len());
     let road = |i: usize| Some(s.road[i]).filter(|r| !r.is_nan()).map(|r| r as usize);
-    let name = |j: usize| analysis.roads.get(j).map(|r| r.name.as_str());
+    let name = |j: usize| parts.roads.get(j).map(|r| r.name.as_str());
     let dt = |i: usize| if i + 1 < n { t[i + 1] - t[i] } else { 0.0 };
 
-    let mut seconds = vec![0.0; analysis.roads.len()];
+    let mut seconds = vec![0.0; parts.roads.len()];
     let mut switch_at = Vec::new();
     let mut last = None;
     for i in 0..n {
@@ -99,12 +123,11 @@ pub fn metrics(analysis: &Analysis, wheel: usize) -> WheelMetrics {
         .filter_map(|(j, &s)| Some((name(j)?.to_string(), s)))
         .collect();
 
-    let true_road = analysis.truth.road[w].as_ref();
-    let true_mu = analysis.truth.mu_max[w].as_deref();
+    let (true_road, true_mu) = (parts.true_road, parts.true_mu_max);
     // Each table road's label in the truth, if it has one: the names are compared once
     // per road, and then each sample's codes (the labels are distinct, so the names are
     // equal exactly when the codes are).
-    let label_of_road: Vec<Option<u32>> = (0..analysis.roads.len())
+    let label_of_road: Vec<Option<u32>> = (0..parts.roads.len())
         .map(|j| {
             let labels = true_road.map_or(&[][..], |r| r.labels());
             let at = labels.iter().position(|l| Some(l.as_str()) == name(j));

@@ -273,6 +273,13 @@ impl Analysis {
         }
     }
 
+    /// Sets `wheel`'s metrics where they were computed already, by [`crate::wheel_metrics`]
+    /// over the same series, log and truth (a Web Worker's, beside the series); no-op if
+    /// this analysis has them.
+    pub fn set_metrics(&mut self, wheel: usize, metrics: WheelMetrics) {
+        let _ = self.derived.metrics[wheel.min(3)].set(metrics);
+    }
+
     /// The last sample at or before `time_s` (time is non-decreasing), if any.
     pub fn sample_at(&self, time_s: f64) -> Option<usize> {
         self.time_s.partition_point(|&t| t <= time_s).checked_sub(1)
