@@ -187,7 +187,11 @@ test('an edit redraws the plotted wheel once, as its result draws it, and a repl
   const { page, errors } = await openWorkbench();
   const countDraws = () => page.evaluate(() => {
     window.__draws = 0;
-    new MutationObserver((records) => { window.__draws += records.length; })
+    window.__drawnWhile = [];
+    new MutationObserver((records) => {
+      window.__draws += records.length;
+      window.__drawnWhile.push(document.querySelector('#run-status').textContent);
+    })
       .observe(document.querySelector('#plot'), { attributes: true, attributeFilter: ['data-drawn'] });
   });
   const picture = () => page.$eval('#plot', (c) => c.toDataURL());
@@ -215,11 +219,13 @@ test('an edit redraws the plotted wheel once, as its result draws it, and a repl
   await page.waitForFunction(() => [...document.querySelectorAll('#metrics td.before')].some((td) => td.textContent !== ''));
   await page.waitForTimeout(500); // a second redraw, if there were one, lands
   assert.equal(await page.evaluate(() => window.__draws), 1, 'one redraw per edit');
-  // The metrics follow the preview, before the other wheels are in, and the complete
-  // result, whose figures are the same, does not change them again.
+  // The metrics follow the plot: both from the preview, while the other wheels are still
+  // out (or both from the result, when the plotted wheel happens to come in last), and
+  // the complete result, whose figures are the same, does not change them again.
   const updates = await page.evaluate(() => window.__figures);
+  const drawnWhile = await page.evaluate(() => window.__drawnWhile);
   assert.equal(updates.length, 1, 'one metrics update per edit');
-  assert.match(updates[0], /^identifying/, 'the metrics update while the run is in flight');
+  assert.equal(updates[0], drawnWhile.at(-1), 'the metrics update with the plot');
   const editedFigures = await figuresNow();
   const edited = await picture();
   assert.notEqual(edited, before, 'the plot shows the new T');
