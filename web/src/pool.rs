@@ -4,7 +4,8 @@
 //! - [`Analyser::run`] identifies a log under a configuration and calls `done` once, on
 //!   the main thread, with the assembled [`Analysis`] or an error message. The four
 //!   wheels are independent ([`roadid_core::identify_wheel`]), so they are four jobs,
-//!   spread over the workers.
+//!   spread over the workers. Each worker computes its wheel's metrics beside the series,
+//!   and the analysis carries them, so the page computes none of a run's.
 //! - A run can name the wheel on show: that wheel is sent first, and `preview` is called
 //!   once with an analysis of that wheel alone (the others empty) as soon as it is in,
 //!   before `done` (not at all if it comes in last, or the run falls back to the main

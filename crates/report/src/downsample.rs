@@ -104,7 +104,7 @@ impl BlockIndex {
         Self { blocks }
     }
 
-    /// The same index by one branching pass of [`Extremes::sample`] per block: the
+    /// The same index by one branching pass of `Extremes::sample` per block: the
     /// reference [`BlockIndex::new`] must equal (a test checks it), and the baseline its
     /// benchmark is measured beside.
     pub fn one_pass(len: usize, value: impl Fn(usize) -> f64) -> Self {

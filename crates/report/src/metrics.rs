@@ -1,6 +1,9 @@
 //! How well an identification did: the figures an engineer tunes against.
 //!
-//! Contract: [`metrics`] is pure arithmetic over an [`Analysis`], for one wheel.
+//! Contract: [`metrics`] is pure arithmetic over an [`Analysis`], for one wheel;
+//! [`wheel_metrics`] the same over that wheel's parts alone ([`WheelParts`]), as a Web
+//! Worker has them (a test checks the two agree). The figures serialise (serde), to travel
+//! from a worker.
 //! - Always: the share of samples identified, the number of road switches, and the time
 //!   spent on each road (a sample counts for the interval to the next one).
 //! - With truth (`mu_max_true`, and `road_true` for the road figures):
