@@ -11,8 +11,8 @@
 //! [`Worker::handle`] is the
 //! logic, free of the messaging, so the page's tests drive it directly.
 
-use roadid_core::{Config, Log, Wheel};
-use roadid_report::{analyse_wheel, wheel_metrics, WheelMetrics, WheelParts, WheelSeries};
+use roadid_core::Log;
+use roadid_report::{analyse_wheel, wheel_metrics, WheelParts};
 
 use crate::message::{Reply, Request, Spares};
 
@@ -80,7 +80,14 @@ impl Worker {
             Ok((series, skipped)) => Reply::Result {
                 job,
                 wheel,
-                metrics: Some(Box::new(metrics_of(&series, log, truth, &config, wheel))),
+                // Beside the series, in parallel with the other worker, not on the page.
+                metrics: Some(Box::new(wheel_metrics(&WheelParts::new(
+                    &series,
+                    &log.time_s,
+                    &config.roads,
+                    truth,
+                    wheel as usize,
+                )))),
                 series,
                 skipped,
             },
@@ -117,25 +124,6 @@ impl Worker {
             Err(e) => error(e),
         }
     }
-}
-
-/// A wheel's metrics over the log's time and truth, computed beside its series, in
-/// parallel with the other worker, instead of on the page.
-fn metrics_of(
-    series: &WheelSeries,
-    log: &Log,
-    truth: &roadid_io::Truth,
-    config: &Config,
-    wheel: Wheel,
-) -> WheelMetrics {
-    let w = wheel as usize;
-    wheel_metrics(&WheelParts {
-        series,
-        time_s: &log.time_s,
-        roads: &config.roads,
-        true_road: truth.road[w].as_ref(),
-        true_mu_max: truth.mu_max[w].as_deref(),
-    })
 }
 
 /// The worker's program: listen, answer, and say when it is listening.

@@ -15,7 +15,7 @@
 //!   - false switches: switches to a road that is not the true one at that sample.
 
 use roadid_core::Road;
-use roadid_io::Labels;
+use roadid_io::{Labels, Truth};
 use serde::{Deserialize, Serialize};
 
 use crate::series::{Analysis, WheelSeries};
@@ -74,15 +74,14 @@ fn quantiles<const N: usize>(values: &mut [f64], qs: [f64; N]) -> [Option<f64>; 
 }
 
 pub fn metrics(analysis: &Analysis, wheel: usize) -> WheelMetrics {
-    let w = wheel.min(3);
-    let wheel = WheelParts {
-        series: &analysis.wheels[w],
-        time_s: &analysis.time_s,
-        roads: &analysis.roads,
-        true_road: analysis.truth.road[w].as_ref(),
-        true_mu_max: analysis.truth.mu_max[w].as_deref(),
-    };
-    wheel_metrics(&wheel)
+    let (a, w) = (analysis, wheel.min(3));
+    wheel_metrics(&WheelParts::new(
+        &a.wheels[w],
+        &a.time_s,
+        &a.roads,
+        &a.truth,
+        w,
+    ))
 }
 
 /// What one wheel's metrics are computed from: its series, the log's time, the road table
@@ -93,6 +92,26 @@ pub struct WheelParts<'a> {
     pub roads: &'a [Road],
     pub true_road: Option<&'a Labels>,
     pub true_mu_max: Option<&'a [f64]>,
+}
+
+impl<'a> WheelParts<'a> {
+    /// Wheel `wheel`'s parts, its truth taken from the log's `truth`.
+    pub fn new(
+        series: &'a WheelSeries,
+        time_s: &'a [f64],
+        roads: &'a [Road],
+        truth: &'a Truth,
+        wheel: usize,
+    ) -> Self {
+        let w = wheel.min(3);
+        Self {
+            series,
+            time_s,
+            roads,
+            true_road: truth.road[w].as_ref(),
+            true_mu_max: truth.mu_max[w].as_deref(),
+        }
+    }
 }
 
 /// [`metrics`] of one wheel from its parts.
@@ -130,12 +149,11 @@ pub fn wheel_metrics(parts: &WheelParts) -> WheelMetrics {
     // Each table road's label in the truth, if it has one: the names are compared once
     // per road, and then each sample's codes (the labels are distinct, so the names are
     // equal exactly when the codes are).
-    let label_of_road: Vec<Option<u32>> = (0..parts.roads.len())
-        .map(|j| {
-            let labels = true_road.map_or(&[][..], |r| r.labels());
-            let at = labels.iter().position(|l| Some(l.as_str()) == name(j));
-            at.map(|k| k as u32)
-        })
+    let labels = true_road.map_or(&[][..], Labels::labels);
+    let label_of_road: Vec<Option<u32>> = parts
+        .roads
+        .iter()
+        .map(|r| labels.iter().position(|l| *l == r.name).map(|k| k as u32))
         .collect();
     let truth = (true_road.is_some() || true_mu.is_some()).then(|| {
         let is_true = |i: usize| -> bool {

@@ -41,7 +41,7 @@ pub struct Analysis {
     /// Block indexes and metrics, built on first use per wheel.
     pub derived: Derived,
     /// The log's truth, shared with the caller's when the analysis covers the whole log
-    /// (a 10-minute log's road labels are 2.4 million strings).
+    /// (not copied per analysis: a 10-minute log's is 2.4 million samples per column).
     pub truth: Arc<Truth>,
     pub skipped: [u64; 4],
 }
