@@ -1,75 +1,89 @@
 //! The road table's Burckhardt curves (Eq. 13), evaluated for all roads at once.
 //!
 //! Contract:
-//! - [`RoadPair::mu`], over [`RoadCurves::pairs`], gives `μʲ(s) = c1ʲ·(1 − e^(−c2ʲ·s)) − c3ʲ·s` for every road j,
-//!   two roads per [`f64x2`] lane pair, agreeing with [`crate::Road::mu`] to a relative
-//!   1e-15 (a test sweeps the paper's table, and an extra road, over the slip range).
+//! - [`RoadVector::mu`], over [`RoadCurves::vectors`], gives `μʲ(s) = c1ʲ·(1 − e^(−c2ʲ·s)) − c3ʲ·s`
+//!   for every road j, [`LANES`] roads per [`Lanes`] vector, agreeing with [`crate::Road::mu`]
+//!   to a relative 1e-15 (a test sweeps the paper's table, and an extra road, over the slip
+//!   range).
 //! - It is the recognition window's inner loop: one curve value per road per sample.
-//!   The roads go through `wide`'s portable SIMD (SSE2 natively, simd128 in wasm when
-//!   the build enables it, plain arrays otherwise) instead of one libm `exp` per road.
-//!   `wide`'s `exp` is within two ulp of libm on the curves' domain, x = −c2·s ≤ 0 (a
+//!   The roads go through `wide`'s portable SIMD instead of one libm `exp` per road. The
+//!   vector's width is the build's: four roads per vector where the build enables AVX (the
+//!   native builds, `.cargo/config.toml`), two with SSE2 or wasm simd128, plain arrays
+//!   otherwise. Each road's value is computed by the same operations in every width, so
+//!   the width changes the speed, not a single bit of the result (no fused multiply-add
+//!   is enabled anywhere, for the same reason).
+//! - `wide`'s `exp` is within two ulp of libm on the curves' domain, x = −c2·s ≤ 0 (a
 //!   test checks it); it returns 0 below x ≈ −708, where the true value is under 3e-308.
-//! - Padding lanes (an odd number of roads, or the one vector of an empty table) have
-//!   c1 = c2 = c3 = 0, so their curve is 0.
+//! - Padding lanes (a table that does not fill its last vector, or the one vector of an
+//!   empty table) have c1 = c2 = c3 = 0, so their curve is 0.
 
-use wide::f64x2;
+#[cfg(target_feature = "avx")]
+mod width {
+    /// One SIMD vector of road values: four roads with AVX.
+    pub type Lanes = wide::f64x4;
+    pub const LANES: usize = 4;
+}
+#[cfg(not(target_feature = "avx"))]
+mod width {
+    /// One SIMD vector of road values: two roads with SSE2 or wasm simd128.
+    pub type Lanes = wide::f64x2;
+    pub const LANES: usize = 2;
+}
+pub use width::{Lanes, LANES};
 
 use crate::road::Road;
 
-/// Roads per SIMD vector.
-pub const LANES: usize = 2;
-
-/// Two roads' coefficients, one road per lane.
+/// [`LANES`] roads' coefficients, one road per lane.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RoadPair {
-    c1: f64x2,
-    c2: f64x2,
-    c3: f64x2,
+pub struct RoadVector {
+    c1: Lanes,
+    c2: Lanes,
+    c3: Lanes,
 }
 
-impl RoadPair {
-    /// Two padding lanes: their curve is 0.
+impl RoadVector {
+    /// Padding lanes only: their curve is 0.
     const ZERO: Self = Self {
-        c1: f64x2::ZERO,
-        c2: f64x2::ZERO,
-        c3: f64x2::ZERO,
+        c1: Lanes::ZERO,
+        c2: Lanes::ZERO,
+        c3: Lanes::ZERO,
     };
 
-    /// Both roads' μ at `slip` (a splat of the slip).
+    /// The vector's roads' μ at `slip` (a splat of the slip).
     #[inline]
-    pub fn mu(&self, slip: f64x2) -> f64x2 {
-        self.c1 * (f64x2::ONE - (-self.c2 * slip).exp()) - self.c3 * slip
+    pub fn mu(&self, slip: Lanes) -> Lanes {
+        self.c1 * (Lanes::ONE - (-self.c2 * slip).exp()) - self.c3 * slip
     }
 }
 
-/// The coefficients of a road table, two roads per vector.
+/// The coefficients of a road table, [`LANES`] roads per vector.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RoadCurves {
     roads: usize,
-    pairs: Vec<RoadPair>,
+    vectors: Vec<RoadVector>,
 }
 
 impl RoadCurves {
     pub fn new(roads: &[Road]) -> Self {
-        let lane = |pair: &[Road], pick: fn(&Road) -> f64| {
-            f64x2::from(std::array::from_fn(|l| pair.get(l).map_or(0.0, pick)))
+        let lane = |group: &[Road], pick: fn(&Road) -> f64| {
+            Lanes::from(std::array::from_fn(|l| group.get(l).map_or(0.0, pick)))
         };
-        let mut pairs: Vec<RoadPair> = roads
+        let mut vectors: Vec<RoadVector> = roads
             .chunks(LANES)
-            .map(|pair| RoadPair {
-                c1: lane(pair, |r| r.c1),
-                c2: lane(pair, |r| r.c2),
-                c3: lane(pair, |r| r.c3),
+            .map(|group| RoadVector {
+                c1: lane(group, |r| r.c1),
+                c2: lane(group, |r| r.c2),
+                c3: lane(group, |r| r.c3),
             })
             .collect();
-        if pairs.is_empty() {
+        if vectors.is_empty() {
             // An empty table still has one (zero) vector, so a sample's values are never
             // an empty slice.
-            pairs.push(RoadPair::ZERO);
+            vectors.push(RoadVector::ZERO);
         }
         Self {
             roads: roads.len(),
-            pairs,
+            vectors,
         }
     }
 
@@ -82,15 +96,10 @@ impl RoadCurves {
         self.roads == 0
     }
 
-    /// How many vectors hold one sample's curve values: `len / LANES`, rounded up, and
-    /// at least one.
-    pub fn vectors(&self) -> usize {
-        self.pairs.len()
-    }
-
-    /// The roads two by two, road j in lane `j % LANES` of pair `j / LANES`.
-    pub fn pairs(&self) -> &[RoadPair] {
-        &self.pairs
+    /// The roads [`LANES`] at a time, road j in lane `j % LANES` of vector `j / LANES`; at
+    /// least one vector.
+    pub fn vectors(&self) -> &[RoadVector] {
+        &self.vectors
     }
 }
 
@@ -100,7 +109,7 @@ mod tests {
     use crate::road::paper_road_table;
 
     /// Road j's value in a vector layout: lane `j % LANES` of vector `j / LANES`.
-    fn lane(values: &[f64x2], road: usize) -> f64 {
+    fn lane(values: &[Lanes], road: usize) -> f64 {
         values
             .get(road / LANES)
             .map_or(f64::NAN, |v| v.as_array_ref()[road % LANES])
@@ -114,7 +123,7 @@ mod tests {
         let mut worst = 0.0f64;
         for i in 0..=200_000 {
             let x = -708.0 * i as f64 / 200_000.0;
-            let got = f64x2::splat(x).exp().as_array_ref()[0];
+            let got = Lanes::splat(x).exp().as_array_ref()[0];
             let want = x.exp();
             worst = worst.max(((got - want) / want).abs());
         }
@@ -122,7 +131,7 @@ mod tests {
         // port in wasm) and wide are each within about an ulp of e^x, so they differ by two
         // at most: 4.5e-16 (measured: 2.2e-16 natively, 3.1e-16 in wasm).
         assert!(worst <= 4.5e-16, "worst relative error {worst:e}");
-        assert_eq!(f64x2::ZERO.exp(), f64x2::ONE);
+        assert_eq!(Lanes::ZERO.exp(), Lanes::ONE);
     }
 
     #[cfg_attr(not(target_arch = "wasm32"), test)]
@@ -132,13 +141,18 @@ mod tests {
         let mut roads = paper_road_table();
         roads.push(Road::new("sticky", 1.5, 4000.0, 0.9));
         let curves = RoadCurves::new(&roads);
-        assert_eq!((curves.len(), curves.vectors()), (7, 4));
-        // The window's path: each pair's curves at a splat of the slip.
-        let pairs = curves.pairs();
-        assert_eq!(pairs.len(), 4);
+        assert_eq!(
+            (curves.len(), curves.vectors().len()),
+            (7, 7usize.div_ceil(LANES))
+        );
+        // The window's path: each vector's curves at a splat of the slip.
         for i in 0..=1000 {
             let s = i as f64 / 1000.0;
-            let out: Vec<f64x2> = pairs.iter().map(|p| p.mu(f64x2::splat(s))).collect();
+            let out: Vec<Lanes> = curves
+                .vectors()
+                .iter()
+                .map(|v| v.mu(Lanes::splat(s)))
+                .collect();
             for (j, road) in roads.iter().enumerate() {
                 let want = road.mu(s);
                 let tolerance = 1e-15 * want.abs().max(road.c1);
@@ -151,6 +165,44 @@ mod tests {
             // The padding lane is 0, and there is nothing past the table.
             assert_eq!(lane(&out, 7), 0.0);
             assert!(lane(&out, 8).is_nan());
+        }
+    }
+
+    /// The vector width must not change a bit of any road's value: the native build
+    /// (four lanes with AVX) and the browser's (two) then identify alike.
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn two_and_four_lanes_give_the_same_bits() {
+        use wide::{f64x2, f64x4};
+        let mut roads = paper_road_table();
+        roads.push(Road::new("sticky", 1.5, 4000.0, 0.9));
+        let mu2 = |r: &[Road], s: f64| {
+            let c = |f: fn(&Road) -> f64| f64x2::from([f(&r[0]), f(&r[1])]);
+            let (c1, c2, c3, s) = (c(|r| r.c1), c(|r| r.c2), c(|r| r.c3), f64x2::splat(s));
+            (c1 * (f64x2::ONE - (-c2 * s).exp()) - c3 * s).to_array()
+        };
+        let mu4 = |r: &[Road], s: f64| {
+            let c = |f: fn(&Road) -> f64| f64x4::from([f(&r[0]), f(&r[1]), f(&r[2]), f(&r[3])]);
+            let (c1, c2, c3, s) = (c(|r| r.c1), c(|r| r.c2), c(|r| r.c3), f64x4::splat(s));
+            (c1 * (f64x4::ONE - (-c2 * s).exp()) - c3 * s).to_array()
+        };
+        for i in 0..=2000 {
+            let s = i as f64 / 2000.0;
+            let two: Vec<u64> = roads
+                .chunks(2)
+                .take(3)
+                .flat_map(|r| mu2(r, s))
+                .map(f64::to_bits)
+                .collect();
+            let four: Vec<u64> = [&roads[0..4], &roads[2..6]]
+                .iter()
+                .flat_map(|r| mu4(r, s))
+                .map(f64::to_bits)
+                .collect();
+            // Lanes 0-3 of the first four-lane vector and lanes 2-3 of the second are roads 0-5.
+            let four_in_road_order: Vec<u64> =
+                four[..4].iter().chain(&four[6..8]).copied().collect();
+            assert_eq!(two, four_in_road_order, "s = {s}");
         }
     }
 }

@@ -13,12 +13,11 @@
 //! - The samples live in contiguous buffers, compacted when their evicted front
 //!   outgrows the live part. Memory is O(window × roads); nothing is allocated per
 //!   sample once the window is full.
-//! - The curves and the per-road sums are held two roads per SIMD vector
-//!   ([`crate::curves`]), so a push costs about half the arithmetic of one road at a time.
+//! - The curves and the per-road sums are held [`LANES`] roads per SIMD vector
+//!   ([`crate::curves`]), so a push costs a half (two lanes) or a quarter (four) of the
+//!   arithmetic of one road at a time.
 
-use wide::f64x2;
-
-use crate::curves::{RoadCurves, LANES};
+use crate::curves::{Lanes, RoadCurves, LANES};
 use crate::road::Road;
 
 /// How many pushes between exact recomputations of the running sums.
@@ -60,27 +59,27 @@ struct Stored {
     mu: f64,
 }
 
-/// A road pair's running sums over the window: `Σμ·μʲ(s)` and `Σμʲ(s)²`.
+/// One vector's roads' running sums over the window: `Σμ·μʲ(s)` and `Σμʲ(s)²`.
 #[derive(Debug, Clone, Copy)]
-struct PairSums {
-    mu_curve: f64x2,
-    curve2: f64x2,
+struct VectorSums {
+    mu_curve: Lanes,
+    curve2: Lanes,
 }
 
-impl PairSums {
+impl VectorSums {
     const ZERO: Self = Self {
-        mu_curve: f64x2::ZERO,
-        curve2: f64x2::ZERO,
+        mu_curve: Lanes::ZERO,
+        curve2: Lanes::ZERO,
     };
 
     #[inline]
-    fn add(&mut self, mu: f64x2, curve: f64x2) {
+    fn add(&mut self, mu: Lanes, curve: Lanes) {
         self.mu_curve += mu * curve;
         self.curve2 += curve * curve;
     }
 
     #[inline]
-    fn remove(&mut self, mu: f64x2, curve: f64x2) {
+    fn remove(&mut self, mu: Lanes, curve: Lanes) {
         self.mu_curve -= mu * curve;
         self.curve2 -= curve * curve;
     }
@@ -91,13 +90,13 @@ pub struct RecognitionWindow {
     window_s: f64,
     curves: RoadCurves,
     /// The samples, oldest first from `start`, and in `values` each one's
-    /// `curves.vectors()` vectors of μʲ(s). Compacted when the evicted front outgrows the
+    /// `curves.vectors().len()` vectors of μʲ(s). Compacted when the evicted front outgrows the
     /// live part (amortised O(1) per sample).
     samples: Vec<Stored>,
-    values: Vec<f64x2>,
+    values: Vec<Lanes>,
     start: usize,
     sum_mu2: f64,
-    sums: Vec<PairSums>,
+    sums: Vec<VectorSums>,
     pushes_since_resync: usize,
     /// (time, slip) with decreasing slip from `maxima_start`: the first is the window's
     /// largest. Compacted with the samples.
@@ -111,7 +110,7 @@ pub struct RecognitionWindow {
 impl RecognitionWindow {
     pub fn new(roads: &[Road], window_s: f64) -> Self {
         let curves = RoadCurves::new(roads);
-        let vectors = curves.vectors();
+        let vectors = curves.vectors().len();
         Self {
             window_s,
             curves,
@@ -119,7 +118,7 @@ impl RecognitionWindow {
             values: Vec::new(),
             start: 0,
             sum_mu2: 0.0,
-            sums: vec![PairSums::ZERO; vectors],
+            sums: vec![VectorSums::ZERO; vectors],
             pushes_since_resync: 0,
             slip_maxima: Vec::new(),
             maxima_start: 0,
@@ -139,7 +138,7 @@ impl RecognitionWindow {
     /// Drops samples older than `now_s − T`.
     pub fn evict_before(&mut self, now_s: f64) {
         let oldest_kept = now_s - self.window_s;
-        let vectors = self.curves.vectors();
+        let vectors = self.sums.len();
         // Sample i's curve values are `values[i·vectors..][..vectors]`, found by a product:
         // `chunks_exact` would divide for its length on every call, once per sample.
         while let Some(sample) = self.samples.get(self.start) {
@@ -147,7 +146,7 @@ impl RecognitionWindow {
                 break;
             }
             self.sum_mu2 -= sample.mu * sample.mu;
-            let m = f64x2::splat(sample.mu);
+            let m = Lanes::splat(sample.mu);
             let from = self.start * vectors;
             let curve = self.values.get(from..from + vectors).unwrap_or_default();
             for (sums, &b) in self.sums.iter_mut().zip(curve) {
@@ -171,9 +170,11 @@ impl RecognitionWindow {
     }
 
     /// Drops the evicted front of the buffers.
+    #[cold]
+    #[inline(never)]
     fn compact(&mut self) {
         self.samples.drain(..self.start);
-        self.values.drain(..self.start * self.curves.vectors());
+        self.values.drain(..self.start * self.sums.len());
         self.slip_maxima.drain(..self.maxima_start);
         self.start = 0;
         self.maxima_start = 0;
@@ -185,10 +186,10 @@ impl RecognitionWindow {
         self.newest_s = time_s;
         self.samples.push(Stored { time_s, mu: mu_abs });
         self.sum_mu2 += mu_abs * mu_abs;
-        let (s, m) = (f64x2::splat(slip), f64x2::splat(mu_abs));
-        let pairs = self.curves.pairs().iter().zip(&mut self.sums);
-        self.values.extend(pairs.map(|(pair, sums)| {
-            let curve = pair.mu(s);
+        let (s, m) = (Lanes::splat(slip), Lanes::splat(mu_abs));
+        let vectors = self.curves.vectors().iter().zip(&mut self.sums);
+        self.values.extend(vectors.map(|(road_vector, sums)| {
+            let curve = road_vector.mu(s);
             sums.add(m, curve);
             curve
         }));
@@ -211,14 +212,16 @@ impl RecognitionWindow {
     }
 
     /// Recomputes the running sums exactly from the stored samples.
+    #[cold]
+    #[inline(never)]
     pub fn resync(&mut self) {
-        let vectors = self.curves.vectors();
+        let vectors = self.sums.len();
         self.sum_mu2 = 0.0;
-        self.sums.fill(PairSums::ZERO);
+        self.sums.fill(VectorSums::ZERO);
         let live = self.values[self.start * vectors..].chunks_exact(vectors);
         for (sample, curve) in self.samples[self.start..].iter().zip(live) {
             self.sum_mu2 += sample.mu * sample.mu;
-            let m = f64x2::splat(sample.mu);
+            let m = Lanes::splat(sample.mu);
             for (sums, &b) in self.sums.iter_mut().zip(curve) {
                 sums.add(m, b);
             }
@@ -226,7 +229,7 @@ impl RecognitionWindow {
         self.pushes_since_resync = 0;
     }
 
-    /// Road j's `(Σμ·μʲ, Σμʲ²)`: lane `j % LANES` of pair `j / LANES`.
+    /// Road j's `(Σμ·μʲ, Σμʲ²)`: lane `j % LANES` of vector `j / LANES`.
     fn road_sums(&self, road: usize) -> Option<(f64, f64)> {
         let sums = self.sums.get(road / LANES)?;
         let l = road % LANES;
@@ -254,23 +257,7 @@ impl RecognitionWindow {
         if self.is_empty() {
             return None;
         }
-        let (mut best, mut best_e, mut second_e) = (None, f64::INFINITY, f64::INFINITY);
-        let mu2 = f64x2::splat(self.sum_mu2);
-        let errors = self
-            .sums
-            .iter()
-            .flat_map(|s| (mu2 - s.mu_curve - s.mu_curve + s.curve2).to_array());
-        for (j, e) in errors.take(self.curves.len()).enumerate() {
-            let e = e.max(0.0);
-            if e < best_e {
-                second_e = best_e;
-                best_e = e;
-                best = Some(j);
-            } else if e < second_e {
-                second_e = e;
-            }
-        }
-        let best_road = best?;
+        let (best_road, best_e, second_e) = self.two_best()?;
         let n = self.len();
         let per_sample = 1.0 / n as f64;
         let (scale, scale_residual, curve_energy) = self.scale_fit(best_road);
@@ -288,6 +275,30 @@ impl RecognitionWindow {
                 .filling_since_s
                 .is_some_and(|since| self.newest_s - since >= self.window_s),
         })
+    }
+
+    /// The road with the least `N·(σ²)ʲ`, that error and the runner-up's (`INFINITY` with
+    /// one road); `None` without roads. The first of equal errors wins.
+    #[inline]
+    fn two_best(&self) -> Option<(usize, f64, f64)> {
+        let (mut best, mut best_e, mut second_e) = (None, f64::INFINITY, f64::INFINITY);
+        let mu2 = Lanes::splat(self.sum_mu2);
+        let roads = self.curves.len();
+        for (v, sums) in self.sums.iter().enumerate() {
+            let errors = (mu2 - sums.mu_curve - sums.mu_curve + sums.curve2).to_array();
+            let first = v * LANES;
+            for (l, &e) in errors.iter().enumerate().take(roads.saturating_sub(first)) {
+                let e = e.max(0.0);
+                if e < best_e {
+                    second_e = best_e;
+                    best_e = e;
+                    best = Some(first + l);
+                } else if e < second_e {
+                    second_e = e;
+                }
+            }
+        }
+        best.map(|j| (j, best_e, second_e))
     }
 
     /// The least-squares scale of `road`, its residual and the curve's energy `Σμʲ²`.
