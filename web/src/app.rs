@@ -262,7 +262,13 @@ pub fn App(analyser: Analyser) -> impl IntoView {
                 if let Some(p) = &ours {
                     analysis.adopt_derived(&p.analysis, p.wheel);
                 }
-                previous.set(before_edit(analysed, results, &current));
+                let before = before_edit(analysed, results, &current);
+                if before.is_none() {
+                    // A new log: the next two edits would grow the heap by an analysis each.
+                    let bytes: usize = analysis.wheels.iter().map(|w| w.bytes()).sum();
+                    crate::heap::warm(2 * bytes);
+                }
+                previous.set(before);
                 analysed.set_value(Some(current));
                 status.set(Some(format!(
                     "identified in {:.0} ms in {}",

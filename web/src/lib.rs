@@ -1,10 +1,12 @@
 //! The roadid workbench: a thin Leptos layer over the core, compiled to wasm.
 //! [`state`] holds the domain; [`app`] the components, [`editors`] the configuration
 //! editors; [`pool`] runs the identification in Web Workers ([`worker`] is their
-//! program, [`message`] what they exchange); [`mount`] starts it.
+//! program, [`message`] what they exchange); [`heap`] commits the page's memory ahead of
+//! the first edits; [`mount`] starts it.
 
 pub mod app;
 pub mod editors;
+pub mod heap;
 pub mod message;
 pub mod pool;
 pub mod share;

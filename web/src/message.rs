@@ -574,16 +574,11 @@ impl Reply {
                 if let Some(json) = metrics.as_ref().and_then(|m| serde_json::to_string(m).ok()) {
                     set(&object, "metrics", &JsValue::from_str(&json));
                 }
-                let columns: [&[f64]; 7] = [
-                    &s.slip,
-                    &s.mu,
-                    &s.mu_max,
-                    &s.optimal_slip,
-                    &s.road,
-                    &s.confidence,
-                    &s.rim_speed_m_s,
-                ];
-                set(&object, "columns", &pack_into(&columns, &transfer, spares));
+                set(
+                    &object,
+                    "columns",
+                    &pack_into(&s.columns(), &transfer, spares),
+                );
                 object
             }
             Reply::Parsed {

@@ -296,3 +296,24 @@ async fn the_plot_zooms_and_reads_out_at_the_cursor() {
     settle().await;
     assert_eq!(canvas.get_attribute("data-view").unwrap_or_default(), full);
 }
+
+/// What `heap::warm` relies on: memory the heap grew by and freed again is reused, so a
+/// run's columns allocated after it grow the memory no further.
+#[wasm_bindgen_test]
+fn a_warmed_heap_takes_a_runs_columns_without_growing() {
+    use roadid_web::heap;
+    use std::arch::wasm32::memory_size;
+    let bytes = 8 * heap::CHUNK_BYTES;
+    let mut held = Vec::with_capacity(bytes);
+    let mut steps = 1;
+    while !heap::commit_chunk(&mut held, bytes) {
+        steps += 1;
+    }
+    assert_eq!((held.len(), steps), (bytes, 8));
+    drop(held);
+    let warmed = memory_size(0);
+    // 26 columns of a 10-minute 1 kHz log (4.8 MB each, 125 MB) in the 128 MB freed.
+    let columns: Vec<Vec<f64>> = (0..26).map(|_| vec![1.0; 600_000]).collect();
+    assert_eq!(memory_size(0), warmed, "wasm pages after the columns");
+    assert_eq!(std::hint::black_box(columns).len(), 26);
+}

@@ -94,6 +94,25 @@ impl WheelSeries {
         self.slip.len()
     }
 
+    /// The columns, in the order of the fields.
+    pub fn columns(&self) -> [&[f64]; 7] {
+        [
+            &self.slip,
+            &self.mu,
+            &self.mu_max,
+            &self.optimal_slip,
+            &self.road,
+            &self.confidence,
+            &self.rim_speed_m_s,
+        ]
+    }
+
+    /// The bytes its columns' values take.
+    pub fn bytes(&self) -> usize {
+        let values: usize = self.columns().iter().map(|c| c.len()).sum();
+        values * std::mem::size_of::<f64>()
+    }
+
     pub fn is_empty(&self) -> bool {
         self.slip.is_empty()
     }
@@ -352,17 +371,7 @@ mod tests {
         assert_ne!(one.wheels[0].road, one.wheels[1].road);
         // Bit for bit: the columns hold NaN where there is no value, and NaN ≠ NaN.
         let bits = |a: &Analysis| -> Vec<Vec<u64>> {
-            let columns = a.wheels.iter().flat_map(|w| {
-                [
-                    &w.slip,
-                    &w.mu,
-                    &w.mu_max,
-                    &w.optimal_slip,
-                    &w.road,
-                    &w.confidence,
-                    &w.rim_speed_m_s,
-                ]
-            });
+            let columns = a.wheels.iter().flat_map(|w| w.columns());
             columns
                 .map(|c| c.iter().map(|v| v.to_bits()).collect())
                 .collect()
