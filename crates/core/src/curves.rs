@@ -9,9 +9,10 @@
 //!   The roads go through `wide`'s portable SIMD instead of one libm `exp` per road. The
 //!   vector's width is the build's: four roads per vector where the build enables AVX (the
 //!   native builds, `.cargo/config.toml`), two with SSE2 or wasm simd128, plain arrays
-//!   otherwise. Each road's value is computed by the same operations in every width, so
-//!   the width changes the speed, not a single bit of the result (no fused multiply-add
-//!   is enabled anywhere, for the same reason).
+//!   otherwise. Each road's value is computed by the same operations in two and four
+//!   lanes, so the width changes the speed, not a single bit of the result (a test checks
+//!   the bits; the end-to-end test checks the CLI's report against the browser's). No
+//!   fused multiply-add is enabled anywhere, for the same reason.
 //! - `wide`'s `exp` is within two ulp of libm on the curves' domain, x = −c2·s ≤ 0 (a
 //!   test checks it); it returns 0 below x ≈ −708, where the true value is under 3e-308.
 //! - Padding lanes (a table that does not fill its last vector, or the one vector of an
