@@ -628,8 +628,7 @@ impl Reply {
         match kind(object)?.as_str() {
             "ready" => Ok(Reply::Ready),
             "result" => {
-                let [slip, mu, mu_max, optimal_slip, road, confidence, rim_speed_m_s] =
-                    unpack::<7>(object)?;
+                let columns = unpack::<7>(object)?;
                 Ok(Reply::Result {
                     job: index(object, "job")?,
                     wheel: wheel(object)?,
@@ -637,15 +636,7 @@ impl Reply {
                     metrics: text(object, "metrics")
                         .ok()
                         .and_then(|json| serde_json::from_str(&json).ok()),
-                    series: WheelSeries {
-                        slip,
-                        mu,
-                        mu_max,
-                        optimal_slip,
-                        road,
-                        confidence,
-                        rim_speed_m_s,
-                    },
+                    series: WheelSeries::from_columns(columns),
                 })
             }
             "parsed" => {

@@ -521,14 +521,7 @@ mod tests {
             bits(&batch.vehicle_speed_m_s)
         );
         for (a, b) in streamed.wheels.iter().zip(&batch.wheels) {
-            for (x, y) in [
-                (&a.slip, &b.slip),
-                (&a.mu, &b.mu),
-                (&a.mu_max, &b.mu_max),
-                (&a.road, &b.road),
-                (&a.optimal_slip, &b.optimal_slip),
-                (&a.rim_speed_m_s, &b.rim_speed_m_s),
-            ] {
+            for (x, y) in a.columns().into_iter().zip(b.columns()) {
                 assert_eq!(bits(x), bits(y));
             }
         }

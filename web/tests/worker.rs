@@ -46,13 +46,10 @@ fn same_log(a: &Log, b: &Log) -> bool {
 }
 
 fn same_series(a: &WheelSeries, b: &WheelSeries) -> bool {
-    same_bits(&a.slip, &b.slip)
-        && same_bits(&a.mu, &b.mu)
-        && same_bits(&a.mu_max, &b.mu_max)
-        && same_bits(&a.optimal_slip, &b.optimal_slip)
-        && same_bits(&a.road, &b.road)
-        && same_bits(&a.confidence, &b.confidence)
-        && same_bits(&a.rim_speed_m_s, &b.rim_speed_m_s)
+    a.columns()
+        .iter()
+        .zip(b.columns())
+        .all(|(x, y)| same_bits(x, y))
 }
 
 #[wasm_bindgen_test]

@@ -94,6 +94,20 @@ impl WheelSeries {
         self.slip.len()
     }
 
+    /// The series from its columns in [`WheelSeries::columns`]' order.
+    pub fn from_columns(columns: [Vec<f64>; 7]) -> Self {
+        let [slip, mu, mu_max, optimal_slip, road, confidence, rim_speed_m_s] = columns;
+        Self {
+            slip,
+            mu,
+            mu_max,
+            optimal_slip,
+            road,
+            confidence,
+            rim_speed_m_s,
+        }
+    }
+
     /// The columns, in the order of the fields.
     pub fn columns(&self) -> [&[f64]; 7] {
         [
@@ -359,6 +373,22 @@ mod tests {
             &roadid_sim::scenario(name).unwrap(),
             roadid_sim::SimOptions::default(),
         )
+    }
+
+    /// A series through its columns and back, as a worker's reply carries it.
+    #[test]
+    fn columns_and_back_are_the_same_series() {
+        let sim = simulated("split-mu-braking");
+        let analysis = analyse(&sim.log, &sim.truth(), &Config::default()).unwrap();
+        let wheel = &analysis.wheels[0];
+        let back = WheelSeries::from_columns(wheel.columns().map(<[f64]>::to_vec));
+        let bits = |w: &WheelSeries| {
+            w.columns()
+                .map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>())
+        };
+        assert_eq!(bits(&back), bits(wheel));
+        // Seven columns of one f64 per sample.
+        assert_eq!(wheel.bytes(), 7 * 8 * sim.log.len());
     }
 
     /// The split-μ scenario: every wheel on its own road, so a wheel's columns landing in
