@@ -9,6 +9,7 @@ use plotters::prelude::IntoDrawingArea;
 use plotters_canvas::CanvasBackend;
 use roadid_core::Config;
 use roadid_report::downsample::BlockIndex;
+use roadid_web::canvas::Canvas;
 use wasm_bindgen::JsCast;
 use wasm_bindgen_test::{wasm_bindgen_bench, wasm_bindgen_test_configure, Criterion};
 
@@ -23,11 +24,26 @@ mod common;
 fn redraw_after_zoom(c: &mut Criterion) {
     // The same plot of a 10 000-sample log: the drawing's fixed cost (axes, labels, canvas),
     // beside which the million-sample figure shows what the samples themselves cost.
-    for (samples, name) in [
-        (10_000, "plot/redraw 10k samples after a zoom (wasm)"),
-        (1_000_000, "plot/redraw 1M samples after a zoom (wasm)"),
+    // The page's backend (text measured on the canvas) and, side by side, plotters-canvas's
+    // own (text measured by a forced layout of the page per label).
+    for (samples, name, backend) in [
+        (
+            10_000,
+            "plot/redraw 10k samples after a zoom (wasm)",
+            Backend::Page,
+        ),
+        (
+            1_000_000,
+            "plot/redraw 1M samples after a zoom (wasm)",
+            Backend::Page,
+        ),
+        (
+            1_000_000,
+            "plot/redraw 1M samples after a zoom, plotters' text measurement (wasm)",
+            Backend::Plotters,
+        ),
     ] {
-        redraw(c, samples, name);
+        redraw(c, samples, name, backend);
     }
 }
 
@@ -77,7 +93,15 @@ fn derive_one_wheel(c: &mut Criterion) {
     });
 }
 
-fn redraw(c: &mut Criterion, samples: usize, name: &str) {
+#[derive(Clone, Copy)]
+enum Backend {
+    /// `roadid_web::canvas::Canvas`, as the page draws.
+    Page,
+    /// `plotters_canvas::CanvasBackend` alone.
+    Plotters,
+}
+
+fn redraw(c: &mut Criterion, samples: usize, name: &str, backend: Backend) {
     let log = common::synthetic_log(samples as f64 * 1e-3, 1000.0);
     let analysis = roadid_report::analyse(&log, &Default::default(), &Config::default())
         .expect("valid configuration");
@@ -107,15 +131,21 @@ fn redraw(c: &mut Criterion, samples: usize, name: &str) {
             zoom = (zoom + 1) % 8;
             let start = 0.05 * zoom as f64 * length_s;
             let view = (start, start + 0.1 * (zoom + 1) as f64 * length_s);
-            let backend = CanvasBackend::with_canvas_object(canvas.clone()).expect("backend");
-            let root = backend.into_drawing_area();
-            roadid_report::draw_identification(
-                &root,
-                &analysis,
-                0,
-                view,
-                Some(view.0 + 0.01 * length_s),
-            )
+            let cursor = Some(view.0 + 0.01 * length_s);
+            match backend {
+                Backend::Page => {
+                    let root = Canvas::new(canvas.clone())
+                        .expect("canvas")
+                        .into_drawing_area();
+                    roadid_report::draw_identification(&root, &analysis, 0, view, cursor)
+                }
+                Backend::Plotters => {
+                    let root = CanvasBackend::with_canvas_object(canvas.clone())
+                        .expect("backend")
+                        .into_drawing_area();
+                    roadid_report::draw_identification(&root, &analysis, 0, view, cursor)
+                }
+            }
         })
     });
 }

@@ -4,10 +4,10 @@
 
 use std::sync::Arc;
 
+use crate::canvas::Canvas;
 use leptos::html;
 use leptos::prelude::*;
 use plotters::prelude::IntoDrawingArea;
-use plotters_canvas::CanvasBackend;
 use roadid_core::{Config, Wheel};
 use roadid_report::{draw_identification, plot::full_range, Analysis};
 
@@ -823,7 +823,7 @@ fn PlotPanel(
         if same {
             return;
         }
-        let Some(backend) = CanvasBackend::with_canvas_object(element.clone()) else {
+        let Some(backend) = Canvas::new(element.clone()) else {
             return;
         };
         let root = backend.into_drawing_area();

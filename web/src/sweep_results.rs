@@ -4,9 +4,9 @@
 //! The heat map and the front are `roadid-tune`'s; the plot is `roadid-report`'s, on a
 //! canvas here as the identification plot is.
 
+use crate::canvas::Canvas;
 use leptos::prelude::*;
 use plotters::prelude::*;
-use plotters_canvas::CanvasBackend;
 use roadid_tune::{accuracy_and_latency, heat_map, pareto_front, Cell, HeatMap, Param};
 
 use crate::tuning::{SweepRow, SweepState};
@@ -377,7 +377,7 @@ fn ParetoPlot(
             } else {
                 "|μmax error| median"
             };
-            let Some(backend) = CanvasBackend::with_canvas_object(element.clone()) else {
+            let Some(backend) = Canvas::new(element.clone()) else {
                 return;
             };
             let root = backend.into_drawing_area();

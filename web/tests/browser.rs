@@ -317,3 +317,90 @@ fn a_warmed_heap_takes_a_runs_columns_without_growing() {
     assert_eq!(memory_size(0), warmed, "wasm pages after the columns");
     assert_eq!(std::hint::black_box(columns).len(), 26);
 }
+
+/// A canvas of the plot's size, attached to the page.
+fn attached_canvas() -> web_sys::HtmlCanvasElement {
+    let canvas: web_sys::HtmlCanvasElement = document()
+        .create_element("canvas")
+        .expect("canvas")
+        .unchecked_into();
+    canvas.set_width(1000);
+    canvas.set_height(800);
+    document()
+        .body()
+        .expect("body")
+        .append_child(&canvas)
+        .expect("attached");
+    canvas
+}
+
+/// The page's canvas measures a label as plotters' own measurement (a `<span>` laid out in
+/// the page) does, to a pixel or two: the plots' layout does not change with the backend.
+#[wasm_bindgen_test]
+fn the_canvas_measures_text_as_the_page_lays_it_out() {
+    use plotters::prelude::*;
+    use plotters::style::IntoFont;
+    let canvas = roadid_web::canvas::Canvas::new(attached_canvas()).expect("a 2D canvas");
+    for (text, size) in [
+        ("μ-s samples and table curves", 14.0),
+        ("dry asphalt", 11.0),
+        ("0.25", 12.0),
+        ("vehicle speed (grey) and rim speed ω·R [m/s]", 14.0),
+    ] {
+        let font = ("sans-serif", size).into_font();
+        let by_layout = font.box_size(text).expect("laid out");
+        let by_canvas = canvas
+            .estimate_text_size(text, &TextStyle::from(font.clone()))
+            .expect("measured");
+        let (dw, dh) = (
+            by_canvas.0.abs_diff(by_layout.0),
+            by_canvas.1.abs_diff(by_layout.1),
+        );
+        assert!(
+            dw <= 2 && dh <= 2,
+            "{text:?} at {size} px: canvas {by_canvas:?}, layout {by_layout:?}"
+        );
+        assert!(by_canvas.0 > 0 && by_canvas.1 as f64 >= size);
+    }
+}
+
+/// Drawing the plot on the page's canvas adds nothing to the page, not even for a moment:
+/// no text is measured by laying out an element. The same plot through plotters-canvas's
+/// backend alone does add some, which shows that the check can see them.
+#[wasm_bindgen_test]
+fn drawing_the_plot_adds_no_element_to_the_page() {
+    use plotters::prelude::IntoDrawingArea;
+    let sim = roadid_sim::simulate(
+        &roadid_sim::scenario("paper-joint-braking").expect("a scenario"),
+        roadid_sim::SimOptions::default(),
+    );
+    let analysis = roadid_report::analyse(&sim.log, &sim.truth(), &roadid_core::Config::default())
+        .expect("valid configuration");
+    let end = analysis.time_s.last().copied().unwrap_or(1.0);
+    let canvas = attached_canvas();
+    let observer =
+        web_sys::MutationObserver::new(&js_sys::Function::new_no_args("")).expect("observer");
+    let options = web_sys::MutationObserverInit::new();
+    options.set_child_list(true);
+    options.set_subtree(true);
+    observer
+        .observe_with_options(&document().body().expect("body"), &options)
+        .expect("observing");
+    let root = roadid_web::canvas::Canvas::new(canvas.clone())
+        .expect("a 2D canvas")
+        .into_drawing_area();
+    roadid_report::draw_identification(&root, &analysis, 0, (0.0, end), Some(end / 2.0))
+        .expect("drawn");
+    assert_eq!(
+        observer.take_records().length(),
+        0,
+        "elements added or removed"
+    );
+    let root = plotters_canvas::CanvasBackend::with_canvas_object(canvas)
+        .expect("a 2D canvas")
+        .into_drawing_area();
+    roadid_report::draw_identification(&root, &analysis, 0, (0.0, end), Some(end / 2.0))
+        .expect("drawn");
+    assert!(observer.take_records().length() > 0, "plotters' spans seen");
+    observer.disconnect();
+}

@@ -10,7 +10,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::plot::{err, legend, PlotError, ROAD_COLOURS};
+use crate::plot::{err, legend, Mark, PlotError, ROAD_COLOURS};
 
 const OTHERS: RGBColor = RGBColor(150, 150, 150);
 
@@ -64,23 +64,21 @@ pub fn draw_pareto<DB: DrawingBackend>(
             on_front.iter().copied(),
             colour.stroke_width(2),
         ))
-        .map_err(err)?
-        .label("Pareto front")
-        .legend(move |(x, y)| Circle::new((x + 8, y), 4, colour.filled()));
+        .map_err(err)?;
     chart
         .draw_series(on_front.iter().map(|&p| Circle::new(p, 5, colour.filled())))
         .map_err(err)?;
+    let mut rows = vec![("Pareto front", Mark::Dot(colour, 4))];
     if let Some(p) = chosen
         .and_then(|i| points.get(i))
         .filter(|p| p.0.is_finite() && p.1.is_finite())
     {
         chart
             .draw_series([Circle::new(*p, 9, ROAD_COLOURS[4].stroke_width(2))])
-            .map_err(err)?
-            .label("best score")
-            .legend(|(x, y)| Circle::new((x + 8, y), 5, ROAD_COLOURS[4].stroke_width(2)));
+            .map_err(err)?;
+        rows.push(("best score", Mark::Ring(ROAD_COLOURS[4], 5)));
     }
-    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+    legend(&chart, SeriesLabelPosition::UpperRight, &rows)?;
     area.present().map_err(err)
 }
 

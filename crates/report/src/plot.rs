@@ -400,11 +400,7 @@ fn draw_mu_slip<DB: DrawingBackend>(
         });
         chart
             .draw_series(LineSeries::new(curve, colour.stroke_width(width)))
-            .map_err(err)?
-            .label(road.name.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 14, y)], colour.stroke_width(2))
-            });
+            .map_err(err)?;
     }
     // One dot per pixel: a dot drawn again on the same pixel changes nothing on screen,
     // and keeps an SVG report small.
@@ -420,22 +416,93 @@ fn draw_mu_slip<DB: DrawingBackend>(
                 .map(|p| Circle::new(p, 1, TRUTH.filled())),
         )
         .map_err(err)?;
-    legend(&mut chart, SeriesLabelPosition::LowerRight)
+    let rows: Vec<(&str, Mark)> = (analysis.roads.iter().enumerate())
+        .map(|(j, road)| {
+            (
+                road.name.as_str(),
+                Mark::Line(ROAD_COLOURS[j % ROAD_COLOURS.len()]),
+            )
+        })
+        .collect();
+    legend(&chart, SeriesLabelPosition::LowerRight, &rows)
 }
 
-/// The legend box every plot draws, at `position`.
-pub(crate) fn legend<'a, DB: DrawingBackend + 'a>(
-    chart: &mut Chart<'a, DB>,
-    position: SeriesLabelPosition,
+/// What a legend row shows left of its label.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Mark {
+    /// A line in that colour, as a curve is drawn.
+    Line(RGBColor),
+    /// A filled dot of that radius.
+    Dot(RGBColor, i32),
+    /// A ring of that radius.
+    Ring(RGBColor, i32),
+}
+
+/// The legend box every plot draws, in the `corner` of the chart's plotting area: one row
+/// per `(label, mark)`, in the layout of plotters' series labels (10 px margins, 30 px for
+/// the mark, rows 1.25 font sizes apart). Drawn here rather than by plotters because its
+/// labels are measured through the backend (`estimate_text_size`): plotters' own legend
+/// measures them by the font, which in the browser is a forced layout of the whole page
+/// per label (`web/src/canvas.rs` measures on the canvas instead).
+pub(crate) fn legend<DB: DrawingBackend>(
+    chart: &Chart<'_, DB>,
+    corner: SeriesLabelPosition,
+    rows: &[(&str, Mark)],
 ) -> Result<(), PlotError> {
-    chart
-        .configure_series_labels()
-        .position(position)
-        .background_style(WHITE.mix(0.8))
-        .border_style(TRUTH)
-        .label_font(("sans-serif", 11))
-        .draw()
-        .map_err(err)
+    const MARGIN: i32 = 10;
+    const MARK_WIDTH: i32 = 30;
+    let area = chart.plotting_area().strip_coord_spec();
+    let font: TextStyle = ("sans-serif", 11).into();
+    let sizes = rows
+        .iter()
+        .map(|(label, _)| area.estimate_text_size(label, &font))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(err)?;
+    let line_height = 1.25 * font.font.get_size();
+    let row_y = |k: usize| (k as f64 * line_height).round() as i32;
+    let text_width = sizes.iter().map(|&(w, _)| w as i32).max().unwrap_or(0);
+    let text_height = sizes
+        .iter()
+        .enumerate()
+        .map(|(k, &(_, h))| row_y(k) + h as i32)
+        .max()
+        .unwrap_or(0);
+    let size = (
+        text_width + MARK_WIDTH + 2 * MARGIN,
+        text_height + 2 * MARGIN,
+    );
+    let (area_w, area_h) = area.dim_in_pixel();
+    let (w, h) = (area_w as i32, area_h as i32);
+    let x = match corner {
+        SeriesLabelPosition::UpperLeft | SeriesLabelPosition::LowerLeft => 5,
+        _ => w - size.0 - 5,
+    };
+    let y = match corner {
+        SeriesLabelPosition::UpperLeft | SeriesLabelPosition::UpperRight => 5,
+        _ => h - size.1 - 5,
+    };
+    let frame = [(x, y), (x + size.0, y + size.1)];
+    area.draw(&Rectangle::new(frame, WHITE.mix(0.8).filled()))
+        .and_then(|()| area.draw(&Rectangle::new(frame, TRUTH)))
+        .map_err(err)?;
+    for (k, ((label, mark), &(_, text_h))) in rows.iter().zip(&sizes).enumerate() {
+        let top = y + MARGIN + row_y(k);
+        let (mx, my) = (x + MARGIN, top + text_h as i32 / 2);
+        let drawn = match *mark {
+            Mark::Line(c) => area.draw(&PathElement::new(
+                vec![(mx, my), (mx + 14, my)],
+                c.stroke_width(2),
+            )),
+            Mark::Dot(c, r) => area.draw(&Circle::new((mx + 8, my), r, c.filled())),
+            Mark::Ring(c, r) => area.draw(&Circle::new((mx + 8, my), r, c.stroke_width(2))),
+        };
+        drawn
+            .and_then(|()| {
+                area.draw_text(label, &font.color(&BLACK), (x + MARGIN + MARK_WIDTH, top))
+            })
+            .map_err(err)?;
+    }
+    Ok(())
 }
 
 /// The same plot as an SVG document.
