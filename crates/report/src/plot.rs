@@ -140,6 +140,9 @@ fn panel<'a, DB: DrawingBackend>(
         .configure_mesh()
         .x_labels(8)
         .y_labels(axes.y_labels)
+        // Four light lines between labelled ones (plotters draws ten): a readable grid,
+        // and a third of the lines to draw on every redraw.
+        .max_light_lines(4)
         .y_label_formatter(axes.y_format)
         .x_desc(axes.x_desc)
         .draw()
