@@ -1,9 +1,10 @@
 // Measures, in Debian's Chromium, how long the workbench blocks its main thread: the
 // longest task (PerformanceObserver 'longtask') while it opens on the demo, loads a
 // 10-minute 1 kHz log, and re-runs three times after an edit of T, with the wall time of
-// each step. For the re-runs it also times, inside the page, the edit itself: from the
-// Enter that commits T to the plot drawn with the new result, to the metrics updated and
-// to the whole run in (all four wheels: the result table and the status line).
+// each step (and, with REPLAY=max,10, while it replays the log at those speeds). For the
+// re-runs it also times, inside the page, the edit itself: from the Enter that commits T
+// to the plot drawn with the new result, to the metrics updated and to the whole run in
+// (all four wheels: the result table and the status line).
 // A measurement, not a test: `node measure-main-thread.mjs` after `trunk build --release`;
 // scripts/bench.sh runs it. Prints one line per step.
 import { mkdtemp, writeFile } from 'node:fs/promises';
@@ -48,6 +49,12 @@ const { server, base } = await serveDist();
 const browser = await launchChromium();
 const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
 await observeLongTasks(page);
+await page.addInitScript(() => {
+  window.__tasks = [];
+  new PerformanceObserver((list) => {
+    for (const e of list.getEntries()) window.__tasks.push(Math.round(e.duration));
+  }).observe({ type: 'longtask' });
+});
 // In the page: when Enter was pressed, when the plot (its data-drawn attribute) and the
 // metrics last changed, and when the status line said the run was complete.
 await page.addInitScript(() => {
@@ -101,6 +108,20 @@ for (const [k, T] of windows.entries()) {
   await page.waitForTimeout(200); // a last redraw or metrics update, if any, lands
   const m = await page.evaluate(() => window.__marks);
   console.log(`  in the page, from the Enter: run started after ${Math.round(m.sent - m.commit)} ms, plot first redrawn after ${Math.round(m.firstDrawn - m.commit)} ms, last ${Math.round(m.drawn - m.commit)} ms, metrics after ${Math.round(m.metrics - m.commit)} ms, all four wheels in after ${Math.round(m.complete - m.commit)} ms`);
+}
+// With REPLAY=max,10 (speeds of the replay control), replays the log at each speed to the
+// end: how long it takes, and the page's long tasks meanwhile (a replay snapshots the
+// growing result each 50 ms tick).
+for (const speed of (process.env.REPLAY ?? '').split(',').filter(Boolean)) {
+  await page.waitForTimeout(500);
+  await page.evaluate(() => { window.__tasks = []; });
+  await page.selectOption('#replay-speed', speed);
+  const start = Date.now();
+  await page.click('#replay-play');
+  await page.waitForFunction(() => document.querySelector('#replay')?.dataset.status === 'done', null, { timeout: 120_000 });
+  const tasks = (await page.evaluate(() => window.__tasks)).sort((a, b) => b - a);
+  const total = tasks.reduce((a, b) => a + b, 0);
+  console.log(`replay at ${speed}: done after ${Date.now() - start} ms wall; ${tasks.length} long tasks (${total} ms), the longest ${tasks.slice(0, 5).join(', ')} ms`);
 }
 await browser.close();
 server.close();
