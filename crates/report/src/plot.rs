@@ -442,55 +442,28 @@ pub(crate) enum Mark {
 }
 
 /// The legend box every plot draws, in the `corner` of the chart's plotting area: one row
-/// per `(label, mark)`, in the layout of plotters' series labels (10 px margins, 30 px for
-/// the mark, rows 1.25 font sizes apart). Drawn here rather than by plotters because its
-/// labels are measured through the backend (`estimate_text_size`): plotters' own legend
-/// measures them by the font, which in the browser is a forced layout of the whole page
-/// per label (`web/src/canvas.rs` measures on the canvas instead).
+/// per `(label, mark)`, laid out by [`legend_layout`]. Drawn here rather than by plotters
+/// because its labels are measured through the backend (`estimate_text_size`): plotters'
+/// own legend measures them by the font, which in the browser is a forced layout of the
+/// whole page per label (`web/src/canvas.rs` measures on the canvas instead).
 pub(crate) fn legend<DB: DrawingBackend>(
     chart: &Chart<'_, DB>,
     corner: SeriesLabelPosition,
     rows: &[(&str, Mark)],
 ) -> Result<(), PlotError> {
-    const MARGIN: i32 = 10;
-    const MARK_WIDTH: i32 = 30;
     let area = chart.plotting_area().strip_coord_spec();
-    let font: TextStyle = ("sans-serif", 11).into();
+    let font: TextStyle = LEGEND_FONT.into();
     let sizes = rows
         .iter()
         .map(|(label, _)| area.estimate_text_size(label, &font))
         .collect::<Result<Vec<_>, _>>()
         .map_err(err)?;
-    let line_height = 1.25 * font.font.get_size();
-    let row_y = |k: usize| (k as f64 * line_height).round() as i32;
-    let text_width = sizes.iter().map(|&(w, _)| w as i32).max().unwrap_or(0);
-    let text_height = sizes
-        .iter()
-        .enumerate()
-        .map(|(k, &(_, h))| row_y(k) + h as i32)
-        .max()
-        .unwrap_or(0);
-    let size = (
-        text_width + MARK_WIDTH + 2 * MARGIN,
-        text_height + 2 * MARGIN,
-    );
-    let (area_w, area_h) = area.dim_in_pixel();
-    let (w, h) = (area_w as i32, area_h as i32);
-    let x = match corner {
-        SeriesLabelPosition::UpperLeft | SeriesLabelPosition::LowerLeft => 5,
-        _ => w - size.0 - 5,
-    };
-    let y = match corner {
-        SeriesLabelPosition::UpperLeft | SeriesLabelPosition::UpperRight => 5,
-        _ => h - size.1 - 5,
-    };
-    let frame = [(x, y), (x + size.0, y + size.1)];
-    area.draw(&Rectangle::new(frame, WHITE.mix(0.8).filled()))
-        .and_then(|()| area.draw(&Rectangle::new(frame, TRUTH)))
+    let layout = legend_layout(&sizes, area.dim_in_pixel(), corner);
+    area.draw(&Rectangle::new(layout.frame, WHITE.mix(0.8).filled()))
+        .and_then(|()| area.draw(&Rectangle::new(layout.frame, TRUTH)))
         .map_err(err)?;
-    for (k, ((label, mark), &(_, text_h))) in rows.iter().zip(&sizes).enumerate() {
-        let top = y + MARGIN + row_y(k);
-        let (mx, my) = (x + MARGIN, top + text_h as i32 / 2);
+    for ((label, mark), &(top, middle)) in rows.iter().zip(&layout.rows) {
+        let (mx, my) = (layout.mark_x, middle);
         let drawn = match *mark {
             Mark::Line(c) => area.draw(&PathElement::new(
                 vec![(mx, my), (mx + 14, my)],
@@ -500,12 +473,67 @@ pub(crate) fn legend<DB: DrawingBackend>(
             Mark::Ring(c, r) => area.draw(&Circle::new((mx + 8, my), r, c.stroke_width(2))),
         };
         drawn
-            .and_then(|()| {
-                area.draw_text(label, &font.color(&BLACK), (x + MARGIN + MARK_WIDTH, top))
-            })
+            .and_then(|()| area.draw_text(label, &font.color(&BLACK), (layout.text_x, top)))
             .map_err(err)?;
     }
     Ok(())
+}
+
+const LEGEND_FONT: (&str, u32) = ("sans-serif", 11);
+
+/// Where a legend's parts go, in the plotting area's pixels.
+#[derive(Debug, Clone, PartialEq)]
+struct LegendLayout {
+    frame: [(i32, i32); 2],
+    /// Per row: the top of its label and the middle of its mark.
+    rows: Vec<(i32, i32)>,
+    mark_x: i32,
+    text_x: i32,
+}
+
+/// The layout of plotters' series labels for labels of `sizes` (width, height) in an area
+/// of `area` pixels: 10 px margins, 30 px for the mark, rows 1.25 font sizes apart, the
+/// frame 5 px from the `corner`'s edges (any but the four corners: lower right).
+fn legend_layout(
+    sizes: &[(u32, u32)],
+    area: (u32, u32),
+    corner: SeriesLabelPosition,
+) -> LegendLayout {
+    const MARGIN: i32 = 10;
+    const MARK_WIDTH: i32 = 30;
+    const INSET: i32 = 5;
+    let line_height = 1.25 * f64::from(LEGEND_FONT.1);
+    let row_y = |k: usize| (k as f64 * line_height).round() as i32;
+    let text_width = sizes.iter().map(|&(w, _)| w as i32).max().unwrap_or(0);
+    let text_height = (sizes.iter().enumerate())
+        .map(|(k, &(_, h))| row_y(k) + h as i32)
+        .max()
+        .unwrap_or(0);
+    let (w, h) = (
+        text_width + MARK_WIDTH + 2 * MARGIN,
+        text_height + 2 * MARGIN,
+    );
+    use SeriesLabelPosition::{LowerLeft, UpperLeft, UpperRight};
+    let x = match corner {
+        UpperLeft | LowerLeft => INSET,
+        _ => area.0 as i32 - w - INSET,
+    };
+    let y = match corner {
+        UpperLeft | UpperRight => INSET,
+        _ => area.1 as i32 - h - INSET,
+    };
+    let rows = (sizes.iter().enumerate())
+        .map(|(k, &(_, text_h))| {
+            let top = y + MARGIN + row_y(k);
+            (top, top + text_h as i32 / 2)
+        })
+        .collect();
+    LegendLayout {
+        frame: [(x, y), (x + w, y + h)],
+        rows,
+        mark_x: x + MARGIN,
+        text_x: x + MARGIN + MARK_WIDTH,
+    }
 }
 
 /// The same plot as an SVG document.
@@ -525,6 +553,53 @@ pub fn identification_svg(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Two labels, 50 and 80 px wide and 13 px high, in a 400 × 300 px area. By hand: the
+    /// frame is 80 + 30 + 2·10 = 130 px wide and round(1.25·11) + 13 + 2·10 = 47 px high,
+    /// 5 px from the corner's edges; the rows' tops 10 and 10 + 14 px below its top, their
+    /// marks' middles 6 px lower; marks 10 px, labels 40 px right of its left edge.
+    #[test]
+    fn a_legend_is_laid_out_as_plotters_lays_out_series_labels() {
+        let sizes = [(50, 13), (80, 13)];
+        let lower_right = legend_layout(&sizes, (400, 300), SeriesLabelPosition::LowerRight);
+        assert_eq!(
+            lower_right,
+            LegendLayout {
+                frame: [(265, 248), (395, 295)],
+                rows: vec![(258, 264), (272, 278)],
+                mark_x: 275,
+                text_x: 305,
+            }
+        );
+        let upper_left = legend_layout(&sizes, (400, 300), SeriesLabelPosition::UpperLeft);
+        assert_eq!(upper_left.frame, [(5, 5), (135, 52)]);
+        assert_eq!(upper_left.rows, vec![(15, 21), (29, 35)]);
+        let upper_right = legend_layout(&sizes, (400, 300), SeriesLabelPosition::UpperRight);
+        assert_eq!(upper_right.frame, [(265, 5), (395, 52)]);
+        // No rows: an empty frame of margins alone.
+        let empty = legend_layout(&[], (400, 300), SeriesLabelPosition::LowerRight);
+        assert_eq!(
+            (empty.frame, empty.rows.len()),
+            ([(345, 275), (395, 295)], 0)
+        );
+    }
+
+    /// The μ-s plane's legend names every road of the table, once.
+    #[test]
+    fn the_legend_names_each_road() {
+        let sim = roadid_sim::simulate(
+            &roadid_sim::scenario("paper-joint-braking").unwrap(),
+            roadid_sim::SimOptions::default(),
+        );
+        let analysis =
+            crate::analyse(&sim.log, &sim.truth(), &roadid_core::Config::default()).unwrap();
+        let svg = identification_svg(&analysis, 0, (1000, 800)).unwrap();
+        for road in &analysis.roads {
+            let text = format!(">\n{}\n</text>", road.name);
+            // Once on the recognised-road axis, once in the legend.
+            assert_eq!(svg.matches(&text).count(), 2, "{}", road.name);
+        }
+    }
 
     #[test]
     fn pixels_map_to_times_over_the_time_axis_only() {
