@@ -50,7 +50,7 @@ pub const WORKER_SCRIPT: &str = "./roadid-worker_loader.js";
 #[derive(Debug, Clone)]
 pub struct Finished {
     pub analysis: Analysis,
-    /// Wall time from the request to the assembled analysis [ms].
+    /// Wall time from the request to the assembled analysis \[ms\].
     pub elapsed_ms: f64,
     /// Where it ran, for the status line: "2 Web Workers" or "the main thread".
     pub place: String,

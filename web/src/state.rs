@@ -262,7 +262,7 @@ impl History {
     }
 }
 
-/// The narrowest time range the plot zooms to [s].
+/// The narrowest time range the plot zooms to \[s\].
 pub const MIN_SPAN_S: f64 = 0.01;
 
 /// `view` zoomed by `factor` (below 1 zooms in) about the time `at`, within `full`.

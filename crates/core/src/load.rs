@@ -17,7 +17,7 @@ use crate::estimator::Wheel;
 /// Standard gravity [m/s²].
 pub const GRAVITY_M_S2: f64 = 9.80665;
 
-/// Normal load on one wheel of each axle [N].
+/// Normal load on one wheel of each axle \[N\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AxleLoads {
     pub front_n: f64,
@@ -40,7 +40,7 @@ impl AxleLoads {
 /// [`normal_load`] to rounding (a test checks it).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WheelLoad {
-    /// The load at rest [N].
+    /// The load at rest \[N\].
     pub static_n: f64,
     /// The load gained per m/s² of `a_x` [N·s²/m]: negative at the front.
     pub transfer_n_per_m_s2: f64,
@@ -64,7 +64,7 @@ impl WheelLoad {
         }
     }
 
-    /// Fz at a longitudinal acceleration `a_x` [N].
+    /// Fz at a longitudinal acceleration `a_x` \[N\].
     #[inline]
     pub fn at(&self, longitudinal_accel_m_s2: f64) -> f64 {
         self.static_n + self.transfer_n_per_m_s2 * longitudinal_accel_m_s2

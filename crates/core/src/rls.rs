@@ -38,7 +38,7 @@ impl ForceRls {
         }
     }
 
-    /// The current estimate F̂x [N].
+    /// The current estimate F̂x \[N\].
     pub fn force_n(&self) -> f64 {
         self.force_n
     }

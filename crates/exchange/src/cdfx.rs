@@ -1,7 +1,7 @@
 //! CDFX, the ASAM Calibration Data Format 2.0 (XML), written and read with `quick-xml`.
 //!
 //! Contract:
-//! - [`write`] gives an `MSRSW` document (category `CDF20`) with one `SW-INSTANCE` per
+//! - [`write()`] gives an `MSRSW` document (category `CDF20`) with one `SW-INSTANCE` per
 //!   parameter in one `SW-INSTANCE-TREE`: category `VALUE` (scalar), `VALUE_ARRAY`
 //!   (list), `CURVE` (values with a `STD_AXIS`), or `ASCII` (text). Values are physical
 //!   (`SW-VALUES-PHYS`), numbers in `V`, text in `VT`, written to read back to the same

@@ -2,7 +2,7 @@
 //! read and write it.
 //!
 //! Contract:
-//! - [`write`] gives one block per parameter: `FESTWERT` (scalar), `FESTWERTEBLOCK n`
+//! - [`write()`] gives one block per parameter: `FESTWERT` (scalar), `FESTWERTEBLOCK n`
 //!   (list), `KENNLINIE n` with `ST/X` (curve), `TEXTSTRING` (text), each with
 //!   `LANGNAME` and `EINHEIT_W`. Numbers are written so that they read back to the same
 //!   f64. Text with a double quote or a line break cannot be written in DCM: an error.

@@ -12,7 +12,7 @@
 //!   skips and counts those samples.
 //! - A row with more or fewer fields than the header is an error naming its line.
 //! - Inputs over [`MAX_LOG_BYTES`] are refused before parsing.
-//! - [`Table::source_lines`]: each data row's line number in the file, for later errors.
+//! - [`CsvTable::source_lines`]: each data row's line number in the file, for later errors.
 
 use std::io::Write;
 

@@ -4,7 +4,7 @@
 //! ([`csv_log`]) or ASAM MDF4 ([`mdf`]). Both are parsed into a format-neutral [`Table`]
 //! of named channels, then mapped by name and unit to the estimator's
 //! [`roadid_core::Log`] ([`log::log_from_table`]), with channel guessing ([`guess`]),
-//! unit conversion ([`units`]) and the signals Section 2 derives ([`derive`]).
+//! unit conversion ([`units`]) and the signals Section 2 derives ([`mod@derive`]).
 //! [`load_log`] does all of it. Results and simulated logs go the other way: a [`Table`]
 //! written by [`csv_log::write_csv`].
 

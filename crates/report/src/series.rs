@@ -36,7 +36,7 @@ pub struct Analysis {
     pub wheels: [Arc<WheelSeries>; 4],
     /// The road table the analysis used.
     pub roads: Vec<Road>,
-    /// The recognition window T it used [s].
+    /// The recognition window T it used \[s\].
     pub window_s: f64,
     /// Block indexes and metrics, built on first use per wheel.
     pub derived: Derived,

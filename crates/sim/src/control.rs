@@ -2,7 +2,7 @@
 //! controller that tracks a target slip (Section 4.2).
 //!
 //! Contract: a controller maps (time, measured slip, target slip, current pressure,
-//! time step) to the commanded wheel-cylinder pressure [bar], never above the pedal
+//! time step) to the commanded wheel-cylinder pressure \[bar\], never above the pedal
 //! demand and never below zero. Measured slip is `None` at low speed: the pedal rules.
 
 use crate::params::Profile;

@@ -7,7 +7,7 @@
 //!
 //! Modules: [`tyre`] (truth μ-s and the track), [`params`] (vehicle), [`control`]
 //! (ABS and PID), [`model`] (equations and integration), [`run`] (sensors, recording),
-//! [`scenario`] (presets).
+//! [`mod@scenario`] (presets).
 
 pub mod control;
 pub mod model;

@@ -36,7 +36,7 @@ pub struct Brakes {
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimVehicle {
     pub body: VehicleParams,
-    /// Drag area C_d·A [m²].
+    /// Drag area C_d·A \[m²\].
     pub drag_area_m2: f64,
     pub air_density_kg_m3: f64,
     pub driveline: Driveline,

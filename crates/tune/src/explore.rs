@@ -162,7 +162,7 @@ pub fn pareto_front(points: &[(f64, f64)]) -> Vec<usize> {
 
 /// The two axes of the workbench's Pareto plot, both minimised: the share of time on a
 /// wrong road (or, when the logs have no `road_true`, the median |μmax error|), and the
-/// mean latency after a road change [s].
+/// mean latency after a road change \[s\].
 pub fn accuracy_and_latency(f: &Figures) -> (f64, f64) {
     let accuracy = if f.correct_road_share.is_finite() {
         1.0 - f.correct_road_share

@@ -190,7 +190,7 @@ pub enum Objective {
     MuMaxErrorMedian,
     /// 95th percentile of |μmax − truth|.
     MuMaxErrorP95,
-    /// Mean latency after a road change [s]; a change never followed counts as the time
+    /// Mean latency after a road change \[s\]; a change never followed counts as the time
     /// to the next change (or the end).
     Latency,
     /// False switches per minute.
