@@ -403,7 +403,7 @@ impl Mapper<'_> {
 fn derived_speed(
     m: &Mapper,
     time: &[f64],
-    omega: &[Vec<f64>; 4],
+    omega: [&[f64]; 4],
     torque: &[Vec<f64>; 4],
     ax: Option<&[f64]>,
 ) -> Resolved {
@@ -451,17 +451,16 @@ pub fn log_from_table(
     let torque_resolved = [a?, b?, c?, d?];
     let measured_ax = m.measured("ax", Quantity::Acceleration)?;
     let measured_vx = m.measured("vx", Quantity::Speed)?;
-    let omega: [Vec<f64>; 4] = omega_resolved.clone().map(|(v, _)| v);
-    let torque: [Vec<f64>; 4] = torque_resolved.clone().map(|(v, _)| v);
     let vx = match measured_vx {
         Some(v) => v,
-        None => derived_speed(
-            &m,
-            &time_s,
-            &omega,
-            &torque,
-            measured_ax.as_ref().map(|(a, _)| a.as_slice()),
-        ),
+        None => {
+            // Only a derived speed reads the wheels' columns here; they move into the log
+            // below, uncopied.
+            let omega = omega_resolved.each_ref().map(|(v, _)| v.as_slice());
+            let torque = torque_resolved.each_ref().map(|(v, _)| v.clone());
+            let ax = measured_ax.as_ref().map(|(a, _)| a.as_slice());
+            derived_speed(&m, &time_s, omega, &torque, ax)
+        }
     };
     let ax = match measured_ax {
         Some(a) => a,
@@ -475,10 +474,20 @@ pub fn log_from_table(
     };
     let vehicle_speed_m_s = keep("vx", vx);
     let longitudinal_accel_m_s2 = keep("ax", ax);
-    let names = ["omega_fl", "omega_fr", "omega_rl", "omega_rr"];
-    let wheel_speed_rad_s = std::array::from_fn(|w| keep(names[w], omega_resolved[w].clone()));
-    let names = ["torque_fl", "torque_fr", "torque_rl", "torque_rr"];
-    let wheel_torque_nm = std::array::from_fn(|w| keep(names[w], torque_resolved[w].clone()));
+    let [fl, fr, rl, rr] = omega_resolved;
+    let wheel_speed_rad_s = [
+        keep("omega_fl", fl),
+        keep("omega_fr", fr),
+        keep("omega_rl", rl),
+        keep("omega_rr", rr),
+    ];
+    let [fl, fr, rl, rr] = torque_resolved;
+    let wheel_torque_nm = [
+        keep("torque_fl", fl),
+        keep("torque_fr", fr),
+        keep("torque_rl", rl),
+        keep("torque_rr", rr),
+    ];
     let log = Log {
         time_s,
         vehicle_speed_m_s,
@@ -560,15 +569,18 @@ pub fn load_log(bytes: Vec<u8>, file: &str, config: &Config) -> Result<LoadedLog
 pub fn summarise(log: &Log, channels: Vec<String>, lines: &[u64]) -> LogSummary {
     let t = &log.time_s;
     let mut dts: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-    dts.sort_by(f64::total_cmp);
-    let median_dt_s = dts.get(dts.len() / 2).copied().unwrap_or(0.0);
+    // The sorted intervals' middle one, by selection (O(n)): the same value a sort gives.
+    let half = dts.len() / 2;
+    let median_dt_s = if dts.is_empty() {
+        0.0
+    } else {
+        *dts.select_nth_unstable_by(half, f64::total_cmp).1
+    };
     let irregular_intervals = dts
         .iter()
         .filter(|&&d| d > 1.5 * median_dt_s || d < 0.5 * median_dt_s)
         .count();
-    let non_finite: Vec<usize> = (0..log.len())
-        .filter(|&i| log.sample(i).is_some_and(|s| !s.is_finite()))
-        .collect();
+    let non_finite = non_finite_samples(log);
     let first_non_finite_sample = non_finite.first().copied();
     LogSummary {
         samples: log.len(),
@@ -582,10 +594,70 @@ pub fn summarise(log: &Log, channels: Vec<String>, lines: &[u64]) -> LogSummary 
     }
 }
 
+/// The samples (below [`Log::len`]) with a value that is not finite in any of the log's
+/// columns: the samples whose [`roadid_core::VehicleSample::is_finite`] is false, found a
+/// column at a time.
+fn non_finite_samples(log: &Log) -> Vec<usize> {
+    let n = log.len();
+    let mut finite = vec![true; n];
+    let columns = [
+        &log.time_s,
+        &log.vehicle_speed_m_s,
+        &log.longitudinal_accel_m_s2,
+    ]
+    .into_iter()
+    .chain(&log.wheel_speed_rad_s)
+    .chain(&log.wheel_torque_nm);
+    for column in columns {
+        for (f, v) in finite.iter_mut().zip(column) {
+            *f &= v.is_finite();
+        }
+    }
+    (0..n).filter(|&i| !finite[i]).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use roadid_core::load::GRAVITY_M_S2;
+
+    /// By hand: intervals 1, 1, 1, 3, 0.25 ms and 1 ms sorted are 0.25, 1, 1, 1, 1, 3: the
+    /// middle (index 3) is 1 ms, and 3 and 0.25 ms are irregular. Samples 2 (a NaN speed)
+    /// and 4 (an infinite torque) are not finite; nothing past the shortest column counts.
+    #[test]
+    fn a_summary_counts_irregular_intervals_and_non_finite_samples() {
+        let mut log = Log::default();
+        for (k, t) in [0.0, 1.0, 2.0, 3.0, 6.0, 6.25, 7.25].iter().enumerate() {
+            let mut sample = roadid_core::VehicleSample {
+                time_s: t * 1e-3,
+                vehicle_speed_m_s: 20.0,
+                longitudinal_accel_m_s2: -1.0,
+                wheel_speed_rad_s: [60.0; 4],
+                wheel_torque_nm: [-100.0; 4],
+            };
+            if k == 2 {
+                sample.vehicle_speed_m_s = f64::NAN;
+            }
+            if k == 4 {
+                sample.wheel_torque_nm[3] = f64::INFINITY;
+            }
+            log.push(&sample);
+        }
+        log.wheel_torque_nm[1].pop();
+        let summary = summarise(&log, Vec::new(), &[10, 11, 12, 13, 14, 15]);
+        assert!(
+            (summary.median_dt_s - 1e-3).abs() < 1e-12,
+            "{}",
+            summary.median_dt_s
+        );
+        assert_eq!(summary.irregular_intervals, 2);
+        assert_eq!(summary.samples, 6);
+        assert_eq!(summary.non_finite_samples, 2);
+        assert_eq!(summary.first_non_finite_sample, Some(2));
+        assert_eq!(summary.first_non_finite_line, Some(12));
+        let empty = summarise(&Log::default(), Vec::new(), &[]);
+        assert_eq!((empty.median_dt_s, empty.samples), (0.0, 0));
+    }
 
     fn load(text: impl AsRef<str>, file: &str) -> Result<LoadedLog, LogError> {
         load_log(text.as_ref().as_bytes().to_vec(), file, &Config::default())
