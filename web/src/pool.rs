@@ -16,6 +16,10 @@
 //! - A log is sent to each worker once, when it first runs, not once per job. Workers
 //!   hold the logs the page still needs (the one identified last, the run's, the
 //!   sweep's) and the page tells them to forget the others when it sends a new one.
+//! - A new log is copied out for each worker in a task of its own, the first worker's
+//!   (the plotted wheel's) first: copying a 10-minute log for both workers in the task
+//!   that loads it made that task long. Whatever is posted to a worker meanwhile waits
+//!   behind its log, in order.
 //! - [`Analyser::sweep`] scores each (cell, log) pair of a sweep as one job, in
 //!   [`sweep_workers`] workers, each with one job at a time; [`Analyser::cancel_sweep`]
 //!   sends no more and drops the answers still on their way.
@@ -253,11 +257,21 @@ struct InFlight {
     slot: usize,
 }
 
+/// What waits for a worker, in order: a message, or a log still to be copied out.
+enum Pending {
+    Message(crate::message::Outgoing),
+    /// A log to send, copied into the worker's own buffers when its turn comes, in a task
+    /// of its own (a 10-minute log is 53 MB to copy per worker: a transferred buffer
+    /// serves one worker only).
+    Log(u32, Arc<LoadedLog>),
+}
+
 struct Slot {
     worker: web_sys::Worker,
     ready: bool,
-    /// Messages posted before the worker said it was listening.
-    outbox: Vec<crate::message::Outgoing>,
+    /// What waits to be posted, in order: everything posted before the worker said it
+    /// was listening, and everything behind a log not yet sent.
+    outbox: std::collections::VecDeque<Pending>,
     /// The buffers of this worker's results, emptied, for its next run.
     spares: Spares,
 }
@@ -277,25 +291,30 @@ pub struct Pool {
     parsing: Vec<(u32, ParseDone)>,
     sweep: Option<Sweep>,
     failed: bool,
+    /// The pool itself, for the tasks it schedules.
+    me: std::rc::Weak<RefCell<Pool>>,
     /// The handlers, kept alive as long as the pool.
     _handlers: Vec<Closure<dyn FnMut(JsValue)>>,
 }
 
 impl Pool {
     fn spawn(script: &str, count: usize) -> Option<Rc<RefCell<Pool>>> {
-        let pool = Rc::new(RefCell::new(Pool {
-            slots: Vec::new(),
-            shipped: Vec::new(),
-            current: None,
-            generation: 0,
-            next_id: 0,
-            running: None,
-            waiting: None,
-            parsing: Vec::new(),
-            sweep: None,
-            failed: false,
-            _handlers: Vec::new(),
-        }));
+        let pool = Rc::new_cyclic(|me| {
+            RefCell::new(Pool {
+                me: me.clone(),
+                slots: Vec::new(),
+                shipped: Vec::new(),
+                current: None,
+                generation: 0,
+                next_id: 0,
+                running: None,
+                waiting: None,
+                parsing: Vec::new(),
+                sweep: None,
+                failed: false,
+                _handlers: Vec::new(),
+            })
+        });
         for index in 0..count {
             let worker = web_sys::Worker::new(script).ok()?;
             let on_message = {
@@ -333,7 +352,7 @@ impl Pool {
             p.slots.push(Slot {
                 worker,
                 ready: false,
-                outbox: Vec::new(),
+                outbox: Default::default(),
                 spares: Spares::default(),
             });
         }
@@ -349,12 +368,19 @@ impl Pool {
             p.waiting = Some(job);
         } else {
             p.start(job);
-            // A post failed: no worker will answer this run, so it runs here.
-            let unanswered = p.failed.then(|| p.running.take()).flatten();
             drop(p);
-            if let Some(r) = unanswered {
-                (r.job.done)(on_main_thread(&r.job.log, &r.job.config, now_ms()));
-            }
+            Pool::run_unanswered(pool);
+        }
+    }
+
+    /// If a post failed, no worker will answer the run in flight: it runs here.
+    fn run_unanswered(pool: &Rc<RefCell<Pool>>) {
+        let unanswered = {
+            let mut p = pool.borrow_mut();
+            p.failed.then(|| p.running.take()).flatten()
+        };
+        if let Some(r) = unanswered {
+            (r.job.done)(on_main_thread(&r.job.log, &r.job.config, now_ms()));
         }
     }
 
@@ -386,11 +412,60 @@ impl Pool {
                 let generation = *generation;
                 self.post(i, Request::Forget { generation });
             }
-            // Each worker gets its own columns: a transferred buffer is gone after one post.
-            self.send(i, log_request(g, &log.log, &log.truth));
+            // Each worker gets its own copy, one worker per task, the first (the plotted
+            // wheel's) first; whatever is posted to it meanwhile waits behind it.
+            if let Some(slot) = self.slots.get_mut(i) {
+                slot.outbox.push_back(Pending::Log(g, log.clone()));
+            }
+            self.flush_later(i);
         }
         self.shipped.push((g, log.clone()));
         g
+    }
+
+    /// Flushes worker `index`'s outbox in a task of its own.
+    fn flush_later(&self, index: usize) {
+        let me = self.me.clone();
+        leptos::prelude::set_timeout(
+            move || {
+                if let Some(pool) = me.upgrade() {
+                    pool.borrow_mut().flush(index);
+                    Pool::run_unanswered(&pool);
+                }
+            },
+            std::time::Duration::ZERO,
+        );
+    }
+
+    /// Posts what waits for worker `index`, if it is listening: messages up to and with
+    /// the first log, then, if more waits, the rest in a later task.
+    fn flush(&mut self, index: usize) {
+        let Some(slot) = self.slots.get_mut(index).filter(|s| s.ready) else {
+            return;
+        };
+        let mut sent_log = false;
+        while let Some(pending) = slot.outbox.front() {
+            if sent_log && matches!(pending, Pending::Log(..)) {
+                self.flush_later(index);
+                return;
+            }
+            let out = match slot.outbox.pop_front() {
+                Some(Pending::Message(out)) => out,
+                Some(Pending::Log(g, log)) => {
+                    sent_log = true;
+                    log_request(g, &log.log, &log.truth)
+                }
+                None => break,
+            };
+            if slot
+                .worker
+                .post_message_with_transfer(&out.message, &out.transfer)
+                .is_err()
+            {
+                // No reply will come: see `request`.
+                self.failed = true;
+            }
+        }
     }
 
     /// The logs the workers must keep: the last identified, the run's and the waiting
@@ -523,7 +598,7 @@ impl Pool {
         let Some(slot) = self.slots.get_mut(index) else {
             return;
         };
-        if slot.ready {
+        if slot.ready && slot.outbox.is_empty() {
             if slot
                 .worker
                 .post_message_with_transfer(&out.message, &out.transfer)
@@ -533,7 +608,7 @@ impl Pool {
                 self.failed = true;
             }
         } else {
-            slot.outbox.push(out);
+            slot.outbox.push_back(Pending::Message(out));
         }
     }
 
@@ -542,6 +617,8 @@ impl Pool {
         let finished = match reply {
             Ok(Reply::Ready) => {
                 p.ready(index);
+                drop(p);
+                Pool::run_unanswered(pool);
                 return;
             }
             Ok(Reply::Result {
@@ -638,15 +715,7 @@ impl Pool {
             return;
         };
         slot.ready = true;
-        for out in std::mem::take(&mut slot.outbox) {
-            if slot
-                .worker
-                .post_message_with_transfer(&out.message, &out.transfer)
-                .is_err()
-            {
-                self.failed = true;
-            }
-        }
+        self.flush(index);
     }
 
     /// A worker could not start: every run from now on is on the main thread.
