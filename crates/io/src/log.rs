@@ -420,6 +420,21 @@ fn derived_speed(
     )
 }
 
+/// The four wheels' columns of a signal, each kept under its name, in wheel order, moved
+/// rather than copied.
+fn keep_wheels(
+    keep: &mut impl FnMut(&'static str, Resolved) -> Vec<f64>,
+    names: [&'static str; 4],
+    resolved: [Resolved; 4],
+) -> [Vec<f64>; 4] {
+    let mut wheel = 0;
+    resolved.map(|r| {
+        let name = names[wheel % 4];
+        wheel += 1;
+        keep(name, r)
+    })
+}
+
 /// Maps a parsed table to the estimator's log, its truth, its summary and its origins.
 /// `lines` holds each row's line in the file (CSV); empty where there are none (MDF4).
 pub fn log_from_table(
@@ -474,20 +489,10 @@ pub fn log_from_table(
     };
     let vehicle_speed_m_s = keep("vx", vx);
     let longitudinal_accel_m_s2 = keep("ax", ax);
-    let [fl, fr, rl, rr] = omega_resolved;
-    let wheel_speed_rad_s = [
-        keep("omega_fl", fl),
-        keep("omega_fr", fr),
-        keep("omega_rl", rl),
-        keep("omega_rr", rr),
-    ];
-    let [fl, fr, rl, rr] = torque_resolved;
-    let wheel_torque_nm = [
-        keep("torque_fl", fl),
-        keep("torque_fr", fr),
-        keep("torque_rl", rl),
-        keep("torque_rr", rr),
-    ];
+    let names = ["omega_fl", "omega_fr", "omega_rl", "omega_rr"];
+    let wheel_speed_rad_s = keep_wheels(&mut keep, names, omega_resolved);
+    let names = ["torque_fl", "torque_fr", "torque_rl", "torque_rr"];
+    let wheel_torque_nm = keep_wheels(&mut keep, names, torque_resolved);
     let log = Log {
         time_s,
         vehicle_speed_m_s,
