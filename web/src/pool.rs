@@ -258,7 +258,7 @@ struct InFlight {
 }
 
 /// What waits for a worker, in order: a message, or a log still to be copied out.
-enum Pending {
+pub enum Pending {
     Message(crate::message::Outgoing),
     /// A log to send, copied into the worker's own buffers when its turn comes, in a task
     /// of its own (a 10-minute log is 53 MB to copy per worker: a transferred buffer
@@ -266,12 +266,42 @@ enum Pending {
     Log(u32, Arc<LoadedLog>),
 }
 
+/// What waits to be posted to a worker, in order: everything posted before it said it was
+/// listening, and everything behind a log not yet sent.
+#[derive(Default)]
+pub struct Outbox(std::collections::VecDeque<Pending>);
+
+impl Outbox {
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    pub fn push(&mut self, pending: Pending) {
+        self.0.push_back(pending);
+    }
+
+    /// Drops log `generation` if it waits here; true if it did.
+    pub fn drop_unsent_log(&mut self, generation: u32) -> bool {
+        let at = (self.0.iter()).position(|p| matches!(p, Pending::Log(g, _) if *g == generation));
+        at.and_then(|at| self.0.remove(at)).is_some()
+    }
+
+    /// What to post now: the messages up to and with the first log (one log per task);
+    /// and whether more waits.
+    pub fn next_batch(&mut self) -> (Vec<Pending>, bool) {
+        let second_log = (self.0.iter().enumerate())
+            .filter(|(_, p)| matches!(p, Pending::Log(..)))
+            .nth(1)
+            .map_or(self.0.len(), |(at, _)| at);
+        let batch: Vec<Pending> = self.0.drain(..second_log).collect();
+        (batch, !self.0.is_empty())
+    }
+}
+
 struct Slot {
     worker: web_sys::Worker,
     ready: bool,
-    /// What waits to be posted, in order: everything posted before the worker said it
-    /// was listening, and everything behind a log not yet sent.
-    outbox: std::collections::VecDeque<Pending>,
+    outbox: Outbox,
     /// The buffers of this worker's results, emptied, for its next run.
     spares: Spares,
 }
@@ -410,12 +440,17 @@ impl Pool {
         for i in 0..self.slots.len() {
             for (generation, _) in &forget {
                 let generation = *generation;
-                self.post(i, Request::Forget { generation });
+                // A log still waiting to be copied out is dropped, not sent and forgotten.
+                let unsent = (self.slots.get_mut(i))
+                    .is_some_and(|slot| slot.outbox.drop_unsent_log(generation));
+                if !unsent {
+                    self.post(i, Request::Forget { generation });
+                }
             }
             // Each worker gets its own copy, one worker per task, the first (the plotted
             // wheel's) first; whatever is posted to it meanwhile waits behind it.
             if let Some(slot) = self.slots.get_mut(i) {
-                slot.outbox.push_back(Pending::Log(g, log.clone()));
+                slot.outbox.push(Pending::Log(g, log.clone()));
             }
             self.flush_later(i);
         }
@@ -443,19 +478,11 @@ impl Pool {
         let Some(slot) = self.slots.get_mut(index).filter(|s| s.ready) else {
             return;
         };
-        let mut sent_log = false;
-        while let Some(pending) = slot.outbox.front() {
-            if sent_log && matches!(pending, Pending::Log(..)) {
-                self.flush_later(index);
-                return;
-            }
-            let out = match slot.outbox.pop_front() {
-                Some(Pending::Message(out)) => out,
-                Some(Pending::Log(g, log)) => {
-                    sent_log = true;
-                    log_request(g, &log.log, &log.truth)
-                }
-                None => break,
+        let (batch, more) = slot.outbox.next_batch();
+        for pending in batch {
+            let out = match pending {
+                Pending::Message(out) => out,
+                Pending::Log(g, log) => log_request(g, &log.log, &log.truth),
             };
             if slot
                 .worker
@@ -465,6 +492,9 @@ impl Pool {
                 // No reply will come: see `request`.
                 self.failed = true;
             }
+        }
+        if more {
+            self.flush_later(index);
         }
     }
 
@@ -608,7 +638,7 @@ impl Pool {
                 self.failed = true;
             }
         } else {
-            slot.outbox.push_back(Pending::Message(out));
+            slot.outbox.push(Pending::Message(out));
         }
     }
 

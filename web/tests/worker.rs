@@ -500,3 +500,45 @@ fn a_run_sends_the_wheel_on_show_first() {
     assert_eq!(run_order(Some(Rl)), [Rl, Fl, Fr, Rr]);
     assert_eq!(run_order(Some(Rr)), [Rr, Fl, Fr, Rl]);
 }
+
+/// A worker's outbox posts one log per task, each with the messages before the next log,
+/// in order; a log dropped before its turn leaves the messages around it.
+#[wasm_bindgen_test]
+fn an_outbox_sends_one_log_per_task_in_order() {
+    use roadid_web::message::Outgoing;
+    use roadid_web::pool::{Outbox, Pending};
+    let log = std::sync::Arc::new(demo());
+    let message = |k: u32| {
+        Pending::Message(Outgoing {
+            message: JsValue::from(k),
+            transfer: Array::new(),
+        })
+    };
+    // Messages as numbers, logs as their generation plus 100.
+    let seen = |batch: Vec<Pending>| -> Vec<u32> {
+        batch
+            .into_iter()
+            .map(|p| match p {
+                Pending::Message(out) => out.message.as_f64().unwrap_or(-1.0) as u32,
+                Pending::Log(g, _) => 100 + g,
+            })
+            .collect()
+    };
+    let mut outbox = Outbox::default();
+    assert!(outbox.is_empty());
+    outbox.push(message(1));
+    outbox.push(Pending::Log(7, log.clone()));
+    outbox.push(message(2));
+    outbox.push(Pending::Log(8, log.clone()));
+    outbox.push(message(3));
+    let (batch, more) = outbox.next_batch();
+    assert_eq!((seen(batch), more), (vec![1, 107, 2], true));
+    outbox.push(Pending::Log(9, log.clone()));
+    outbox.push(message(4));
+    assert!(outbox.drop_unsent_log(9));
+    assert!(!outbox.drop_unsent_log(7), "already sent");
+    let (batch, more) = outbox.next_batch();
+    assert_eq!((seen(batch), more), (vec![108, 3, 4], false));
+    assert!(outbox.is_empty());
+    assert_eq!(seen(outbox.next_batch().0), Vec::<u32>::new());
+}
