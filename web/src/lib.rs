@@ -1,8 +1,8 @@
 //! The roadid workbench: a thin Leptos layer over the core, compiled to wasm.
 //! [`state`] holds the domain; [`app`] the components, [`editors`] the configuration
-//! editors, [`canvas`] the plots' canvas backend; [`pool`] runs the identification in Web Workers ([`worker`] is their
-//! program, [`message`] what they exchange); [`heap`] commits the page's memory ahead of
-//! the first edits; [`mount`] starts it.
+//! editors, [`canvas`] the plots' canvas backend; [`pool`] runs the identification in Web
+//! Workers ([`worker`] is their program, [`message`] what they exchange); [`heap`] commits
+//! the page's memory ahead of the first edits; [`mount`] starts it.
 
 pub mod app;
 pub mod canvas;

@@ -306,6 +306,15 @@ struct Slot {
     spares: Spares,
 }
 
+impl Slot {
+    /// Posts `out` to the worker now; false if the post failed (no reply will come).
+    fn post_now(&self, out: &crate::message::Outgoing) -> bool {
+        self.worker
+            .post_message_with_transfer(&out.message, &out.transfer)
+            .is_ok()
+    }
+}
+
 /// The workers and the one run in flight.
 pub struct Pool {
     slots: Vec<Slot>,
@@ -484,11 +493,7 @@ impl Pool {
                 Pending::Message(out) => out,
                 Pending::Log(g, log) => log_request(g, &log.log, &log.truth),
             };
-            if slot
-                .worker
-                .post_message_with_transfer(&out.message, &out.transfer)
-                .is_err()
-            {
+            if !slot.post_now(&out) {
                 // No reply will come: see `request`.
                 self.failed = true;
             }
@@ -629,11 +634,7 @@ impl Pool {
             return;
         };
         if slot.ready && slot.outbox.is_empty() {
-            if slot
-                .worker
-                .post_message_with_transfer(&out.message, &out.transfer)
-                .is_err()
-            {
+            if !slot.post_now(&out) {
                 // No reply will come: see `request`.
                 self.failed = true;
             }
