@@ -45,8 +45,8 @@ pub fn brake_torque(pressure_bar: &[f64], gain_nm_per_bar: f64) -> Vec<f64> {
 }
 
 /// Is sample `i` braking, by the four wheels' torques?
-fn braking(torque: &[Vec<f64>; 4], i: usize) -> bool {
-    let at = |w: &Vec<f64>| w.get(i).copied().unwrap_or(0.0);
+fn braking(torque: [&[f64]; 4], i: usize) -> bool {
+    let at = |w: &&[f64]| w.get(i).copied().unwrap_or(0.0);
     torque.iter().all(|w| at(w) <= 0.0) && torque.iter().any(|w| at(w) < 0.0)
 }
 
@@ -54,7 +54,7 @@ fn braking(torque: &[Vec<f64>; 4], i: usize) -> bool {
 pub fn vehicle_speed(
     time_s: &[f64],
     rim_speed_m_s: &[Vec<f64>; 4],
-    torque_nm: &[Vec<f64>; 4],
+    torque_nm: [&[f64]; 4],
     accel_m_s2: Option<&[f64]>,
     driven_axle: DrivenAxle,
 ) -> Vec<f64> {
@@ -147,9 +147,10 @@ mod tests {
         let t = [0.0, 0.001];
         let rim = [vec![10.0; 2], vec![10.2; 2], vec![9.0; 2], vec![9.2; 2]];
         let torque = [vec![200.0; 2], vec![200.0; 2], vec![0.0; 2], vec![0.0; 2]];
-        let v = vehicle_speed(&t, &rim, &torque, None, DrivenAxle::Front);
+        let torque = torque.each_ref().map(Vec::as_slice);
+        let v = vehicle_speed(&t, &rim, torque, None, DrivenAxle::Front);
         assert!((v[0] - 9.1).abs() < 1e-12);
-        let v = vehicle_speed(&t, &rim, &torque, None, DrivenAxle::Rear);
+        let v = vehicle_speed(&t, &rim, torque, None, DrivenAxle::Rear);
         assert!((v[1] - 10.1).abs() < 1e-12);
     }
 
@@ -162,11 +163,12 @@ mod tests {
             std::array::from_fn(|_| (0..n).map(|k| if k == 0 { 20.0 } else { 0.0 }).collect());
         let torque: [Vec<f64>; 4] =
             std::array::from_fn(|_| (0..n).map(|k| if k == 0 { 0.0 } else { -1000.0 }).collect());
+        let torque = torque.each_ref().map(Vec::as_slice);
         let a = vec![-8.0; n];
-        let v = vehicle_speed(&t, &rim, &torque, Some(&a), DrivenAxle::Front);
+        let v = vehicle_speed(&t, &rim, torque, Some(&a), DrivenAxle::Front);
         assert!((v[n - 1] - 12.0).abs() < 1e-9, "{}", v[n - 1]);
         // Without the acceleration, the fastest wheel is all there is.
-        let v = vehicle_speed(&t, &rim, &torque, None, DrivenAxle::Front);
+        let v = vehicle_speed(&t, &rim, torque, None, DrivenAxle::Front);
         assert_eq!(v[n - 1], 0.0);
     }
 

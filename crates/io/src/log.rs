@@ -404,7 +404,7 @@ fn derived_speed(
     m: &Mapper,
     time: &[f64],
     omega: [&[f64]; 4],
-    torque: &[Vec<f64>; 4],
+    torque: [&[f64]; 4],
     ax: Option<&[f64]>,
 ) -> Resolved {
     let r = m.config.vehicle.wheel_radius_m;
@@ -427,12 +427,13 @@ fn keep_wheels(
     names: [&'static str; 4],
     resolved: [Resolved; 4],
 ) -> [Vec<f64>; 4] {
-    let mut wheel = 0;
-    resolved.map(|r| {
-        let name = names[wheel % 4];
-        wheel += 1;
-        keep(name, r)
-    })
+    let [fl, fr, rl, rr] = resolved;
+    [
+        keep(names[0], fl),
+        keep(names[1], fr),
+        keep(names[2], rl),
+        keep(names[3], rr),
+    ]
 }
 
 /// Maps a parsed table to the estimator's log, its truth, its summary and its origins.
@@ -472,9 +473,9 @@ pub fn log_from_table(
             // Only a derived speed reads the wheels' columns here; they move into the log
             // below, uncopied.
             let omega = omega_resolved.each_ref().map(|(v, _)| v.as_slice());
-            let torque = torque_resolved.each_ref().map(|(v, _)| v.clone());
+            let torque = torque_resolved.each_ref().map(|(v, _)| v.as_slice());
             let ax = measured_ax.as_ref().map(|(a, _)| a.as_slice());
-            derived_speed(&m, &time_s, omega, &torque, ax)
+            derived_speed(&m, &time_s, omega, torque, ax)
         }
     };
     let ax = match measured_ax {
