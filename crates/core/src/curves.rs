@@ -13,8 +13,11 @@
 //!   lanes, so the width changes the speed, not a single bit of the result (a test checks
 //!   the bits; the end-to-end test checks the CLI's report against the browser's). No
 //!   fused multiply-add is enabled anywhere, for the same reason.
-//! - `wide`'s `exp` is within two ulp of libm on the curves' domain, x = −c2·s ≤ 0 (a
-//!   test checks it); it returns 0 below x ≈ −708, where the true value is under 3e-308.
+//! - The exponential is [`VectorExp`]: `wide`'s `exp`, operation for operation, so the same
+//!   bits on the curves' domain x = −c2·s ≤ 0 (a test checks it bit for bit, and within two
+//!   ulp of libm), without the range checks that domain does not need, and with its
+//!   constants read from memory: V8 rebuilds every vector constant inside the loop with
+//!   three instructions, where a load is one (see `docs/benchmarks.md`).
 //! - Padding lanes (a table that does not fill its last vector, or the one vector of an
 //!   empty table) have c1 = c2 = c3 = 0, so their curve is 0.
 
@@ -22,14 +25,19 @@
 mod width {
     /// One SIMD vector of road values: four roads with AVX.
     pub type Lanes = wide::f64x4;
+    /// The same lanes as integers, for the exponent's bits.
+    pub type IntLanes = wide::i64x4;
     pub const LANES: usize = 4;
 }
 #[cfg(not(target_feature = "avx"))]
 mod width {
     /// One SIMD vector of road values: two roads with SSE2 or wasm simd128.
     pub type Lanes = wide::f64x2;
+    /// The same lanes as integers, for the exponent's bits.
+    pub type IntLanes = wide::i64x2;
     pub const LANES: usize = 2;
 }
+use width::IntLanes;
 pub use width::{Lanes, LANES};
 
 use crate::road::Road;
@@ -50,10 +58,83 @@ impl RoadVector {
         c3: Lanes::ZERO,
     };
 
-    /// The vector's roads' μ at `slip` (a splat of the slip).
+    /// The vector's roads' μ at `slip` (a splat of the slip), with the table's `exp`.
     #[inline]
-    pub fn mu(&self, slip: Lanes) -> Lanes {
-        self.c1 * (Lanes::ONE - (-self.c2 * slip).exp()) - self.c3 * slip
+    pub fn mu(&self, slip: Lanes, exp: &VectorExp) -> Lanes {
+        self.c1 * (Lanes::ONE - exp.at(-self.c2 * slip)) - self.c3 * slip
+    }
+}
+
+/// `e^x` for x ≤ 0, [`LANES`] at a time.
+///
+/// The operations of `wide`'s `exp` (Cody–Waite reduction by ln 2, a degree-13 polynomial
+/// in Estrin's form, the power of two built in the exponent's bits), so for
+/// −708.39 < x ≤ 0 the same bits. Below, where `wide` returns 0, this returns e^−708.39
+/// (under 3e-308): a curve's `1 − e^x` is then 1 either way. The constants are held here,
+/// built at run time, because a compile-time vector constant is rebuilt by V8 inside the
+/// loop at each use.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VectorExp {
+    k: [Lanes; 17],
+}
+
+impl VectorExp {
+    /// Where the argument is clamped: `wide`'s bound of its range.
+    pub const LOWEST: f64 = -708.39;
+
+    pub fn new() -> Self {
+        let k = [
+            Self::LOWEST,
+            std::f64::consts::LOG2_E,
+            0.693145751953125,          // ln 2, high part
+            1.428_606_820_309_417_3e-6, // ln 2, low part
+            1.0 / 6227020800.0,         // 1/13!
+            1.0 / 479001600.0,
+            1.0 / 39916800.0,
+            1.0 / 3628800.0,
+            1.0 / 362880.0,
+            1.0 / 40320.0,
+            1.0 / 5040.0,
+            1.0 / 720.0,
+            1.0 / 120.0,
+            1.0 / 24.0,
+            1.0 / 6.0,
+            1.0 / 2.0,                   // 1/2!
+            1023.0 + 4503599627370496.0, // the exponent's bias, plus 2^52
+        ]
+        .map(Lanes::splat);
+        Self { k }
+    }
+
+    #[inline]
+    pub fn at(&self, x: Lanes) -> Lanes {
+        let k = &self.k;
+        let x = x.fast_max(k[0]);
+        let n = (x * k[1]).round();
+        let r = n.mul_neg_add(k[2], x);
+        let r = n.mul_neg_add(k[3], r);
+        let r2 = r * r;
+        let r4 = r2 * r2;
+        let r8 = r4 * r4;
+        let p = r8.mul_add(
+            r4.mul_add(
+                r.mul_add(k[4], k[5]),
+                r2.mul_add(r.mul_add(k[6], k[7]), r.mul_add(k[8], k[9])),
+            ),
+            r4.mul_add(
+                r2.mul_add(r.mul_add(k[10], k[11]), r.mul_add(k[12], k[13])),
+                r2.mul_add(r.mul_add(k[14], k[15]), r),
+            ),
+        );
+        // 2^n: n + bias sits in the low bits of n + bias + 2^52; shifted into the exponent.
+        let bits = bytemuck::cast::<Lanes, IntLanes>(n + k[16]) << 52;
+        (p + Lanes::ONE) * bytemuck::cast::<IntLanes, Lanes>(bits)
+    }
+}
+
+impl Default for VectorExp {
+    fn default() -> Self {
+        Self::new()
     }
 }
 
@@ -62,6 +143,7 @@ impl RoadVector {
 pub struct RoadCurves {
     roads: usize,
     vectors: Vec<RoadVector>,
+    exp: VectorExp,
 }
 
 impl RoadCurves {
@@ -85,6 +167,7 @@ impl RoadCurves {
         Self {
             roads: roads.len(),
             vectors,
+            exp: VectorExp::new(),
         }
     }
 
@@ -102,6 +185,11 @@ impl RoadCurves {
     pub fn vectors(&self) -> &[RoadVector] {
         &self.vectors
     }
+
+    /// The exponential the curves are evaluated with.
+    pub fn exp(&self) -> &VectorExp {
+        &self.exp
+    }
 }
 
 #[cfg(test)]
@@ -118,13 +206,39 @@ mod tests {
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
+    /// The curves' arguments: x = −c2·s for the paper's c2 (up to 306, ice) and slips in
+    /// [0, 1], a sweep down to wide's bound, and the bound's neighbours.
+    fn exp_arguments() -> impl Iterator<Item = f64> {
+        let sweep = (0..=200_000).map(|i| VectorExp::LOWEST * i as f64 / 200_000.0);
+        let curves = paper_road_table()
+            .into_iter()
+            .flat_map(|road| (0..=1000).map(move |i| -road.c2 * (i as f64 / 1000.0)));
+        let edges = [-0.0, -1e-300, -5e-324, VectorExp::LOWEST + 1e-9, -708.0];
+        sweep.chain(curves).chain(edges)
+    }
+
     #[cfg_attr(not(target_arch = "wasm32"), test)]
     #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
-    fn simd_exp_is_within_two_ulp_of_libm_on_the_curves_domain() {
+    fn vector_exp_gives_wides_bits_on_the_curves_domain() {
+        let exp = VectorExp::new();
+        for x in exp_arguments().filter(|&x| x > VectorExp::LOWEST) {
+            let got = exp.at(Lanes::splat(x)).as_array_ref()[0];
+            let want = Lanes::splat(x).exp().as_array_ref()[0];
+            assert_eq!(
+                got.to_bits(),
+                want.to_bits(),
+                "x = {x:e}: {got:e} against {want:e}"
+            );
+        }
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn vector_exp_is_within_two_ulp_of_libm_on_the_curves_domain() {
+        let exp = VectorExp::new();
         let mut worst = 0.0f64;
-        for i in 0..=200_000 {
-            let x = -708.0 * i as f64 / 200_000.0;
-            let got = Lanes::splat(x).exp().as_array_ref()[0];
+        for x in exp_arguments().filter(|&x| x > VectorExp::LOWEST) {
+            let got = exp.at(Lanes::splat(x)).as_array_ref()[0];
             let want = x.exp();
             worst = worst.max(((got - want) / want).abs());
         }
@@ -132,7 +246,20 @@ mod tests {
         // port in wasm) and wide are each within about an ulp of e^x, so they differ by two
         // at most: 4.5e-16 (measured: 2.2e-16 natively, 3.1e-16 in wasm).
         assert!(worst <= 4.5e-16, "worst relative error {worst:e}");
-        assert_eq!(Lanes::ZERO.exp(), Lanes::ONE);
+        assert_eq!(exp.at(Lanes::ZERO), Lanes::ONE);
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn below_its_bound_vector_exp_is_negligible_where_wide_gives_zero() {
+        let exp = VectorExp::new();
+        for x in [VectorExp::LOWEST, -709.0, -1000.0, -306.39 * 10.0, -1e300] {
+            let got = exp.at(Lanes::splat(x)).as_array_ref()[0];
+            assert_eq!(Lanes::splat(x).exp().as_array_ref()[0], 0.0, "wide at {x}");
+            // e^−708.39 ≈ 2.5e-308: positive, and too small to change a curve's 1 − e^x.
+            assert!(got > 0.0 && got < 3e-308, "x = {x}: {got:e}");
+            assert_eq!(1.0 - got, 1.0);
+        }
     }
 
     #[cfg_attr(not(target_arch = "wasm32"), test)]
@@ -152,7 +279,7 @@ mod tests {
             let out: Vec<Lanes> = curves
                 .vectors()
                 .iter()
-                .map(|v| v.mu(Lanes::splat(s)))
+                .map(|v| v.mu(Lanes::splat(s), curves.exp()))
                 .collect();
             for (j, road) in roads.iter().enumerate() {
                 let want = road.mu(s);
@@ -170,7 +297,9 @@ mod tests {
     }
 
     /// The vector width must not change a bit of any road's value: the native build
-    /// (four lanes with AVX) and the browser's (two) then identify alike.
+    /// (four lanes with AVX) and the browser's (two) then identify alike. This checks
+    /// `wide`'s formula in both widths; [`VectorExp`] gives `wide`'s bits in the build's
+    /// width (four natively, two in the wasm tests), so it is the same in both too.
     #[cfg_attr(not(target_arch = "wasm32"), test)]
     #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn two_and_four_lanes_give_the_same_bits() {

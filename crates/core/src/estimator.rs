@@ -22,6 +22,7 @@
 
 use crate::config::{Config, EstimatorParams};
 use crate::load::WheelLoad;
+use crate::numeric::non_negative;
 use crate::rls::{ForceRls, WheelInterval, WheelModel};
 use crate::road::{grippiest_road, Road, RoadPeak};
 use crate::slip::slip_ratio;
@@ -214,7 +215,7 @@ impl WheelEstimator {
         }
         let fz_n = self.load.at(sample.longitudinal_accel_m_s2);
         let rolling_torque_nm =
-            self.rolling_lever_m * fz_n.max(0.0) * sample.wheel_speed_rad_s.signum();
+            self.rolling_lever_m * non_negative(fz_n) * sample.wheel_speed_rad_s.signum();
         let fx_n = self.previous.map(|prev| self.update_force(&prev, sample));
         self.previous = Some(Previous {
             time_s: sample.time_s,

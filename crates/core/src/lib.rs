@@ -21,6 +21,7 @@ pub mod error;
 pub mod estimator;
 pub mod input;
 pub mod load;
+pub(crate) mod numeric;
 pub mod rls;
 pub mod road;
 pub mod slip;

@@ -18,6 +18,7 @@
 //!   arithmetic of one road at a time.
 
 use crate::curves::{Lanes, RoadCurves, LANES};
+use crate::numeric::non_negative;
 use crate::road::Road;
 
 /// How many pushes between exact recomputations of the running sums.
@@ -187,9 +188,10 @@ impl RecognitionWindow {
         self.samples.push(Stored { time_s, mu: mu_abs });
         self.sum_mu2 += mu_abs * mu_abs;
         let (s, m) = (Lanes::splat(slip), Lanes::splat(mu_abs));
+        let exp = self.curves.exp();
         let vectors = self.curves.vectors().iter().zip(&mut self.sums);
         self.values.extend(vectors.map(|(road_vector, sums)| {
-            let curve = road_vector.mu(s);
+            let curve = road_vector.mu(s, exp);
             sums.add(m, curve);
             curve
         }));
@@ -247,7 +249,7 @@ impl RecognitionWindow {
 
     /// Mean squared error of road `j` over the window (Eq. 14).
     pub fn mse(&self, road: usize) -> f64 {
-        (self.squared_error(road) / self.len() as f64).max(0.0)
+        non_negative(self.squared_error(road) / self.len() as f64)
     }
 
     /// The window's recognition; `None` when it is empty or there are no roads.
@@ -288,7 +290,7 @@ impl RecognitionWindow {
             let errors = (mu2 - sums.mu_curve - sums.mu_curve + sums.curve2).to_array();
             let first = v * LANES;
             for (l, &e) in errors.iter().enumerate().take(roads.saturating_sub(first)) {
-                let e = e.max(0.0);
+                let e = non_negative(e);
                 if e < best_e {
                     second_e = best_e;
                     best_e = e;
@@ -310,7 +312,7 @@ impl RecognitionWindow {
             return (1.0, f64::INFINITY, sbb);
         }
         let scale = smb / sbb;
-        let residual = (self.sum_mu2 - smb * scale).max(0.0);
+        let residual = non_negative(self.sum_mu2 - smb * scale);
         (scale, residual, sbb)
     }
 
