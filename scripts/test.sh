@@ -20,7 +20,7 @@ run() {
 run "cargo fmt --check" cargo fmt --all --check
 run "clippy (host)" cargo clippy --workspace --all-targets --locked -- -D warnings
 run "clippy (wasm32)" cargo clippy "${WASM_CRATES[@]}" --lib --tests --target wasm32-unknown-unknown --locked -- -D warnings
-run "clippy (wasm32 benchmarks)" cargo clippy -p roadid-core --bench pipeline_wasm -p roadid-sim --bench generate_wasm -p roadid-io --bench csv_parse_wasm -p roadid-web --bench redraw_wasm --target wasm32-unknown-unknown --locked -- -D warnings
+run "clippy (wasm32 benchmarks)" cargo clippy -p roadid-core --bench pipeline_wasm -p roadid-sim --bench generate_wasm -p roadid-io --bench csv_parse_wasm -p roadid-web --bench redraw_wasm --bench worker_wasm --target wasm32-unknown-unknown --locked -- -D warnings
 run "rustdoc (no broken links)" env RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --locked
 run "cargo test (native)" cargo test --workspace --locked
 run "wasm-bindgen-test (headless Chromium)" cargo test -p roadid-core -p roadid-web --target wasm32-unknown-unknown --locked

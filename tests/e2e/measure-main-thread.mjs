@@ -49,12 +49,6 @@ const { server, base } = await serveDist();
 const browser = await launchChromium();
 const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
 await observeLongTasks(page);
-await page.addInitScript(() => {
-  window.__tasks = [];
-  new PerformanceObserver((list) => {
-    for (const e of list.getEntries()) window.__tasks.push(Math.round(e.duration));
-  }).observe({ type: 'longtask' });
-});
 // In the page: when Enter was pressed, when the plot (its data-drawn attribute) and the
 // metrics last changed, and when the status line said the run was complete.
 await page.addInitScript(() => {

@@ -34,13 +34,18 @@ export async function serveDist({ prefix = '/', shared = null } = {}) {
 
 /**
  * Before `page` loads: keep the longest main-thread task (PerformanceObserver 'longtask',
- * 50 ms and over) in `window.__longest`, which a measurement resets to 0 before a step.
+ * 50 ms and over) in `window.__longest`, and every one's duration (rounded, ms) in
+ * `window.__tasks`; a measurement resets them (0, []) before a step.
  */
 export function observeLongTasks(page) {
   return page.addInitScript(() => {
     window.__longest = 0;
+    window.__tasks = [];
     new PerformanceObserver((list) => {
-      for (const e of list.getEntries()) window.__longest = Math.max(window.__longest, e.duration);
+      for (const e of list.getEntries()) {
+        window.__longest = Math.max(window.__longest, e.duration);
+        window.__tasks.push(Math.round(e.duration));
+      }
     }).observe({ type: 'longtask', buffered: true });
   });
 }
