@@ -534,7 +534,7 @@ fn write_row(
         opt(id.map(|d| d.confidence)),
         opt(id.map(|d| d.mu_max_table)),
         opt(id.map(|d| d.scale)),
-        opt(id.map(|d| d.scale_std).filter(|s| s.is_finite())),
+        opt(id.map(|d| d.scale_std()).filter(|s| s.is_finite())),
         e.target_slip,
     )
 }

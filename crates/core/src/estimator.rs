@@ -26,7 +26,7 @@ use crate::numeric::non_negative;
 use crate::rls::{ForceRls, WheelInterval, WheelModel};
 use crate::road::{grippiest_road, Road, RoadPeak};
 use crate::slip::slip_ratio;
-use crate::window::RecognitionWindow;
+use crate::window::{RecognitionWindow, ScaleSpread};
 
 /// A load below this share of the wheel's static load gives no μ.
 pub const MIN_LOAD_FRACTION: f64 = 0.05;
@@ -84,7 +84,15 @@ pub struct Identification {
     pub mu_max_table: f64,
     pub confidence: f64,
     pub scale: f64,
-    pub scale_std: f64,
+    /// The window's spread about the scaled curve: [`Identification::scale_std`].
+    pub scale_spread: ScaleSpread,
+}
+
+impl Identification {
+    /// Standard error of [`Identification::scale`] ([`ScaleSpread::std`]).
+    pub fn scale_std(&self) -> f64 {
+        self.scale_spread.std()
+    }
 }
 
 /// One wheel's estimate at one sample. `None` means "not available at this sample".
@@ -286,7 +294,7 @@ impl WheelEstimator {
             mu_max_table: peak.mu_max,
             confidence: fit.confidence,
             scale: fit.scale,
-            scale_std: fit.scale_std(),
+            scale_spread: fit.scale_spread,
         });
         true
     }

@@ -39,17 +39,38 @@ pub struct WindowFit {
     pub confidence: f64,
     /// Least-squares k with μ ≈ k·μʲ(s) for the best road.
     pub scale: f64,
-    /// What [`WindowFit::scale_std`] needs: the residual `Σμ² − k·Σμ·μʲ` and `Σμʲ²` of
-    /// the best road. Kept raw because the standard error costs a division and a root,
-    /// and is wanted only when the fit becomes an identification.
-    scale_residual: f64,
-    curve_energy: f64,
+    /// What the scale's standard error needs ([`ScaleSpread::std`]).
+    pub scale_spread: ScaleSpread,
     pub samples: usize,
     /// The largest slip in the window.
     pub max_slip: f64,
     /// True once samples have entered without a break for at least T: the window
     /// then covers the whole of [t − T, t], not only its end.
     pub full: bool,
+}
+
+/// What the standard error of a fitted scale k needs: the residual `Σμ² − k·Σμ·μʲ`, the
+/// curve's energy `Σμʲ²` and the number of samples. Kept raw, and the error computed only
+/// when asked for: it costs a division and a square root, which on every identification
+/// update were ~6 % of a wheel's run in wasm (`docs/benchmarks.md`), and only the CLI's
+/// `scale_std` column reads it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScaleSpread {
+    residual: f64,
+    curve_energy: f64,
+    samples: usize,
+}
+
+impl ScaleSpread {
+    /// The standard error of the scale; `INFINITY` with fewer than two samples or a curve
+    /// that is zero over the window.
+    pub fn std(&self) -> f64 {
+        if self.samples < 2 || self.curve_energy <= f64::MIN_POSITIVE {
+            return f64::INFINITY;
+        }
+        let dof = (self.samples - 1) as f64;
+        (self.residual / (self.curve_energy * dof)).sqrt()
+    }
 }
 
 /// One stored sample: its time and friction magnitude. Its curve values sit in
@@ -262,15 +283,18 @@ impl RecognitionWindow {
         let (best_road, best_e, second_e) = self.two_best()?;
         let n = self.len();
         let per_sample = 1.0 / n as f64;
-        let (scale, scale_residual, curve_energy) = self.scale_fit(best_road);
+        let (scale, residual, curve_energy) = self.scale_fit(best_road);
         Some(WindowFit {
             best_road,
             best_mse: best_e * per_sample,
             second_mse: second_e * per_sample,
             confidence: confidence(best_e, second_e),
             scale,
-            scale_residual,
-            curve_energy,
+            scale_spread: ScaleSpread {
+                residual,
+                curve_energy,
+                samples: n,
+            },
             samples: n,
             max_slip: self.max_slip(),
             full: self
@@ -328,11 +352,7 @@ impl WindowFit {
     /// Standard error of [`WindowFit::scale`]; `INFINITY` with fewer than two samples or
     /// a curve that is zero over the window.
     pub fn scale_std(&self) -> f64 {
-        if self.samples < 2 || self.curve_energy <= f64::MIN_POSITIVE {
-            return f64::INFINITY;
-        }
-        let dof = (self.samples - 1) as f64;
-        (self.scale_residual / (self.curve_energy * dof)).sqrt()
+        self.scale_spread.std()
     }
 }
 
