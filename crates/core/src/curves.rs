@@ -1,52 +1,60 @@
 //! The road table's Burckhardt curves (Eq. 13), evaluated for all roads at once.
 //!
 //! Contract:
-//! - [`RoadVector::mu`], over [`RoadCurves::vectors`], gives `μʲ(s) = c1ʲ·(1 − e^(−c2ʲ·s)) − c3ʲ·s`
-//!   for every road j, [`LANES`] roads per [`Lanes`] vector, agreeing with [`crate::Road::mu`]
-//!   to a relative 1e-15 (a test sweeps the paper's table, and an extra road, over the slip
-//!   range).
+//! - [`RoadCurves::mu`] gives `μʲ(s) = c1ʲ·(1 − e^(−c2ʲ·s)) − c3ʲ·s` for every road j,
+//!   [`LANES`] roads per [`Lanes`] vector, within about 1.9e-7·c1ʲ of [`crate::Road::mu`]
+//!   (a test sweeps the paper's table, and an extra road, over the slip range, against the
+//!   bound derived in `curve_error_bound`).
 //! - It is the recognition window's inner loop: one curve value per road per sample.
-//!   The roads go through `wide`'s portable SIMD instead of one libm `exp` per road. The
-//!   vector's width is the build's: four roads per vector where the build enables AVX (the
-//!   native builds, `.cargo/config.toml`), two with SSE2 or wasm simd128, plain arrays
-//!   otherwise. Each road's value is computed by the same operations in two and four
-//!   lanes, so the width changes the speed, not a single bit of the result (a test checks
-//!   the bits; the end-to-end test checks the CLI's report against the browser's). No
+//!   The decay `e^(−c2·s)` is computed in single precision ([`ExpF32`], [`EXP_LANES`] roads
+//!   at a time), the rest in `f64`. The measured μ it is compared with is good to a few
+//!   hundredths; 2e-7 is far below that, and the exponential in `f32` takes half the
+//!   vectors and a polynomial of half the degree of the `f64` one, which was a third of
+//!   the wasm pipeline's time (`docs/benchmarks.md`, "The curves' decay in single
+//!   precision"). μmax, s_op and everything else derived from the table stay in `f64`.
+//! - The roads go through `wide`'s portable SIMD instead of one libm `exp` per road. The
+//!   vectors' width is the build's: four `f64` (eight `f32`) where the build enables AVX
+//!   (the native builds, `.cargo/config.toml`), two (four) with SSE2 or wasm simd128. Each
+//!   road's value is computed by the same operations in every width, so the width changes
+//!   the speed, not a single bit of the result (a test runs both widths' exponential side
+//!   by side; the end-to-end test checks the CLI's report against the browser's). No
 //!   fused multiply-add is enabled anywhere, for the same reason.
-//! - The exponential is [`VectorExp`]: `wide`'s `exp`, operation for operation, so the same
-//!   bits on the curves' domain x = −c2·s ≤ 0 (a test checks it bit for bit, and within two
-//!   ulp of libm), without the range checks that domain does not need, and with its
-//!   constants read from memory: V8 rebuilds every vector constant inside the loop with
-//!   three instructions, where a load is one (see `docs/benchmarks.md`).
+//! - The exponential is `wide`'s `f32` `exp`, operation for operation, so the same bits on
+//!   the curves' domain x = −c2·s ≤ 0 (a test checks it bit for bit, and within an ulp of
+//!   e^x), without the range checks that domain does not need, and with its constants
+//!   read from memory: V8 rebuilds every vector constant inside the loop with three
+//!   instructions, where a load is one (see `docs/benchmarks.md`).
 //! - Padding lanes (a table that does not fill its last vector, or the one vector of an
-//!   empty table) have c1 = c2 = c3 = 0, so their curve is 0.
+//!   empty table) have c1 = c2 = c3 = 0, so their curve is 0. A c2 beyond `f32`'s range is
+//!   taken as `f32::MAX`, whose decay is 0 for any slip > 0, as the `f64` one is.
 
 #[cfg(target_feature = "avx")]
 mod width {
     /// One SIMD vector of road values: four roads with AVX.
     pub type Lanes = wide::f64x4;
-    /// The same lanes as integers, for the exponent's bits.
-    pub type IntLanes = wide::i64x4;
+    /// Twice as many roads' exponentials, in single precision.
+    pub type ExpLanes = wide::f32x8;
     pub const LANES: usize = 4;
 }
 #[cfg(not(target_feature = "avx"))]
 mod width {
     /// One SIMD vector of road values: two roads with SSE2 or wasm simd128.
     pub type Lanes = wide::f64x2;
-    /// The same lanes as integers, for the exponent's bits.
-    pub type IntLanes = wide::i64x2;
+    /// Twice as many roads' exponentials, in single precision.
+    pub type ExpLanes = wide::f32x4;
     pub const LANES: usize = 2;
 }
-use width::IntLanes;
-pub use width::{Lanes, LANES};
+pub use width::{ExpLanes, Lanes, LANES};
 
 use crate::road::Road;
+
+/// How many roads one [`ExpLanes`] vector holds: two [`Lanes`] vectors' worth.
+pub const EXP_LANES: usize = 2 * LANES;
 
 /// [`LANES`] roads' coefficients, one road per lane.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RoadVector {
     c1: Lanes,
-    c2: Lanes,
     c3: Lanes,
 }
 
@@ -54,96 +62,118 @@ impl RoadVector {
     /// Padding lanes only: their curve is 0.
     const ZERO: Self = Self {
         c1: Lanes::ZERO,
-        c2: Lanes::ZERO,
         c3: Lanes::ZERO,
     };
 
-    /// The vector's roads' μ at `slip` (a splat of the slip), with the table's `exp`.
+    /// The vector's roads' μ at `slip` (a splat of the slip), given their `e^(−c2·s)`.
     #[inline]
-    pub fn mu(&self, slip: Lanes, exp: &VectorExp) -> Lanes {
-        self.c1 * (Lanes::ONE - exp.at(-self.c2 * slip)) - self.c3 * slip
+    fn mu(&self, slip: Lanes, decay: Lanes) -> Lanes {
+        self.c1 * (Lanes::ONE - decay) - self.c3 * slip
     }
 }
 
-/// `e^x` for x ≤ 0, [`LANES`] at a time.
+/// `e^x` for x ≤ 0 in single precision, [`EXP_LANES`] at a time: `wide`'s `f32` `exp`
+/// (Cody–Waite reduction by ln 2, a degree-7 polynomial, the power of two built in the
+/// exponent's bits), without its range checks, which the curves' domain does not need.
+/// Below [`ExpF32::LOWEST`] it returns e^−87.3 (1.4e-38, the smallest normal range): a
+/// curve's `1 − e^x` is then 1, as it is for e^x = 0.
 ///
-/// The operations of `wide`'s `exp` (Cody–Waite reduction by ln 2, a degree-13 polynomial
-/// in Estrin's form, the power of two built in the exponent's bits), so for
-/// −708.39 < x ≤ 0 the same bits. Below, where `wide` returns 0, this returns e^−708.39
-/// (under 3e-308): a curve's `1 − e^x` is then 1 either way. The constants are held here,
-/// built at run time, because a compile-time vector constant is rebuilt by V8 inside the
-/// loop at each use.
+/// The constants are held here, built at run time, because a compile-time vector constant
+/// is rebuilt by V8 inside the loop at each use. The operations are written once, by
+/// the macro `exp_f32_lanes`, for every width, so each lane's bits are the same in all of them.
 #[derive(Debug, Clone, PartialEq)]
-pub struct VectorExp {
-    k: [Lanes; 17],
+pub struct ExpF32 {
+    k: [ExpLanes; EXP_CONSTANTS],
 }
 
-impl VectorExp {
-    /// Where the argument is clamped: `wide`'s bound of its range.
-    pub const LOWEST: f64 = -708.39;
+const EXP_CONSTANTS: usize = 12;
+
+/// The constants of `exp_f32_lanes`, in its order; ln 2's parts as `wide` writes them.
+#[allow(clippy::excessive_precision)]
+const EXP_F32: [f32; EXP_CONSTANTS] = [
+    ExpF32::LOWEST,
+    std::f32::consts::LOG2_E,
+    0.693359375,    // ln 2, high part
+    -2.12194440e-4, // ln 2, low part
+    1.0 / 2.0,
+    1.0 / 6.0,
+    1.0 / 24.0,
+    1.0 / 120.0,
+    1.0 / 720.0,
+    1.0 / 5040.0,
+    127.0 + 8388608.0, // the exponent's bias, plus 2^23
+    1.0,
+];
+
+/// The exponential's operations, for one vector type `$v` and its integer lanes `$i`.
+macro_rules! exp_f32_lanes {
+    ($name:ident, $v:ty, $i:ty) => {
+        /// `e^x` for x ≤ 0 with [`EXP_F32`]'s constants splatted in `k`; see [`ExpF32`].
+        #[inline]
+        #[allow(dead_code)]
+        fn $name(k: &[$v; EXP_CONSTANTS], x: $v) -> $v {
+            let x = x.fast_max(k[0]);
+            let n = (x * k[1]).round();
+            let r = n.mul_neg_add(k[2], x);
+            let r = n.mul_neg_add(k[3], r);
+            let r2 = r * r;
+            let r4 = r2 * r2;
+            let p = k[7]
+                .mul_add(r, k[6])
+                .mul_add(r2, k[9].mul_add(r, k[8]).mul_add(r4, k[5].mul_add(r, k[4])));
+            let p = p.mul_add(r2, r);
+            // 2^n: n + 127 sits in the low bits of n + 127 + 2^23; shifted into the exponent.
+            let bits = bytemuck::cast::<$v, $i>(n + k[10]) << 23;
+            (p + k[11]) * bytemuck::cast::<$i, $v>(bits)
+        }
+    };
+}
+exp_f32_lanes!(exp_f32x4, wide::f32x4, wide::i32x4);
+exp_f32_lanes!(exp_f32x8, wide::f32x8, wide::i32x8);
+
+impl ExpF32 {
+    /// Where the argument is clamped: e^x is still a normal `f32` there.
+    pub const LOWEST: f32 = -87.3;
 
     pub fn new() -> Self {
-        let k = [
-            Self::LOWEST,
-            std::f64::consts::LOG2_E,
-            0.693145751953125,          // ln 2, high part
-            1.428_606_820_309_417_3e-6, // ln 2, low part
-            1.0 / 6227020800.0,         // 1/13!
-            1.0 / 479001600.0,
-            1.0 / 39916800.0,
-            1.0 / 3628800.0,
-            1.0 / 362880.0,
-            1.0 / 40320.0,
-            1.0 / 5040.0,
-            1.0 / 720.0,
-            1.0 / 120.0,
-            1.0 / 24.0,
-            1.0 / 6.0,
-            1.0 / 2.0,                   // 1/2!
-            1023.0 + 4503599627370496.0, // the exponent's bias, plus 2^52
-        ]
-        .map(Lanes::splat);
-        Self { k }
+        Self {
+            k: EXP_F32.map(ExpLanes::splat),
+        }
     }
 
     #[inline]
-    pub fn at(&self, x: Lanes) -> Lanes {
-        let k = &self.k;
-        let x = x.fast_max(k[0]);
-        let n = (x * k[1]).round();
-        let r = n.mul_neg_add(k[2], x);
-        let r = n.mul_neg_add(k[3], r);
-        let r2 = r * r;
-        let r4 = r2 * r2;
-        let r8 = r4 * r4;
-        let p = r8.mul_add(
-            r4.mul_add(
-                r.mul_add(k[4], k[5]),
-                r2.mul_add(r.mul_add(k[6], k[7]), r.mul_add(k[8], k[9])),
-            ),
-            r4.mul_add(
-                r2.mul_add(r.mul_add(k[10], k[11]), r.mul_add(k[12], k[13])),
-                r2.mul_add(r.mul_add(k[14], k[15]), r),
-            ),
-        );
-        // 2^n: n + bias sits in the low bits of n + bias + 2^52; shifted into the exponent.
-        let bits = bytemuck::cast::<Lanes, IntLanes>(n + k[16]) << 52;
-        (p + Lanes::ONE) * bytemuck::cast::<IntLanes, Lanes>(bits)
+    pub fn at(&self, x: ExpLanes) -> ExpLanes {
+        #[cfg(target_feature = "avx")]
+        return exp_f32x8(&self.k, x);
+        #[cfg(not(target_feature = "avx"))]
+        return exp_f32x4(&self.k, x);
     }
 }
 
-impl Default for VectorExp {
+impl Default for ExpF32 {
     fn default() -> Self {
         Self::new()
     }
 }
 
-/// The coefficients of a road table, [`LANES`] roads per vector.
+/// One [`ExpLanes`] vector as the two [`Lanes`] vectors of its low and high lanes (exact).
+#[inline]
+fn widen(v: ExpLanes) -> [Lanes; 2] {
+    let a = v.to_array();
+    [
+        Lanes::from(std::array::from_fn(|l| f64::from(a[l]))),
+        Lanes::from(std::array::from_fn(|l| f64::from(a[LANES + l]))),
+    ]
+}
+
+/// The coefficients of a road table: c1 and c3 [`LANES`] roads per vector, c2 (in single
+/// precision, for the exponential) [`EXP_LANES`] roads per vector.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RoadCurves {
     roads: usize,
     vectors: Vec<RoadVector>,
-    exp: VectorExp,
+    c2: Vec<ExpLanes>,
+    exp: ExpF32,
 }
 
 impl RoadCurves {
@@ -155,19 +185,26 @@ impl RoadCurves {
             .chunks(LANES)
             .map(|group| RoadVector {
                 c1: lane(group, |r| r.c1),
-                c2: lane(group, |r| r.c2),
                 c3: lane(group, |r| r.c3),
             })
+            .collect();
+        // c2 beyond f32's range is clamped to its largest, so c2·s is never ∞·0.
+        let c2 = |r: &Road| r.c2.min(f64::from(f32::MAX)) as f32;
+        let mut c2: Vec<ExpLanes> = roads
+            .chunks(EXP_LANES)
+            .map(|group| ExpLanes::from(std::array::from_fn(|l| group.get(l).map_or(0.0, c2))))
             .collect();
         if vectors.is_empty() {
             // An empty table still has one (zero) vector, so a sample's values are never
             // an empty slice.
             vectors.push(RoadVector::ZERO);
+            c2.push(ExpLanes::ZERO);
         }
         Self {
             roads: roads.len(),
             vectors,
-            exp: VectorExp::new(),
+            c2,
+            exp: ExpF32::new(),
         }
     }
 
@@ -180,50 +217,69 @@ impl RoadCurves {
         self.roads == 0
     }
 
-    /// The roads [`LANES`] at a time, road j in lane `j % LANES` of vector `j / LANES`; at
-    /// least one vector.
-    pub fn vectors(&self) -> &[RoadVector] {
-        &self.vectors
+    /// How many [`Lanes`] vectors [`RoadCurves::mu`] gives: at least one.
+    pub fn vectors(&self) -> usize {
+        self.vectors.len()
     }
 
-    /// The exponential the curves are evaluated with.
-    pub fn exp(&self) -> &VectorExp {
-        &self.exp
+    /// Every road's μʲ(s), [`LANES`] roads per vector in table order (road j in lane
+    /// `j % LANES` of the `j / LANES`-th call), passed to `each` one vector at a time.
+    #[inline]
+    pub fn mu(&self, slip: f64, mut each: impl FnMut(Lanes)) {
+        let s = Lanes::splat(slip);
+        let x = -ExpLanes::splat(slip as f32);
+        for (pair, c2) in self.vectors.chunks(2).zip(&self.c2) {
+            let decays = widen(self.exp.at(*c2 * x));
+            for (road_vector, decay) in pair.iter().zip(decays) {
+                each(road_vector.mu(s, decay));
+            }
+        }
     }
+}
+
+/// How far a road's curve from [`RoadCurves::mu`] may be from its formula in `f64`
+/// ([`Road::mu`]): the decay e^(−c2·s) ≤ 1 is within an ulp of f32 (2^-23) of its value at
+/// x = −c2·s rounded to f32, and x's three roundings (c2, s, the product: 3·2^-24
+/// relative) move e^x by at most |x|·e^x·3·2^-24 ≤ 3·2^-24/e; times c1, and the f64
+/// arithmetic's last bits. The tests hold the curves to it.
+#[cfg(test)]
+pub(crate) fn curve_error_bound(road: &Road) -> f64 {
+    const F32_ULP: f64 = 1.0 / 8_388_608.0;
+    road.c1 * (F32_ULP + 1.2 * F32_ULP / 2.0) + 1e-15
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::road::paper_road_table;
-
-    /// Road j's value in a vector layout: lane `j % LANES` of vector `j / LANES`.
-    fn lane(values: &[Lanes], road: usize) -> f64 {
-        values
-            .get(road / LANES)
-            .map_or(f64::NAN, |v| v.as_array_ref()[road % LANES])
-    }
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
+    /// One ulp of an `f32` in [0.5, 1) and the upper end of its relative size: 2^-23.
+    const F32_ULP: f64 = 1.0 / 8_388_608.0;
+
     /// The curves' arguments: x = −c2·s for the paper's c2 (up to 306, ice) and slips in
-    /// [0, 1], a sweep down to wide's bound, and the bound's neighbours.
-    fn exp_arguments() -> impl Iterator<Item = f64> {
-        let sweep = (0..=200_000).map(|i| VectorExp::LOWEST * i as f64 / 200_000.0);
+    /// [0, 1], a sweep down to the bound, and the bound's neighbours.
+    fn exp_arguments() -> impl Iterator<Item = f32> {
+        let sweep = (0..=200_000).map(|i| ExpF32::LOWEST * i as f32 / 200_000.0);
         let curves = paper_road_table()
             .into_iter()
-            .flat_map(|road| (0..=1000).map(move |i| -road.c2 * (i as f64 / 1000.0)));
-        let edges = [-0.0, -1e-300, -5e-324, VectorExp::LOWEST + 1e-9, -708.0];
+            .flat_map(|road| (0..=1000).map(move |i| (-road.c2 * (i as f64 / 1000.0)) as f32));
+        let edges = [-0.0, -1e-30, -1e-45, ExpF32::LOWEST + 1e-5, -87.0];
         sweep.chain(curves).chain(edges)
+    }
+
+    fn in_range() -> impl Iterator<Item = f32> {
+        exp_arguments().filter(|&x| x > ExpF32::LOWEST)
     }
 
     #[cfg_attr(not(target_arch = "wasm32"), test)]
     #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
-    fn vector_exp_gives_wides_bits_on_the_curves_domain() {
-        let exp = VectorExp::new();
-        for x in exp_arguments().filter(|&x| x > VectorExp::LOWEST) {
-            let got = exp.at(Lanes::splat(x)).as_array_ref()[0];
-            let want = Lanes::splat(x).exp().as_array_ref()[0];
+    fn exp_f32_gives_wides_bits_on_the_curves_domain() {
+        let exp = ExpF32::new();
+        for x in in_range() {
+            let got = exp.at(ExpLanes::splat(x)).as_array_ref()[0];
+            let want = ExpLanes::splat(x).exp().as_array_ref()[0];
             assert_eq!(
                 got.to_bits(),
                 want.to_bits(),
@@ -232,61 +288,98 @@ mod tests {
         }
     }
 
+    /// The two widths' code, instantiated in every build, side by side: four lanes (wasm
+    /// simd128, SSE) and eight (AVX) give every lane the same bits, so the native build
+    /// and the browser's identify alike.
     #[cfg_attr(not(target_arch = "wasm32"), test)]
     #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
-    fn vector_exp_is_within_two_ulp_of_libm_on_the_curves_domain() {
-        let exp = VectorExp::new();
-        let mut worst = 0.0f64;
-        for x in exp_arguments().filter(|&x| x > VectorExp::LOWEST) {
-            let got = exp.at(Lanes::splat(x)).as_array_ref()[0];
-            let want = x.exp();
-            worst = worst.max(((got - want) / want).abs());
+    fn four_and_eight_lanes_give_the_same_bits() {
+        use wide::{f32x4, f32x8};
+        let (k4, k8) = (EXP_F32.map(f32x4::splat), EXP_F32.map(f32x8::splat));
+        let xs: Vec<f32> = exp_arguments().chain([-1000.0, f32::MIN]).collect();
+        for chunk in xs.chunks_exact(8) {
+            let eight = exp_f32x8(&k8, f32x8::from(<[f32; 8]>::try_from(chunk).unwrap()));
+            let four = chunk.chunks_exact(4).flat_map(|c| {
+                exp_f32x4(&k4, f32x4::from(<[f32; 4]>::try_from(c).unwrap())).to_array()
+            });
+            let bits = |v: &mut dyn Iterator<Item = f32>| v.map(f32::to_bits).collect::<Vec<_>>();
+            assert_eq!(
+                bits(&mut eight.to_array().into_iter()),
+                bits(&mut four.into_iter()),
+                "{chunk:?}"
+            );
         }
-        // One ulp is at most 2^-52 ≈ 2.2e-16 relative. libm (glibc natively, Rust's libm
-        // port in wasm) and wide are each within about an ulp of e^x, so they differ by two
-        // at most: 4.5e-16 (measured: 2.2e-16 natively, 3.1e-16 in wasm).
-        assert!(worst <= 4.5e-16, "worst relative error {worst:e}");
-        assert_eq!(exp.at(Lanes::ZERO), Lanes::ONE);
     }
 
     #[cfg_attr(not(target_arch = "wasm32"), test)]
     #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
-    fn below_its_bound_vector_exp_is_negligible_where_wide_gives_zero() {
-        let exp = VectorExp::new();
-        for x in [VectorExp::LOWEST, -709.0, -1000.0, -306.39 * 10.0, -1e300] {
-            let got = exp.at(Lanes::splat(x)).as_array_ref()[0];
-            assert_eq!(Lanes::splat(x).exp().as_array_ref()[0], 0.0, "wide at {x}");
-            // e^−708.39 ≈ 2.5e-308: positive, and too small to change a curve's 1 − e^x.
-            assert!(got > 0.0 && got < 3e-308, "x = {x}: {got:e}");
-            assert_eq!(1.0 - got, 1.0);
+    fn exp_f32_is_within_an_ulp_of_the_exact_value_on_the_curves_domain() {
+        let exp = ExpF32::new();
+        let mut worst = 0.0f64;
+        for x in in_range() {
+            let got = f64::from(exp.at(ExpLanes::splat(x)).as_array_ref()[0]);
+            let want = f64::from(x).exp(); // within 1e-16 of e^x: exact at this scale
+            worst = worst.max(((got - want) / want).abs());
         }
+        // An f32 is within half an ulp (≤ 2^-24 relative) of any value when rounded
+        // correctly; the polynomial's truncation (r^8/8! ≤ 5e-9) and the reduction's
+        // roundings add less than another half (measured: 8.3e-8, the same natively and in wasm).
+        assert!(worst <= F32_ULP, "worst relative error {worst:e}");
+        assert_eq!(exp.at(ExpLanes::ZERO), ExpLanes::ONE);
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn below_its_bound_exp_f32_is_negligible() {
+        let exp = ExpF32::new();
+        for x in [
+            ExpF32::LOWEST,
+            -88.0,
+            -1000.0,
+            -306.39 * 10.0,
+            f32::MIN,
+            f32::NEG_INFINITY,
+        ] {
+            let got = exp.at(ExpLanes::splat(x)).as_array_ref()[0];
+            // e^−87.3 ≈ 1.4e-38: a normal f32, and too small to change a curve's 1 − e^x.
+            assert!(
+                got > 0.0 && got < 1.5e-38 && got.is_normal(),
+                "x = {x}: {got:e}"
+            );
+            assert_eq!(1.0 - f64::from(got), 1.0);
+        }
+    }
+
+    /// Road j's value in the curves' order: lane `j % LANES` of vector `j / LANES`.
+    fn lane(values: &[Lanes], road: usize) -> f64 {
+        values
+            .get(road / LANES)
+            .map_or(f64::NAN, |v| v.as_array_ref()[road % LANES])
     }
 
     #[cfg_attr(not(target_arch = "wasm32"), test)]
     #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn curves_agree_with_each_roads_formula() {
-        // Seven roads: three full vectors and a padded one.
+        // Seven roads: three full vectors and a padded one, in both widths.
         let mut roads = paper_road_table();
         roads.push(Road::new("sticky", 1.5, 4000.0, 0.9));
         let curves = RoadCurves::new(&roads);
         assert_eq!(
-            (curves.len(), curves.vectors().len()),
+            (curves.len(), curves.vectors()),
             (7, 7usize.div_ceil(LANES))
         );
-        // The window's path: each vector's curves at a splat of the slip.
         for i in 0..=1000 {
             let s = i as f64 / 1000.0;
-            let out: Vec<Lanes> = curves
-                .vectors()
-                .iter()
-                .map(|v| v.mu(Lanes::splat(s), curves.exp()))
-                .collect();
+            let mut out = Vec::new();
+            curves.mu(s, |v| out.push(v));
+            assert_eq!(out.len(), curves.vectors());
             for (j, road) in roads.iter().enumerate() {
-                let want = road.mu(s);
-                let tolerance = 1e-15 * want.abs().max(road.c1);
+                // About 1.9e-7·c1 (measured: at most 0.27 of it).
+                let tolerance = curve_error_bound(road);
+                let (got, want) = (lane(&out, j), road.mu(s));
                 assert!(
-                    (lane(&out, j) - want).abs() <= tolerance,
-                    "{} at s = {s}",
+                    (got - want).abs() <= tolerance,
+                    "{} at s = {s}: {got} against {want}",
                     road.name
                 );
             }
@@ -296,43 +389,19 @@ mod tests {
         }
     }
 
-    /// The vector width must not change a bit of any road's value: the native build
-    /// (four lanes with AVX) and the browser's (two) then identify alike. This checks
-    /// `wide`'s formula in both widths; [`VectorExp`] gives `wide`'s bits in the build's
-    /// width (four natively, two in the wasm tests), so it is the same in both too.
     #[cfg_attr(not(target_arch = "wasm32"), test)]
     #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
-    fn two_and_four_lanes_give_the_same_bits() {
-        use wide::{f64x2, f64x4};
-        let mut roads = paper_road_table();
-        roads.push(Road::new("sticky", 1.5, 4000.0, 0.9));
-        let mu2 = |r: &[Road], s: f64| {
-            let c = |f: fn(&Road) -> f64| f64x2::from([f(&r[0]), f(&r[1])]);
-            let (c1, c2, c3, s) = (c(|r| r.c1), c(|r| r.c2), c(|r| r.c3), f64x2::splat(s));
-            (c1 * (f64x2::ONE - (-c2 * s).exp()) - c3 * s).to_array()
-        };
-        let mu4 = |r: &[Road], s: f64| {
-            let c = |f: fn(&Road) -> f64| f64x4::from([f(&r[0]), f(&r[1]), f(&r[2]), f(&r[3])]);
-            let (c1, c2, c3, s) = (c(|r| r.c1), c(|r| r.c2), c(|r| r.c3), f64x4::splat(s));
-            (c1 * (f64x4::ONE - (-c2 * s).exp()) - c3 * s).to_array()
-        };
-        for i in 0..=2000 {
-            let s = i as f64 / 2000.0;
-            let two: Vec<u64> = roads
-                .chunks(2)
-                .take(3)
-                .flat_map(|r| mu2(r, s))
-                .map(f64::to_bits)
-                .collect();
-            let four: Vec<u64> = [&roads[0..4], &roads[2..6]]
-                .iter()
-                .flat_map(|r| mu4(r, s))
-                .map(f64::to_bits)
-                .collect();
-            // Lanes 0-3 of the first four-lane vector and lanes 2-3 of the second are roads 0-5.
-            let four_in_road_order: Vec<u64> =
-                four[..4].iter().chain(&four[6..8]).copied().collect();
-            assert_eq!(two, four_in_road_order, "s = {s}");
+    fn an_empty_table_gives_one_zero_vector_and_a_huge_c2_no_nan() {
+        let curves = RoadCurves::new(&[]);
+        let mut out = Vec::new();
+        curves.mu(0.1, |v| out.push(v));
+        assert_eq!(out, vec![Lanes::ZERO]);
+        // c2 beyond f32's range: its f32 is clamped, so s = 0 gives 0, not ∞·0 = NaN.
+        let curves = RoadCurves::new(&[Road::new("wall", 1.0, 1e300, 0.0)]);
+        for (s, want) in [(0.0, 0.0), (1e-3, 1.0)] {
+            let mut out = Vec::new();
+            curves.mu(s, |v| out.push(v));
+            assert_eq!(out[0].as_array_ref()[0], want, "s = {s}");
         }
     }
 }

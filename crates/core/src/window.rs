@@ -15,7 +15,9 @@
 //!   sample once the window is full.
 //! - The curves and the per-road sums are held [`LANES`] roads per SIMD vector
 //!   ([`crate::curves`]), so a push costs a half (two lanes) or a quarter (four) of the
-//!   arithmetic of one road at a time.
+//!   arithmetic of one road at a time. The sums are `f64`; the curves' decay is `f32`
+//!   (within ~2e-7 of the formula, see [`crate::curves`]), and a sample's curve values are
+//!   stored, so its eviction subtracts exactly what its push added.
 
 use crate::curves::{Lanes, RoadCurves, LANES};
 use crate::numeric::non_negative;
@@ -112,7 +114,7 @@ pub struct RecognitionWindow {
     window_s: f64,
     curves: RoadCurves,
     /// The samples, oldest first from `start`, and in `values` each one's
-    /// `curves.vectors().len()` vectors of μʲ(s). Compacted when the evicted front outgrows the
+    /// `curves.vectors()` vectors of μʲ(s). Compacted when the evicted front outgrows the
     /// live part (amortised O(1) per sample).
     samples: Vec<Stored>,
     values: Vec<Lanes>,
@@ -132,7 +134,7 @@ pub struct RecognitionWindow {
 impl RecognitionWindow {
     pub fn new(roads: &[Road], window_s: f64) -> Self {
         let curves = RoadCurves::new(roads);
-        let vectors = curves.vectors().len();
+        let vectors = curves.vectors();
         Self {
             window_s,
             curves,
@@ -208,14 +210,14 @@ impl RecognitionWindow {
         self.newest_s = time_s;
         self.samples.push(Stored { time_s, mu: mu_abs });
         self.sum_mu2 += mu_abs * mu_abs;
-        let (s, m) = (Lanes::splat(slip), Lanes::splat(mu_abs));
-        let exp = self.curves.exp();
-        let vectors = self.curves.vectors().iter().zip(&mut self.sums);
-        self.values.extend(vectors.map(|(road_vector, sums)| {
-            let curve = road_vector.mu(s, exp);
-            sums.add(m, curve);
-            curve
-        }));
+        let m = Lanes::splat(mu_abs);
+        let (values, mut sums) = (&mut self.values, self.sums.iter_mut());
+        self.curves.mu(slip, |curve| {
+            if let Some(sums) = sums.next() {
+                sums.add(m, curve);
+            }
+            values.push(curve);
+        });
         self.push_slip_maximum(time_s, slip);
         self.evict_before(time_s);
         self.pushes_since_resync += 1;
@@ -366,24 +368,30 @@ fn confidence(best_mse: f64, second_mse: f64) -> f64 {
     }
 }
 
-/// Eq. (14) computed directly: the reference for the running sums.
+/// Eq. (14) computed directly, sample by sample, with the window's curve values
+/// ([`RoadCurves::mu`]): the reference for the running sums.
 pub fn brute_force_mse(samples: &[(f64, f64)], roads: &[Road]) -> Vec<f64> {
+    let curves = RoadCurves::new(roads);
+    let mut errors = vec![0.0; roads.len()];
+    for &(s, mu) in samples {
+        let mut road = 0;
+        curves.mu(s, |values| {
+            for &curve in values.as_array_ref() {
+                if let Some(e) = errors.get_mut(road) {
+                    *e += (mu - curve) * (mu - curve);
+                }
+                road += 1;
+            }
+        });
+    }
     let n = samples.len() as f64;
-    roads
-        .iter()
-        .map(|road| {
-            samples
-                .iter()
-                .map(|&(s, mu)| (mu - road.mu(s)).powi(2))
-                .sum::<f64>()
-                / n
-        })
-        .collect()
+    errors.into_iter().map(|e| e / n).collect()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::curves::curve_error_bound;
     use crate::road::paper_road_table;
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test;
@@ -394,14 +402,29 @@ mod tests {
         let roads = paper_road_table();
         for (j, road) in roads.iter().enumerate() {
             let mut window = RecognitionWindow::new(&roads, 0.2);
-            for i in 0..200 {
-                let s = 0.02 + 0.2 * i as f64 / 200.0;
-                window.push(i as f64 * 1e-3, s, road.mu(s));
+            let mu: Vec<f64> = (0..200)
+                .map(|i| road.mu(0.02 + 0.2 * i as f64 / 200.0))
+                .collect();
+            for (i, &m) in mu.iter().enumerate() {
+                window.push(i as f64 * 1e-3, 0.02 + 0.2 * i as f64 / 200.0, m);
             }
             let fit = window.fit().unwrap();
             assert_eq!(fit.best_road, j, "{}", road.name);
-            assert!(fit.best_mse < 1e-20);
-            assert!((fit.scale - 1.0).abs() < 1e-9);
+            // The samples are the formula's μ, the curve within δ of it: σ² ≤ δ², and
+            // |k − 1| = |Σδ·μʲ|/Σμʲ² ≤ δ·Σ|μ|/Σμ² (to first order).
+            let delta = curve_error_bound(road);
+            assert!(
+                fit.best_mse <= delta * delta,
+                "{}: {:e}",
+                road.name,
+                fit.best_mse
+            );
+            let spread = mu.iter().sum::<f64>() / mu.iter().map(|m| m * m).sum::<f64>();
+            assert!(
+                (fit.scale - 1.0).abs() <= 1.01 * delta * spread,
+                "{}",
+                road.name
+            );
             assert!(fit.confidence > 0.999);
         }
     }
@@ -411,13 +434,18 @@ mod tests {
     fn scale_is_recovered_for_a_scaled_curve() {
         let roads = paper_road_table();
         let mut window = RecognitionWindow::new(&roads, 1.0);
-        for i in 0..100 {
-            let s = 0.03 + i as f64 * 1e-3;
-            window.push(i as f64 * 1e-3, s, 0.985 * roads[4].mu(s));
+        let curve: Vec<f64> = (0..100)
+            .map(|i| roads[4].mu(0.03 + i as f64 * 1e-3))
+            .collect();
+        for (i, &c) in curve.iter().enumerate() {
+            window.push(i as f64 * 1e-3, 0.03 + i as f64 * 1e-3, 0.985 * c);
         }
         let fit = window.fit().unwrap();
         assert_eq!(fit.best_road, 4);
-        assert!((fit.scale - 0.985).abs() < 1e-12);
+        // As in the noise-free test: |k − 0.985| ≤ 0.985·δ·Σ|μʲ|/Σμʲ² to first order.
+        let spread = curve.iter().sum::<f64>() / curve.iter().map(|c| c * c).sum::<f64>();
+        let delta = curve_error_bound(&roads[4]);
+        assert!((fit.scale - 0.985).abs() <= 1.01 * 0.985 * delta * spread);
         // An exact fit leaves only cancellation in Σμ² − k·Σμμʲ (~1e-14 of 100): std ≤ 1e-6.
         assert!(fit.scale_std() < 1e-6, "{}", fit.scale_std());
     }
