@@ -206,7 +206,7 @@ fn finish(
 
 /// The analysis of the wheels in, with the metrics the workers computed beside them.
 fn assemble(log: &LoadedLog, config: &Config, wheels: Wheels, metrics: Metrics) -> Analysis {
-    let mut analysis = Analysis::assemble(&log.log, &log.truth, config, wheels);
+    let mut analysis = Analysis::assemble(&log.axes, &log.truth, config, wheels);
     for (w, m) in metrics.into_iter().enumerate() {
         if let Some(m) = m {
             analysis.set_metrics(w, m);

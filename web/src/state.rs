@@ -10,7 +10,7 @@ use std::sync::Arc;
 
 use roadid_core::{Config, Log};
 use roadid_io::{LogSummary, Origin, ParsedLog, Truth};
-use roadid_report::Analysis;
+use roadid_report::{Analysis, LogAxes};
 use roadid_sim::{simulate, SimOptions};
 
 /// The scenario the workbench opens on.
@@ -21,6 +21,8 @@ pub const DEMO_SCENARIO: &str = "paper-joint-braking";
 pub struct LoadedLog {
     pub source: String,
     pub log: Log,
+    /// Its time and vehicle speed, shared with every analysis of the whole log.
+    pub axes: LogAxes,
     /// Shared with every analysis of the whole log.
     pub truth: Arc<Truth>,
     /// For a file: each signal, where it came from, and the log channel it reads (if any);
@@ -93,6 +95,7 @@ pub fn scenario_log(name: &str) -> Result<LoadedLog, String> {
         source: format!("scenario {name}"),
         truth: Arc::new(sim.truth()),
         summary: roadid_io::summarise(&sim.log, Vec::new(), &[]),
+        axes: LogAxes::of(&sim.log),
         log: sim.log,
         signals: Vec::new(),
         parsed: None,
@@ -138,6 +141,7 @@ pub fn map_file(
         .map_err(|e| e.to_string())?;
     Ok(LoadedLog {
         source: name.to_string(),
+        axes: LogAxes::of(&loaded.log),
         log: loaded.log,
         truth: Arc::new(loaded.truth),
         signals: loaded

@@ -13,5 +13,6 @@ pub mod series;
 pub use metrics::{metrics, wheel_metrics, ChangeLatency, TruthMetrics, WheelMetrics, WheelParts};
 pub use plot::{draw_identification, identification_svg};
 pub use series::{
-    analyse, analyse_on, analyse_wheel, Analysis, AnalysisBuilder, WheelSeries, WheelSummary,
+    analyse, analyse_on, analyse_wheel, Analysis, AnalysisBuilder, LogAxes, WheelSeries,
+    WheelSummary,
 };

@@ -220,7 +220,7 @@ mod tests {
     fn analysis() -> Analysis {
         let mut a = Analysis {
             time_s: (0..10).map(|i| i as f64 * 0.1).collect(),
-            vehicle_speed_m_s: vec![10.0; 10],
+            vehicle_speed_m_s: vec![10.0; 10].into(),
             wheels: Default::default(),
             roads: paper_road_table(),
             window_s: 0.2,

@@ -29,8 +29,9 @@ pub struct WheelSeries {
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Analysis {
-    pub time_s: Vec<f64>,
-    pub vehicle_speed_m_s: Vec<f64>,
+    /// The log's time and vehicle speed, shared ([`LogAxes`]).
+    pub time_s: Arc<[f64]>,
+    pub vehicle_speed_m_s: Arc<[f64]>,
     /// Shared, not copied: a run's preview of one wheel and its complete analysis hold
     /// the same columns (34 MB a wheel on a 10-minute 1 kHz log).
     pub wheels: [Arc<WheelSeries>; 4],
@@ -44,6 +45,27 @@ pub struct Analysis {
     /// (not copied per analysis: a 10-minute log's is 2.4 million samples per column).
     pub truth: Arc<Truth>,
     pub skipped: [u64; 4],
+}
+
+/// A log's time and vehicle-speed columns, as its analyses hold them: shared, so that an
+/// analysis is assembled without copying them. The workbench assembles two per re-run
+/// (the shown wheel's preview and the whole) and keeps the one before for its A/B; on a
+/// 10-minute 1 kHz log each copy was 9.6 MB.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LogAxes {
+    pub time_s: Arc<[f64]>,
+    pub vehicle_speed_m_s: Arc<[f64]>,
+}
+
+impl LogAxes {
+    /// `log`'s columns, copied once.
+    pub fn of(log: &Log) -> Self {
+        let n = log.len();
+        Self {
+            time_s: log.time_s[..n].into(),
+            vehicle_speed_m_s: log.vehicle_speed_m_s[..n].into(),
+        }
+    }
 }
 
 /// Summary figures for one wheel.
@@ -186,7 +208,7 @@ pub fn analyse_on(
         (Arc::new(*rr), skipped[3]),
     ];
     Ok(Analysis::assemble(
-        log,
+        &LogAxes::of(log),
         &Arc::new(truth.cut(log.len())),
         config,
         wheels,
@@ -240,8 +262,8 @@ impl AnalysisBuilder {
     /// are all of it).
     pub fn snapshot(&self, truth: &Arc<Truth>, skipped: [u64; 4]) -> Analysis {
         Analysis {
-            time_s: self.time_s.clone(),
-            vehicle_speed_m_s: self.vehicle_speed_m_s.clone(),
+            time_s: self.time_s.as_slice().into(),
+            vehicle_speed_m_s: self.vehicle_speed_m_s.as_slice().into(),
             wheels: self.wheels.clone().map(Arc::new),
             roads: self.roads.clone(),
             window_s: self.window_s,
@@ -269,19 +291,19 @@ impl PartialEq for Derived {
 }
 
 impl Analysis {
-    /// The analysis of `log` from its four wheels' series and skipped counts, as
-    /// [`analyse_wheel`] gives them (in [`Wheel::ALL`] order).
+    /// The analysis of the log whose columns are `axes` from its four wheels' series and
+    /// skipped counts, as [`analyse_wheel`] gives them (in [`Wheel::ALL`] order).
     pub fn assemble(
-        log: &Log,
+        axes: &LogAxes,
         truth: &Arc<Truth>,
         config: &Config,
         wheels: [(Arc<WheelSeries>, u64); 4],
     ) -> Analysis {
-        let n = log.len();
+        let n = axes.time_s.len();
         let skipped = wheels.each_ref().map(|(_, s)| *s);
         Analysis {
-            time_s: log.time_s[..n].to_vec(),
-            vehicle_speed_m_s: log.vehicle_speed_m_s[..n].to_vec(),
+            time_s: axes.time_s.clone(),
+            vehicle_speed_m_s: axes.vehicle_speed_m_s.clone(),
             wheels: wheels.map(|(series, _)| series),
             roads: config.roads.clone(),
             window_s: config.estimator.window_s,
@@ -440,7 +462,8 @@ mod tests {
             let w = wheel as usize;
             let mut wheels: [(Arc<WheelSeries>, u64); 4] = Default::default();
             wheels[w] = (full.wheels[w].clone(), full.skipped[w]);
-            let preview = Analysis::assemble(&sim.log, &Arc::new(truth.clone()), &config, wheels);
+            let axes = LogAxes::of(&sim.log);
+            let preview = Analysis::assemble(&axes, &Arc::new(truth.clone()), &config, wheels);
             assert_eq!(svg(&preview, w), svg(&full, w), "{wheel:?}");
             assert_eq!(preview.metrics(w), full.metrics(w), "{wheel:?}");
             let mut complete = analyse(&sim.log, &truth, &config).unwrap();
@@ -456,8 +479,8 @@ mod tests {
     #[test]
     fn summary_arithmetic_by_hand() {
         let mut a = Analysis {
-            time_s: vec![0.0, 1.0, 2.0, 3.0],
-            vehicle_speed_m_s: vec![10.0; 4],
+            time_s: vec![0.0, 1.0, 2.0, 3.0].into(),
+            vehicle_speed_m_s: vec![10.0; 4].into(),
             wheels: Default::default(),
             roads: roadid_core::paper_road_table()[..2].to_vec(),
             window_s: 0.2,
