@@ -4,7 +4,11 @@
 // each step (and, with REPLAY=max,10, while it replays the log at those speeds). For the
 // re-runs it also times, inside the page, the edit itself: from the Enter that commits T
 // to the plot drawn with the new result, to the metrics updated and to the whole run in
-// (all four wheels: the result table and the status line).
+// (all four wheels: the result table and the status line), and when each wheel's `run` was
+// posted to its worker and its result received by the page (a wrapped `Worker`: a result
+// waits in the page's queue while the page is busy). With PROFILE=1 it also prints the
+// page's heaviest functions during each re-run (the Chromium profiler's self time; a build
+// with wasm names, `data-wasm-opt-params="--enable-simd -g"` in index.html, names them).
 // A measurement, not a test: `node measure-main-thread.mjs` after `trunk build --release`;
 // scripts/bench.sh runs it. Prints one line per step.
 import { mkdtemp, writeFile } from 'node:fs/promises';
@@ -52,6 +56,24 @@ await observeLongTasks(page);
 // In the page: when Enter was pressed, when the plot (its data-drawn attribute) and the
 // metrics last changed, and when the status line said the run was complete.
 await page.addInitScript(() => {
+  // Each run request posted and each result received: [time, what, wheel, worker].
+  window.__runs = [];
+  const Original = window.Worker;
+  let workers = 0;
+  window.Worker = class extends Original {
+    constructor(...args) {
+      super(...args);
+      const id = String.fromCharCode(65 + workers++);
+      const post = this.postMessage.bind(this);
+      this.postMessage = (m, t) => {
+        if (m?.kind === 'run') window.__runs.push([performance.now(), 'sent', m.wheel, id]);
+        return post(m, t);
+      };
+      this.addEventListener('message', (e) => {
+        if (e.data?.kind === 'result') window.__runs.push([performance.now(), 'in', e.data.wheel, id]);
+      });
+    }
+  };
   window.__marks = { commit: 0, sent: 0, firstDrawn: 0, drawn: 0, metrics: 0, complete: 0 };
   document.addEventListener('keydown', (e) => {
     if (e.key === 'Enter') window.__marks.commit = performance.now();
@@ -70,6 +92,29 @@ await page.addInitScript(() => {
     }
   }).observe(document, { subtree: true, childList: true, characterData: true, attributes: true });
 });
+/** The Chromium profiler over the page's main thread, sampling every 200 µs. */
+async function startProfiler() {
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Profiler.enable');
+  await cdp.send('Profiler.setSamplingInterval', { interval: 200 });
+  await cdp.send('Profiler.start');
+  return cdp;
+}
+
+/** The profile's twelve heaviest functions by self time, as text. */
+async function stopProfiler(cdp) {
+  const { profile } = await cdp.send('Profiler.stop');
+  const nodes = new Map(profile.nodes.map((n) => [n.id, n]));
+  const self = new Map();
+  profile.samples.forEach((id, i) => {
+    const name = nodes.get(id).callFrame.functionName || '(anonymous)';
+    self.set(name, (self.get(name) ?? 0) + (profile.timeDeltas[i] ?? 0));
+  });
+  return [...self].filter(([name]) => name !== '(idle)' && name !== '(program)')
+    .sort((a, b) => b[1] - a[1]).slice(0, 12)
+    .map(([name, us]) => `${name.slice(0, 60)} ${(us / 1000).toFixed(1)}`).join(' | ');
+}
+
 const step = async (name, action, done) => {
   await page.evaluate(() => { window.__longest = 0; });
   const start = Date.now();
@@ -93,14 +138,20 @@ await step('load a 10-minute 1 kHz CSV (parse in a worker, map, identify in the 
 const windows = (process.env.RERUN_T ?? '0.3,0.25,0.2').split(',');
 for (const [k, T] of windows.entries()) {
   await page.waitForTimeout(500);
+  const profiler = process.env.PROFILE ? await startProfiler() : null;
   await step(`re-run ${k + 1} after an edit of T`, async () => {
     await page.fill('#window', T);
     await page.press('#window', 'Enter');
   }, () => document.querySelector('#run-status')?.textContent.startsWith('identified')
     && window.__marks.drawn > window.__marks.commit && window.__marks.metrics > window.__marks.commit
     && [...document.querySelectorAll('#metrics td.before')].some((td) => td.textContent !== ''));
+  if (profiler) console.log(`  main-thread self time, ms: ${await stopProfiler(profiler)}`);
   await page.waitForTimeout(200); // a last redraw or metrics update, if any, lands
   const m = await page.evaluate(() => window.__marks);
+  const runs = await page.evaluate(() => window.__runs.splice(0));
+  const at = runs.filter(([t]) => t > m.commit)
+    .map(([t, what, wheel, worker]) => `${what} ${wheel}@${worker} ${Math.round(t - m.commit)}`);
+  console.log(`  wheels, ms from the Enter (sent or in, wheel@worker): ${at.join(', ')}`);
   console.log(`  in the page, from the Enter: run started after ${Math.round(m.sent - m.commit)} ms, plot first redrawn after ${Math.round(m.firstDrawn - m.commit)} ms, last ${Math.round(m.drawn - m.commit)} ms, metrics after ${Math.round(m.metrics - m.commit)} ms, all four wheels in after ${Math.round(m.complete - m.commit)} ms`);
 }
 // With REPLAY=max,10 (speeds of the replay control), replays the log at each speed to the
