@@ -70,7 +70,7 @@ fn derive_one_wheel(c: &mut Criterion) {
     // The same seven series (the log has no truth) through the one-pass reference, side
     // by side.
     let s = &analysis.wheels[0];
-    let columns = [
+    let columns: [&[f64]; 6] = [
         &s.slip,
         &s.optimal_slip,
         &s.road,
