@@ -7,8 +7,9 @@
 // (all four wheels: the result table and the status line), and when each wheel's `run` was
 // posted to its worker and its result received by the page (a wrapped `Worker`: a result
 // waits in the page's queue while the page is busy). With PROFILE=1 it also prints the
-// page's heaviest functions during each re-run (the Chromium profiler's self time; a build
-// with wasm names, `data-wasm-opt-params="--enable-simd -g"` in index.html, names them).
+// page's PROFILE_TOP (12) heaviest functions during each re-run (the Chromium profiler's
+// self time; a build with wasm names, `data-wasm-opt-params="--enable-simd -g"` in
+// index.html, names them).
 // A measurement, not a test: `node measure-main-thread.mjs` after `trunk build --release`;
 // scripts/bench.sh runs it. Prints one line per step.
 import { mkdtemp, writeFile } from 'node:fs/promises';
@@ -111,7 +112,7 @@ async function stopProfiler(cdp) {
     self.set(name, (self.get(name) ?? 0) + (profile.timeDeltas[i] ?? 0));
   });
   return [...self].filter(([name]) => name !== '(idle)' && name !== '(program)')
-    .sort((a, b) => b[1] - a[1]).slice(0, 12)
+    .sort((a, b) => b[1] - a[1]).slice(0, +(process.env.PROFILE_TOP ?? 12))
     .map(([name, us]) => `${name.slice(0, 60)} ${(us / 1000).toFixed(1)}`).join(' | ');
 }
 
