@@ -75,7 +75,7 @@ impl RoadVector {
 /// `e^x` for x ≤ 0 in single precision, [`EXP_LANES`] at a time: `wide`'s `f32` `exp`
 /// (Cody–Waite reduction by ln 2, a degree-7 polynomial, the power of two built in the
 /// exponent's bits), without its range checks, which the curves' domain does not need.
-/// Below [`ExpF32::LOWEST`] it returns e^−87.3 (1.4e-38, the smallest normal range): a
+/// Below [`ExpF32::LOWEST`] it returns e^−87.3 (1.4e-38, still a normal `f32`): a
 /// curve's `1 − e^x` is then 1, as it is for e^x = 0.
 ///
 /// The constants are held here, built at run time, because a compile-time vector constant

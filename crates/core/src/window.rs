@@ -450,6 +450,40 @@ mod tests {
         assert!(fit.scale_std() < 1e-6, "{}", fit.scale_std());
     }
 
+    /// The scale's standard error from the running sums against the textbook formula over
+    /// the samples: k = Σμb/Σb², se = √(Σ(μ − k·b)² / ((N − 1)·Σb²)), b the window's curve.
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn scale_std_is_the_least_squares_standard_error() {
+        let roads = paper_road_table();
+        let curves = RoadCurves::new(&roads);
+        let mut window = RecognitionWindow::new(&roads, 1.0);
+        let (mut mu_b, mut b2, mut samples) = (0.0, 0.0, Vec::new());
+        for i in 0..200 {
+            let s = 0.02 + i as f64 * 1e-3;
+            // 0.9 × wet asphalt with a deterministic ±0.005 ripple.
+            let mu = 0.9 * roads[3].mu(s) + 0.01 * ((i * 7919) % 13) as f64 / 13.0 - 0.005;
+            window.push(i as f64 * 1e-3, s, mu);
+            let mut values = Vec::new();
+            curves.mu(s, |v| values.extend(v.to_array()));
+            let b = values[3];
+            (mu_b, b2) = (mu_b + mu * b, b2 + b * b);
+            samples.push((mu, b));
+        }
+        let fit = window.fit().unwrap();
+        assert_eq!(fit.best_road, 3);
+        let k = mu_b / b2;
+        let rss: f64 = samples.iter().map(|&(mu, b)| (mu - k * b).powi(2)).sum();
+        let want = (rss / (199.0 * b2)).sqrt();
+        // Σμ² − k·Σμb cancels ~40 down to ~2e-3: 1e-9 relative leaves room for that.
+        assert!((fit.scale - k).abs() <= 1e-12, "{} against {k}", fit.scale);
+        let got = fit.scale_std();
+        assert!(
+            (got - want).abs() <= 1e-9 * want,
+            "{got:e} against {want:e}"
+        );
+    }
+
     #[cfg_attr(not(target_arch = "wasm32"), test)]
     #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn window_holds_exactly_the_last_t_seconds() {
