@@ -1,7 +1,8 @@
 // End-to-end: a real Chromium (Debian's /usr/bin/chromium, driven by playwright-core)
 // loads the release build from dist/, served on loopback by a static server started here.
 // Checks: no console errors, the plot canvas is drawn (not blank), the demo's
-// identification is shown, a bad file gives an error without losing the result. Uses the
+// identification is shown, a bad file gives an error without losing the result, every
+// control is named and reached by Tab in page order. Uses the
 // debug `roadid` binary that `cargo test` builds (scripts/test.sh runs it first).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -50,6 +51,27 @@ const inkShare = (page) => page.$eval('#plot', (c) => {
   return ink / (data.length / 4);
 });
 
+/** The page's visible form controls and buttons that have no accessible name, as
+ * Chromium computes it for assistive technology (labels, aria-label, text content):
+ * each as "role #id" or "role <tag>". */
+async function unnamedControls(page) {
+  const cdp = await page.context().newCDPSession(page);
+  const { nodes } = await cdp.send('Accessibility.getFullAXTree');
+  const controls = new Set(['textbox', 'searchbox', 'spinbutton', 'combobox', 'listbox', 'checkbox', 'radio',
+    'switch', 'slider', 'button']);
+  const unnamed = [];
+  for (const n of nodes) {
+    if (n.ignored || !controls.has(n.role?.value) || (n.name?.value ?? '').trim() !== '') continue;
+    const { object } = await cdp.send('DOM.resolveNode', { backendNodeId: n.backendDOMNodeId });
+    const { result } = await cdp.send('Runtime.callFunctionOn', { objectId: object.objectId, returnByValue: true,
+      functionDeclaration: 'function () { return this.id ? "#" + this.id : "<" + this.localName + ">"; }' });
+    unnamed.push(`${n.role.value} ${result.value}`);
+  }
+  await cdp.detach();
+  return unnamed;
+}
+
+
 test('the demo opens with an identification, a drawn plot and no console errors', async () => {
   const { page, errors } = await openWorkbench();
   const roads = await page.$$eval('#results tbody td.road', (tds) => tds.map((td) => td.textContent));
@@ -77,6 +99,43 @@ test('an invalid forgetting factor shows an error and keeps the result', async (
   assert.match(await page.textContent('#error'), /forgetting factor λ: 1.5 is outside/);
   assert.equal(await page.getAttribute('#forgetting-factor', 'aria-invalid'), 'true');
   assert.equal(await page.$$eval('#results tbody tr', (r) => r.length), 4);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('accessibility: every control has a name, Tab visits them in page order, the plot takes the keyboard', async () => {
+  const { page, errors } = await openWorkbench();
+  assert.deepEqual(await unnamedControls(page), []);
+  // Every visible control the keyboard can reach, in document order: Tab must visit all of
+  // them in this order (no positive tabindex, no trap, nothing hidden in between).
+  const count = await page.evaluate(() => {
+    const focusable = [...document.querySelectorAll('a[href], button, input, select, textarea, summary, [tabindex]')]
+      .filter((el) => !el.disabled && el.tabIndex >= 0 && el.checkVisibility({ visibilityProperty: true }));
+    window.focusOrder = focusable;
+    return focusable.length;
+  });
+  assert.ok(count > 50, `${count} focusable controls`);
+  assert.deepEqual(await page.$$eval('[tabindex]', (els) => els.filter((el) => el.tabIndex > 0).map((el) => el.id)), []);
+  const visited = [];
+  for (let i = 0; i < count; i++) {
+    await page.keyboard.press('Tab');
+    visited.push(await page.evaluate(() => {
+      const el = document.activeElement;
+      const at = window.focusOrder.indexOf(el);
+      return at >= 0 ? at : `${el.localName}#${el.id} (not in the list)`;
+    }));
+  }
+  assert.deepEqual(visited, [...Array(count).keys()]);
+  // Focus on the plot: + zooms in, 0 resets, without the mouse.
+  await page.focus('#plot');
+  const full = await page.getAttribute('#plot', 'data-view');
+  await page.keyboard.press('+');
+  await page.waitForFunction((v) => document.querySelector('#plot').dataset.view !== v, full);
+  const [t0, t1] = (await page.getAttribute('#plot', 'data-view')).split(' ').map(Number);
+  const [f0, f1] = full.split(' ').map(Number);
+  assert.ok(t1 - t0 < f1 - f0, `zoomed ${t0}–${t1} inside ${f0}–${f1}`);
+  await page.keyboard.press('0');
+  await page.waitForFunction((v) => document.querySelector('#plot').dataset.view === v, full);
   assert.deepEqual(errors, []);
   await page.close();
 });
@@ -397,6 +456,8 @@ test('a sweep in the workers: a log without truth is explained; one and two logs
     .map((line) => line.split(',')).filter((f) => f[1] === '*');
   assert.equal(cli.length, 4);
   for (const f of cli) assert.equal(browserScores[f[0]], Number(f[6]), `cell ${f[0]}`);
+  // The sweep's table, heat map and Pareto front controls are named too.
+  assert.deepEqual(await unnamedControls(page), []);
   // Sorted by score; Apply puts the best row's parameters into the working set.
   const best = await page.$eval('#sweep-results tbody tr', (tr) => [...tr.querySelectorAll('td')].map((td) => td.textContent));
   await page.click('#sweep-results tbody tr:first-child button.apply');

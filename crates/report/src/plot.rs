@@ -9,7 +9,8 @@
 //! against the table's Burckhardt curves, as in Fig. 7. Time series are min/max-decimated
 //! to the pixel width through the analysis's block indexes (so a redraw costs the pixel
 //! columns, not the samples), the scatter thinned to [`MAX_SCATTER_POINTS`]. Road colours are the
-//! Okabe–Ito palette, distinguishable with common colour blindness.
+//! Okabe–Ito palette, distinguishable with common colour blindness (`tests/road_colours.rs`
+//! measures the six roads' distances under simulated protanopia, deuteranopia, tritanopia).
 
 use std::ops::Range;
 
