@@ -402,11 +402,10 @@ mod tests {
         let roads = paper_road_table();
         for (j, road) in roads.iter().enumerate() {
             let mut window = RecognitionWindow::new(&roads, 0.2);
-            let mu: Vec<f64> = (0..200)
-                .map(|i| road.mu(0.02 + 0.2 * i as f64 / 200.0))
-                .collect();
-            for (i, &m) in mu.iter().enumerate() {
-                window.push(i as f64 * 1e-3, 0.02 + 0.2 * i as f64 / 200.0, m);
+            let slips = (0..200).map(|i| 0.02 + 0.2 * i as f64 / 200.0);
+            let mu: Vec<f64> = slips.clone().map(|s| road.mu(s)).collect();
+            for (i, (s, &m)) in slips.zip(&mu).enumerate() {
+                window.push(i as f64 * 1e-3, s, m);
             }
             let fit = window.fit().unwrap();
             assert_eq!(fit.best_road, j, "{}", road.name);
@@ -434,11 +433,10 @@ mod tests {
     fn scale_is_recovered_for_a_scaled_curve() {
         let roads = paper_road_table();
         let mut window = RecognitionWindow::new(&roads, 1.0);
-        let curve: Vec<f64> = (0..100)
-            .map(|i| roads[4].mu(0.03 + i as f64 * 1e-3))
-            .collect();
-        for (i, &c) in curve.iter().enumerate() {
-            window.push(i as f64 * 1e-3, 0.03 + i as f64 * 1e-3, 0.985 * c);
+        let slips = (0..100).map(|i| 0.03 + i as f64 * 1e-3);
+        let curve: Vec<f64> = slips.clone().map(|s| roads[4].mu(s)).collect();
+        for (i, (s, &c)) in slips.zip(&curve).enumerate() {
+            window.push(i as f64 * 1e-3, s, 0.985 * c);
         }
         let fit = window.fit().unwrap();
         assert_eq!(fit.best_road, 4);
