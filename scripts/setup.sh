@@ -2,16 +2,16 @@
 # Installs what the build and the tests need, skipping what is already there.
 # Idempotent; run by scripts/serve.sh and scripts/test.sh. Downloads nothing but
 # packages from the registries (crates.io, npm, Debian): no prebuilt binaries.
+#
+#   scripts/setup.sh             everything
+#   scripts/setup.sh --no-tools  everything but the two tools built from source
+#                                (scripts/install-tools.sh), which the callers build
+#                                in the background meanwhile
 set -euo pipefail
 cd "$(dirname "$0")/.."
-root=$PWD
-TRUNK_VERSION=0.21.14
 BINARYEN_VERSION=132.0.0
 step() { printf '\n==> %s\n' "$*"; }
 SECONDS=0
-
-# wasm-bindgen-cli must match the wasm-bindgen in Cargo.lock exactly.
-WASM_BINDGEN_VERSION=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' Cargo.lock)
 
 if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
   step "rustup target add wasm32-unknown-unknown"
@@ -25,18 +25,6 @@ if ! { [ -x /usr/bin/chromium ] && [ -x /usr/bin/chromedriver ]; }; then
   sudo_=""; [ "$(id -u)" -eq 0 ] || sudo_=sudo
   $sudo_ apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo_ apt-get install -y -qq chromium chromium-driver >/dev/null
-fi
-
-if [ "$(wasm-bindgen --version 2>/dev/null || true)" != "wasm-bindgen $WASM_BINDGEN_VERSION" ]; then
-  step "cargo install wasm-bindgen-cli $WASM_BINDGEN_VERSION"
-  # Not --locked: its lock file pins a crate version the registry mirror lacks.
-  # From / so that the project's .cargo/config.toml (its rustflags) does not build the tools.
-  (cd / && cargo install wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION" --force)
-fi
-
-if [ "$(trunk --version 2>/dev/null || true)" != "trunk $TRUNK_VERSION" ]; then
-  step "cargo install trunk $TRUNK_VERSION"
-  (cd / && cargo install trunk --version "$TRUNK_VERSION" --locked --force)
 fi
 
 # npm's binaryen, not Debian's 108 (which silently breaks the output): .tools/ goes first on PATH.
@@ -53,4 +41,8 @@ fi
 
 step "cargo fetch (trunk builds offline)"
 cargo fetch --quiet
+
+if [ "${1:-}" != "--no-tools" ]; then
+  bash scripts/install-tools.sh
+fi
 echo "setup: done in ${SECONDS}s"

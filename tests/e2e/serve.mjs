@@ -1,34 +1,22 @@
 // What the end-to-end tests and the main-thread measurement share: dist/ served on
 // loopback by a small static server, and Debian's Chromium launched headless.
-import { createServer } from 'node:http';
-import { readFile } from 'node:fs/promises';
-import { extname, join, normalize } from 'node:path';
+import { join } from 'node:path';
 import { chromium } from 'playwright-core';
+import { listen } from '../../scripts/static-server.mjs';
 
 export const root = new URL('../..', import.meta.url).pathname;
 const dist = join(root, 'dist');
-const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css' };
 
 /**
  * Serves dist/ under `prefix` (a sub-path, as a static host would), and `shared`, if
- * given, under `${prefix}shared/` (logs and parameter sets beside the app); resolves to
- * { server, base } with base the page's URL.
+ * given, under `${prefix}shared/` (logs and parameter sets beside the app), with the
+ * static server that scripts/serve.sh uses; resolves to { server, base } with base the
+ * page's URL.
  */
 export async function serveDist({ prefix = '/', shared = null } = {}) {
-  const server = createServer(async (req, res) => {
-    const path = normalize(decodeURIComponent(new URL(req.url, 'http://x').pathname)).replace(/^(\.\.[/\\])+/, '');
-    const inShared = shared && path.startsWith(`${prefix}shared/`);
-    const [dir, rest] = inShared ? [shared, path.slice(prefix.length + 'shared/'.length)]
-      : [dist, path.startsWith(prefix) ? path.slice(prefix.length) : null];
-    try {
-      if (rest === null) throw new Error('outside the prefix');
-      const body = await readFile(join(dir, rest === '' || rest.endsWith('/') ? rest + 'index.html' : rest));
-      res.writeHead(200, { 'content-type': types[extname(path)] ?? 'text/html' }).end(body);
-    } catch {
-      res.writeHead(404).end('not found');
-    }
-  });
-  await new Promise((ok) => server.listen(0, '127.0.0.1', ok));
+  const mounts = [{ prefix, dir: dist }];
+  if (shared) mounts.push({ prefix: `${prefix}shared/`, dir: shared });
+  const server = await listen(mounts);
   return { server, base: `http://127.0.0.1:${server.address().port}${prefix}` };
 }
 
