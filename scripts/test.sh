@@ -35,8 +35,8 @@ serve_answers() {
   done
   grep -q '<title>roadid' <<<"$page" || { echo "serve.sh answered without the workbench"; return 1; }
   local wasm served
-  for wasm in $(grep -o '[A-Za-z0-9_./-]*\.wasm' <<<"$page" | sort -u); do
-    served=$(curl -s -o /dev/null -w '%{http_code} %{content_type}' "$base${wasm#./}")
+  for wasm in dist/*.wasm; do
+    served=$(curl -s -o /dev/null -w '%{http_code} %{content_type}' "$base${wasm#dist/}")
     [ "$served" = "200 application/wasm" ] || { echo "serve.sh served $wasm as: $served"; return 1; }
   done
   kill "$SERVE_PID"
