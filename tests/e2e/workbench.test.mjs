@@ -152,6 +152,28 @@ test('uploading a log without wheel channels names the missing channel', async (
   await page.close();
 });
 
+test('a log with a float32-max torque sample lists it under the log and still identifies', async () => {
+  const { page, errors } = await openWorkbench();
+  const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
+  const clean = join(dir, 'clean.csv');
+  simulateJoint(clean, 200);
+  const lines = (await readFile(clean, 'utf8')).split('\n');
+  const column = lines[0].split(',').findIndex((h) => h.trim().startsWith('torque_fl'));
+  const cells = lines[101].split(',');
+  cells[column] = '3.4028235e38';
+  lines[101] = cells.join(',');
+  const log = join(dir, 'sentinel.csv');
+  await writeFile(log, lines.join('\n'));
+  await page.setInputFiles('#log-file', log);
+  await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('sentinel.csv'));
+  const warnings = await page.$$eval('#log-warnings li', (li) => li.map((l) => l.textContent));
+  assert.equal(warnings.length, 1, JSON.stringify(warnings));
+  assert.match(warnings[0], /^torque_fl: 1 sentinel value\(s\) \(read as missing\); first at t = .* \(line 102\)/);
+  await page.waitForFunction(() => document.querySelector('#results tbody td.road')?.textContent === 'snow');
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('an MDF4 log from asammdf loads, shows where each signal came from, and identifies', async () => {
   const { page, errors } = await openWorkbench();
   await page.setInputFiles('#log-file', join(root, 'tests/fixtures/mdf/braking.mf4'));

@@ -428,6 +428,10 @@ fn LogPanel(
             <label for="log-file">"Open a log (CSV or MDF4), or drop it on the page"</label>
             <input id="log-file" type="file" accept=".csv,.mf4,.mdf,.MF4,text/csv" on:change=open_file />
             <p class="source" id="log-source">{move || log.get().map(|l| l.describe())}</p>
+            <ul class="warnings" id="log-warnings" aria-label="What the plausibility checks found in the log">
+                {move || log.get().map(|l| l.summary.warnings().into_iter()
+                    .map(|w| view! { <li>{w}</li> }).collect_view())}
+            </ul>
             <SignalTable log=log config=config error=error />
         </fieldset>
     }

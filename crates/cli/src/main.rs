@@ -6,8 +6,9 @@
 //! - `roadid roads [--config FILE]` prints `name,c1,c2,c3,mu_max,s_op`;
 //! - `roadid identify LOG.csv [--config FILE] [--out FILE]` writes one row per sample
 //!   per wheel: `time,wheel,slip,mu,fx,fz,road,mu_max,s_op`, then extra columns;
-//! - `roadid inspect LOG [--config FILE]` prints how each signal is read (`signal,origin`)
-//!   and the log's summary;
+//! - `roadid inspect LOG [--config FILE]` prints how each signal is read (`signal,origin`),
+//!   the log's summary, and what the plausibility screen found in each signal
+//!   (`signal,plausible_range,non_finite,sentinels,out_of_range,first_bad_line,…`);
 //! - `roadid simulate --list` and `roadid simulate NAME [--seed N] [--rate HZ] [--out FILE]`;
 //! - `roadid plot LOG.csv [--config FILE] [--wheel fl|fr|rl|rr|all] --out FILE.svg`;
 //! - `roadid report LOG [--config FILE] --out report.html`: the static report, the same
@@ -21,7 +22,8 @@
 //!   false_switches_per_min`.
 //!
 //! Errors go to stderr, naming the file (and line and column where there is one),
-//! with exit status 2.
+//! with exit status 2. Warnings (a log's implausible samples, flagged results) go to
+//! stderr too; the exit status stays 0 and the output's `flags` column says where.
 
 use std::fs;
 use std::io::{self, BufWriter, Write};
@@ -280,7 +282,18 @@ fn load_config(path: Option<&Path>) -> Result<Config, String> {
 /// Reads a CSV or MDF4 log; the size limit is checked before the file is read.
 fn load_log(path: &Path, config: &Config) -> Result<roadid_io::LoadedLog, String> {
     let bytes = read_log_bytes(path)?;
-    roadid_io::load_log(bytes, &path.display().to_string(), config).map_err(|e| e.to_string())
+    let loaded = roadid_io::load_log(bytes, &path.display().to_string(), config)
+        .map_err(|e| e.to_string())?;
+    warn_about(path, &loaded.summary);
+    Ok(loaded)
+}
+
+/// The plausibility screen's findings, one line each on stderr: the output is still
+/// written, and its `flags` say which samples they touched.
+fn warn_about(path: &Path, summary: &roadid_io::LogSummary) {
+    for warning in summary.warnings() {
+        eprintln!("roadid: {}: warning: {warning}", path.display());
+    }
 }
 
 fn read_log_bytes(path: &Path) -> Result<Vec<u8>, String> {
@@ -298,6 +311,7 @@ fn report(path: &Path, config: &Config, out: &Path) -> CliResult {
     let sha256 = roadid_report::html::sha256_hex(&bytes);
     let loaded = roadid_io::load_log(bytes, &path.display().to_string(), config)
         .map_err(|e| e.to_string())?;
+    warn_about(path, &loaded.summary);
     let analysis = roadid_report::analyse_on(cores(), &loaded.log, &loaded.truth, config)
         .map_err(|e| e.to_string())?;
     let meta = roadid_report::html::LogMeta {
@@ -379,13 +393,68 @@ fn sweep(
         })
         .collect();
     let jobs = o.jobs.unwrap_or_else(cores);
-    let rows = roadid_tune::sweep(&logs, base, &grid, objective, jobs, o.cell)?;
+    let progress = Progress::new("sweep", "(cell, log) pairs");
+    let report = |done, total| progress.update(done, total);
+    let rows =
+        roadid_tune::sweep_with_progress(&logs, base, &grid, objective, jobs, o.cell, &report)?;
+    progress.finish();
     write_out(out, |w| {
         if o.header {
             writeln!(w, "{}", roadid_tune::HEADER)?;
         }
         w.write_all(roadid_tune::write_rows(&rows).as_bytes())
     })
+}
+
+/// A progress line on stderr, redrawn at most twice a second, and only when stderr is a
+/// terminal (nothing in a pipe or a CI log).
+struct Progress {
+    what: &'static str,
+    units: &'static str,
+    start: std::time::Instant,
+    shown: std::sync::Mutex<Option<std::time::Instant>>,
+    terminal: bool,
+}
+
+impl Progress {
+    fn new(what: &'static str, units: &'static str) -> Self {
+        use std::io::IsTerminal;
+        Self {
+            what,
+            units,
+            start: std::time::Instant::now(),
+            shown: std::sync::Mutex::new(None),
+            terminal: io::stderr().is_terminal(),
+        }
+    }
+
+    fn update(&self, done: usize, total: usize) {
+        if !self.terminal {
+            return;
+        }
+        let Ok(mut shown) = self.shown.lock() else {
+            return;
+        };
+        let now = std::time::Instant::now();
+        if shown.is_some_and(|t| now.duration_since(t).as_secs_f64() < 0.5) && done < total {
+            return;
+        }
+        *shown = Some(now);
+        let elapsed = now.duration_since(self.start).as_secs_f64();
+        let left = elapsed / done.max(1) as f64 * total.saturating_sub(done) as f64;
+        eprint!(
+            "\r{}: {done}/{total} {} ({:.0} %), {elapsed:.0} s, about {left:.0} s left   ",
+            self.what,
+            self.units,
+            100.0 * done as f64 / total.max(1) as f64
+        );
+    }
+
+    fn finish(&self) {
+        if self.terminal && self.shown.lock().is_ok_and(|s| s.is_some()) {
+            eprintln!();
+        }
+    }
 }
 
 fn gallery(dir: &Path, app: &str) -> CliResult {
@@ -467,23 +536,21 @@ fn roads(config: &Config) -> CliResult {
     })
 }
 
+/// A text field for CSV ([`roadid_io::csv_field`]: quoted, and safe from spreadsheets).
 fn csv_text(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
+    roadid_io::csv_field(s).into_owned()
 }
 
-/// The identify columns; the first nine are the contract, the rest are extras.
+/// The identify columns; the first nine are the contract, the rest are extras. `flags`
+/// names the sample's quality flags, joined by `|` (empty: none).
 pub const IDENTIFY_COLUMNS: &str =
-    "time,wheel,slip,mu,fx,fz,road,mu_max,s_op,confidence,mu_max_table,scale,scale_std,target_slip";
+    "time,wheel,slip,mu,fx,fz,road,mu_max,s_op,confidence,mu_max_table,scale,scale_std,target_slip,flags";
 
 fn identify(path: &Path, config: &Config, out: Option<&Path>) -> CliResult {
     let loaded = load_log(path, config)?;
     let names: Vec<String> = config.roads.iter().map(|r| csv_text(&r.name)).collect();
     let mut result = Ok(());
-    let mut skipped = [0; 4];
+    let mut counts = [roadid_core::FlagCounts::default(); 4];
     write_out(out, |w| {
         writeln!(w, "{IDENTIFY_COLUMNS}")?;
         let estimator = identify_log(&loaded.log, config, |i, estimates| {
@@ -494,11 +561,24 @@ fn identify(path: &Path, config: &Config, out: Option<&Path>) -> CliResult {
             }
         })
         .map_err(|e| io::Error::other(e.to_string()))?;
-        skipped = estimator.skipped();
+        counts = estimator.flag_counts();
         std::mem::replace(&mut result, Ok(()))
     })?;
-    if skipped.iter().any(|&n| n > 0) {
-        eprintln!("roadid: {}: skipped samples (NaN, inf or time not increasing) per wheel fl fr rl rr: {skipped:?}", path.display());
+    for (wheel, counts) in Wheel::ALL.iter().zip(counts) {
+        let flagged: Vec<String> = counts
+            .named()
+            .iter()
+            .filter(|(_, n)| *n > 0)
+            .map(|(name, n)| format!("{n} {name}"))
+            .collect();
+        if !flagged.is_empty() {
+            eprintln!(
+                "roadid: {}: wheel {}: flagged samples: {}",
+                path.display(),
+                wheel.code(),
+                flagged.join(", ")
+            );
+        }
     }
     Ok(())
 }
@@ -520,9 +600,10 @@ fn write_row(
     names: &[String],
 ) -> io::Result<()> {
     let id = e.identification;
+    let flags: Vec<&str> = e.flags.names().collect();
     writeln!(
         w,
-        "{time},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+        "{time},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
         wheel.code(),
         opt(e.slip),
         opt(e.mu),
@@ -536,6 +617,7 @@ fn write_row(
         opt(id.map(|d| d.scale)),
         opt(id.map(|d| d.scale_std()).filter(|s| s.is_finite())),
         e.target_slip,
+        flags.join("|"),
     )
 }
 
@@ -563,7 +645,31 @@ fn inspect(path: &Path, config: &Config) -> CliResult {
             .map(|l| format!("line {l}"))
             .or_else(|| s.first_non_finite_sample.map(|i| format!("sample {i}")));
         writeln!(w, "first_non_finite,{}", first.unwrap_or_default())?;
-        writeln!(w, "channels,{}", csv_text(&s.channels.join(" ")))
+        writeln!(w, "channels,{}", csv_text(&s.channels.join(" ")))?;
+        writeln!(w)?;
+        writeln!(
+            w,
+            "signal,plausible_range,non_finite,sentinels,out_of_range,first_bad_line,first_bad_time_s,first_bad_value,dead_value"
+        )?;
+        for c in &s.checks {
+            let first = c.first;
+            writeln!(
+                w,
+                "{},{},{},{},{},{},{},{},{}",
+                c.signal,
+                csv_text(&c.bounds.to_string()),
+                c.non_finite,
+                c.sentinels,
+                c.out_of_range,
+                first
+                    .and_then(|f| f.line)
+                    .map_or(String::new(), |l| l.to_string()),
+                opt(first.map(|f| f.time_s)),
+                opt(first.map(|f| f.value)),
+                opt(c.dead),
+            )?;
+        }
+        Ok(())
     })
 }
 

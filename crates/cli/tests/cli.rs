@@ -368,3 +368,57 @@ fn simulate_joint_braking(log: &std::path::Path) {
     ];
     stdout(&roadid(&args));
 }
+
+/// Issue 24: one float32-max torque sample is a warning on stderr, the exit status stays
+/// 0, that sample's row says why in `flags`, and the wheel is identified after it as
+/// before.
+#[test]
+fn a_sentinel_sample_is_flagged_and_the_wheel_still_identified() {
+    let clean = stdout(&roadid(&["simulate", "snow-braking", "--rate", "200"]));
+    let mut lines: Vec<String> = clean.lines().map(str::to_string).collect();
+    let column = lines[0]
+        .split(',')
+        .position(|h| h.trim().starts_with("torque_fl"))
+        .expect("a torque_fl column");
+    let mut cells: Vec<String> = lines[101].split(',').map(str::to_string).collect();
+    let time = cells[0].clone();
+    cells[column] = "3.4028235e38".into();
+    lines[101] = cells.join(",");
+    let log = scratch("sentinel.csv", &(lines.join("\n") + "\n"));
+    let out = roadid(&["identify", arg(&log)]);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    let csv = stdout(&out);
+    assert!(
+        err.contains("warning: torque_fl: 1 sentinel value(s)"),
+        "{err}"
+    );
+    assert!(
+        err.contains("wheel fl: flagged samples: 1 missing_input"),
+        "{err}"
+    );
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let flags = header.iter().position(|h| *h == "flags").unwrap();
+    let row = csv
+        .lines()
+        .find(|l| l.starts_with(&format!("{time},fl,")))
+        .unwrap();
+    let row: Vec<&str> = row.split(',').collect();
+    assert!(
+        row[flags].split('|').any(|f| f == "missing_input"),
+        "{row:?}"
+    );
+    let last = csv.lines().rev().find(|l| l.contains(",fl,")).unwrap();
+    assert_eq!(last.split(',').nth(6), Some("snow"), "{last}");
+}
+
+/// Issue 24: a road name a spreadsheet would run as a formula is written as text.
+#[test]
+fn a_road_name_like_a_formula_is_written_as_text() {
+    let json = stdout(&roadid(&["config", "default"]));
+    let mut config: serde_json::Value = serde_json::from_str(&json).unwrap();
+    config["roads"][0]["name"] = serde_json::json!("=HYPERLINK(\"x\")");
+    let path = scratch("formula-road.json", &config.to_string());
+    let roads = stdout(&roadid(&["roads", "--config", arg(&path)]));
+    let ice = roads.lines().nth(1).unwrap();
+    assert!(ice.starts_with("\"'=HYPERLINK(\"\"x\"\")\","), "{ice}");
+}

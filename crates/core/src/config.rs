@@ -9,8 +9,11 @@
 //! - [`Config::default`] is roadid's best measured configuration;
 //!   [`Config::paper`] is exactly the paper's method (no gate, no continuous μmax).
 
+use std::collections::HashMap;
+
 use serde::{Deserialize, Serialize};
 
+use crate::bounds::{self, Rule, MAX_ROADS};
 use crate::error::ConfigError;
 use crate::input::InputConfig;
 use crate::road::{paper_road_table, Road};
@@ -159,50 +162,27 @@ impl Config {
     }
 }
 
-fn check(
-    section: &'static str,
-    field: &'static str,
-    value: f64,
-    ok: impl Fn(f64) -> bool,
-    rule: &'static str,
-) -> Result<(), ConfigError> {
-    if value.is_finite() && ok(value) {
-        Ok(())
-    } else {
-        Err(ConfigError::Parameter {
-            section,
-            field,
-            value,
-            rule,
-        })
-    }
+/// `section.field = value` against its bounds ([`crate::bounds::PARAMETERS`]).
+fn within(section: &'static str, field: &'static str, value: f64) -> Result<(), ConfigError> {
+    bounds::within(section, field, value).map_err(|rule| ConfigError::Parameter {
+        section,
+        field,
+        value,
+        rule,
+    })
 }
 
 impl VehicleParams {
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let positive = |field, value| {
-            check(
-                "vehicle",
-                field,
-                value,
-                |v| v > 0.0,
-                "must be finite and > 0",
-            )
-        };
-        positive("mass_kg", self.mass_kg)?;
-        positive("wheelbase_m", self.wheelbase_m)?;
-        positive("cg_to_front_axle_m", self.cg_to_front_axle_m)?;
-        positive("cg_to_rear_axle_m", self.cg_to_rear_axle_m)?;
-        positive("cg_height_m", self.cg_height_m)?;
-        positive("wheel_radius_m", self.wheel_radius_m)?;
-        positive("wheel_inertia_kg_m2", self.wheel_inertia_kg_m2)?;
-        check(
-            "vehicle",
-            "rolling_resistance_coeff",
-            self.rolling_resistance_coeff,
-            |v| (0.0..0.5).contains(&v),
-            "must be finite, >= 0 and < 0.5",
-        )?;
+        let v = |field, value| within("vehicle", field, value);
+        v("mass_kg", self.mass_kg)?;
+        v("wheelbase_m", self.wheelbase_m)?;
+        v("cg_to_front_axle_m", self.cg_to_front_axle_m)?;
+        v("cg_to_rear_axle_m", self.cg_to_rear_axle_m)?;
+        v("cg_height_m", self.cg_height_m)?;
+        v("wheel_radius_m", self.wheel_radius_m)?;
+        v("wheel_inertia_kg_m2", self.wheel_inertia_kg_m2)?;
+        v("rolling_resistance_coeff", self.rolling_resistance_coeff)?;
         let sum = self.cg_to_front_axle_m + self.cg_to_rear_axle_m;
         if (sum - self.wheelbase_m).abs() > 1e-3 {
             return Err(ConfigError::Wheelbase {
@@ -216,87 +196,53 @@ impl VehicleParams {
 
 impl EstimatorParams {
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let e = "estimator";
-        check(
-            e,
-            "forgetting_factor",
-            self.forgetting_factor,
-            |v| v > 0.0 && v <= 1.0,
-            "must be in (0, 1]",
-        )?;
-        check(
-            e,
-            "window_s",
-            self.window_s,
-            |v| v > 0.0,
-            "must be finite and > 0",
-        )?;
-        check(
-            e,
-            "min_slip",
-            self.min_slip,
-            |v| (0.0..1.0).contains(&v),
-            "must be in [0, 1)",
-        )?;
-        check(
-            e,
-            "min_speed_m_s",
-            self.min_speed_m_s,
-            |v| v > 0.0,
-            "must be finite and > 0",
-        )?;
-        check(
-            e,
-            "initial_force_n",
-            self.initial_force_n,
-            |_| true,
-            "must be finite",
-        )?;
-        check(
-            e,
-            "initial_gain",
-            self.initial_gain,
-            |v| v > 0.0,
-            "must be finite and > 0",
-        )?;
-        check(
-            e,
-            "max_gain",
-            self.max_gain,
-            |v| v >= self.initial_gain,
-            "must be finite and >= initial_gain",
-        )?;
-        check(
-            e,
-            "min_confidence",
-            self.min_confidence,
-            |v| (0.0..=1.0).contains(&v),
-            "must be in [0, 1]",
-        )?;
-        check(
-            e,
-            "continuous_min_excitation",
-            self.continuous_min_excitation,
-            |v| v >= 0.0,
-            "must be finite and >= 0",
-        )?;
-        Ok(())
+        let e = |field, value| within("estimator", field, value);
+        e("forgetting_factor", self.forgetting_factor)?;
+        e("window_s", self.window_s)?;
+        e("min_slip", self.min_slip)?;
+        e("min_speed_m_s", self.min_speed_m_s)?;
+        e("initial_force_n", self.initial_force_n)?;
+        e("initial_gain", self.initial_gain)?;
+        e("max_gain", self.max_gain)?;
+        if self.max_gain < self.initial_gain {
+            return Err(ConfigError::Parameter {
+                section: "estimator",
+                field: "max_gain",
+                value: self.max_gain,
+                rule: Rule::AtLeast {
+                    field: "initial_gain",
+                    value: self.initial_gain,
+                },
+            });
+        }
+        e("min_confidence", self.min_confidence)?;
+        e("continuous_min_excitation", self.continuous_min_excitation)
     }
 }
 
+/// The table's roads, each valid, with distinct names (found by hash: linear in the
+/// table), and at most [`MAX_ROADS`] of them (checked first).
 fn validate_roads(roads: &[Road]) -> Result<(), ConfigError> {
     if roads.is_empty() {
         return Err(ConfigError::NoRoads);
     }
+    if roads.len() > MAX_ROADS {
+        return Err(ConfigError::TooManyRoads {
+            count: roads.len(),
+            limit: MAX_ROADS,
+        });
+    }
+    let mut first_of: HashMap<&str, usize> = HashMap::with_capacity(roads.len());
     for (index, road) in roads.iter().enumerate() {
         road.validate(index)?;
-        if let Some(first) = roads[..index].iter().position(|r| r.name == road.name) {
+        if let Some(&first) = first_of.get(road.name.as_str()) {
             return Err(ConfigError::DuplicateRoad {
                 name: road.name.clone(),
                 first,
                 second: index,
             });
         }
+        first_of.insert(&road.name, index);
     }
     Ok(())
 }
@@ -345,6 +291,103 @@ mod tests {
                 other => panic!("{field}: expected a parameter error, got {other:?}"),
             }
         }
+    }
+
+    /// Issue 24: numbers that would put inf and NaN in the results are refused, with the
+    /// field, the value and the physical range in the message.
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn absurd_numbers_are_refused_with_their_range() {
+        let mut config = Config::default();
+        config.vehicle.mass_kg = 1e308;
+        assert_eq!(
+            config.validate().unwrap_err().to_string(),
+            "vehicle.mass_kg = 1e308: must be in [50, 100000] kg"
+        );
+        let mut config = Config::default();
+        config.vehicle.cg_height_m = 1e9;
+        assert_eq!(
+            config.validate().unwrap_err().to_string(),
+            "vehicle.cg_height_m = 1e9: must be in [0.05, 5] m"
+        );
+        let mut config = Config::default();
+        config.roads[2].c1 = 1e308;
+        assert_eq!(
+            config.validate().unwrap_err().to_string(),
+            "roads[2] (wet cobblestone): c1 = 1e308: must be in (0, 5]"
+        );
+        let mut config = Config::default();
+        config.input.limits.sentinels.push(f64::NAN);
+        assert!(config
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .starts_with("input.limits.sentinels = NaN"));
+    }
+
+    /// Every number the configuration holds has its bounds listed: each is set, in turn,
+    /// just outside them and must be refused by name.
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn every_bounded_number_is_checked() {
+        use crate::bounds::PARAMETERS;
+        for b in PARAMETERS {
+            let mut config = Config::default();
+            let outside = b.bounds.high * 2.0 + 1.0;
+            let set = |c: &mut Config| -> Option<()> {
+                let v = outside;
+                match (b.section, b.field) {
+                    ("road", "c1") => c.roads[0].c1 = v,
+                    ("road", "c2") => c.roads[0].c2 = v,
+                    ("road", "c3") => c.roads[0].c3 = v,
+                    ("input", "driveline.gear_ratios") => c.input.driveline.gear_ratios[0] = v,
+                    _ => {
+                        let mut json = serde_json::to_value(&*c).ok()?;
+                        let mut at = json.get_mut(b.section)?;
+                        for key in b.field.split('.') {
+                            at = at.get_mut(key)?;
+                        }
+                        *at = serde_json::json!(v);
+                        *c = serde_json::from_value(json).ok()?;
+                    }
+                }
+                Some(())
+            };
+            assert!(
+                set(&mut config).is_some(),
+                "{}.{} not in the config",
+                b.section,
+                b.field
+            );
+            let err = config.validate().unwrap_err().to_string();
+            let last = b.field.rsplit('.').next().unwrap_or(b.field);
+            assert!(err.contains(last), "{}.{}: {err}", b.section, b.field);
+        }
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn a_table_of_too_many_roads_is_refused_before_it_is_checked() {
+        let mut config = Config {
+            roads: (0..100_000)
+                .map(|i| Road::new(format!("road {i}"), 1.0, 20.0, 0.5))
+                .collect(),
+            ..Config::default()
+        };
+        assert_eq!(
+            config.validate(),
+            Err(ConfigError::TooManyRoads {
+                count: 100_000,
+                limit: MAX_ROADS
+            })
+        );
+        // At the limit, with the last name repeating the first: found by hash.
+        config.roads.truncate(MAX_ROADS);
+        config.roads[MAX_ROADS - 1].name = "road 0".into();
+        assert!(matches!(
+            config.validate(),
+            Err(ConfigError::DuplicateRoad { first: 0, second, .. }) if second == MAX_ROADS - 1
+        ));
     }
 
     #[cfg_attr(not(target_arch = "wasm32"), test)]

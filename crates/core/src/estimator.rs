@@ -8,9 +8,13 @@
 //!   curves by magnitude.
 //! - Force at sample k is the RLS estimate over the interval (k−1, k], from Eq. (4)
 //!   with sample k−1's torque. The first valid sample has no force yet.
-//! - A sample with a non-finite value, or a time not after the last accepted one,
-//!   is skipped: it changes no state, is counted in [`WheelEstimator::skipped`], and
-//!   its estimate carries only the held identification.
+//! - A sample with a non-finite value, a sentinel or a value outside its plausible range
+//!   ([`crate::limits`]), or a time not after the last accepted one, is skipped: it
+//!   changes no state, is counted in [`WheelEstimator::skipped`] and
+//!   [`WheelEstimator::flag_counts`], and its estimate carries only the held
+//!   identification and the flag that says why ([`SampleFlags`]).
+//! - A μ beyond the physical ([`SignalLimits::max_abs_mu`]) is reported, flagged
+//!   `mu_implausible` and kept out of the recognition window.
 //! - Below `min_speed_m_s` there is no slip, hence no window sample and no new
 //!   identification (the RLS keeps tracking). A normal load below
 //!   [`MIN_LOAD_FRACTION`] of the static load gives no μ (lifted wheel).
@@ -21,6 +25,8 @@
 //!   grippiest road's s_op (dry asphalt in the paper's table), as the paper says.
 
 use crate::config::{Config, EstimatorParams};
+use crate::flags::{FlagCounts, SampleFlags};
+use crate::limits::{Reading, SignalKind, SignalLimits};
 use crate::load::WheelLoad;
 use crate::numeric::non_negative;
 use crate::rls::{ForceRls, WheelInterval, WheelModel};
@@ -108,6 +114,31 @@ pub struct WheelEstimate {
     pub target_slip: f64,
     /// True when the identification was (re)computed at this sample.
     pub updated: bool,
+    /// Where this estimate cannot be trusted, and why.
+    pub flags: SampleFlags,
+}
+
+impl WheelEstimate {
+    /// What, if anything, in this estimate breaks the promise of a trusted output: a
+    /// value that is not finite, a μ beyond `limits.max_abs_mu` without its flag, or an
+    /// identified μmax beyond 5. The fuzz tests hold every estimate to it.
+    pub fn untrustworthy(&self, limits: &SignalLimits) -> Option<&'static str> {
+        let values = [self.slip, self.fx_n, self.fz_n, self.mu];
+        if values.into_iter().flatten().any(|v| !v.is_finite()) {
+            return Some("a value that is not finite");
+        }
+        if self.mu.is_some_and(|mu| mu.abs() > limits.max_abs_mu)
+            && !self.flags.contains(SampleFlags::MU_IMPLAUSIBLE)
+        {
+            return Some("an unphysical μ without its flag");
+        }
+        let id = self.identification?;
+        let figures = [id.mu_max, id.optimal_slip, id.confidence, id.scale];
+        if figures.iter().any(|v| !v.is_finite()) {
+            return Some("an identification that is not finite");
+        }
+        (id.mu_max.abs() > 5.0).then_some("an identified μmax beyond 5")
+    }
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -134,9 +165,10 @@ pub struct WheelEstimator {
     rolling_lever_m: f64,
     rls: ForceRls,
     window: RecognitionWindow,
+    limits: SignalLimits,
     previous: Option<Previous>,
     identification: Option<Identification>,
-    skipped: u64,
+    flag_counts: FlagCounts,
 }
 
 impl WheelEstimator {
@@ -165,9 +197,10 @@ impl WheelEstimator {
                 p.max_gain,
             ),
             window: RecognitionWindow::new(&config.roads, p.window_s),
+            limits: SignalLimits::new(config),
             previous: None,
             identification: None,
-            skipped: 0,
+            flag_counts: FlagCounts::default(),
         }
     }
 
@@ -175,16 +208,22 @@ impl WheelEstimator {
         self.wheel
     }
 
-    /// Samples skipped so far (non-finite values, time not increasing).
+    /// Samples skipped so far (missing or implausible values, time not increasing).
     pub fn skipped(&self) -> u64 {
-        self.skipped
+        self.flag_counts.skipped()
+    }
+
+    /// How many samples so far carried each flag.
+    pub fn flag_counts(&self) -> FlagCounts {
+        self.flag_counts
     }
 
     pub fn identification(&self) -> Option<Identification> {
         self.identification
     }
 
-    fn held(&self) -> WheelEstimate {
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    fn held(&self, flags: SampleFlags) -> WheelEstimate {
         WheelEstimate {
             slip: None,
             fx_n: None,
@@ -193,6 +232,17 @@ impl WheelEstimator {
             identification: self.identification,
             target_slip: self.target_slip(),
             updated: false,
+            flags: flags | self.held_flag(false),
+        }
+    }
+
+    /// `held` when an identification exists and was not updated.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    fn held_flag(&self, updated: bool) -> SampleFlags {
+        if self.identification.is_some() && !updated {
+            SampleFlags::HELD
+        } else {
+            SampleFlags::empty()
         }
     }
 
@@ -201,25 +251,57 @@ impl WheelEstimator {
             .map_or(self.default_target_slip, |id| id.optimal_slip)
     }
 
-    fn accepts(&self, s: &WheelSample) -> bool {
-        let finite = [
-            s.time_s,
+    /// Why the sample must be skipped: empty when it is usable.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline)]
+    fn input_flags(&self, s: &WheelSample) -> SampleFlags {
+        let l = &self.limits;
+        let values = [
             s.vehicle_speed_m_s,
             s.longitudinal_accel_m_s2,
             s.wheel_speed_rad_s,
             s.torque_nm,
-        ]
-        .iter()
-        .all(|v| v.is_finite());
-        finite && self.previous.is_none_or(|p| s.time_s > p.time_s)
+        ];
+        let mut flags = SampleFlags::empty();
+        if !l.plausible(values) {
+            flags = Self::implausible_flags(l, values);
+        }
+        if !s.time_s.is_finite() {
+            flags |= SampleFlags::MISSING_INPUT;
+        } else if self.previous.is_some_and(|p| s.time_s <= p.time_s) {
+            flags |= SampleFlags::TIME_NOT_INCREASING;
+        }
+        flags
+    }
+
+    /// Why some of `values` (vehicle speed, a_x, wheel speed, torque) are not plausible.
+    #[cold]
+    fn implausible_flags(limits: &SignalLimits, values: [f64; 4]) -> SampleFlags {
+        let kinds = [
+            SignalKind::VehicleSpeed,
+            SignalKind::Acceleration,
+            SignalKind::WheelSpeed,
+            SignalKind::WheelTorque,
+        ];
+        let mut flags = SampleFlags::empty();
+        for (kind, value) in kinds.into_iter().zip(values) {
+            match limits.check(kind, value) {
+                Reading::Plausible => {}
+                Reading::Missing => flags |= SampleFlags::MISSING_INPUT,
+                Reading::OutOfRange => flags |= SampleFlags::OUT_OF_RANGE,
+            }
+        }
+        flags
     }
 
     /// Consumes one sample; see the module docs for what is returned when.
-    #[inline]
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline)]
     pub fn push(&mut self, sample: &WheelSample) -> WheelEstimate {
-        if !self.accepts(sample) {
-            self.skipped += 1;
-            return self.held();
+        let input = self.input_flags(sample);
+        if !input.is_empty() {
+            self.flag_counts.add(input);
+            return self.held(input);
         }
         let fz_n = self.load.at(sample.longitudinal_accel_m_s2);
         let rolling_torque_nm =
@@ -239,7 +321,13 @@ impl WheelEstimator {
         )
         .map(|s| s.ratio);
         let mu = fx_n.filter(|_| fz_n > self.min_load_n).map(|fx| fx / fz_n);
-        let updated = self.recognise(sample.time_s, slip, mu);
+        let physical = mu.filter(|m| m.abs() <= self.limits.max_abs_mu);
+        let mut flags = SampleFlags::empty();
+        if mu.is_some() && physical.is_none() {
+            flags |= SampleFlags::MU_IMPLAUSIBLE;
+            self.flag_counts.add(flags);
+        }
+        let updated = self.recognise(sample.time_s, slip, physical);
         WheelEstimate {
             slip,
             fx_n,
@@ -248,9 +336,11 @@ impl WheelEstimator {
             identification: self.identification,
             target_slip: self.target_slip(),
             updated,
+            flags: flags | self.held_flag(updated),
         }
     }
 
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
     fn update_force(&mut self, prev: &Previous, sample: &WheelSample) -> f64 {
         let interval = WheelInterval {
             wheel_speed_start_rad_s: prev.wheel_speed_rad_s,
@@ -264,6 +354,7 @@ impl WheelEstimator {
     }
 
     /// Window bookkeeping and the identification update; true when it was updated.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
     fn recognise(&mut self, time_s: f64, slip: Option<f64>, mu: Option<f64>) -> bool {
         match (slip, mu) {
             (Some(s), Some(m)) => self.window.push(time_s, s, m.abs()),

@@ -10,13 +10,15 @@
 //! - The driveline and brake gains are what Section 2's derived wheel torque needs:
 //!   traction `T = T_engine·i_g(gear)·i_0·η / 2` on each driven wheel, braking
 //!   `T = −gain_axle·p`.
-//! - [`InputConfig::validate`] refuses unknown signal names and nonsense ratios, gains
-//!   and efficiencies, naming the key.
+//! - `limits` are the plausible ranges of the samples ([`InputLimits`]).
+//! - [`InputConfig::validate`] refuses unknown signal names and ratios, gains,
+//!   efficiencies and limits outside their physical range, naming the key.
 
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use crate::bounds::{self, Rule, MAX_SENTINELS};
 use crate::error::ConfigError;
 
 /// roadid's signal names, in the order the log reader reports them.
@@ -91,6 +93,73 @@ impl Default for BrakeGains {
     }
 }
 
+/// The plausible ranges of a log's samples ([`crate::limits::SignalLimits`] derives
+/// them): what lies outside is treated as missing, counted and flagged.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct InputLimits {
+    /// Vehicle speed and every wheel's rim speed ω·R above this are implausible.
+    pub top_speed_m_s: f64,
+    /// ... and below minus this (a wrong sign, or reversing faster than creeping).
+    pub reverse_speed_m_s: f64,
+    /// |a_x| above this is implausible.
+    pub max_accel_m_s2: f64,
+    /// |wheel torque| above this times what one wheel carrying the whole car transmits on
+    /// the table's grippiest road (μmax·M·g·R) is implausible.
+    pub torque_margin: f64,
+    /// |μ| above this times the table's largest μmax is not physical.
+    pub mu_margin: f64,
+    /// Values that loggers write for "invalid": read as missing. Compared at `f32`
+    /// precision.
+    pub sentinels: Vec<f64>,
+}
+
+impl Default for InputLimits {
+    fn default() -> Self {
+        Self {
+            top_speed_m_s: 100.0,
+            reverse_speed_m_s: 1.0,
+            max_accel_m_s2: 2.0 * bounds::GRAVITY_M_S2,
+            torque_margin: 2.0,
+            mu_margin: 1.5,
+            sentinels: vec![f64::from(f32::MAX), -f64::from(f32::MAX)],
+        }
+    }
+}
+
+impl InputLimits {
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let field = |name, value| {
+            bounds::within("input", name, value).map_err(|rule| ConfigError::Parameter {
+                section: "input",
+                field: name,
+                value,
+                rule,
+            })
+        };
+        field("limits.top_speed_m_s", self.top_speed_m_s)?;
+        field("limits.reverse_speed_m_s", self.reverse_speed_m_s)?;
+        field("limits.max_accel_m_s2", self.max_accel_m_s2)?;
+        field("limits.torque_margin", self.torque_margin)?;
+        field("limits.mu_margin", self.mu_margin)?;
+        if self.sentinels.len() > MAX_SENTINELS {
+            return Err(ConfigError::TooManySentinels {
+                count: self.sentinels.len(),
+                limit: MAX_SENTINELS,
+            });
+        }
+        match self.sentinels.iter().find(|s| !s.is_finite()) {
+            Some(&value) => Err(ConfigError::Parameter {
+                section: "input",
+                field: "limits.sentinels",
+                value,
+                rule: Rule::Finite,
+            }),
+            None => Ok(()),
+        }
+    }
+}
+
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct InputConfig {
@@ -100,6 +169,7 @@ pub struct InputConfig {
     pub units: BTreeMap<String, String>,
     pub driveline: Driveline,
     pub brakes: BrakeGains,
+    pub limits: InputLimits,
 }
 
 impl InputConfig {
@@ -113,32 +183,22 @@ impl InputConfig {
             }
         }
         let d = &self.driveline;
-        let positive = |field: &'static str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(ConfigError::Parameter {
-                    section: "input",
-                    field,
-                    value: v,
-                    rule: "must be finite and > 0",
-                })
-            }
+        let field = |name, value| {
+            bounds::within("input", name, value).map_err(|rule| ConfigError::Parameter {
+                section: "input",
+                field: name,
+                value,
+                rule,
+            })
         };
         for &ratio in &d.gear_ratios {
-            positive("driveline.gear_ratios", ratio)?;
+            field("driveline.gear_ratios", ratio)?;
         }
-        positive("driveline.final_drive_ratio", d.final_drive_ratio)?;
-        if !(d.efficiency > 0.0 && d.efficiency <= 1.0) {
-            return Err(ConfigError::Parameter {
-                section: "input",
-                field: "driveline.efficiency",
-                value: d.efficiency,
-                rule: "must be in (0, 1]",
-            });
-        }
-        positive("brakes.front_nm_per_bar", self.brakes.front_nm_per_bar)?;
-        positive("brakes.rear_nm_per_bar", self.brakes.rear_nm_per_bar)
+        field("driveline.final_drive_ratio", d.final_drive_ratio)?;
+        field("driveline.efficiency", d.efficiency)?;
+        field("brakes.front_nm_per_bar", self.brakes.front_nm_per_bar)?;
+        field("brakes.rear_nm_per_bar", self.brakes.rear_nm_per_bar)?;
+        self.limits.validate()
     }
 }
 

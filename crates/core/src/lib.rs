@@ -15,11 +15,16 @@
 //! - No I/O, no clocks, no web: the same code runs natively and in wasm.
 
 pub mod batch;
+pub mod bounds;
 pub mod config;
 pub mod curves;
 pub mod error;
 pub mod estimator;
+pub mod flags;
 pub mod input;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod lanes;
+pub mod limits;
 pub mod load;
 pub(crate) mod numeric;
 pub mod rls;
@@ -32,6 +37,8 @@ pub use batch::{identify_log, identify_wheel, identify_wheels};
 pub use config::{Config, EstimatorParams, VehicleParams};
 pub use error::ConfigError;
 pub use estimator::{Identification, Wheel, WheelEstimate, WheelEstimator, WheelSample};
+pub use flags::{FlagCounts, SampleFlags};
+pub use limits::SignalLimits;
 pub use road::{paper_road_table, Road, RoadPeak};
 pub use vehicle::{Estimator, Log, VehicleSample};
 

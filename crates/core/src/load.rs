@@ -14,8 +14,7 @@
 use crate::config::VehicleParams;
 use crate::estimator::Wheel;
 
-/// Standard gravity [m/s²].
-pub const GRAVITY_M_S2: f64 = 9.80665;
+pub use crate::bounds::GRAVITY_M_S2;
 
 /// Normal load on one wheel of each axle \[N\].
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -11,12 +11,14 @@
 //!   - `c1·c2 ≤ c3`: the curve falls from the origin, so `optimal_slip = 0` and `mu_max = 0`.
 //!
 //!   [`RoadPeak::interior`] says whether the peak is a true interior maximum.
-//! - A road is valid when `c1 > 0`, `c2 > 0`, `c3 ≥ 0`, all finite, and it has a name.
+//! - A road is valid when it has a name and its `c1 ∈ (0, 5]`, `c2 ∈ (0, 10000]` and
+//!   `c3 ∈ [0, 10]` ([`crate::bounds::PARAMETERS`]).
 //! - The default table is the paper's Table 1, with the ice misprint corrected
 //!   (`c3 = 0.001`, not 0: Table 2's ice `s_op = 0.031` needs it).
 
 use serde::{Deserialize, Serialize};
 
+use crate::bounds::within;
 use crate::error::ConfigError;
 
 /// One typical road: a name and its Burckhardt coefficients.
@@ -71,24 +73,19 @@ impl Road {
 
     /// Checks the coefficients; `index` is the road's position, for the message.
     pub fn validate(&self, index: usize) -> Result<(), ConfigError> {
-        let bad = |field: &'static str, value: f64, rule: &'static str| ConfigError::Road {
-            index,
-            name: self.name.clone(),
-            field,
-            value,
-            rule,
-        };
         if self.name.trim().is_empty() {
             return Err(ConfigError::RoadName { index });
         }
-        if !(self.c1.is_finite() && self.c1 > 0.0) {
-            return Err(bad("c1", self.c1, "must be finite and > 0"));
-        }
-        if !(self.c2.is_finite() && self.c2 > 0.0) {
-            return Err(bad("c2", self.c2, "must be finite and > 0"));
-        }
-        if !(self.c3.is_finite() && self.c3 >= 0.0) {
-            return Err(bad("c3", self.c3, "must be finite and >= 0"));
+        for (field, value) in [("c1", self.c1), ("c2", self.c2), ("c3", self.c3)] {
+            if let Err(rule) = within("road", field, value) {
+                return Err(ConfigError::Road {
+                    index,
+                    name: self.name.clone(),
+                    field,
+                    value,
+                    rule,
+                });
+            }
         }
         Ok(())
     }

@@ -8,6 +8,7 @@
 use crate::config::Config;
 use crate::error::ConfigError;
 use crate::estimator::{Wheel, WheelEstimate, WheelEstimator, WheelSample};
+use crate::flags::FlagCounts;
 
 /// One log sample for the whole vehicle; wheels in [`Wheel::ALL`] order.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -158,5 +159,10 @@ impl Estimator {
     /// Skipped samples per wheel.
     pub fn skipped(&self) -> [u64; 4] {
         self.wheels.each_ref().map(WheelEstimator::skipped)
+    }
+
+    /// Each wheel's flag counts.
+    pub fn flag_counts(&self) -> [FlagCounts; 4] {
+        self.wheels.each_ref().map(WheelEstimator::flag_counts)
     }
 }

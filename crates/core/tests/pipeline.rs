@@ -120,11 +120,12 @@ fn streaming_and_batch_agree_exactly() {
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 fn the_wheels_on_any_number_of_threads_are_the_batch() {
     let config = Config::default();
-    let n = 6000;
+    // 4500 samples (5 s): the synthetic car, braking at 0.6 g from 30 m/s, still rolls.
+    let n = 4500;
     let mut log = braking_log(&config, 3, 0.01, 0.2, n, |k| 1e-3 + 1e-4 * (k % 3) as f64);
     log.wheel_speed_rad_s[1][2500] = f64::NAN;
-    log.wheel_torque_nm[3][4100] = f64::INFINITY;
-    log.time_s[5000] = log.time_s[4999];
+    log.wheel_torque_nm[3][3600] = f64::INFINITY;
+    log.time_s[4000] = log.time_s[3999];
     let batch = run(&log, &config);
     for threads in 0..=5 {
         let mut got: [Vec<(usize, WheelEstimate)>; 4] = Default::default();
@@ -148,7 +149,7 @@ fn the_wheels_on_any_number_of_threads_are_the_batch() {
                 (wheel, last)
             );
         }
-        // The repeated time skips sample 5000 on every wheel; NaN and inf one wheel each.
+        // The repeated time skips sample 4000 on every wheel; NaN and inf one wheel each.
         assert_eq!(end.skipped(), [1, 2, 1, 2], "{threads} threads");
     }
     let mut bad = config.clone();
@@ -373,5 +374,253 @@ proptest::proptest! {
                 if let Some(s) = e.slip { proptest::prop_assert!((0.0..=1.0).contains(&s)); }
             }
         }
+    }
+}
+
+/// The log's signals that one spike is put into, and the wheels it concerns.
+#[derive(Debug, Clone, Copy)]
+enum Spiked {
+    TorqueFrontLeft,
+    WheelSpeedFrontLeft,
+    Acceleration,
+    VehicleSpeed,
+}
+
+fn spike(log: &mut Log, signal: Spiked, at: usize, value: f64) {
+    match signal {
+        Spiked::TorqueFrontLeft => log.wheel_torque_nm[0][at] = value,
+        Spiked::WheelSpeedFrontLeft => log.wheel_speed_rad_s[0][at] = value,
+        Spiked::Acceleration => log.longitudinal_accel_m_s2[at] = value,
+        Spiked::VehicleSpeed => log.vehicle_speed_m_s[at] = value,
+    }
+}
+
+/// One finite but impossible sample (float32's largest, the usual "invalid" marker, or a
+/// 1e20 spike) in any signal is skipped and flagged at that sample, on the wheels that
+/// read it; afterwards every wheel is identified as on the clean log, and no μ beyond
+/// the physical goes unflagged.
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+fn one_implausible_sample_does_not_ruin_a_wheel() {
+    use roadid_core::{SampleFlags, SignalLimits};
+    let config = Config::default();
+    let limits = SignalLimits::new(&config);
+    let road = 3; // wet asphalt
+    let top = config.roads[road].peak().optimal_slip * 1.5;
+    let clean = braking_log(&config, road, 0.02, top, 2000, |_| 1e-3);
+    let reference = run(&clean, &config);
+    let cases = [
+        (
+            Spiked::TorqueFrontLeft,
+            f64::from(f32::MAX),
+            SampleFlags::MISSING_INPUT,
+            1,
+        ),
+        (
+            Spiked::TorqueFrontLeft,
+            3.4028235e38,
+            SampleFlags::MISSING_INPUT,
+            1,
+        ),
+        (Spiked::TorqueFrontLeft, 1e20, SampleFlags::OUT_OF_RANGE, 1),
+        (
+            Spiked::WheelSpeedFrontLeft,
+            1e20,
+            SampleFlags::OUT_OF_RANGE,
+            1,
+        ),
+        (Spiked::Acceleration, 1e20, SampleFlags::OUT_OF_RANGE, 4),
+        (Spiked::VehicleSpeed, -1e20, SampleFlags::OUT_OF_RANGE, 4),
+    ];
+    let at = 100;
+    for (signal, value, flag, wheels) in cases {
+        let mut log = clean.clone();
+        spike(&mut log, signal, at, value);
+        let out = run(&log, &config);
+        let flagged = out[at].iter().filter(|e| e.flags.contains(flag)).count();
+        assert_eq!(flagged, wheels, "{signal:?} = {value:e}: wheels flagged");
+        for (k, estimates) in out.iter().enumerate() {
+            for e in estimates {
+                if let Some(mu) = e.mu {
+                    assert!(mu.is_finite(), "{signal:?}: μ {mu} at {k}");
+                    assert!(
+                        mu.abs() <= limits.max_abs_mu
+                            || e.flags.contains(SampleFlags::MU_IMPLAUSIBLE),
+                        "{signal:?}: |μ| = {mu} unflagged at {k}"
+                    );
+                }
+            }
+        }
+        // After the window has passed the spike, the roads are the clean log's.
+        let after = at + 400;
+        let same = (after..out.len())
+            .filter(|&k| {
+                (0..4).all(|w| {
+                    out[k][w].identification.map(|i| i.road)
+                        == reference[k][w].identification.map(|i| i.road)
+                })
+            })
+            .count();
+        let share = same as f64 / (out.len() - after) as f64;
+        assert!(
+            share >= 0.99,
+            "{signal:?} = {value:e}: {share} of samples as on the clean log"
+        );
+        let last = out.last().unwrap();
+        assert!(last
+            .iter()
+            .all(|e| e.identification.is_some_and(|i| i.road == road)));
+    }
+}
+
+/// Wheel speeds of the wrong sign are outside the plausible range at every sample: the
+/// wheels are flagged throughout and never identified, instead of reporting a road.
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+fn wheel_speeds_of_the_wrong_sign_are_flagged_not_identified() {
+    use roadid_core::SampleFlags;
+    let config = Config::default();
+    let mut log = braking_log(&config, 5, 0.02, 0.2, 1000, |_| 1e-3);
+    for omega in &mut log.wheel_speed_rad_s {
+        omega.iter_mut().for_each(|w| *w = -*w);
+    }
+    let out = run(&log, &config);
+    for estimates in &out {
+        for e in estimates {
+            assert!(e.flags.contains(SampleFlags::OUT_OF_RANGE));
+            assert_eq!(e.identification, None);
+        }
+    }
+}
+
+/// A μ beyond the physical (a torque within range but far from what the wheel's motion
+/// needs) is reported, flagged and kept out of the window; the flag counts add up.
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+fn an_unphysical_mu_is_flagged_and_counted() {
+    use roadid_core::{SampleFlags, SignalLimits};
+    let config = Config::default();
+    let limits = SignalLimits::new(&config);
+    let mut log = braking_log(&config, 3, 0.02, 0.2, 1000, |_| 1e-3);
+    // 90 % of the plausible torque, braking, for 20 samples.
+    for k in 300..320 {
+        log.wheel_torque_nm[0][k] = -0.9 * limits.wheel_torque_nm.high;
+    }
+    let mut estimator = Estimator::new(&config).unwrap();
+    let mut implausible = 0;
+    for k in 0..log.len() {
+        let e = estimator.push(&log.sample(k).unwrap())[0];
+        let beyond = e.mu.is_some_and(|mu| mu.abs() > limits.max_abs_mu);
+        assert_eq!(
+            beyond,
+            e.flags.contains(SampleFlags::MU_IMPLAUSIBLE),
+            "at {k}"
+        );
+        implausible += u64::from(beyond);
+    }
+    assert!(
+        implausible > 0,
+        "the test's torque must give an unphysical μ"
+    );
+    assert_eq!(estimator.flag_counts()[0].mu_implausible, implausible);
+}
+
+/// What an exit 0 promises of the estimates, for the fuzz properties below: one estimate
+/// per wheel and sample (none lost), every μ and identification finite, and any μ
+/// beyond the physical flagged.
+#[cfg(not(target_arch = "wasm32"))]
+fn assert_trustworthy(log: &Log, config: &Config) {
+    let limits = roadid_core::SignalLimits::new(config);
+    let out = run(log, config);
+    assert_eq!(out.len(), log.len(), "an estimate per sample");
+    for (k, estimates) in out.iter().enumerate() {
+        for e in estimates {
+            assert_eq!(e.untrustworthy(&limits), None, "at {k}: {e:?}");
+        }
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn fuzz_cases() -> u32 {
+    std::env::var("ROADID_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(64)
+}
+
+/// Values loggers and damaged files put in place of a sample.
+#[cfg(not(target_arch = "wasm32"))]
+const NASTY: [f64; 12] = [
+    f64::NAN,
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+    3.4028235e38,
+    -3.4028235e38,
+    1e20,
+    -1e20,
+    1e308,
+    7e303,
+    -0.0,
+    1e-300,
+    65535.0,
+];
+
+#[cfg(not(target_arch = "wasm32"))]
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(fuzz_cases()))]
+
+    /// Any nasty values at any samples of any signals: the estimates stay trustworthy.
+    #[test]
+    fn nasty_samples_never_give_untrustworthy_estimates(
+        hits in proptest::collection::vec((0usize..1500, 0usize..11, 0usize..NASTY.len()), 1..20)
+    ) {
+        let config = Config::default();
+        let mut log = braking_log(&config, 4, 0.02, 0.2, 1500, |_| 1e-3);
+        for (at, signal, value) in hits {
+            let v = NASTY[value];
+            match signal {
+                0 => log.time_s[at] = v,
+                1 => log.vehicle_speed_m_s[at] = v,
+                2 => log.longitudinal_accel_m_s2[at] = v,
+                3..=6 => log.wheel_speed_rad_s[signal - 3][at] = v,
+                _ => log.wheel_torque_nm[signal - 7][at] = v,
+            }
+        }
+        assert_trustworthy(&log, &config);
+    }
+
+    /// Any configuration that validates, its numbers drawn anywhere from tiny to huge,
+    /// gives trustworthy estimates: validation bounds what could overflow.
+    #[test]
+    fn any_valid_configuration_gives_trustworthy_estimates(
+        picks in proptest::collection::vec((0usize..18, -320i32..320), 1..6)
+    ) {
+        let base = Config::default();
+        let mut json = serde_json::to_value(&base).unwrap();
+        let fields = [
+            ("vehicle", "mass_kg"), ("vehicle", "cg_height_m"), ("vehicle", "wheel_radius_m"),
+            ("vehicle", "wheel_inertia_kg_m2"), ("vehicle", "rolling_resistance_coeff"),
+            ("estimator", "forgetting_factor"), ("estimator", "window_s"),
+            ("estimator", "min_slip"), ("estimator", "min_speed_m_s"),
+            ("estimator", "initial_force_n"), ("estimator", "initial_gain"),
+            ("estimator", "max_gain"), ("estimator", "min_confidence"),
+            ("estimator", "continuous_min_excitation"),
+            ("roads", "c1"), ("roads", "c2"), ("roads", "c3"), ("vehicle", "wheelbase_m"),
+        ];
+        for (field, exponent) in picks {
+            let (section, key) = fields[field];
+            let value = serde_json::json!(10f64.powi(exponent / 10) * 1.7);
+            if section == "roads" {
+                json["roads"][field % 6][key] = value;
+            } else {
+                json[section][key] = value;
+            }
+        }
+        let Ok(config) = serde_json::from_value::<Config>(json) else { return Ok(()); };
+        if config.validate().is_err() {
+            return Ok(());
+        }
+        let log = braking_log(&base, 4, 0.02, 0.2, 800, |_| 1e-3);
+        assert_trustworthy(&log, &config);
     }
 }

@@ -8,7 +8,9 @@
 //!   f64. Text is XML-escaped by `quick-xml`.
 //! - [`read`] takes the `SW-INSTANCE`s of any CDF 2.0 file with those categories; other
 //!   categories (maps, axes of their own) are skipped, and [`crate::apply`] skips names
-//!   that are not roadid's. Malformed XML is an error naming its byte position.
+//!   that are not roadid's. Text may come as character data, entities or CDATA.
+//! - Malformed XML, and a file that ends with an element still open (cut off), are
+//!   errors naming the byte position.
 
 use quick_xml::events::{BytesDecl, BytesText, Event};
 use quick_xml::{Reader, Writer};
@@ -177,6 +179,10 @@ pub fn read(xml: &str, source: &str) -> Result<Vec<Parameter>, ExchangeError> {
                 let text = t.decode().map_err(|e| error(&reader, e.to_string()))?;
                 pending.push_str(&text);
             }
+            Event::CData(t) => {
+                let text = t.decode().map_err(|e| error(&reader, e.to_string()))?;
+                pending.push_str(&text);
+            }
             Event::GeneralRef(r) => {
                 let resolved = match r.resolve_char_ref() {
                     Ok(Some(c)) => Some(c.to_string()),
@@ -205,6 +211,12 @@ pub fn read(xml: &str, source: &str) -> Result<Vec<Parameter>, ExchangeError> {
             Event::Eof => break,
             _ => {}
         }
+    }
+    if let Some(open) = path.last() {
+        return Err(error(
+            &reader,
+            format!("the file ends inside <{open}>: it is cut off"),
+        ));
     }
     if !root_seen {
         return Err(error(&reader, "not a CDF file: no <MSRSW> element".into()));

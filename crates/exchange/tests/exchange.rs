@@ -189,3 +189,59 @@ fn parameters_onto_a_base_keep_what_they_do_not_name() {
     want.estimator.forgetting_factor = 0.9731;
     assert_eq!(applied, want);
 }
+
+/// Issue 24: a CDFX file cut off anywhere inside its document is an error, not a set
+/// whose missing parameters silently become defaults; a value in CDATA is read.
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+fn a_truncated_cdfx_is_an_error_and_cdata_is_read() {
+    let config = edited();
+    let xml = export(&config, Format::Cdfx).unwrap();
+    let end = xml.rfind("</MSRSW>").unwrap();
+    for cut in [xml.len() / 3, xml.len() / 2, end] {
+        let err = import("cut.cdfx", &xml[..cut]).unwrap_err();
+        assert!(err.contains("cut off"), "cut at {cut}: {err}");
+    }
+    let window = "<V>0.35</V>";
+    assert!(xml.contains(window));
+    let cdata = xml.replacen(window, "<V><![CDATA[0.35]]></V>", 1);
+    assert_eq!(import("cdata.cdfx", &cdata), Ok(config));
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn fuzz_cases() -> u32 {
+    std::env::var("ROADID_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(256)
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(fuzz_cases()))]
+
+    /// Any exported parameter set cut anywhere, or with any byte changed, read as JSON,
+    /// DCM or CDFX: an error, or a configuration the core accepts; never a panic.
+    #[test]
+    fn damaged_parameter_sets_are_refused_or_valid(
+        format in 0usize..3,
+        cut in 0.0f64..1.0,
+        at in 0.0f64..1.0,
+        byte in proptest::num::u8::ANY,
+    ) {
+        let config = edited();
+        let (name, text) = match format {
+            0 => ("set.json", serde_json::to_string_pretty(&config).unwrap()),
+            1 => ("set.dcm", export(&config, Format::Dcm).unwrap()),
+            _ => ("set.cdfx", export(&config, Format::Cdfx).unwrap()),
+        };
+        let mut bytes = text.into_bytes();
+        let i = ((bytes.len() - 1) as f64 * at) as usize;
+        bytes[i] = byte;
+        bytes.truncate(((bytes.len() as f64) * (0.5 + cut / 2.0)) as usize + 1);
+        let text = String::from_utf8_lossy(&bytes);
+        if let Ok(read) = import(name, &text) {
+            proptest::prop_assert!(read.validate().is_ok());
+        }
+    }
+}

@@ -10,8 +10,15 @@
 //!   `road_true`); in a numeric column an empty cell is NaN, any other non-number is an
 //!   error naming its line and column. `NaN` and `inf` are read as such: the estimator
 //!   skips and counts those samples.
-//! - A row with more or fewer fields than the header is an error naming its line.
-//! - Inputs over [`MAX_LOG_BYTES`] are refused before parsing.
+//! - A row with more or fewer fields than the header is an error naming its line; so is
+//!   a quoted field that runs over a line end (an unclosed quote would otherwise swallow
+//!   the rest of the file).
+//! - Lines end in `\n`, `\r\n` or a lone `\r`; errors count lines in all three.
+//! - UTF-16 (told by its byte-order mark) is read as such. Other text with NUL bytes is
+//!   not a CSV log: refused, with where the first NUL is.
+//! - Bounded: inputs over [`MAX_LOG_BYTES`] are refused before parsing, a header of more
+//!   than [`MAX_COLUMNS`] columns or [`MAX_HEADER_BYTES`] bytes and a field of more than
+//!   [`MAX_FIELD_BYTES`] bytes are errors; the duplicate-name check is by hash (linear).
 //! - [`CsvTable::source_lines`]: each data row's line number in the file, for later errors.
 
 use std::io::Write;
@@ -22,6 +29,15 @@ use crate::table::{Channel, Table, Values};
 /// The largest log accepted, in bytes.
 pub const MAX_LOG_BYTES: u64 = 512 * 1024 * 1024;
 
+/// The most columns a CSV header may have.
+pub const MAX_COLUMNS: usize = 10_000;
+
+/// The longest header line, in bytes.
+pub const MAX_HEADER_BYTES: usize = 1024 * 1024;
+
+/// The longest field, in bytes.
+pub const MAX_FIELD_BYTES: usize = 64 * 1024;
+
 /// A parsed CSV log with each row's line number in the file (1-based).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct CsvTable {
@@ -31,7 +47,7 @@ pub struct CsvTable {
 
 fn detect_delimiter(bytes: &[u8]) -> u8 {
     let header = bytes
-        .split(|&b| b == b'\n')
+        .split(|&b| b == b'\n' || b == b'\r')
         .find(|l| !l.iter().all(u8::is_ascii_whitespace) && l.first() != Some(&b'#'))
         .unwrap_or_default();
     let count = |d: u8| header.iter().filter(|&&b| b == d).count();
@@ -79,11 +95,64 @@ pub fn check_size(size: u64, file: &str) -> Result<(), LogError> {
 
 /// Parses a CSV log. `file` names the source in error messages.
 pub fn read_csv(bytes: &[u8], file: &str) -> Result<CsvTable, LogError> {
-    let file_name = || file.to_string();
     check_size(bytes.len() as u64, file)?;
+    match utf16_text(bytes) {
+        Some(utf8) => read_text(&utf8, file),
+        None => read_text(bytes, file),
+    }
+}
+
+/// UTF-16 text (little- or big-endian, told by its byte-order mark) as UTF-8; `None`
+/// for anything else. Unpaired surrogates become U+FFFD.
+fn utf16_text(bytes: &[u8]) -> Option<Vec<u8>> {
+    let little = match bytes {
+        [0xFF, 0xFE, ..] => true,
+        [0xFE, 0xFF, ..] => false,
+        _ => return None,
+    };
+    let units = bytes[2..].chunks_exact(2).map(|pair| {
+        let pair = [pair[0], pair[1]];
+        if little {
+            u16::from_le_bytes(pair)
+        } else {
+            u16::from_be_bytes(pair)
+        }
+    });
+    let text: String = char::decode_utf16(units)
+        .map(|c| c.unwrap_or(char::REPLACEMENT_CHARACTER))
+        .collect();
+    Some(text.into_bytes())
+}
+
+/// Refuses bytes that are not text before any parsing: a NUL byte, and a header line
+/// over [`MAX_HEADER_BYTES`].
+fn check_text(bytes: &[u8], file: &str) -> Result<(), LogError> {
+    if let Some(offset) = bytes.iter().position(|&b| b == 0) {
+        return Err(LogError::NotText {
+            file: file.to_string(),
+            offset,
+        });
+    }
+    let header_len = bytes
+        .split(|&b| b == b'\n' || b == b'\r')
+        .find(|l| !l.iter().all(u8::is_ascii_whitespace) && l.first() != Some(&b'#'))
+        .map_or(0, <[u8]>::len);
+    if header_len > MAX_HEADER_BYTES {
+        return Err(LogError::HeaderTooLong {
+            file: file.to_string(),
+            bytes: header_len,
+            limit: MAX_HEADER_BYTES,
+        });
+    }
+    Ok(())
+}
+
+fn read_text(bytes: &[u8], file: &str) -> Result<CsvTable, LogError> {
+    let file_name = || file.to_string();
     if bytes.iter().all(u8::is_ascii_whitespace) {
         return Err(LogError::Empty { file: file_name() });
     }
+    check_text(bytes, file)?;
     let delimiter = detect_delimiter(bytes);
     let decimal_comma = delimiter == b';';
     let mut reader = csv::ReaderBuilder::new()
@@ -102,11 +171,12 @@ pub fn read_csv(bytes: &[u8], file: &str) -> Result<CsvTable, LogError> {
         line: 1,
     };
     for record in records.by_ref() {
-        let record = record.map_err(|e| malformed(file, &e))?;
+        let record = record.map_err(|e| malformed(file, &e, &mut counter))?;
         let line = counter.line_at(record.position().map_or(0, |p| p.byte()));
         if record.iter().all(|f| f.iter().all(u8::is_ascii_whitespace)) {
             continue;
         }
+        check_fields(&record, file, line)?;
         let fields = text_fields(&record);
         let Some((names, _)) = &header else {
             header = Some((parse_header(&fields, file, line)?, line));
@@ -173,23 +243,52 @@ impl LineCounter<'_> {
             start += 1;
         }
         if start >= self.offset {
-            self.line += self.bytes[self.offset..start]
-                .iter()
-                .filter(|&&b| b == b'\n')
-                .count() as u64;
+            self.line += line_ends(&self.bytes[self.offset..start]);
             self.offset = start;
         }
         self.line
     }
 }
 
-fn malformed(file: &str, e: &csv::Error) -> LogError {
-    let line = e.position().map_or(0, |p| p.line());
+/// How many line ends `bytes` holds: `\n`, `\r\n` and a lone `\r` count one each.
+fn line_ends(bytes: &[u8]) -> u64 {
+    let lone_cr = |i: usize| bytes[i] == b'\r' && bytes.get(i + 1) != Some(&b'\n');
+    (0..bytes.len())
+        .filter(|&i| bytes[i] == b'\n' || lone_cr(i))
+        .count() as u64
+}
+
+fn malformed(file: &str, e: &csv::Error, counter: &mut LineCounter) -> LogError {
+    let line = e.position().map_or(0, |p| counter.line_at(p.byte()));
     LogError::Malformed {
         file: file.to_string(),
         line,
         message: e.to_string(),
     }
+}
+
+/// A record's fields within [`MAX_FIELD_BYTES`] and none running over a line end, which
+/// only an unclosed quote does in a log.
+fn check_fields(record: &csv::ByteRecord, file: &str, line: u64) -> Result<(), LogError> {
+    for (i, field) in record.iter().enumerate() {
+        if field.len() > MAX_FIELD_BYTES {
+            return Err(LogError::FieldTooLong {
+                file: file.to_string(),
+                line,
+                column: i + 1,
+                bytes: field.len(),
+                limit: MAX_FIELD_BYTES,
+            });
+        }
+        if field.contains(&b'\n') || field.contains(&b'\r') {
+            return Err(LogError::UnclosedQuote {
+                file: file.to_string(),
+                line,
+                column: i + 1,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The record's fields as text: UTF-8 where it is, Latin-1 where it is not.
@@ -208,12 +307,18 @@ fn parse_header(
     file: &str,
     line: u64,
 ) -> Result<Vec<(String, String)>, LogError> {
+    if fields.len() > MAX_COLUMNS {
+        return Err(LogError::TooManyColumns {
+            file: file.to_string(),
+            line,
+            columns: fields.len(),
+            limit: MAX_COLUMNS,
+        });
+    }
     let names: Vec<(String, String)> = fields.iter().map(|f| split_header(f)).collect();
+    let mut first_of = std::collections::HashMap::with_capacity(names.len());
     for (i, (name, _)) in names.iter().enumerate() {
-        if let Some(first) = names[..i]
-            .iter()
-            .position(|(n, _)| n.eq_ignore_ascii_case(name))
-        {
+        if let Some(&first) = first_of.get(&name.to_ascii_lowercase()) {
             return Err(LogError::DuplicateChannel {
                 file: file.to_string(),
                 line,
@@ -222,6 +327,7 @@ fn parse_header(
                 name: name.clone(),
             });
         }
+        first_of.insert(name.to_ascii_lowercase(), i);
     }
     Ok(names)
 }
@@ -294,6 +400,27 @@ pub fn write_csv(table: &Table, out: impl Write) -> std::io::Result<()> {
         writer.write_record(&row)?;
     }
     writer.flush()
+}
+
+/// A text field for CSV output: quoted where it holds a delimiter, a quote or a line end,
+/// and prefixed with `'` where a spreadsheet would run it as a formula (`=`, `+`, `-`,
+/// `@`, tab or CR first), as OWASP's advice on CSV injection says.
+pub fn csv_field(text: &str) -> std::borrow::Cow<'_, str> {
+    let formula = text.starts_with(['=', '+', '-', '@', '\t', '\r']);
+    let needs_quotes = text.contains([',', '"', '\n', '\r']);
+    if !formula && !needs_quotes {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    let text = if formula {
+        format!("'{text}")
+    } else {
+        text.to_string()
+    };
+    if needs_quotes {
+        std::borrow::Cow::Owned(format!("\"{}\"", text.replace('"', "\"\"")))
+    } else {
+        std::borrow::Cow::Owned(text)
+    }
 }
 
 /// Shortest text that reads back to the same f64; NaN as an empty cell.

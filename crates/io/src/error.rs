@@ -10,6 +10,41 @@ pub enum LogError {
     HeaderOnly { file: String },
     #[error("{file}: {size} bytes is over the {limit}-byte limit for one log")]
     TooLarge { file: String, size: u64, limit: u64 },
+    #[error(
+        "{file}: a NUL byte at offset {offset}: this is not a text file (not CSV), \
+         and not MDF (no MDF identification block)"
+    )]
+    NotText { file: String, offset: usize },
+    #[error("{file}: the header line is {bytes} bytes, over the {limit}-byte limit")]
+    HeaderTooLong {
+        file: String,
+        bytes: usize,
+        limit: usize,
+    },
+    #[error("{file}:{line}: the header has {columns} columns, more than the {limit} allowed")]
+    TooManyColumns {
+        file: String,
+        line: u64,
+        columns: usize,
+        limit: usize,
+    },
+    #[error("{file}:{line}:{column}: a field of {bytes} bytes, over the {limit}-byte limit")]
+    FieldTooLong {
+        file: String,
+        line: u64,
+        column: usize,
+        bytes: usize,
+        limit: usize,
+    },
+    #[error(
+        "{file}:{line}:{column}: a quoted field runs over the end of its line: \
+         a quote that is not closed?"
+    )]
+    UnclosedQuote {
+        file: String,
+        line: u64,
+        column: usize,
+    },
     #[error("{file}:{line}:{column}: {channel:?} is {text:?}, which is not a number")]
     NotANumber {
         file: String,
@@ -40,6 +75,24 @@ pub enum LogError {
         column: usize,
         previous: f64,
         value: f64,
+    },
+    #[error(
+        "{file}: time channel {channel:?} [{unit}] steps by {median_dt_s:e} s at the median, \
+         faster than the {limit_hz} Hz a vehicle log can have; is its unit right?"
+    )]
+    ImplausibleRate {
+        file: String,
+        channel: String,
+        unit: String,
+        median_dt_s: f64,
+        limit_hz: f64,
+    },
+    #[error("{file}: channel {channel:?}: its conversion formula {formula:?} does not parse ({message})")]
+    MdfFormula {
+        file: String,
+        channel: String,
+        formula: String,
+        message: String,
     },
     #[error("{file}: required channel {channel:?} is missing ({hint}); the log has: {available}")]
     MissingChannel {

@@ -4,7 +4,8 @@
 //! ([`csv_log`]) or ASAM MDF4 ([`mdf`]). Both are parsed into a format-neutral [`Table`]
 //! of named channels, then mapped by name and unit to the estimator's
 //! [`roadid_core::Log`] ([`log::log_from_table`]), with channel guessing ([`guess`]),
-//! unit conversion ([`units`]) and the signals Section 2 derives ([`mod@derive`]).
+//! unit conversion ([`units`]), the signals Section 2 derives ([`mod@derive`]) and the
+//! plausibility screen ([`screen`]).
 //! [`load_log`] does all of it. Results and simulated logs go the other way: a [`Table`]
 //! written by [`csv_log::write_csv`].
 
@@ -15,14 +16,18 @@ pub mod error;
 pub mod guess;
 pub mod log;
 pub mod mdf;
+pub mod screen;
 pub mod table;
 pub mod units;
 
 pub use config_json::{read_config, write_config};
-pub use csv_log::{check_size, read_csv, write_csv, CsvTable, MAX_LOG_BYTES};
+pub use csv_log::{
+    check_size, csv_field, read_csv, write_csv, CsvTable, MAX_COLUMNS, MAX_LOG_BYTES,
+};
 pub use error::LogError;
 pub use log::{
     load_log, log_from_table, parse_log, summarise, Labels, LoadedLog, LogSummary, Origin,
     ParsedLog, SignalOrigin, Truth,
 };
+pub use screen::SignalCheck;
 pub use table::{Channel, Table, Values};

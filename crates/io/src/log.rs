@@ -11,20 +11,30 @@
 //!   torque from `engine_torque` and `gear` and from brake pressures, `vx` from the wheels,
 //!   `ax` from `vx`. A required signal with neither is an error saying what it could be
 //!   mapped or derived from. [`LoadedLog::signals`] says where each signal came from.
-//! - Time must strictly increase (an error names the line); irregular sampling is
-//!   accepted and reported in [`LogSummary`], and so are NaN and infinite samples,
-//!   which the estimator skips.
+//! - Time must strictly increase (an error names the line), at a rate of at most
+//!   [`MAX_RATE_HZ`] (a faster one is a mislabelled unit: an error says so). Irregular
+//!   sampling is accepted and reported in [`LogSummary`], and so are NaN and infinite
+//!   samples, which the estimator skips.
+//! - Each of the estimator's signals passes the plausibility screen ([`crate::screen`]):
+//!   sentinels, values outside their physical range and dead channels become missing,
+//!   and [`LogSummary::checks`] says what was found where.
 //! - Optional truth: `mu_max_true`, `road_true`, or per wheel `mu_max_true_fl` …
 //!   (a per-wheel column wins over the shared one).
 
 use roadid_core::input::DrivenAxle;
+use roadid_core::limits::{SignalKind, SignalLimits};
 use roadid_core::{Config, Log, Wheel};
 
 use crate::derive::{self, ACCEL_HALF_WINDOW_S};
 use crate::error::LogError;
 use crate::guess::guess;
+use crate::screen::{screen, Axis, SignalCheck};
 use crate::table::{Channel, Table, Values};
 use crate::units::{to_si, Quantity};
+
+/// The fastest sampling a vehicle log is taken to have: a median interval shorter than
+/// 1/this is a time unit mislabelled (seconds read as microseconds), not a log.
+pub const MAX_RATE_HZ: f64 = 100_000.0;
 
 /// Per-wheel ground truth, where the log has it.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -155,12 +165,27 @@ pub struct LogSummary {
     pub median_dt_s: f64,
     /// Intervals more than 1.5× the median (gaps), or less than half of it.
     pub irregular_intervals: usize,
-    /// Samples with a NaN or infinite value in a required channel.
+    /// Samples with a value missing in one of the estimator's signals: not finite in
+    /// the log, or made missing by the plausibility screen ([`LogSummary::checks`]).
     pub non_finite_samples: usize,
     /// The first such sample (0-based), and its line in a CSV file.
     pub first_non_finite_sample: Option<usize>,
     pub first_non_finite_line: Option<u64>,
     pub channels: Vec<String>,
+    /// What the plausibility screen found in each of the estimator's signals
+    /// ([`crate::screen`]), in signal order.
+    pub checks: Vec<SignalCheck>,
+}
+
+impl LogSummary {
+    /// One line per signal the screen changed: what, how many, where first.
+    pub fn warnings(&self) -> Vec<String> {
+        self.checks
+            .iter()
+            .filter(|c| c.has_findings())
+            .map(ToString::to_string)
+            .collect()
+    }
 }
 
 /// Where a signal came from.
@@ -305,11 +330,31 @@ impl Mapper<'_> {
             .map_or(0, |i| i + 1)
     }
 
+    /// Time must strictly increase, at a rate no faster than [`MAX_RATE_HZ`].
     fn check_time(&self, time: &[f64], origin: &Origin) -> Result<(), LogError> {
         let column = match origin {
             Origin::Measured { channel, .. } => self.column_of(channel),
             Origin::Derived(_) => 0,
         };
+        self.check_increasing(time, column)?;
+        let median_dt_s = median_interval(time);
+        if median_dt_s > 0.0 && median_dt_s < 1.0 / MAX_RATE_HZ {
+            let (channel, unit) = match origin {
+                Origin::Measured { channel, unit, .. } => (channel.clone(), unit.clone()),
+                Origin::Derived(_) => (String::new(), String::new()),
+            };
+            return Err(LogError::ImplausibleRate {
+                file: self.file.to_string(),
+                channel,
+                unit,
+                median_dt_s,
+                limit_hz: MAX_RATE_HZ,
+            });
+        }
+        Ok(())
+    }
+
+    fn check_increasing(&self, time: &[f64], column: usize) -> Result<(), LogError> {
         for (i, pair) in time.windows(2).enumerate() {
             // Written so that a NaN time fails too.
             if pair[1].partial_cmp(&pair[0]) != Some(std::cmp::Ordering::Greater) {
@@ -458,14 +503,39 @@ pub fn log_from_table(
     let (time_s, time_origin) = m.required("time", Quantity::Time, "time in s or ms")?;
     m.check_time(&time_s, &time_origin)?;
     let time_s = keep("time", (time_s, time_origin));
+    let limits = SignalLimits::new(config);
+    let axis = Axis {
+        time_s: &time_s,
+        lines,
+    };
+    let mut checks = Vec::new();
+    let mut screened = |signal: &'static str, kind, (mut values, origin): Resolved| {
+        let measured = matches!(origin, Origin::Measured { .. });
+        checks.push(screen(signal, kind, &mut values, measured, &limits, &axis));
+        (values, origin)
+    };
     let omega_hint = "wheel speed in rad/s, rpm, or a rim speed in km/h; map it in input.channels";
     let [a, b, c, d] = ["omega_fl", "omega_fr", "omega_rl", "omega_rr"]
         .map(|s| m.required(s, Quantity::WheelSpeed, omega_hint));
-    let omega_resolved = [a?, b?, c?, d?];
+    let wheel = SignalKind::WheelSpeed;
+    let omega_resolved = [
+        screened("omega_fl", wheel, a?),
+        screened("omega_fr", wheel, b?),
+        screened("omega_rl", wheel, c?),
+        screened("omega_rr", wheel, d?),
+    ];
     let mut drive = None;
     let [a, b, c, d] = Wheel::ALL.map(|w| m.torque(w, &mut drive));
-    let torque_resolved = [a?, b?, c?, d?];
-    let measured_ax = m.measured("ax", Quantity::Acceleration)?;
+    let torque = SignalKind::WheelTorque;
+    let torque_resolved = [
+        screened("torque_fl", torque, a?),
+        screened("torque_fr", torque, b?),
+        screened("torque_rl", torque, c?),
+        screened("torque_rr", torque, d?),
+    ];
+    let measured_ax = m
+        .measured("ax", Quantity::Acceleration)?
+        .map(|ax| screened("ax", SignalKind::Acceleration, ax));
     let measured_vx = m.measured("vx", Quantity::Speed)?;
     let vx = match measured_vx {
         Some(v) => v,
@@ -478,14 +548,19 @@ pub fn log_from_table(
             derived_speed(&m, &time_s, omega, torque, ax)
         }
     };
+    let vx = screened("vx", SignalKind::VehicleSpeed, vx);
     let ax = match measured_ax {
         Some(a) => a,
-        None => (
-            derive::longitudinal_accel(&time_s, &vx.0, ACCEL_HALF_WINDOW_S),
-            Origin::Derived(format!(
-                "vx's least-squares slope over ±{} s",
-                ACCEL_HALF_WINDOW_S
-            )),
+        None => screened(
+            "ax",
+            SignalKind::Acceleration,
+            (
+                derive::longitudinal_accel(&time_s, &vx.0, ACCEL_HALF_WINDOW_S),
+                Origin::Derived(format!(
+                    "vx's least-squares slope over ±{} s",
+                    ACCEL_HALF_WINDOW_S
+                )),
+            ),
         ),
     };
     let vehicle_speed_m_s = keep("vx", vx);
@@ -501,13 +576,15 @@ pub fn log_from_table(
         wheel_speed_rad_s,
         wheel_torque_nm,
     };
+    let mut summary = summarise(
+        &log,
+        table.names().iter().map(|s| s.to_string()).collect(),
+        lines,
+    );
+    summary.checks = checks;
     Ok(LoadedLog {
         truth: truth(table),
-        summary: summarise(
-            &log,
-            table.names().iter().map(|s| s.to_string()).collect(),
-            lines,
-        ),
+        summary,
         log,
         signals,
     })
@@ -574,17 +651,11 @@ pub fn load_log(bytes: Vec<u8>, file: &str, config: &Config) -> Result<LoadedLog
 /// rows' lines in a CSV file (may be empty); `channels` the log's channel names.
 pub fn summarise(log: &Log, channels: Vec<String>, lines: &[u64]) -> LogSummary {
     let t = &log.time_s;
-    let mut dts: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-    // The sorted intervals' middle one, by selection (O(n)): the same value a sort gives.
-    let half = dts.len() / 2;
-    let median_dt_s = if dts.is_empty() {
-        0.0
-    } else {
-        *dts.select_nth_unstable_by(half, f64::total_cmp).1
-    };
-    let irregular_intervals = dts
-        .iter()
-        .filter(|&&d| d > 1.5 * median_dt_s || d < 0.5 * median_dt_s)
+    let median_dt_s = median_interval(t);
+    let irregular_intervals = t
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .filter(|&d| d > 1.5 * median_dt_s || d < 0.5 * median_dt_s)
         .count();
     let non_finite = non_finite_samples(log);
     let first_non_finite_sample = non_finite.first().copied();
@@ -597,6 +668,19 @@ pub fn summarise(log: &Log, channels: Vec<String>, lines: &[u64]) -> LogSummary 
         first_non_finite_sample,
         first_non_finite_line: first_non_finite_sample.and_then(|i| lines.get(i).copied()),
         channels,
+        checks: Vec::new(),
+    }
+}
+
+/// The median of the intervals between successive times (0 for fewer than two): the
+/// sorted intervals' middle one, by selection (O(n)), the same value a sort gives.
+fn median_interval(time: &[f64]) -> f64 {
+    let mut dts: Vec<f64> = time.windows(2).map(|w| w[1] - w[0]).collect();
+    let half = dts.len() / 2;
+    if dts.is_empty() {
+        0.0
+    } else {
+        *dts.select_nth_unstable_by(half, f64::total_cmp).1
     }
 }
 

@@ -16,16 +16,24 @@
 //!   that says so and how to export without compression.
 //! - Before `mf4-rs` parses anything, every block reachable from the header is checked to
 //!   lie inside the file with its links; damaged links are an error, not a crash.
+//! - A data list that names one data block twice is refused: each mention would be read
+//!   and held again (a 0.5 MB file could ask for gigabytes).
+//! - An algebraic conversion is parsed once per channel; one that does not parse is an
+//!   error naming the channel ([`LogError::MdfFormula`]), never raw values read as
+//!   physical ones.
 //! - A channel group that claims more records than the file's bytes can hold is refused
 //!   as corrupt before any sample is decoded (a damaged count would otherwise ask for
 //!   terabytes of memory).
 //! - Errors: a truncated or corrupt file ([`LogError::Mdf`]), no channel group with a
 //!   master channel ([`LogError::NoTimeMaster`]), compressed data ([`LogError::MdfCompressed`]).
 
+use mf4_rs::api::channel::Channel as MdfChannel;
 use mf4_rs::api::channel_group::ChannelGroup;
 use mf4_rs::api::mdf::MDF;
+use mf4_rs::blocks::conversion::ConversionType;
 use mf4_rs::column::{to_column_oriented_bytes, ColumnOptions};
 use mf4_rs::error::MdfError;
+use mf4_rs::parsing::raw_channel::RawChannel;
 
 use crate::error::LogError;
 use crate::table::{Channel, Table, Values};
@@ -101,7 +109,14 @@ fn read_group(group: &ChannelGroup<'_>, file: &str) -> Result<Option<Group>, Log
             .unit()
             .map_err(|e| mdf_error(file, e))?
             .unwrap_or_default();
-        let values = channel.values_as_f64().map_err(|e| mdf_error(file, e))?;
+        let values = match formula(&channel, &name, file)? {
+            Some(convert) => raw_values(group, &channel)
+                .map_err(|e| mdf_error(file, e))?
+                .into_iter()
+                .map(convert)
+                .collect(),
+            None => channel.values_as_f64().map_err(|e| mdf_error(file, e))?,
+        };
         if name.is_empty() || values.len() != time_s.len() {
             continue;
         }
@@ -112,6 +127,57 @@ fn read_group(group: &ChannelGroup<'_>, file: &str) -> Result<Option<Group>, Log
         time_s,
         channels,
     }))
+}
+
+/// A parsed conversion: raw value to physical value.
+type Conversion = Box<dyn Fn(f64) -> f64>;
+
+/// A channel's algebraic conversion (a text formula in `X`), parsed once: `None` for any
+/// other conversion, an error naming the channel for a formula that does not parse.
+/// (`mf4-rs` parses it again for every sample and, where it does not parse, silently
+/// returns the raw value.)
+fn formula(
+    channel: &MdfChannel<'_>,
+    name: &str,
+    file: &str,
+) -> Result<Option<Conversion>, LogError> {
+    let conversion = channel.conversion().map_err(|e| mdf_error(file, e))?;
+    let Some(text) = conversion
+        .filter(|c| c.cc_type == ConversionType::Algebraic)
+        .and_then(|c| c.formula)
+    else {
+        return Ok(None);
+    };
+    // Files converted from MDF 3 name the variable X1, as asammdf and mf4-rs accept.
+    let parsed = text
+        .replace("X1", "X")
+        .parse::<meval::Expr>()
+        .and_then(|expr| expr.bind("X"));
+    match parsed {
+        Ok(f) => Ok(Some(Box::new(f))),
+        Err(e) => Err(LogError::MdfFormula {
+            file: file.to_string(),
+            channel: name.to_string(),
+            formula: text,
+            message: e.to_string(),
+        }),
+    }
+}
+
+/// A channel's raw values (before its conversion), NaN where invalid.
+fn raw_values(group: &ChannelGroup<'_>, channel: &MdfChannel<'_>) -> Result<Vec<f64>, MdfError> {
+    let mut raw = RawChannel {
+        block: channel.block().clone(),
+    };
+    raw.block.conversion = None;
+    MdfChannel::new(
+        &raw.block,
+        group.raw_data_group(),
+        group.raw_channel_group(),
+        &raw,
+        group.mmap(),
+    )
+    .values_as_f64()
 }
 
 /// `values` sampled at `from` times, linearly interpolated at `to` times.
@@ -151,6 +217,7 @@ fn check_block_graph(bytes: &[u8]) -> Result<bool, String> {
     };
     let mut pending = vec![64u64]; // the HD block follows the 64-byte ID block
     let mut seen = std::collections::HashSet::new();
+    let mut listed = std::collections::HashSet::new();
     let mut compressed = false;
     while let Some(addr) = pending.pop() {
         if addr == 0 || !seen.insert(addr) {
@@ -179,10 +246,36 @@ fn check_block_graph(bytes: &[u8]) -> Result<bool, String> {
                 "block at {addr:#x} claims {length} bytes and {links} links, past the end"
             ));
         }
-        compressed |= bytes.get(at..at + 4) == Some(b"##DZ");
+        let id = bytes.get(at..at + 4);
+        compressed |= id == Some(b"##DZ");
+        let is_list = id == Some(b"##DL");
         for i in 0..links as usize {
-            pending.extend(read_u64(at + HEADER + 8 * i));
+            let Some(link) = read_u64(at + HEADER + 8 * i) else {
+                continue;
+            };
+            // A data list's links after the first (the next list) are its data blocks,
+            // each of which a valid file lists once: one listed twice would be read (and
+            // held in memory) once per mention.
+            if is_list && i > 0 && link != 0 && !listed.insert(link) {
+                return Err(format!(
+                    "data list at {addr:#x} names the data block at {link:#x} again; \
+                     a data block is listed once"
+                ));
+            }
+            pending.push(link);
         }
+    }
+    // Distinct listed blocks may still overlap in a crafted file: together they must fit
+    // in it, or their data would be held more than once.
+    let listed_bytes = listed
+        .iter()
+        .filter_map(|&at| read_u64(usize::try_from(at).ok()?.checked_add(8)?))
+        .fold(0u64, u64::saturating_add);
+    if listed_bytes > bytes.len() as u64 {
+        return Err(format!(
+            "the data lists name {listed_bytes} bytes of data blocks, more than the file's {}",
+            bytes.len()
+        ));
     }
     Ok(compressed)
 }

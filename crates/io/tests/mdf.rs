@@ -8,6 +8,8 @@ use std::path::PathBuf;
 use roadid_core::{identify_log, Config};
 use roadid_io::{load_log, LoadedLog, LogError, Origin};
 
+mod common;
+
 fn path(relative: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../..")
@@ -211,7 +213,24 @@ proptest::proptest! {
         let end = (at + len).min(bytes.len());
         let start = at.min(end);
         bytes[start..end].iter_mut().for_each(|b| *b = fill);
-        let _ = load_log(bytes, "damaged.mf4", &Config::default());
+        if let Ok(loaded) = load_log(bytes, "damaged.mf4", &Config::default()) {
+            common::assert_trustworthy(&loaded);
+        }
+    }
+
+    /// One byte of a real file flipped anywhere: an error, or a log whose results can be
+    /// trusted (flipped samples are screened out, not identified from).
+    #[test]
+    fn a_flipped_byte_never_gives_untrustworthy_results(
+        at in 0usize..65_000,
+        mask in 1u8..=255,
+    ) {
+        let mut bytes = fixture("braking.mf4");
+        let at = at % bytes.len();
+        bytes[at] ^= mask;
+        if let Ok(loaded) = load_log(bytes, "flipped.mf4", &Config::default()) {
+            common::assert_trustworthy(&loaded);
+        }
     }
 
     #[test]
@@ -219,5 +238,104 @@ proptest::proptest! {
         let mut bytes = b"MDF     4.10    ".to_vec();
         bytes.extend(tail);
         let _ = load_log(bytes, "random.mf4", &Config::default());
+    }
+}
+
+/// Issue 24: a data list that names one data block 50 000 times (0.47 MB) is refused
+/// before anything is read, instead of taking gigabytes.
+#[test]
+fn a_data_list_naming_one_block_many_times_is_refused() {
+    let mut bytes = fixture("braking.mf4");
+    let u64_at = |b: &[u8], at: usize| u64::from_le_bytes(b[at..at + 8].try_into().unwrap());
+    let data_group = u64_at(&bytes, 64 + 24) as usize; // the header's first data group
+    let data = u64_at(&bytes, data_group + 24 + 16); // its data link: a ##DT block
+    assert_eq!(&bytes[data as usize..data as usize + 4], b"##DT");
+    let data_len = u64_at(&bytes, data as usize + 8);
+    while bytes.len() % 8 != 0 {
+        bytes.push(0);
+    }
+    let list_at = bytes.len() as u64;
+    let n = 50_000u64;
+    let links: Vec<u64> = std::iter::once(0).chain((0..n).map(|_| data)).collect();
+    let length = 24 + 8 * links.len() as u64 + 16;
+    bytes.extend(b"##DL\0\0\0\0");
+    bytes.extend(length.to_le_bytes());
+    bytes.extend((links.len() as u64).to_le_bytes());
+    links.iter().for_each(|l| bytes.extend(l.to_le_bytes()));
+    bytes.extend([1, 0, 0, 0]); // equal-length blocks
+    bytes.extend((n as u32).to_le_bytes());
+    bytes.extend((data_len - 24).to_le_bytes());
+    bytes[data_group + 40..data_group + 48].copy_from_slice(&list_at.to_le_bytes());
+    match load_log(bytes, "dl.mf4", &Config::default()) {
+        Err(LogError::Mdf { message, .. }) => {
+            assert!(message.contains("names the data block at"), "{message}")
+        }
+        other => panic!("{:?}", other.map(|l| l.log.len())),
+    }
+}
+
+/// Appends an MDF4 block (`id`, `links`, `data`) 8-byte aligned; returns its address.
+fn append_block(bytes: &mut Vec<u8>, id: &[u8; 4], links: &[u64], data: &[u8]) -> u64 {
+    while bytes.len() % 8 != 0 {
+        bytes.push(0);
+    }
+    let at = bytes.len() as u64;
+    let length = 24 + 8 * links.len() + data.len();
+    bytes.extend(b"##");
+    bytes.extend(&id[2..]);
+    bytes.extend([0; 4]);
+    bytes.extend((length as u64).to_le_bytes());
+    bytes.extend((links.len() as u64).to_le_bytes());
+    links.iter().for_each(|l| bytes.extend(l.to_le_bytes()));
+    bytes.extend(data);
+    at
+}
+
+/// `braking.mf4` with its first channel group's second channel given an algebraic
+/// conversion of `formula`.
+fn with_formula(formula: &str) -> Vec<u8> {
+    let mut bytes = fixture("braking.mf4");
+    let u64_at = |b: &[u8], at: u64| {
+        let at = at as usize;
+        u64::from_le_bytes(b[at..at + 8].try_into().unwrap())
+    };
+    let data_group = u64_at(&bytes, 64 + 24);
+    let channel_group = u64_at(&bytes, data_group + 24 + 8);
+    let first = u64_at(&bytes, channel_group + 24 + 8);
+    let second = u64_at(&bytes, first + 24);
+    let mut text = formula.as_bytes().to_vec();
+    text.push(0);
+    let tx = append_block(&mut bytes, b"##TX", &[], &text);
+    // cc_type 3 (algebraic), precision, flags, one reference (the formula), no values,
+    // and the physical range.
+    let mut cc = vec![3u8, 0, 0, 0, 1, 0, 0, 0];
+    cc.extend(0f64.to_le_bytes());
+    cc.extend(0f64.to_le_bytes());
+    let cc = append_block(&mut bytes, b"##CC", &[0, 0, 0, 0, tx], &cc);
+    let link = (second + 24 + 8 * 4) as usize; // a channel's conversion link
+    bytes[link..link + 8].copy_from_slice(&cc.to_le_bytes());
+    bytes
+}
+
+/// Issue 24: an algebraic conversion is applied as written, and one that does not
+/// parse is an error naming the channel, never raw values read as physical ones.
+#[test]
+fn a_conversion_formula_is_applied_or_refused_by_name() {
+    let parsed = roadid_io::parse_log(with_formula("X * 2 + 1"), "f.mf4").unwrap();
+    let raw = roadid_io::parse_log(fixture("braking.mf4"), "plain.mf4").unwrap();
+    let (converted, original) = (&parsed.table.channels[1], &raw.table.channels[1]);
+    assert_eq!(converted.name, original.name);
+    let (got, want) = (converted.numbers().unwrap(), original.numbers().unwrap());
+    for (g, w) in got.iter().zip(want) {
+        assert_eq!(*g, w * 2.0 + 1.0);
+    }
+    match roadid_io::parse_log(with_formula("X * / 2"), "bad.mf4") {
+        Err(LogError::MdfFormula {
+            channel, formula, ..
+        }) => {
+            assert_eq!(channel, original.name);
+            assert_eq!(formula, "X * / 2");
+        }
+        other => panic!("{:?}", other.map(|p| p.table.channels.len())),
     }
 }

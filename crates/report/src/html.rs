@@ -135,6 +135,7 @@ pub fn summary(analysis: &Analysis, config: &Config, log: &LogMeta) -> Value {
             "rate_hz": number(rate_hz(s)),
             "irregular_intervals": s.irregular_intervals,
             "non_finite_samples": s.non_finite_samples,
+            "warnings": s.warnings(),
             "channels": s.channels,
             "signals": log.signals.iter().map(|(signal, origin)|
                 json!({"signal": signal, "origin": origin})).collect::<Vec<_>>(),
@@ -218,6 +219,16 @@ fn log_section(out: &mut String, log: &LogMeta) {
         vec!["channels".into(), escape(&s.channels.join(", "))],
     ];
     table(out, "log-meta", "The log", &["", ""], &rows);
+    let warnings: Vec<Vec<String>> = s.warnings().iter().map(|w| vec![escape(w)]).collect();
+    if !warnings.is_empty() {
+        table(
+            out,
+            "log-warnings",
+            "What the plausibility checks found (those samples are not used)",
+            &["finding"],
+            &warnings,
+        );
+    }
     let signals: Vec<Vec<String>> = log
         .signals
         .iter()

@@ -4,7 +4,9 @@
 //! Contract:
 //! - A [`Grid`] lists values per parameter (a list, or `from`/`to`/`step`); its cells are
 //!   the cartesian product, numbered in a fixed order ([`Grid::cells`]), each one
-//!   configuration: the base configuration with that cell's values.
+//!   configuration: the base configuration with that cell's values. At most
+//!   [`MAX_VALUES`] values a parameter and [`MAX_CELLS`] cells: checked before any cell is
+//!   made, without overflow, with an error naming the limit.
 //! - [`score_log`] runs the same analysis as `roadid identify` and the workbench on one
 //!   log and one cell, and gives its [`Figures`] (means over the wheels that have truth)
 //!   and its [`Objective`] score. Lower is better for every objective.
@@ -27,6 +29,12 @@ use roadid_core::{Config, Log};
 use roadid_io::Truth;
 use roadid_report::{analyse, metrics};
 use serde::Deserialize;
+
+/// The most values one swept parameter may have.
+pub const MAX_VALUES: usize = 10_000;
+
+/// The most cells a grid may have.
+pub const MAX_CELLS: usize = 100_000;
 
 /// Values of one swept parameter.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -53,10 +61,14 @@ impl Values {
                         "grid: {name}: a range needs finite from ≤ to and step > 0"
                     ));
                 }
-                let n = ((to - from) / step + 1e-9).floor() as usize + 1;
-                if n > 10_000 {
-                    return Err(format!("grid: {name}: {n} values, more than 10000"));
+                // Counted in f64 first: a count past usize's range must not wrap to 0.
+                let count = ((to - from) / step + 1e-9).floor() + 1.0;
+                if count.is_nan() || count > MAX_VALUES as f64 {
+                    return Err(format!(
+                        "grid: {name}: {count:e} values, more than the {MAX_VALUES} a parameter may have"
+                    ));
                 }
+                let n = count as usize;
                 // Rounded to 12 significant digits: 0.1 + 2·0.1 is 0.3, not 0.30000000000000004.
                 let tidy = |v: f64| format!("{v:.12e}").parse().unwrap_or(v);
                 Ok((0..n).map(|k| tidy(from + k as f64 * step)).collect())
@@ -125,10 +137,19 @@ impl Grid {
                     .collect()
             }
         };
-        let count = lambdas.len() * windows.len() * slips.len() * road_values.len();
-        if count > 100_000 {
-            return Err(format!("grid: {count} cells, more than 100000"));
-        }
+        let count = [lambdas.len(), windows.len(), slips.len(), road_values.len()]
+            .into_iter()
+            .try_fold(1usize, usize::checked_mul)
+            .filter(|&n| n <= MAX_CELLS);
+        let Some(count) = count else {
+            return Err(format!(
+                "grid: {} × {} × {} × {} cells, more than the {MAX_CELLS} a sweep may have",
+                lambdas.len(),
+                windows.len(),
+                slips.len(),
+                road_values.len()
+            ));
+        };
         let mut cells = Vec::with_capacity(count);
         for &forgetting_factor in &lambdas {
             for &window_s in &windows {
@@ -337,6 +358,20 @@ pub fn sweep(
     jobs: usize,
     only_cell: Option<usize>,
 ) -> Result<Vec<Row>, String> {
+    sweep_with_progress(logs, base, grid, objective, jobs, only_cell, &|_, _| {})
+}
+
+/// [`sweep`], calling `progress(done, total)` after each (cell, log) pair, from whichever
+/// thread scored it.
+pub fn sweep_with_progress(
+    logs: &[ScoredLog],
+    base: &Config,
+    grid: &Grid,
+    objective: Objective,
+    jobs: usize,
+    only_cell: Option<usize>,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Vec<Row>, String> {
     logs.iter().try_for_each(check_truth)?;
     let cells = grid.cells(base)?;
     let chosen: Vec<usize> = match only_cell {
@@ -357,7 +392,9 @@ pub fn sweep(
     let pairs: Vec<(usize, usize)> = (0..chosen.len())
         .flat_map(|c| (0..logs.len()).map(move |l| (c, l)))
         .collect();
-    let results = parallel_map(&pairs, jobs, |&(c, l)| score_log(&logs[l], &configs[c]));
+    let results = parallel_map(&pairs, jobs, progress, |&(c, l)| {
+        score_log(&logs[l], &configs[c])
+    });
     let mut rows = Vec::with_capacity(pairs.len() + chosen.len());
     for (c, &k) in chosen.iter().enumerate() {
         let mut per_log = Vec::with_capacity(logs.len());
@@ -407,10 +444,16 @@ fn mean_figures(all: &[Figures]) -> Figures {
 }
 
 /// `f` over `items` on `jobs` scoped threads, results in the items' order.
-fn parallel_map<T: Sync, R: Send>(items: &[T], jobs: usize, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+fn parallel_map<T: Sync, R: Send>(
+    items: &[T],
+    jobs: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    f: impl Fn(&T) -> R + Sync,
+) -> Vec<R> {
     use std::sync::atomic::{AtomicUsize, Ordering};
     use std::sync::Mutex;
     let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
     let out: Mutex<Vec<Option<R>>> = Mutex::new((0..items.len()).map(|_| None).collect());
     std::thread::scope(|scope| {
         for _ in 0..jobs.clamp(1, items.len().max(1)) {
@@ -421,6 +464,7 @@ fn parallel_map<T: Sync, R: Send>(items: &[T], jobs: usize, f: impl Fn(&T) -> R 
                 if let Ok(mut out) = out.lock() {
                     out[i] = Some(r);
                 }
+                progress(done.fetch_add(1, Ordering::Relaxed) + 1, items.len());
             });
         }
     });
@@ -445,13 +489,10 @@ pub fn write_rows(rows: &[Row]) -> String {
     };
     rows.iter()
         .map(|r| {
-            let log = r.log.as_deref().map_or("*".to_string(), |l| {
-                if l.contains([',', '"', '\n']) {
-                    format!("\"{}\"", l.replace('"', "\"\""))
-                } else {
-                    l.to_string()
-                }
-            });
+            let log = r
+                .log
+                .as_deref()
+                .map_or("*".to_string(), |l| roadid_io::csv_field(l).into_owned());
             let f = &r.figures;
             format!(
                 "{},{log},{},{},{},{},{},{},{},{},{},{}\n",
