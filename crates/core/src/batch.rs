@@ -2,10 +2,10 @@
 //!
 //! Contract:
 //! - [`identify_log`] drives the same per-wheel streaming estimators as
-//!   [`crate::Estimator::push`] over every sample, so batch and streaming give identical
-//!   results by construction (and a test checks it bit for bit). Results go to a caller's
-//!   sink, once per sample in log order, so the caller chooses how to store them (CSV
-//!   rows, plot columns).
+//!   [`crate::Estimator::push`] over every sample (a block of samples a wheel at a time),
+//!   so batch and streaming give identical results (a test checks it bit for bit).
+//!   Results go to a caller's sink, once per sample in log order, so the caller chooses
+//!   how to store them (CSV rows, plot columns).
 //! - [`identify_wheel`] runs one wheel's estimator alone: exactly that wheel's part of
 //!   [`identify_log`] (a test checks it bit for bit). The workbench runs the four wheels
 //!   in parallel Web Workers with it.
@@ -19,26 +19,56 @@
 //!   On the project's 2-core machine two threads run 1.2–1.6× as fast as one
 //!   (`docs/benchmarks.md`); the CLI's `plot` and `report` use it, through
 //!   `roadid_report::analyse_on`, on every core.
+//! - Natively on x86-64 the per-wheel loop is compiled twice, for AVX2 and for the
+//!   baseline, and the CPU's is chosen at run time ([`crate::lanes`]); the results are
+//!   the same bits.
 //! - The only error is an invalid configuration, found before any sample is read.
 
 use crate::config::Config;
 use crate::error::ConfigError;
-use crate::estimator::{Wheel, WheelEstimate, WheelEstimator};
+use crate::estimator::{Wheel, WheelEstimate, WheelEstimator, WheelSample};
 use crate::vehicle::{Estimator, Log};
 
+/// Samples per block of [`identify_log`].
+const BLOCK: usize = 1024;
+
 /// Runs the estimator over a whole log, calling `sink(i, estimates)` for each sample.
+///
+/// The wheels share nothing, so each runs over a block of 1024 samples alone (its
+/// state stays in cache, and its loop is the one [`identify_wheel`] runs), then the
+/// block's estimates go to `sink` in sample order: the same estimates as four streaming
+/// estimators fed sample by sample (a test checks it).
 pub fn identify_log(
     log: &Log,
     config: &Config,
     mut sink: impl FnMut(usize, &[WheelEstimate; 4]),
 ) -> Result<Estimator, ConfigError> {
-    let mut estimator = Estimator::new(config)?;
-    for i in 0..log.len() {
-        if let Some(sample) = log.sample(i) {
-            sink(i, &estimator.push(&sample));
+    config.validate()?;
+    let mut wheels = Wheel::ALL.map(|w| WheelEstimator::new(w, config));
+    let mut samples = Wheel::ALL.map(|w| log.wheel_samples(w));
+    let mut block: [Vec<WheelEstimate>; 4] = std::array::from_fn(|_| Vec::with_capacity(BLOCK));
+    let mut start = 0;
+    while start < log.len() {
+        let len = BLOCK.min(log.len() - start);
+        for ((estimator, samples), out) in wheels.iter_mut().zip(&mut samples).zip(&mut block) {
+            out.clear();
+            run_wheel(estimator, samples.by_ref().take(len), &mut |_, e| {
+                out.push(*e)
+            });
         }
+        for k in 0..len {
+            if let (Some(a), Some(b), Some(c), Some(d)) = (
+                block[0].get(k),
+                block[1].get(k),
+                block[2].get(k),
+                block[3].get(k),
+            ) {
+                sink(start + k, &[*a, *b, *c, *d]);
+            }
+        }
+        start += len;
     }
-    Ok(estimator)
+    Ok(Estimator::from_wheels(wheels))
 }
 
 /// Runs wheel `wheel`'s estimator alone over a whole log, calling `sink(i, estimate)` for
@@ -51,18 +81,48 @@ pub fn identify_wheel(
 ) -> Result<WheelEstimator, ConfigError> {
     config.validate()?;
     let mut estimator = WheelEstimator::new(wheel, config);
-    run_wheel(&mut estimator, log, &mut sink);
+    run_wheel(&mut estimator, log.wheel_samples(wheel), &mut sink);
     Ok(estimator)
 }
 
+/// One wheel's estimator over `samples`: compiled for AVX2 and for the baseline, the one
+/// the CPU runs chosen at run time (the same bits either way: [`crate::lanes`]).
 fn run_wheel(
     estimator: &mut WheelEstimator,
-    log: &Log,
+    samples: impl Iterator<Item = WheelSample>,
     sink: &mut impl FnMut(usize, &WheelEstimate),
 ) {
-    for (i, sample) in log.wheel_samples(estimator.wheel()).enumerate() {
+    #[cfg(target_arch = "x86_64")]
+    if crate::lanes::has_avx2() {
+        // SAFETY: the CPU runs AVX2, checked just above.
+        return unsafe { run_wheel_avx2(estimator, samples, sink) };
+    }
+    run_wheel_loop(estimator, samples, sink)
+}
+
+#[inline(always)]
+fn run_wheel_loop(
+    estimator: &mut WheelEstimator,
+    samples: impl Iterator<Item = WheelSample>,
+    sink: &mut impl FnMut(usize, &WheelEstimate),
+) {
+    for (i, sample) in samples.enumerate() {
         sink(i, &estimator.push(&sample));
     }
+}
+
+/// [`run_wheel_loop`] compiled for AVX2.
+///
+/// # Safety
+/// Only on a CPU that runs AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn run_wheel_avx2(
+    estimator: &mut WheelEstimator,
+    samples: impl Iterator<Item = WheelSample>,
+    sink: &mut impl FnMut(usize, &WheelEstimate),
+) {
+    run_wheel_loop(estimator, samples, sink)
 }
 
 /// Runs the four wheels' estimators over a whole log on `threads` threads (at most four;
@@ -90,7 +150,7 @@ where
     let run = |group: Vec<(Wheel, S)>| -> Vec<WheelEstimator> {
         let run_one = |(wheel, mut sink): (Wheel, S)| {
             let mut estimator = WheelEstimator::new(wheel, config);
-            run_wheel(&mut estimator, log, &mut sink);
+            run_wheel(&mut estimator, log.wheel_samples(wheel), &mut sink);
             estimator
         };
         group.into_iter().map(run_one).collect()

@@ -5,44 +5,40 @@
 //!   [`LANES`] roads per [`Lanes`] vector, within about 1.9e-7·c1ʲ of [`crate::Road::mu`]
 //!   (a test sweeps the paper's table, and an extra road, over the slip range, against the
 //!   bound derived in `curve_error_bound`).
-//! - It is the recognition window's inner loop: one curve value per road per sample.
-//!   The decay `e^(−c2·s)` is computed in single precision ([`ExpF32`], [`EXP_LANES`] roads
-//!   at a time), the rest in `f64`. The measured μ it is compared with is good to a few
-//!   hundredths; 2e-7 is far below that, and the exponential in `f32` takes half the
-//!   vectors and a polynomial of half the degree of the `f64` one, which was a third of
-//!   the wasm pipeline's time (`docs/benchmarks.md`, "The curves' decay in single
-//!   precision"). μmax, s_op and everything else derived from the table stay in `f64`.
-//! - The roads go through `wide`'s portable SIMD instead of one libm `exp` per road. The
-//!   vectors' width is the build's: four `f64` (eight `f32`) where the build enables AVX
-//!   (the native builds, `.cargo/config.toml`), two (four) with SSE2 or wasm simd128. Each
-//!   road's value is computed by the same operations in every width, so the width changes
-//!   the speed, not a single bit of the result (a test runs both widths' exponential side
-//!   by side; the end-to-end test checks the CLI's report against the browser's). No
-//!   fused multiply-add is enabled anywhere, for the same reason.
-//! - The exponential is `wide`'s `f32` `exp`, operation for operation, so the same bits on
-//!   the curves' domain x = −c2·s ≤ 0 (a test checks it bit for bit, and within an ulp of
-//!   e^x), without the range checks that domain does not need, and with its constants
-//!   read from memory: V8 rebuilds every vector constant inside the loop with three
-//!   instructions, where a load is one (see `docs/benchmarks.md`).
+//! - It is the recognition window's inner loop: one curve value per road per sample. The
+//!   decay `e^(−c2·s)` is computed in single precision ([`ExpF32`], [`EXP_LANES`] roads at
+//!   a time), the rest in `f64`: 2e-7 is far below the few hundredths the measured μ it is
+//!   compared with is good to. μmax, s_op and everything derived from the table stay in
+//!   `f64`.
+//! - The roads run several per vector: four `f64` lanes natively ([`crate::lanes`]: one
+//!   AVX vector where the CPU has AVX, chosen at run time by the batch loops, else two
+//!   SSE2 ones), two in wasm (`wide`'s simd128). Each road's value is computed by the same
+//!   operations in every width, without fused multiply-adds, so the width changes the
+//!   speed, not a bit of the result (the tests run the widths side by side; the
+//!   end-to-end test checks the CLI's report against the browser's).
+//! - The exponential is `wide`'s `f32` `exp`, operation for operation (the same bits on
+//!   the curves' domain x = −c2·s ≤ 0, within an ulp of e^x; tests check both), without
+//!   the range checks that domain does not need, and with its constants held in memory:
+//!   V8 rebuilds a compile-time vector constant inside the loop at each use.
 //! - Padding lanes (a table that does not fill its last vector, or the one vector of an
 //!   empty table) have c1 = c2 = c3 = 0, so their curve is 0. A c2 beyond `f32`'s range is
 //!   taken as `f32::MAX`, whose decay is 0 for any slip > 0, as the `f64` one is.
 
-#[cfg(target_feature = "avx")]
+#[cfg(target_arch = "wasm32")]
 mod width {
-    /// One SIMD vector of road values: four roads with AVX.
-    pub type Lanes = wide::f64x4;
-    /// Twice as many roads' exponentials, in single precision.
-    pub type ExpLanes = wide::f32x8;
-    pub const LANES: usize = 4;
-}
-#[cfg(not(target_feature = "avx"))]
-mod width {
-    /// One SIMD vector of road values: two roads with SSE2 or wasm simd128.
+    /// One SIMD vector of road values: two roads in wasm simd128.
     pub type Lanes = wide::f64x2;
     /// Twice as many roads' exponentials, in single precision.
     pub type ExpLanes = wide::f32x4;
     pub const LANES: usize = 2;
+}
+#[cfg(not(target_arch = "wasm32"))]
+mod width {
+    /// Four roads' values: one AVX vector, or two SSE2 ones ([`crate::lanes`]).
+    pub type Lanes = crate::lanes::F64x4;
+    /// Twice as many roads' exponentials, in single precision.
+    pub type ExpLanes = crate::lanes::F32x8;
+    pub const LANES: usize = 4;
 }
 pub use width::{ExpLanes, Lanes, LANES};
 
@@ -66,7 +62,8 @@ impl RoadVector {
     };
 
     /// The vector's roads' μ at `slip` (a splat of the slip), given their `e^(−c2·s)`.
-    #[inline]
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline)]
     fn mu(&self, slip: Lanes, decay: Lanes) -> Lanes {
         self.c1 * (Lanes::ONE - decay) - self.c3 * slip
     }
@@ -105,11 +102,12 @@ const EXP_F32: [f32; EXP_CONSTANTS] = [
     1.0,
 ];
 
-/// The exponential's operations, for one vector type `$v` and its integer lanes `$i`.
+/// The exponential's operations, for one vector type `$v`.
 macro_rules! exp_f32_lanes {
-    ($name:ident, $v:ty, $i:ty) => {
+    ($name:ident, $v:ty) => {
         /// `e^x` for x ≤ 0 with [`EXP_F32`]'s constants splatted in `k`; see [`ExpF32`].
-        #[inline]
+        #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+        #[cfg_attr(target_arch = "wasm32", inline)]
         #[allow(dead_code)]
         fn $name(k: &[$v; EXP_CONSTANTS], x: $v) -> $v {
             let x = x.fast_max(k[0]);
@@ -123,13 +121,33 @@ macro_rules! exp_f32_lanes {
                 .mul_add(r2, k[9].mul_add(r, k[8]).mul_add(r4, k[5].mul_add(r, k[4])));
             let p = p.mul_add(r2, r);
             // 2^n: n + 127 sits in the low bits of n + 127 + 2^23; shifted into the exponent.
-            let bits = bytemuck::cast::<$v, $i>(n + k[10]) << 23;
-            (p + k[11]) * bytemuck::cast::<$i, $v>(bits)
+            (p + k[11]) * (n + k[10]).shifted_exponent()
         }
     };
 }
-exp_f32_lanes!(exp_f32x4, wide::f32x4, wide::i32x4);
-exp_f32_lanes!(exp_f32x8, wide::f32x8, wide::i32x8);
+exp_f32_lanes!(exp_f32x4, wide::f32x4);
+exp_f32_lanes!(exp_f32x8, wide::f32x8);
+#[cfg(not(target_arch = "wasm32"))]
+exp_f32_lanes!(exp_lanes, crate::lanes::F32x8);
+
+/// A vector's lanes' bits shifted left by 23 as integers, read back as floats.
+trait ShiftedExponent {
+    fn shifted_exponent(self) -> Self;
+}
+
+impl ShiftedExponent for wide::f32x4 {
+    #[inline]
+    fn shifted_exponent(self) -> Self {
+        bytemuck::cast(bytemuck::cast::<Self, wide::i32x4>(self) << 23)
+    }
+}
+
+impl ShiftedExponent for wide::f32x8 {
+    #[inline]
+    fn shifted_exponent(self) -> Self {
+        bytemuck::cast(bytemuck::cast::<Self, wide::i32x8>(self) << 23)
+    }
+}
 
 impl ExpF32 {
     /// Where the argument is clamped: e^x is still a normal `f32` there.
@@ -141,11 +159,11 @@ impl ExpF32 {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn at(&self, x: ExpLanes) -> ExpLanes {
-        #[cfg(target_feature = "avx")]
-        return exp_f32x8(&self.k, x);
-        #[cfg(not(target_feature = "avx"))]
+        #[cfg(not(target_arch = "wasm32"))]
+        return exp_lanes(&self.k, x);
+        #[cfg(target_arch = "wasm32")]
         return exp_f32x4(&self.k, x);
     }
 }
@@ -157,7 +175,8 @@ impl Default for ExpF32 {
 }
 
 /// One [`ExpLanes`] vector as the two [`Lanes`] vectors of its low and high lanes (exact).
-#[inline]
+#[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+#[cfg_attr(target_arch = "wasm32", inline)]
 fn widen(v: ExpLanes) -> [Lanes; 2] {
     let a = v.to_array();
     [
@@ -224,7 +243,8 @@ impl RoadCurves {
 
     /// Every road's μʲ(s), [`LANES`] roads per vector in table order (road j in lane
     /// `j % LANES` of the `j / LANES`-th call), passed to `each` one vector at a time.
-    #[inline]
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline)]
     pub fn mu(&self, slip: f64, mut each: impl FnMut(Lanes)) {
         let s = Lanes::splat(slip);
         let x = -ExpLanes::splat(slip as f32);
@@ -279,7 +299,7 @@ mod tests {
         let exp = ExpF32::new();
         for x in in_range() {
             let got = exp.at(ExpLanes::splat(x)).as_array_ref()[0];
-            let want = ExpLanes::splat(x).exp().as_array_ref()[0];
+            let want = wide::f32x4::splat(x).exp().as_array_ref()[0];
             assert_eq!(
                 got.to_bits(),
                 want.to_bits(),
@@ -288,26 +308,30 @@ mod tests {
         }
     }
 
-    /// The two widths' code, instantiated in every build, side by side: four lanes (wasm
-    /// simd128, SSE) and eight (AVX) give every lane the same bits, so the native build
-    /// and the browser's identify alike.
+    /// The widths' code side by side: `wide`'s four lanes (the browser's), its eight, and
+    /// natively the plain arrays' eight ([`crate::lanes`]) give every lane the same bits,
+    /// so the native build and the browser's identify alike.
     #[cfg_attr(not(target_arch = "wasm32"), test)]
     #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
-    fn four_and_eight_lanes_give_the_same_bits() {
+    fn every_width_gives_the_same_bits() {
         use wide::{f32x4, f32x8};
         let (k4, k8) = (EXP_F32.map(f32x4::splat), EXP_F32.map(f32x8::splat));
         let xs: Vec<f32> = exp_arguments().chain([-1000.0, f32::MIN]).collect();
+        let bits = |v: &mut dyn Iterator<Item = f32>| v.map(f32::to_bits).collect::<Vec<_>>();
         for chunk in xs.chunks_exact(8) {
-            let eight = exp_f32x8(&k8, f32x8::from(<[f32; 8]>::try_from(chunk).unwrap()));
+            let lanes = <[f32; 8]>::try_from(chunk).unwrap();
+            let eight = exp_f32x8(&k8, f32x8::from(lanes));
             let four = chunk.chunks_exact(4).flat_map(|c| {
                 exp_f32x4(&k4, f32x4::from(<[f32; 4]>::try_from(c).unwrap())).to_array()
             });
-            let bits = |v: &mut dyn Iterator<Item = f32>| v.map(f32::to_bits).collect::<Vec<_>>();
-            assert_eq!(
-                bits(&mut eight.to_array().into_iter()),
-                bits(&mut four.into_iter()),
-                "{chunk:?}"
-            );
+            let four = bits(&mut four.into_iter());
+            assert_eq!(bits(&mut eight.to_array().into_iter()), four, "{chunk:?}");
+            #[cfg(not(target_arch = "wasm32"))]
+            {
+                let k = EXP_F32.map(crate::lanes::F32x8::splat);
+                let arrays = exp_lanes(&k, crate::lanes::F32x8::from(lanes));
+                assert_eq!(bits(&mut arrays.to_array().into_iter()), four, "{chunk:?}");
+            }
         }
     }
 

@@ -96,13 +96,15 @@ impl VectorSums {
         curve2: Lanes::ZERO,
     };
 
-    #[inline]
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline)]
     fn add(&mut self, mu: Lanes, curve: Lanes) {
         self.mu_curve += mu * curve;
         self.curve2 += curve * curve;
     }
 
-    #[inline]
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline)]
     fn remove(&mut self, mu: Lanes, curve: Lanes) {
         self.mu_curve -= mu * curve;
         self.curve2 -= curve * curve;
@@ -160,6 +162,7 @@ impl RecognitionWindow {
     }
 
     /// Drops samples older than `now_s − T`.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
     pub fn evict_before(&mut self, now_s: f64) {
         let oldest_kept = now_s - self.window_s;
         let vectors = self.sums.len();
@@ -205,6 +208,7 @@ impl RecognitionWindow {
     }
 
     /// Adds a sample (slip ≥ 0, friction magnitude) at `time_s` and evicts what fell out.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
     pub fn push(&mut self, time_s: f64, slip: f64, mu_abs: f64) {
         self.filling_since_s.get_or_insert(time_s);
         self.newest_s = time_s;
@@ -227,6 +231,7 @@ impl RecognitionWindow {
     }
 
     /// The monotonic queue: a new slip retires every earlier one it is not below.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
     fn push_slip_maximum(&mut self, time_s: f64, slip: f64) {
         while self.slip_maxima.len() > self.maxima_start
             && self.slip_maxima.last().is_some_and(|&(_, s)| s <= slip)
@@ -278,6 +283,7 @@ impl RecognitionWindow {
     /// The window's recognition; `None` when it is empty or there are no roads.
     ///
     /// The roads are ranked by `N·(σ²)ʲ`: the same order as Eq. (15), one division fewer per road.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
     pub fn fit(&self) -> Option<WindowFit> {
         if self.is_empty() {
             return None;
@@ -307,7 +313,8 @@ impl RecognitionWindow {
 
     /// The road with the least `N·(σ²)ʲ`, that error and the runner-up's (`INFINITY` with
     /// one road); `None` without roads. The first of equal errors wins.
-    #[inline]
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline)]
     fn two_best(&self) -> Option<(usize, f64, f64)> {
         let (mut best, mut best_e, mut second_e) = (None, f64::INFINITY, f64::INFINITY);
         let mu2 = Lanes::splat(self.sum_mu2);
@@ -330,6 +337,7 @@ impl RecognitionWindow {
     }
 
     /// The least-squares scale of `road`, its residual and the curve's energy `Σμʲ²`.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
     fn scale_fit(&self, road: usize) -> (f64, f64, f64) {
         let Some((smb, sbb)) = self.road_sums(road) else {
             return (1.0, f64::INFINITY, 0.0);
@@ -343,6 +351,7 @@ impl RecognitionWindow {
     }
 
     /// The largest slip in the window; 0 when it is empty.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
     pub fn max_slip(&self) -> f64 {
         self.slip_maxima
             .get(self.maxima_start)
