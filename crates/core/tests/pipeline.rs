@@ -589,11 +589,12 @@ proptest::proptest! {
         assert_trustworthy(&log, &config);
     }
 
-    /// Any configuration that validates, its numbers drawn anywhere from tiny to huge,
-    /// gives trustworthy estimates: validation bounds what could overflow.
+    /// Any configuration that validates, its numbers drawn anywhere inside their physical
+    /// bounds (log-uniformly where the bound is above 0), gives trustworthy estimates:
+    /// the bounds leave nothing that could overflow.
     #[test]
     fn any_valid_configuration_gives_trustworthy_estimates(
-        picks in proptest::collection::vec((0usize..18, -320i32..320), 1..6)
+        picks in proptest::collection::vec((0usize..17, 0.0f64..1.0), 1..6)
     ) {
         let base = Config::default();
         let mut json = serde_json::to_value(&base).unwrap();
@@ -605,12 +606,19 @@ proptest::proptest! {
             ("estimator", "initial_force_n"), ("estimator", "initial_gain"),
             ("estimator", "max_gain"), ("estimator", "min_confidence"),
             ("estimator", "continuous_min_excitation"),
-            ("roads", "c1"), ("roads", "c2"), ("roads", "c3"), ("vehicle", "wheelbase_m"),
+            ("road", "c1"), ("road", "c2"), ("road", "c3"),
         ];
-        for (field, exponent) in picks {
+        for (field, u) in picks {
             let (section, key) = fields[field];
-            let value = serde_json::json!(10f64.powi(exponent / 10) * 1.7);
-            if section == "roads" {
+            let b = roadid_core::bounds::bounds_of(section, key).unwrap();
+            let low = if b.low > 0.0 { b.low } else { b.high * 1e-9 };
+            let value = if b.low >= 0.0 {
+                low * (b.high / low).powf(u)
+            } else {
+                b.low + (b.high - b.low) * u
+            };
+            let value = serde_json::json!(value);
+            if section == "road" {
                 json["roads"][field % 6][key] = value;
             } else {
                 json[section][key] = value;

@@ -271,6 +271,13 @@ fn malformed(file: &str, e: &csv::Error, counter: &mut LineCounter) -> LogError 
 /// only an unclosed quote does in a log.
 fn check_fields(record: &csv::ByteRecord, file: &str, line: u64) -> Result<(), LogError> {
     for (i, field) in record.iter().enumerate() {
+        if field.contains(&b'\n') || field.contains(&b'\r') {
+            return Err(LogError::UnclosedQuote {
+                file: file.to_string(),
+                line,
+                column: i + 1,
+            });
+        }
         if field.len() > MAX_FIELD_BYTES {
             return Err(LogError::FieldTooLong {
                 file: file.to_string(),
@@ -278,13 +285,6 @@ fn check_fields(record: &csv::ByteRecord, file: &str, line: u64) -> Result<(), L
                 column: i + 1,
                 bytes: field.len(),
                 limit: MAX_FIELD_BYTES,
-            });
-        }
-        if field.contains(&b'\n') || field.contains(&b'\r') {
-            return Err(LogError::UnclosedQuote {
-                file: file.to_string(),
-                line,
-                column: i + 1,
             });
         }
     }

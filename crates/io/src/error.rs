@@ -1,5 +1,6 @@
 //! Log input errors: each names where the problem is (file, line, column or channel).
 
+use roadid_core::bounds::Shown;
 use thiserror::Error;
 
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -77,8 +78,9 @@ pub enum LogError {
         value: f64,
     },
     #[error(
-        "{file}: time channel {channel:?} [{unit}] steps by {median_dt_s:e} s at the median, \
-         faster than the {limit_hz} Hz a vehicle log can have; is its unit right?"
+        "{file}: time channel {channel:?} [{unit}] steps by {} s at the median, \
+         faster than the {limit_hz} Hz a vehicle log can have; is its unit right?",
+        Shown(*median_dt_s)
     )]
     ImplausibleRate {
         file: String,
