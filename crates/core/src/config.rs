@@ -13,7 +13,7 @@ use std::collections::HashMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::bounds::{self, Rule, MAX_ROADS};
+use crate::bounds::{Rule, MAX_ROADS};
 use crate::error::ConfigError;
 use crate::input::InputConfig;
 use crate::road::{paper_road_table, Road};
@@ -162,19 +162,9 @@ impl Config {
     }
 }
 
-/// `section.field = value` against its bounds ([`crate::bounds::PARAMETERS`]).
-fn within(section: &'static str, field: &'static str, value: f64) -> Result<(), ConfigError> {
-    bounds::within(section, field, value).map_err(|rule| ConfigError::Parameter {
-        section,
-        field,
-        value,
-        rule,
-    })
-}
-
 impl VehicleParams {
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let v = |field, value| within("vehicle", field, value);
+        let v = |field, value| ConfigError::check("vehicle", field, value);
         v("mass_kg", self.mass_kg)?;
         v("wheelbase_m", self.wheelbase_m)?;
         v("cg_to_front_axle_m", self.cg_to_front_axle_m)?;
@@ -196,7 +186,7 @@ impl VehicleParams {
 
 impl EstimatorParams {
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let e = |field, value| within("estimator", field, value);
+        let e = |field, value| ConfigError::check("estimator", field, value);
         e("forgetting_factor", self.forgetting_factor)?;
         e("window_s", self.window_s)?;
         e("min_slip", self.min_slip)?;

@@ -6,7 +6,7 @@
 
 use thiserror::Error;
 
-use crate::bounds::{Rule, Shown};
+use crate::bounds::{self, Rule, Shown};
 
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ConfigError {
@@ -47,4 +47,21 @@ pub enum ConfigError {
     Wheelbase { sum: f64, wheelbase: f64 },
     #[error("input: {name:?} is not a roadid signal; the signals are: {known}")]
     UnknownSignal { name: String, known: String },
+}
+
+impl ConfigError {
+    /// `section.field = value` against its bounds ([`crate::bounds::PARAMETERS`]), as a
+    /// configuration error naming them.
+    pub(crate) fn check(
+        section: &'static str,
+        field: &'static str,
+        value: f64,
+    ) -> Result<(), ConfigError> {
+        bounds::within(section, field, value).map_err(|rule| ConfigError::Parameter {
+            section,
+            field,
+            value,
+            rule,
+        })
+    }
 }

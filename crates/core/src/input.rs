@@ -18,7 +18,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::bounds::{self, Rule, MAX_SENTINELS};
+use crate::bounds::{Rule, GRAVITY_M_S2, MAX_SENTINELS};
 use crate::error::ConfigError;
 
 /// roadid's signal names, in the order the log reader reports them.
@@ -119,7 +119,7 @@ impl Default for InputLimits {
         Self {
             top_speed_m_s: 100.0,
             reverse_speed_m_s: 1.0,
-            max_accel_m_s2: 2.0 * bounds::GRAVITY_M_S2,
+            max_accel_m_s2: 2.0 * GRAVITY_M_S2,
             torque_margin: 2.0,
             mu_margin: 1.5,
             sentinels: vec![f64::from(f32::MAX), -f64::from(f32::MAX)],
@@ -129,14 +129,7 @@ impl Default for InputLimits {
 
 impl InputLimits {
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let field = |name, value| {
-            bounds::within("input", name, value).map_err(|rule| ConfigError::Parameter {
-                section: "input",
-                field: name,
-                value,
-                rule,
-            })
-        };
+        let field = |name, value| ConfigError::check("input", name, value);
         field("limits.top_speed_m_s", self.top_speed_m_s)?;
         field("limits.reverse_speed_m_s", self.reverse_speed_m_s)?;
         field("limits.max_accel_m_s2", self.max_accel_m_s2)?;
@@ -183,14 +176,7 @@ impl InputConfig {
             }
         }
         let d = &self.driveline;
-        let field = |name, value| {
-            bounds::within("input", name, value).map_err(|rule| ConfigError::Parameter {
-                section: "input",
-                field: name,
-                value,
-                rule,
-            })
-        };
+        let field = |name, value| ConfigError::check("input", name, value);
         for &ratio in &d.gear_ratios {
             field("driveline.gear_ratios", ratio)?;
         }
