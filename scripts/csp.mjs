@@ -15,7 +15,11 @@ if (!staging) throw new Error('csp.mjs: TRUNK_STAGING_DIR is not set (run it as 
 const file = join(staging, 'index.html');
 let html = readFileSync(file, 'utf8');
 html = html.replace(/\s*<meta http-equiv="Content-Security-Policy"[^>]*>/, '');
-const hashes = [...html.matchAll(/<script(?![^>]*\bsrc=)[^>]*>([\s\S]*?)<\/script>/g)]
+// scripts/dev.sh sets ROADID_DEV=1: trunk serve's live-reload script gets its server's
+// address filled in as it is served, after this hook, so no hash can name it; in that
+// mode only, inline scripts are allowed instead. Release builds keep the hashes.
+const dev = process.env.ROADID_DEV === '1';
+const hashes = dev ? ["'unsafe-inline'"] : [...html.matchAll(/<script(?![^>]*\bsrc=)[^>]*>([\s\S]*?)<\/script>/g)]
   .map((m) => `'sha256-${createHash('sha256').update(m[1], 'utf8').digest('base64')}'`);
 const policy = [
   "default-src 'self'",
@@ -34,4 +38,4 @@ const meta = `<meta http-equiv="Content-Security-Policy" content="${policy}" />`
 if (!/<meta charset="utf-8" \/>/.test(html)) throw new Error('csp.mjs: no <meta charset> to put the policy after');
 html = html.replace('<meta charset="utf-8" />', `<meta charset="utf-8" />\n    ${meta}`);
 writeFileSync(file, html);
-console.log(`csp.mjs: ${hashes.length} inline script(s) allowed by hash`);
+console.log(dev ? 'csp.mjs: development build, inline scripts allowed (live reload)' : `csp.mjs: ${hashes.length} inline script(s) allowed by hash`);
