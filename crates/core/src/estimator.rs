@@ -274,17 +274,11 @@ impl WheelEstimator {
         flags
     }
 
-    /// Why some of `values` (vehicle speed, a_x, wheel speed, torque) are not plausible.
+    /// Why some of `values` (in [`SignalKind::ALL`] order) are not plausible.
     #[cold]
     fn implausible_flags(limits: &SignalLimits, values: [f64; 4]) -> SampleFlags {
-        let kinds = [
-            SignalKind::VehicleSpeed,
-            SignalKind::Acceleration,
-            SignalKind::WheelSpeed,
-            SignalKind::WheelTorque,
-        ];
         let mut flags = SampleFlags::empty();
-        for (kind, value) in kinds.into_iter().zip(values) {
+        for (kind, value) in SignalKind::ALL.into_iter().zip(values) {
             match limits.check(kind, value) {
                 Reading::Plausible => {}
                 Reading::Missing => flags |= SampleFlags::MISSING_INPUT,

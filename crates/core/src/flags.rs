@@ -86,12 +86,13 @@ impl FlagCounts {
 
     /// The counts as (flag name, count), in [`FLAG_NAMES`] order.
     pub fn named(&self) -> [(&'static str, u64); 4] {
-        [
-            ("missing_input", self.missing_input),
-            ("out_of_range", self.out_of_range),
-            ("time_not_increasing", self.time_not_increasing),
-            ("mu_implausible", self.mu_implausible),
-        ]
+        let counts = [
+            self.missing_input,
+            self.out_of_range,
+            self.time_not_increasing,
+            self.mu_implausible,
+        ];
+        std::array::from_fn(|i| (FLAG_NAMES[i].1, counts[i]))
     }
 
     /// Samples skipped: those with an input flag.

@@ -45,11 +45,16 @@ pub struct CsvTable {
     pub source_lines: Vec<u64>,
 }
 
-fn detect_delimiter(bytes: &[u8]) -> u8 {
-    let header = bytes
+/// The header line: the first that is neither blank nor a `#` comment (empty if none).
+fn header_line(bytes: &[u8]) -> &[u8] {
+    bytes
         .split(|&b| b == b'\n' || b == b'\r')
         .find(|l| !l.iter().all(u8::is_ascii_whitespace) && l.first() != Some(&b'#'))
-        .unwrap_or_default();
+        .unwrap_or_default()
+}
+
+fn detect_delimiter(bytes: &[u8]) -> u8 {
+    let header = header_line(bytes);
     let count = |d: u8| header.iter().filter(|&&b| b == d).count();
     [b',', b';', b'\t']
         .into_iter()
@@ -133,10 +138,7 @@ fn check_text(bytes: &[u8], file: &str) -> Result<(), LogError> {
             offset,
         });
     }
-    let header_len = bytes
-        .split(|&b| b == b'\n' || b == b'\r')
-        .find(|l| !l.iter().all(u8::is_ascii_whitespace) && l.first() != Some(&b'#'))
-        .map_or(0, <[u8]>::len);
+    let header_len = header_line(bytes).len();
     if header_len > MAX_HEADER_BYTES {
         return Err(LogError::HeaderTooLong {
             file: file.to_string(),
