@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test, and fails if any fails:
-#   formatting, clippy (host and wasm32) and rustdoc, native cargo test, wasm-bindgen-test in
+#   formatting and the code's layout (imports grouped, no import loop, no long function in
+#   web/), clippy (host and wasm32) and rustdoc, native cargo test, wasm-bindgen-test in
 #   headless Chromium (core and web app), scripts/serve.sh answering with the release build,
 #   and the end-to-end tests in tests/e2e (a real Chromium against that build on loopback).
 set -euo pipefail
@@ -44,6 +45,9 @@ serve_answers() {
 }
 
 run "cargo fmt --check" cargo fmt --all --check
+run "imports grouped: std, external, crate" python3 scripts/group-imports.py --check
+run "no import loops between modules" python3 scripts/import-loops.py
+run "no function in web/ over 80 lines" python3 scripts/long-functions.py web/src
 run "clippy (host)" cargo clippy --workspace --all-targets --locked -- -D warnings
 run "clippy (wasm32)" cargo clippy "${WASM_CRATES[@]}" --lib --tests --target wasm32-unknown-unknown --locked -- -D warnings
 run "clippy (wasm32 benchmarks)" cargo clippy -p roadid-core --bench pipeline_wasm -p roadid-sim --bench generate_wasm -p roadid-io --bench csv_parse_wasm -p roadid-web --bench redraw_wasm --bench worker_wasm --target wasm32-unknown-unknown --locked -- -D warnings

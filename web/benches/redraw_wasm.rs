@@ -9,7 +9,7 @@ use plotters::prelude::IntoDrawingArea;
 use plotters_canvas::CanvasBackend;
 use roadid_core::Config;
 use roadid_report::downsample::BlockIndex;
-use roadid_web::canvas::Canvas;
+use roadid_web::browser::canvas::Canvas;
 use wasm_bindgen::JsCast;
 use wasm_bindgen_test::{wasm_bindgen_bench, wasm_bindgen_test_configure, Criterion};
 
@@ -63,7 +63,8 @@ fn derive_one_wheel(c: &mut Criterion) {
         |b| {
             b.iter(|| {
                 analysis.derived = Default::default();
-                analysis.block_indexes(0)[0].max(|i| analysis.wheels[0].slip[i])
+                analysis.block_indexes(roadid_core::Wheel::FrontLeft)[0]
+                    .max(|i| analysis.wheels[0].slip[i])
             })
         },
     );
@@ -89,13 +90,13 @@ fn derive_one_wheel(c: &mut Criterion) {
         })
     });
     c.bench_function("plot/metrics of one wheel, 600k samples (wasm)", |b| {
-        b.iter(|| roadid_report::metrics(&analysis, 0).switches)
+        b.iter(|| roadid_report::metrics(&analysis, roadid_core::Wheel::FrontLeft).switches)
     });
 }
 
 #[derive(Clone, Copy)]
 enum Backend {
-    /// `roadid_web::canvas::Canvas`, as the page draws.
+    /// `roadid_web::browser::canvas::Canvas`, as the page draws.
     Page,
     /// `plotters_canvas::CanvasBackend` alone.
     Plotters,
@@ -137,13 +138,25 @@ fn redraw(c: &mut Criterion, samples: usize, name: &str, backend: Backend) {
                     let root = Canvas::new(canvas.clone())
                         .expect("canvas")
                         .into_drawing_area();
-                    roadid_report::draw_identification(&root, &analysis, 0, view, cursor)
+                    roadid_report::draw_identification(
+                        &root,
+                        &analysis,
+                        roadid_report::plot::Plotted::One(roadid_core::Wheel::FrontLeft),
+                        view,
+                        cursor,
+                    )
                 }
                 Backend::Plotters => {
                     let root = CanvasBackend::with_canvas_object(canvas.clone())
                         .expect("backend")
                         .into_drawing_area();
-                    roadid_report::draw_identification(&root, &analysis, 0, view, cursor)
+                    roadid_report::draw_identification(
+                        &root,
+                        &analysis,
+                        roadid_report::plot::Plotted::One(roadid_core::Wheel::FrontLeft),
+                        view,
+                        cursor,
+                    )
                 }
             }
         })

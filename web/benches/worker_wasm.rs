@@ -11,8 +11,8 @@
 use std::time::Duration;
 
 use roadid_core::{Config, Wheel};
-use roadid_web::message::{Reply, Request, Spares};
-use roadid_web::worker::Worker;
+use roadid_web::workers::message::{Reply, Request, Spares};
+use roadid_web::workers::worker::Worker;
 use wasm_bindgen_test::{wasm_bindgen_bench, wasm_bindgen_test_configure, Criterion};
 
 wasm_bindgen_test_configure!(run_in_browser);

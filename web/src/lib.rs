@@ -1,28 +1,29 @@
 //! The roadid workbench: a thin Leptos layer over the core, compiled to wasm.
-//! [`state`] holds the domain; [`app`] the components, [`editors`] the configuration
-//! editors, [`canvas`] the plots' canvas backend; [`pool`] runs the identification in Web
-//! Workers ([`worker`] is their program, [`message`] what they exchange); [`heap`] commits
-//! the page's memory ahead of the first edits; [`mount`] starts it.
+//!
+//! Four layers, each using only those before it:
+//! - [`error`]: the page's errors.
+//! - [`domain`]: plain Rust over the core, tested natively: the log, the edits, undo, the
+//!   run model, the plot's view, the replay, the sweep's bookkeeping, share links.
+//! - [`workers`]: where identification runs: the Web Worker pool, its messages and the
+//!   worker's own program.
+//! - [`browser`]: files, `localStorage`, downloads, the page's URL, the canvas backend
+//!   and the heap.
+//! - [`ui`]: the components, sharing the [`ui::workbench::Workbench`] context.
+//!
+//! [`mount`] starts the page.
 
-pub mod app;
-pub mod canvas;
-pub mod editors;
-pub mod heap;
-pub mod message;
-pub mod pool;
-pub mod share;
-pub mod state;
-pub mod sweep_results;
-pub mod tuning;
-pub mod worker;
+pub mod browser;
+pub mod domain;
+pub mod error;
+pub mod ui;
+pub mod workers;
 
-use pool::Analyser;
+use workers::pool::{Analyser, WORKER_SCRIPT};
 
 /// Mounts the workbench on `<body>`, identifying in Web Workers; a panic is logged to
 /// the console.
 pub fn mount() {
-    let analyser = Analyser::workers(pool::WORKER_SCRIPT, Analyser::worker_count());
-    mount_with(analyser);
+    mount_with(Analyser::workers(WORKER_SCRIPT, Analyser::worker_count()));
 }
 
 /// Mounts the workbench with the identification on the main thread (the page's tests,
@@ -33,5 +34,7 @@ pub fn mount_on_main_thread() {
 
 fn mount_with(analyser: Analyser) {
     console_error_panic_hook::set_once();
-    leptos::mount::mount_to_body(move || leptos::view! { <app::App analyser=analyser.clone() /> });
+    leptos::mount::mount_to_body(
+        move || leptos::view! { <ui::app::App analyser=analyser.clone() /> },
+    );
 }

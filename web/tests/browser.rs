@@ -150,7 +150,11 @@ async fn demo_then_edits() {
     // The configuration is kept for the next visit.
     let stored = web_sys::window()
         .and_then(|w| w.local_storage().ok().flatten())
-        .and_then(|s| s.get_item(roadid_web::state::STORAGE_KEY).ok().flatten())
+        .and_then(|s| {
+            s.get_item(roadid_web::domain::parameters::STORAGE_KEY)
+                .ok()
+                .flatten()
+        })
         .unwrap_or_default();
     assert!(stored.contains("\"c1\": 0.6"), "{stored}");
 
@@ -301,7 +305,7 @@ async fn the_plot_zooms_and_reads_out_at_the_cursor() {
 /// run's columns allocated after it grow the memory no further.
 #[wasm_bindgen_test]
 fn a_warmed_heap_takes_a_runs_columns_without_growing() {
-    use roadid_web::heap;
+    use roadid_web::browser::heap;
     use std::arch::wasm32::memory_size;
     let bytes = 8 * heap::CHUNK_BYTES;
     let mut held = Vec::with_capacity(bytes);
@@ -340,7 +344,7 @@ fn attached_canvas() -> web_sys::HtmlCanvasElement {
 fn the_canvas_measures_text_as_the_page_lays_it_out() {
     use plotters::prelude::*;
     use plotters::style::IntoFont;
-    let canvas = roadid_web::canvas::Canvas::new(attached_canvas()).expect("a 2D canvas");
+    let canvas = roadid_web::browser::canvas::Canvas::new(attached_canvas()).expect("a 2D canvas");
     for (text, size) in [
         ("μ-s samples and table curves", 14.0),
         ("dry asphalt", 11.0),
@@ -386,11 +390,17 @@ fn drawing_the_plot_adds_no_element_to_the_page() {
     observer
         .observe_with_options(&document().body().expect("body"), &options)
         .expect("observing");
-    let root = roadid_web::canvas::Canvas::new(canvas.clone())
+    let root = roadid_web::browser::canvas::Canvas::new(canvas.clone())
         .expect("a 2D canvas")
         .into_drawing_area();
-    roadid_report::draw_identification(&root, &analysis, 0, (0.0, end), Some(end / 2.0))
-        .expect("drawn");
+    roadid_report::draw_identification(
+        &root,
+        &analysis,
+        roadid_report::plot::Plotted::One(roadid_core::Wheel::FrontLeft),
+        (0.0, end),
+        Some(end / 2.0),
+    )
+    .expect("drawn");
     assert_eq!(
         observer.take_records().length(),
         0,
@@ -399,8 +409,14 @@ fn drawing_the_plot_adds_no_element_to_the_page() {
     let root = plotters_canvas::CanvasBackend::with_canvas_object(canvas)
         .expect("a 2D canvas")
         .into_drawing_area();
-    roadid_report::draw_identification(&root, &analysis, 0, (0.0, end), Some(end / 2.0))
-        .expect("drawn");
+    roadid_report::draw_identification(
+        &root,
+        &analysis,
+        roadid_report::plot::Plotted::One(roadid_core::Wheel::FrontLeft),
+        (0.0, end),
+        Some(end / 2.0),
+    )
+    .expect("drawn");
     assert!(observer.take_records().length() > 0, "plotters' spans seen");
     observer.disconnect();
 }

@@ -7,15 +7,15 @@
 use js_sys::{Array, Float64Array, Object, Reflect};
 use roadid_core::{Config, Log, Wheel};
 use roadid_report::WheelSeries;
-use roadid_web::message::{Reply, Request, Spares, MAX_SPARES};
-use roadid_web::worker::Worker;
+use roadid_web::workers::message::{Reply, Request, Spares, MAX_SPARES};
+use roadid_web::workers::worker::Worker;
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
 
 wasm_bindgen_test_configure!(run_in_browser);
 
-fn demo() -> roadid_web::state::LoadedLog {
-    roadid_web::state::scenario_log(roadid_web::state::DEMO_SCENARIO).expect("the demo")
+fn demo() -> roadid_web::domain::log::LoadedLog {
+    roadid_web::domain::log::scenario_log(roadid_web::domain::log::DEMO_SCENARIO).expect("the demo")
 }
 
 /// A log whose every column differs, with a NaN, so a swapped column would show.
@@ -103,7 +103,7 @@ fn replies_survive_the_trip() {
         roadid_report::analyse_wheel(&log.log, &Config::default(), Wheel::FrontRight).unwrap();
     // The demo has truth: its metrics have every part (road changes and their latencies).
     let analysis = roadid_report::analyse(&log.log, &log.truth, &Config::default()).unwrap();
-    let metrics = roadid_report::metrics(&analysis, Wheel::FrontRight as usize);
+    let metrics = roadid_report::metrics(&analysis, Wheel::FrontRight);
     assert!(metrics
         .truth
         .as_ref()
@@ -154,7 +154,7 @@ fn object(pairs: &[(&str, JsValue)]) -> JsValue {
 
 #[wasm_bindgen_test]
 fn damaged_messages_are_errors_that_say_what_is_wrong() {
-    let err = |m: JsValue| Request::decode(&m).unwrap_err();
+    let err = |m: JsValue| Request::decode(&m).unwrap_err().to_string();
     assert!(err(JsValue::NULL).contains("no `kind`"));
     assert!(err(object(&[("kind", "launch".into())])).contains("unknown request `launch`"));
     let run = |wheel: f64| {
@@ -188,6 +188,7 @@ fn damaged_messages_are_errors_that_say_what_is_wrong() {
     assert!(err(wrong).contains("column 5 is not a Float64Array"));
     assert!(Reply::decode(&object(&[("kind", "result".into())]))
         .unwrap_err()
+        .to_string()
         .contains("no `columns`"));
 }
 
@@ -222,7 +223,7 @@ fn a_worker_answers_each_wheel_as_the_batch_analysis_does() {
             }) => {
                 assert_eq!(w, wheel);
                 // Computed beside the series over the held truth: the batch's metrics.
-                assert_eq!(metrics.as_deref(), Some(batch.metrics(wheel as usize)));
+                assert_eq!(metrics.as_deref(), Some(batch.metrics(wheel)));
                 assert!(
                     same_series(&series, &batch.wheels[wheel as usize]),
                     "{wheel:?}"
@@ -294,7 +295,7 @@ fn a_worker_answers_each_wheel_as_the_batch_analysis_does() {
 #[wasm_bindgen_test]
 fn a_worker_holds_several_logs_until_told_to_forget_one() {
     let demo = demo();
-    let snow = roadid_web::state::scenario_log("snow-braking").unwrap();
+    let snow = roadid_web::domain::log::scenario_log("snow-braking").unwrap();
     let config = Config::default();
     let json = roadid_io::write_config(&config);
     let mut worker = Worker::default();
@@ -412,7 +413,7 @@ fn a_worker_parses_a_file_as_the_page_would() {
 }
 
 /// The buffers listed for transfer in `out`.
-fn transferred(out: &roadid_web::message::Outgoing) -> Vec<js_sys::ArrayBuffer> {
+fn transferred(out: &roadid_web::workers::message::Outgoing) -> Vec<js_sys::ArrayBuffer> {
     out.transfer
         .iter()
         .map(|b| b.dyn_into::<js_sys::ArrayBuffer>().unwrap())
@@ -493,7 +494,7 @@ fn spares_are_bounded_and_other_messages_give_none() {
 
 #[wasm_bindgen_test]
 fn a_run_sends_the_wheel_on_show_first() {
-    use roadid_web::pool::run_order;
+    use roadid_web::workers::pool::run_order;
     use Wheel::{FrontLeft as Fl, FrontRight as Fr, RearLeft as Rl, RearRight as Rr};
     assert_eq!(run_order(None), [Fl, Fr, Rl, Rr]);
     assert_eq!(run_order(Some(Fl)), [Fl, Fr, Rl, Rr]);
@@ -505,8 +506,8 @@ fn a_run_sends_the_wheel_on_show_first() {
 /// in order; a log dropped before its turn leaves the messages around it.
 #[wasm_bindgen_test]
 fn an_outbox_sends_one_log_per_task_in_order() {
-    use roadid_web::message::Outgoing;
-    use roadid_web::pool::{Outbox, Pending};
+    use roadid_web::workers::message::Outgoing;
+    use roadid_web::workers::outbox::{Outbox, Pending};
     let log = std::sync::Arc::new(demo());
     let message = |k: u32| {
         Pending::Message(Outgoing {

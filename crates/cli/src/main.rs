@@ -30,6 +30,7 @@ use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use anyhow::{anyhow, bail};
 use clap::{Parser, Subcommand};
 use roadid_core::{identify_log, Config, Wheel, WheelEstimate};
 use roadid_exchange::Format;
@@ -172,7 +173,7 @@ impl From<FormatArg> for Format {
     }
 }
 
-type CliResult = Result<(), String>;
+type CliResult = anyhow::Result<()>;
 
 fn main() -> ExitCode {
     match run(Cli::parse().command) {
@@ -259,31 +260,29 @@ fn config_command(action: ConfigAction) -> CliResult {
             out,
         } => {
             let config = load_config(config.as_deref())?;
-            let text =
-                roadid_exchange::export(&config, format.into()).map_err(|e| e.to_string())?;
-            fs::write(&out, text).map_err(|e| format!("{}: {e}", out.display()))
+            let text = roadid_exchange::export(&config, format.into())?;
+            fs::write(&out, text).map_err(|e| anyhow!("{}: {e}", out.display()))
         }
     }
 }
 
 /// A configuration file in JSON, DCM or CDFX (by content and name); the default without one.
-fn load_config(path: Option<&Path>) -> Result<Config, String> {
+fn load_config(path: Option<&Path>) -> anyhow::Result<Config> {
     let Some(path) = path else {
         return Ok(Config::default());
     };
-    let text = fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let text = fs::read_to_string(path).map_err(|e| anyhow!("{}: {e}", path.display()))?;
     let name = path.display().to_string();
-    if roadid_report::html::is_report(&name, &text) {
-        return roadid_report::html::config_from_report(&text, &name);
-    }
-    roadid_exchange::import(&name, &text)
+    let default = Config::default();
+    Ok(roadid_report::html::read_parameter_file(
+        &default, &name, &text,
+    )?)
 }
 
 /// Reads a CSV or MDF4 log; the size limit is checked before the file is read.
-fn load_log(path: &Path, config: &Config) -> Result<roadid_io::LoadedLog, String> {
+fn load_log(path: &Path, config: &Config) -> anyhow::Result<roadid_io::LoadedLog> {
     let bytes = read_log_bytes(path)?;
-    let loaded = roadid_io::load_log(bytes, &path.display().to_string(), config)
-        .map_err(|e| e.to_string())?;
+    let loaded = roadid_io::load_log(bytes, &path.display().to_string(), config)?;
     warn_about(path, &loaded.summary);
     Ok(loaded)
 }
@@ -296,40 +295,35 @@ fn warn_about(path: &Path, summary: &roadid_io::LogSummary) {
     }
 }
 
-fn read_log_bytes(path: &Path) -> Result<Vec<u8>, String> {
+fn read_log_bytes(path: &Path) -> anyhow::Result<Vec<u8>> {
     let name = path.display().to_string();
     let size = fs::metadata(path)
-        .map_err(|e| format!("{name}: {e}"))?
+        .map_err(|e| anyhow!("{name}: {e}"))?
         .len();
-    roadid_io::check_size(size, &name).map_err(|e| e.to_string())?;
-    fs::read(path).map_err(|e| format!("{name}: {e}"))
+    roadid_io::check_size(size, &name)?;
+    fs::read(path).map_err(|e| anyhow!("{name}: {e}"))
 }
 
 /// The static HTML report of a log, as the workbench's "Export report" writes it.
 fn report(path: &Path, config: &Config, out: &Path) -> CliResult {
     let bytes = read_log_bytes(path)?;
     let sha256 = roadid_report::html::sha256_hex(&bytes);
-    let loaded = roadid_io::load_log(bytes, &path.display().to_string(), config)
-        .map_err(|e| e.to_string())?;
+    let loaded = roadid_io::load_log(bytes, &path.display().to_string(), config)?;
     warn_about(path, &loaded.summary);
-    let analysis = roadid_report::analyse_on(cores(), &loaded.log, &loaded.truth, config)
-        .map_err(|e| e.to_string())?;
-    let meta = roadid_report::html::LogMeta {
-        // The file's name, not its place on this machine: the workbench knows only that.
-        file_name: path.file_name().map_or_else(
-            || path.display().to_string(),
-            |n| n.to_string_lossy().into_owned(),
-        ),
-        sha256: Some(sha256),
-        summary: loaded.summary,
-        signals: loaded
-            .signals
-            .iter()
-            .map(|s| (s.signal.to_string(), s.origin.to_string()))
-            .collect(),
-    };
+    let analysis = roadid_report::analyse_on(cores(), &loaded.log, &loaded.truth, config)?;
+    // The file's name, not its place on this machine: the workbench knows only that.
+    let file_name = path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    let meta = roadid_report::html::LogMeta::new(
+        &file_name,
+        Some(sha256),
+        loaded.summary,
+        &loaded.signals,
+    );
     let html = roadid_report::html::render(&analysis, config, &meta, &now_utc());
-    fs::write(out, html).map_err(|e| format!("{}: {e}", out.display()))
+    fs::write(out, html).map_err(|e| anyhow!("{}: {e}", out.display()))
 }
 
 struct SweepOptions {
@@ -340,14 +334,14 @@ struct SweepOptions {
 }
 
 /// The log files named: files as given, folders' .csv and .mf4 files in name order.
-fn log_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
+fn log_files(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
     let mut files = Vec::new();
     for path in paths {
         if !path.is_dir() {
             files.push(path.clone());
             continue;
         }
-        let listing = fs::read_dir(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let listing = fs::read_dir(path).map_err(|e| anyhow!("{}: {e}", path.display()))?;
         let mut inside: Vec<PathBuf> = listing
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| {
@@ -359,10 +353,7 @@ fn log_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
             .collect();
         inside.sort();
         if inside.is_empty() {
-            return Err(format!(
-                "{}: no .csv or .mf4 logs in this folder",
-                path.display()
-            ));
+            bail!("{}: no .csv or .mf4 logs in this folder", path.display());
         }
         files.extend(inside);
     }
@@ -377,7 +368,7 @@ fn sweep(
     out: Option<&Path>,
 ) -> CliResult {
     let objective = roadid_tune::Objective::parse(&o.objective)?;
-    let text = fs::read_to_string(grid).map_err(|e| format!("{}: {e}", grid.display()))?;
+    let text = fs::read_to_string(grid).map_err(|e| anyhow!("{}: {e}", grid.display()))?;
     let grid = roadid_tune::Grid::from_json(&text, &grid.display().to_string())?;
     let files = log_files(paths)?;
     let loaded = files
@@ -458,10 +449,10 @@ impl Progress {
 }
 
 fn gallery(dir: &Path, app: &str) -> CliResult {
-    let listing = fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let listing = fs::read_dir(dir).map_err(|e| anyhow!("{}: {e}", dir.display()))?;
     let mut files: Vec<(String, String)> = Vec::new();
     for entry in listing {
-        let path = entry.map_err(|e| format!("{}: {e}", dir.display()))?.path();
+        let path = entry.map_err(|e| anyhow!("{}: {e}", dir.display()))?.path();
         let name = path
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
@@ -469,7 +460,7 @@ fn gallery(dir: &Path, app: &str) -> CliResult {
         if !name.to_ascii_lowercase().ends_with(".html") || name == "index.html" {
             continue;
         }
-        let html = fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let html = fs::read_to_string(&path).map_err(|e| anyhow!("{}: {e}", path.display()))?;
         files.push((name, html));
     }
     files.sort();
@@ -479,7 +470,7 @@ fn gallery(dir: &Path, app: &str) -> CliResult {
         .collect();
     let out = dir.join("index.html");
     fs::write(&out, roadid_report::html::gallery(&entries, app))
-        .map_err(|e| format!("{}: {e}", out.display()))
+        .map_err(|e| anyhow!("{}: {e}", out.display()))
 }
 
 /// Now in UTC; `SOURCE_DATE_EPOCH` (seconds), when set, stands in for the clock so that
@@ -513,7 +504,7 @@ fn write_out(
             body(&mut w).and_then(|()| w.flush())
         }
     };
-    result.map_err(|e| format!("{name}: {e}"))
+    result.map_err(|e| anyhow!("{name}: {e}"))
 }
 
 fn roads(config: &Config) -> CliResult {
@@ -675,9 +666,9 @@ fn inspect(path: &Path, config: &Config) -> CliResult {
 
 fn simulate(name: &str, seed: u64, rate: f64, out: Option<&Path>) -> CliResult {
     let scenario = roadid_sim::scenario(name)
-        .ok_or_else(|| format!("no scenario {name:?}; `roadid simulate --list` lists them"))?;
+        .ok_or_else(|| anyhow!("no scenario {name:?}; `roadid simulate --list` lists them"))?;
     if !(rate.is_finite() && (1.0..=10_000.0).contains(&rate)) {
-        return Err(format!("--rate {rate}: must be between 1 and 10000 Hz"));
+        bail!("--rate {rate}: must be between 1 and 10000 Hz");
     }
     let sim = roadid_sim::simulate(
         &scenario,
@@ -690,14 +681,10 @@ fn simulate(name: &str, seed: u64, rate: f64, out: Option<&Path>) -> CliResult {
 }
 
 fn plot(path: &Path, config: &Config, wheel: &str, out: &Path) -> CliResult {
-    let index = Wheel::ALL
-        .iter()
-        .position(|w| w.code() == wheel)
-        .or((wheel == "all").then_some(roadid_report::plot::ALL_WHEELS))
-        .ok_or_else(|| format!("--wheel {wheel:?}: must be one of fl, fr, rl, rr, all"))?;
+    let plotted = roadid_report::plot::Plotted::from_code(wheel)
+        .ok_or_else(|| anyhow!("--wheel {wheel:?}: must be one of fl, fr, rl, rr, all"))?;
     let loaded = load_log(path, config)?;
-    let analysis = roadid_report::analyse_on(cores(), &loaded.log, &loaded.truth, config)
-        .map_err(|e| e.to_string())?;
-    let svg = roadid_report::identification_svg(&analysis, index, (1000, 860))?;
+    let analysis = roadid_report::analyse_on(cores(), &loaded.log, &loaded.truth, config)?;
+    let svg = roadid_report::identification_svg(&analysis, plotted, (1000, 860))?;
     write_out(Some(out), |w| w.write_all(svg.as_bytes()))
 }

@@ -13,12 +13,10 @@
 //!   threads: the wheels' estimators share nothing, so each wheel's estimates are exactly
 //!   its part of [`identify_log`] however many threads run them (a test checks it). The
 //!   caller's thread takes wheel 0 (and every `threads`-th after it), scoped threads the
-//!   others. Nothing passes between the threads but the log, read-only: handing every
-//!   estimate to one thread (tried, in blocks over channels) cost more than it saved on
-//!   two cores. In wasm, which has no threads here, the wheels run one after another.
-//!   On the project's 2-core machine two threads run 1.2–1.6× as fast as one
-//!   (`docs/benchmarks.md`); the CLI's `plot` and `report` use it, through
-//!   `roadid_report::analyse_on`, on every core.
+//!   others. Nothing passes between the threads but the log, read-only: each wheel's
+//!   estimates go to that wheel's sink on its own thread. In wasm, which has no threads
+//!   here, the wheels run one after another. The CLI's `plot` and `report` use it,
+//!   through `roadid_report::analyse_on`, on every core.
 //! - Natively on x86-64 the per-wheel loop is compiled twice, for AVX2 and for the
 //!   baseline, and the CPU's is chosen at run time ([`crate::lanes`]); the results are
 //!   the same bits.
@@ -26,8 +24,9 @@
 
 use crate::config::Config;
 use crate::error::ConfigError;
-use crate::estimator::{Wheel, WheelEstimate, WheelEstimator, WheelSample};
+use crate::estimator::{WheelEstimate, WheelEstimator, WheelSample};
 use crate::vehicle::{Estimator, Log};
+use crate::wheel::Wheel;
 
 /// Samples per block of [`identify_log`].
 const BLOCK: usize = 1024;
@@ -130,8 +129,8 @@ unsafe fn run_wheel_avx2(
 /// wheel `w`'s estimates in [`Wheel::ALL`] order, on whichever thread runs that wheel.
 ///
 /// Each wheel's estimator is built on the thread that runs it, so its state does not share
-/// cache lines with another thread's; the sinks should not share them either (four
-/// counters side by side in one array made two threads slower than one).
+/// cache lines with another thread's; the sinks should not share them either (counters
+/// side by side in one array would bounce one cache line between the cores).
 pub fn identify_wheels<S>(
     threads: usize,
     log: &Log,

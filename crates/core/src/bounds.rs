@@ -282,11 +282,9 @@ impl fmt::Display for Rule {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn bounds_read_as_written() {
         let b = Bounds::above(0.0, 1.0, "");
         assert!(!b.contains(0.0) && b.contains(1e-9) && b.contains(1.0));
@@ -303,8 +301,7 @@ mod tests {
         );
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn shown_numbers_drop_float_noise() {
         let cases = [
             (-0.15000000000000002, "-0.15"),
@@ -321,8 +318,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn every_bound_holds_the_defaults() {
         // Each default number lies inside its own bounds (checked by hand below for the
         // ones that are not a plain field), and every section.field is listed once.

@@ -240,18 +240,15 @@ fn validate_roads(roads: &[Road]) -> Result<(), ConfigError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn defaults_and_paper_are_valid() {
         Config::default().validate().unwrap();
         Config::paper().validate().unwrap();
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn each_nonsense_parameter_is_named() {
         type Mutation = Box<dyn Fn(&mut Config)>;
         let cases: Vec<(Mutation, &str)> = vec![
@@ -285,8 +282,7 @@ mod tests {
 
     /// Issue 24: numbers that would put inf and NaN in the results are refused, with the
     /// field, the value and the physical range in the message.
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn absurd_numbers_are_refused_with_their_range() {
         let mut config = Config::default();
         config.vehicle.mass_kg = 1e308;
@@ -317,8 +313,7 @@ mod tests {
 
     /// Every number the configuration holds has its bounds listed: each is set, in turn,
     /// just outside them and must be refused by name.
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn every_bounded_number_is_checked() {
         use crate::bounds::PARAMETERS;
         for b in PARAMETERS {
@@ -355,8 +350,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn a_table_of_too_many_roads_is_refused_before_it_is_checked() {
         let mut config = Config {
             roads: (0..100_000)
@@ -380,8 +374,7 @@ mod tests {
         ));
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn wheelbase_must_match_cg_distances() {
         let mut config = Config::default();
         config.vehicle.wheelbase_m = 2.7;
@@ -391,8 +384,7 @@ mod tests {
         ));
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn road_table_errors() {
         let mut config = Config::default();
         config.roads.clear();
@@ -409,8 +401,7 @@ mod tests {
         ));
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn json_round_trip_and_unknown_keys() {
         let config = Config::default();
         let json = serde_json::to_string(&config).unwrap();

@@ -18,8 +18,8 @@
 //!   end-to-end test checks the CLI's report against the browser's).
 //! - The exponential is `wide`'s `f32` `exp`, operation for operation (the same bits on
 //!   the curves' domain x = −c2·s ≤ 0, within an ulp of e^x; tests check both), without
-//!   the range checks that domain does not need, and with its constants held in memory:
-//!   V8 rebuilds a compile-time vector constant inside the loop at each use.
+//!   the range checks that domain does not need, and with its constants held in memory
+//!   (V8 would rebuild a compile-time vector constant inside the loop at each use).
 //! - Padding lanes (a table that does not fill its last vector, or the one vector of an
 //!   empty table) have c1 = c2 = c3 = 0, so their curve is 0. A c2 beyond `f32`'s range is
 //!   taken as `f32::MAX`, whose decay is 0 for any slip > 0, as the `f64` one is.
@@ -272,7 +272,6 @@ pub(crate) fn curve_error_bound(road: &Road) -> f64 {
 mod tests {
     use super::*;
     use crate::road::paper_road_table;
-    #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
     /// One ulp of an `f32` in [0.5, 1) and the upper end of its relative size: 2^-23.
@@ -293,8 +292,7 @@ mod tests {
         exp_arguments().filter(|&x| x > ExpF32::LOWEST)
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn exp_f32_gives_wides_bits_on_the_curves_domain() {
         let exp = ExpF32::new();
         for x in in_range() {
@@ -311,8 +309,7 @@ mod tests {
     /// The widths' code side by side: `wide`'s four lanes (the browser's), its eight, and
     /// natively the plain arrays' eight ([`crate::lanes`]) give every lane the same bits,
     /// so the native build and the browser's identify alike.
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn every_width_gives_the_same_bits() {
         use wide::{f32x4, f32x8};
         let (k4, k8) = (EXP_F32.map(f32x4::splat), EXP_F32.map(f32x8::splat));
@@ -335,8 +332,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn exp_f32_is_within_an_ulp_of_the_exact_value_on_the_curves_domain() {
         let exp = ExpF32::new();
         let mut worst = 0.0f64;
@@ -352,8 +348,7 @@ mod tests {
         assert_eq!(exp.at(ExpLanes::ZERO), ExpLanes::ONE);
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn below_its_bound_exp_f32_is_negligible() {
         let exp = ExpF32::new();
         for x in [
@@ -381,8 +376,7 @@ mod tests {
             .map_or(f64::NAN, |v| v.as_array_ref()[road % LANES])
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn curves_agree_with_each_roads_formula() {
         // Seven roads: three full vectors and a padded one, in both widths.
         let mut roads = paper_road_table();
@@ -413,8 +407,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn an_empty_table_gives_one_zero_vector_and_a_huge_c2_no_nan() {
         let curves = RoadCurves::new(&[]);
         let mut out = Vec::new();

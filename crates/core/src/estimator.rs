@@ -32,42 +32,11 @@ use crate::numeric::non_negative;
 use crate::rls::{ForceRls, WheelInterval, WheelModel};
 use crate::road::{grippiest_road, Road, RoadPeak};
 use crate::slip::slip_ratio;
+use crate::wheel::Wheel;
 use crate::window::{RecognitionWindow, ScaleSpread};
 
 /// A load below this share of the wheel's static load gives no μ.
 pub const MIN_LOAD_FRACTION: f64 = 0.05;
-
-/// The four wheels, in log order.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Wheel {
-    FrontLeft,
-    FrontRight,
-    RearLeft,
-    RearRight,
-}
-
-impl Wheel {
-    pub const ALL: [Wheel; 4] = [
-        Wheel::FrontLeft,
-        Wheel::FrontRight,
-        Wheel::RearLeft,
-        Wheel::RearRight,
-    ];
-
-    /// `fl`, `fr`, `rl` or `rr`, as in the CLI's `wheel` column and the log's channel names.
-    pub fn code(self) -> &'static str {
-        match self {
-            Wheel::FrontLeft => "fl",
-            Wheel::FrontRight => "fr",
-            Wheel::RearLeft => "rl",
-            Wheel::RearRight => "rr",
-        }
-    }
-
-    pub fn is_front(self) -> bool {
-        matches!(self, Wheel::FrontLeft | Wheel::FrontRight)
-    }
-}
 
 /// What one wheel's estimator needs of one log sample.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -104,11 +104,9 @@ impl FlagCounts {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn names_round_trip_and_unknown_names_are_refused() {
         let flags = SampleFlags::HELD | SampleFlags::OUT_OF_RANGE;
         let text: Vec<&str> = flags.names().collect();
@@ -124,8 +122,7 @@ mod tests {
         assert_eq!(all.names().count(), FLAG_NAMES.len());
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn counts_add_up() {
         let mut counts = FlagCounts::default();
         counts.add(SampleFlags::MISSING_INPUT | SampleFlags::OUT_OF_RANGE);

@@ -191,11 +191,9 @@ impl InputConfig {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn the_default_is_valid_and_nonsense_is_named() {
         assert_eq!(InputConfig::default().validate(), Ok(()));
         let mut c = InputConfig::default();

@@ -31,16 +31,18 @@ pub mod rls;
 pub mod road;
 pub mod slip;
 pub mod vehicle;
+pub mod wheel;
 pub mod window;
 
 pub use batch::{identify_log, identify_wheel, identify_wheels};
 pub use config::{Config, EstimatorParams, VehicleParams};
 pub use error::ConfigError;
-pub use estimator::{Identification, Wheel, WheelEstimate, WheelEstimator, WheelSample};
+pub use estimator::{Identification, WheelEstimate, WheelEstimator, WheelSample};
 pub use flags::{FlagCounts, SampleFlags};
 pub use limits::SignalLimits;
 pub use road::{paper_road_table, Road, RoadPeak};
 pub use vehicle::{Estimator, Log, VehicleSample};
+pub use wheel::Wheel;
 
 #[cfg(all(test, target_arch = "wasm32"))]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);

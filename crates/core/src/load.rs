@@ -11,10 +11,9 @@
 //! - The load is not clamped: a negative value (a lifted wheel) is returned as is;
 //!   the estimator treats loads below a floor as "no μ".
 
-use crate::config::VehicleParams;
-use crate::estimator::Wheel;
-
 pub use crate::bounds::GRAVITY_M_S2;
+use crate::config::VehicleParams;
+use crate::wheel::Wheel;
 
 /// Normal load on one wheel of each axle \[N\].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -84,7 +83,6 @@ pub fn normal_load(vehicle: &VehicleParams, longitudinal_accel_m_s2: f64) -> Axl
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
     fn vehicle() -> VehicleParams {
@@ -98,8 +96,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn braking_at_0_8_g_by_hand() {
         // Static: front wheel 1200·9.80665·1.5/5 = 3530.394 N, rear 1200·9.80665·1.0/5 = 2353.596 N.
         // a_x = −0.8 g = −7.84532 m/s²: transfer 1200·7.84532·0.5/5 = 941.4384 N per wheel.
@@ -114,8 +111,7 @@ mod tests {
         );
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn static_split_follows_cg_position() {
         let loads = normal_load(&vehicle(), 0.0);
         assert!((loads.front_n / loads.rear_n - 1.5).abs() < 1e-12);
@@ -132,8 +128,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn the_per_wheel_line_is_normal_load_to_rounding() {
         let v = vehicle();
         for wheel in Wheel::ALL {

@@ -7,8 +7,8 @@
 ///
 /// In wasm `f64::max` cannot be the `f64.max` instruction, which propagates NaN where
 /// Rust's `max` returns the other argument, so it is a call to compiler-builtins' `fmax`.
-/// V8 does not inline that call: under `perf` it was 8 % of the wasm pipeline, with the
-/// spills around it.
+/// V8 does not inline that call, and the pipeline makes it on every sample; this
+/// comparison compiles to a compare and a select.
 #[inline]
 pub fn non_negative(x: f64) -> f64 {
     if x >= 0.0 {
@@ -21,11 +21,9 @@ pub fn non_negative(x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn non_negative_is_max_with_zero() {
         for x in [
             3.5,

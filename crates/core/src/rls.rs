@@ -113,7 +113,6 @@ impl WheelModel {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
     /// The closed form the recursion must equal (module docs).
@@ -130,8 +129,7 @@ mod tests {
         num / den
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn constant_excitation_converges_to_the_true_force() {
         // A wheel of R = 0.3 m, J = 1 kg·m², braking torque −900 N·m, Fx = −2500 N, no rolling resistance:
         // ω̇ = (T − Fx·R)/J = −900 + 750 = −150 rad/s².
@@ -158,8 +156,7 @@ mod tests {
         );
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn recursion_equals_exponentially_weighted_mean() {
         let phi = -0.3 / 0.9;
         let y: Vec<f64> = (0..300)
@@ -186,8 +183,7 @@ mod tests {
         (force, (gain - psi * gain * phi * phi * gain) / lambda)
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn the_update_is_the_papers_to_rounding() {
         // Over φ = −R/J of real wheels and Γ from the initial value down to converged,
         // each step agrees with the paper's literal form. Γ − ΨΓφ²Γ cancels when φ²Γ is
@@ -216,8 +212,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn gain_is_bounded_and_nan_is_ignored() {
         let mut rls = ForceRls::new(0.0, 1.0, 0.5, 2.0);
         for _ in 0..10 {

@@ -116,7 +116,6 @@ pub fn grippiest_road(roads: &[Road]) -> Option<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
     /// Table 2 of the paper: (mu_max, s_op), printed to two or three figures.
@@ -129,8 +128,7 @@ mod tests {
         ("dry asphalt", 1.17, 0.17),
     ];
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn table_2_is_reproduced_from_table_1() {
         for (road, (name, mu_max, s_op)) in paper_road_table().iter().zip(TABLE_2) {
             assert_eq!(road.name, name);
@@ -152,8 +150,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn dry_cement_peak_matches_hand_calculation() {
         // s* = ln(1.197·25.17/0.54)/25.17 = ln(55.7936)/25.17 = 4.02164/25.17 = 0.159779
         // μ(s*) = 1.197·(1 − 0.54/(1.197·25.17)) − 0.54·0.159779 = 1.197 − 0.021454 − 0.086281 = 1.089265
@@ -162,8 +159,7 @@ mod tests {
         assert!((peak.mu_max - 1.089265).abs() < 1e-5);
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn ice_misprint_c3_zero_has_no_interior_peak() {
         let peak = Road::new("ice as printed", 0.05, 306.39, 0.0).peak();
         assert!(!peak.interior);
@@ -171,8 +167,7 @@ mod tests {
         assert!((peak.mu_max - 0.05).abs() < 1e-12);
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn falling_curve_peaks_at_zero() {
         let peak = Road::new("falling", 0.1, 1.0, 0.2).peak();
         assert!(!peak.interior);
@@ -180,16 +175,14 @@ mod tests {
         assert_eq!(peak.mu_max, 0.0);
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn grippiest_default_road_is_dry_asphalt() {
         let roads = paper_road_table();
         assert_eq!(roads[grippiest_road(&roads).unwrap()].name, "dry asphalt");
         assert_eq!(grippiest_road(&[]), None);
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn validation_names_the_field() {
         let err = Road::new("x", 1.0, -2.0, 0.1).validate(3).unwrap_err();
         assert!(

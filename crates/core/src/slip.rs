@@ -53,11 +53,9 @@ pub fn slip_ratio(
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn braking_and_traction_by_hand() {
         // Braking: Vx = 20 m/s, ωR = 60 · 0.3 = 18 m/s: s = 2/20 = 0.1.
         let s = slip_ratio(60.0, 20.0, 0.3, 1.0).unwrap();
@@ -69,16 +67,14 @@ mod tests {
         assert!((s.ratio - 4.0 / 24.0).abs() < 1e-12);
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn free_rolling_is_zero_and_locked_is_one() {
         assert_eq!(slip_ratio(100.0, 30.0, 0.3, 1.0).unwrap().ratio, 0.0);
         assert_eq!(slip_ratio(0.0, 30.0, 0.3, 1.0).unwrap().ratio, 1.0);
         assert_eq!(slip_ratio(-5.0, 30.0, 0.3, 1.0).unwrap().ratio, 1.0);
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn low_speed_and_nan_give_none() {
         assert!(slip_ratio(0.0, 0.0, 0.3, 1.0).is_none());
         assert!(slip_ratio(3.0, 0.99, 0.3, 1.0).is_none());

@@ -7,8 +7,9 @@
 
 use crate::config::Config;
 use crate::error::ConfigError;
-use crate::estimator::{Wheel, WheelEstimate, WheelEstimator, WheelSample};
+use crate::estimator::{WheelEstimate, WheelEstimator, WheelSample};
 use crate::flags::FlagCounts;
+use crate::wheel::Wheel;
 
 /// One log sample for the whole vehicle; wheels in [`Wheel::ALL`] order.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -53,9 +53,8 @@ pub struct WindowFit {
 
 /// What the standard error of a fitted scale k needs: the residual `Σμ² − k·Σμ·μʲ`, the
 /// curve's energy `Σμʲ²` and the number of samples. Kept raw, and the error computed only
-/// when asked for: it costs a division and a square root, which on every identification
-/// update were ~6 % of a wheel's run in wasm (`docs/benchmarks.md`), and only the CLI's
-/// `scale_std` column reads it.
+/// when asked for: it costs a division and a square root, which every identification
+/// update would pay, and only the CLI's `scale_std` column reads it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScaleSpread {
     residual: f64,
@@ -402,11 +401,9 @@ mod tests {
     use super::*;
     use crate::curves::curve_error_bound;
     use crate::road::paper_road_table;
-    #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn noise_free_samples_of_each_road_recognise_it() {
         let roads = paper_road_table();
         for (j, road) in roads.iter().enumerate() {
@@ -437,8 +434,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn scale_is_recovered_for_a_scaled_curve() {
         let roads = paper_road_table();
         let mut window = RecognitionWindow::new(&roads, 1.0);
@@ -459,8 +455,7 @@ mod tests {
 
     /// The scale's standard error from the running sums against the textbook formula over
     /// the samples: k = Σμb/Σb², se = √(Σ(μ − k·b)² / ((N − 1)·Σb²)), b the window's curve.
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn scale_std_is_the_least_squares_standard_error() {
         let roads = paper_road_table();
         let curves = RoadCurves::new(&roads);
@@ -491,8 +486,7 @@ mod tests {
         );
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn window_holds_exactly_the_last_t_seconds() {
         let roads = paper_road_table();
         let mut window = RecognitionWindow::new(&roads, 0.05);
@@ -503,8 +497,7 @@ mod tests {
         assert!((5..=6).contains(&window.len()), "{}", window.len());
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn the_window_is_full_after_t_seconds_without_a_break() {
         let roads = paper_road_table();
         let mut window = RecognitionWindow::new(&roads, 0.1);
@@ -523,8 +516,7 @@ mod tests {
         assert_eq!(fill(&window), Some(false));
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn drift_stays_bounded_over_a_long_run() {
         let roads = paper_road_table();
         let mut window = RecognitionWindow::new(&roads, 0.2);
@@ -550,8 +542,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn confidence_edges() {
         assert_eq!(confidence(0.0, f64::INFINITY), 1.0);
         assert_eq!(confidence(0.0, 0.0), 0.0);

@@ -66,8 +66,7 @@ fn run(log: &Log, config: &Config) -> Vec<[WheelEstimate; 4]> {
     out
 }
 
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn each_road_is_recognised_and_its_force_found() {
     let config = Config::default();
     for road in 0..config.roads.len() {
@@ -97,8 +96,7 @@ fn each_road_is_recognised_and_its_force_found() {
     }
 }
 
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn streaming_and_batch_agree_exactly() {
     let config = Config::default();
     let log = braking_log(&config, 4, 0.01, 0.2, 3000, |_| 1e-3);
@@ -116,8 +114,7 @@ fn streaming_and_batch_agree_exactly() {
 /// The wheels on any number of threads are the batch's, sample for sample, over a log
 /// with skipped samples (NaN on one wheel, inf on another, a repeated time on all four)
 /// and irregular steps; so is the state returned.
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn the_wheels_on_any_number_of_threads_are_the_batch() {
     let config = Config::default();
     // 4500 samples (5 s): the synthetic car, braking at 0.6 g from 30 m/s, still rolls.
@@ -158,8 +155,7 @@ fn the_wheels_on_any_number_of_threads_are_the_batch() {
     assert!(roadid_core::identify_wheels(2, &log, &bad, [none; 4]).is_err());
 }
 
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn one_wheel_alone_is_that_wheels_part_of_the_batch() {
     let config = Config::default();
     let log = braking_log(&config, 4, 0.01, 0.2, 3000, |_| 1e-3);
@@ -189,8 +185,7 @@ fn scaled_wet_asphalt_log(config: &Config, k: f64, top: f64) -> Log {
     braking_log(&truth, 3, 0.02, top * s_op, 2000, |_| 1e-3)
 }
 
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn continuous_mu_max_finds_a_road_between_the_curves() {
     let config = Config::default();
     let table = config.roads[3].peak().mu_max; // 0.80
@@ -206,8 +201,7 @@ fn continuous_mu_max_finds_a_road_between_the_curves() {
     assert!((id.mu_max - 0.9 * table).abs() < 0.01, "{}", id.mu_max);
 }
 
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn continuous_mu_max_needs_slip_near_the_peak() {
     let config = Config::default();
     // Slip only up to 0.4 × s_op: below the 0.5 × s_op excitation, so the table's μmax.
@@ -224,8 +218,7 @@ fn continuous_mu_max_needs_slip_near_the_peak() {
     );
 }
 
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn the_default_waits_for_a_full_window_and_the_paper_does_not() {
     let default = Config::default();
     let log = braking_log(&default, 4, 0.05, 0.2, 1000, |_| 1e-3);
@@ -245,8 +238,7 @@ fn the_default_waits_for_a_full_window_and_the_paper_does_not() {
     assert!(first(&Config::paper()).unwrap() < 0.005);
 }
 
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn irregular_sampling_uses_each_interval() {
     let config = Config::default();
     // Intervals cycling 0.5, 1, 2 ms: the closed-form torque uses each one, so must the RLS.
@@ -259,8 +251,7 @@ fn irregular_sampling_uses_each_interval() {
     assert!((last.fx_n.unwrap() - want).abs() < 0.02 * want.abs());
 }
 
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn below_min_slip_the_identification_is_held() {
     let config = Config::default();
     let mut log = braking_log(&config, 3, 0.05, 0.15, 1000, |_| 1e-3);
@@ -287,8 +278,7 @@ fn below_min_slip_the_identification_is_held() {
     }
 }
 
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn before_the_first_identification_the_target_is_dry_asphalt() {
     let config = Config::default();
     let log = braking_log(&config, 0, 0.0, 0.005, 100, |_| 1e-3);
@@ -299,8 +289,7 @@ fn before_the_first_identification_the_target_is_dry_asphalt() {
         .all(|e| e[0].identification.is_none() && e[0].target_slip == dry_asphalt));
 }
 
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn nan_inf_and_backwards_time_are_skipped_and_counted() {
     let config = Config::default();
     let mut log = braking_log(&config, 4, 0.02, 0.2, 1000, |_| 1e-3);
@@ -327,8 +316,7 @@ fn nan_inf_and_backwards_time_are_skipped_and_counted() {
     );
 }
 
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn zero_speed_gives_no_slip_and_no_panic() {
     let config = Config::default();
     let mut estimator = Estimator::new(&config).unwrap();
@@ -347,8 +335,7 @@ fn zero_speed_gives_no_slip_and_no_panic() {
     }
 }
 
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn invalid_configuration_is_refused() {
     let mut config = Config::default();
     config.estimator.forgetting_factor = 0.0;
@@ -399,8 +386,7 @@ fn spike(log: &mut Log, signal: Spiked, at: usize, value: f64) {
 /// 1e20 spike) in any signal is skipped and flagged at that sample, on the wheels that
 /// read it; afterwards every wheel is identified as on the clean log, and no μ beyond
 /// the physical goes unflagged.
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn one_implausible_sample_does_not_ruin_a_wheel() {
     use roadid_core::{SampleFlags, SignalLimits};
     let config = Config::default();
@@ -475,8 +461,7 @@ fn one_implausible_sample_does_not_ruin_a_wheel() {
 
 /// Wheel speeds of the wrong sign are outside the plausible range at every sample: the
 /// wheels are flagged throughout and never identified, instead of reporting a road.
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn wheel_speeds_of_the_wrong_sign_are_flagged_not_identified() {
     use roadid_core::SampleFlags;
     let config = Config::default();
@@ -495,8 +480,7 @@ fn wheel_speeds_of_the_wrong_sign_are_flagged_not_identified() {
 
 /// A μ beyond the physical (a torque within range but far from what the wheel's motion
 /// needs) is reported, flagged and kept out of the window; the flag counts add up.
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn an_unphysical_mu_is_flagged_and_counted() {
     use roadid_core::{SampleFlags, SignalLimits};
     let config = Config::default();

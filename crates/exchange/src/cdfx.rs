@@ -18,14 +18,16 @@ use quick_xml::{Reader, Writer};
 use crate::{ExchangeError, Parameter, Value};
 
 /// Writes the parameters as a CDF 2.0 document.
-pub fn write(parameters: &[Parameter]) -> String {
+pub fn write(parameters: &[Parameter]) -> Result<String, ExchangeError> {
+    let failed = |e: &dyn std::fmt::Display| ExchangeError::Write(e.to_string());
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
-    // Writing into a Vec cannot fail: the results are ignored on purpose.
-    let _ = w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
-    let _ = w.write_event(Event::DocType(BytesText::from_escaped(
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
+        .map_err(|e| failed(&e))?;
+    w.write_event(Event::DocType(BytesText::from_escaped(
         r#"MSRSW PUBLIC "-//ASAM//DTD CALIBRATION DATA FORMAT:V2.0.0:LAI:IAI:XML:CDF200.XSD//EN" "cdf_v2.0.0.sl.dtd""#,
-    )));
-    let _ = element(&mut w, "MSRSW", |w| {
+    )))
+    .map_err(|e| failed(&e))?;
+    element(&mut w, "MSRSW", |w| {
         text(w, "SHORT-NAME", "roadid")?;
         text(w, "CATEGORY", "CDF20")?;
         element(w, "SW-SYSTEMS", |w| {
@@ -40,8 +42,9 @@ pub fn write(parameters: &[Parameter]) -> String {
                 })
             })
         })
-    });
-    String::from_utf8(w.into_inner()).unwrap_or_default()
+    })
+    .map_err(|e| failed(&e))?;
+    String::from_utf8(w.into_inner()).map_err(|e| failed(&e))
 }
 
 type W = Writer<Vec<u8>>;
@@ -117,7 +120,7 @@ struct Instance {
 }
 
 impl Instance {
-    fn finish(self) -> Result<Option<Parameter>, String> {
+    fn finish(self) -> Result<Option<Parameter>, ExchangeError> {
         let value = match self.category.as_str() {
             "VALUE" | "BOOLEAN" => Value::scalar(&self.name, "a VALUE", &self.values)?,
             "VALUE_ARRAY" => Value::Array(self.values),
@@ -197,12 +200,16 @@ pub fn read(xml: &str, source: &str) -> Result<Vec<Parameter>, ExchangeError> {
             }
             Event::End(_) => {
                 if let Some(instance) = current.as_mut() {
-                    take_text(instance, &path, pending.trim()).map_err(|m| error(&reader, m))?;
+                    take_text(instance, &path, pending.trim())
+                        .map_err(|e| error(&reader, e.to_string()))?;
                 }
                 pending.clear();
                 if path.pop().as_deref() == Some("SW-INSTANCE") {
                     if let Some(instance) = current.take() {
-                        if let Some(p) = instance.finish().map_err(|m| error(&reader, m))? {
+                        if let Some(p) = instance
+                            .finish()
+                            .map_err(|e| error(&reader, e.to_string()))?
+                        {
                             out.push(p);
                         }
                     }
@@ -225,13 +232,14 @@ pub fn read(xml: &str, source: &str) -> Result<Vec<Parameter>, ExchangeError> {
 }
 
 /// Files a text node of an `SW-INSTANCE` by where it stands.
-fn take_text(instance: &mut Instance, path: &[String], content: &str) -> Result<(), String> {
+fn take_text(instance: &mut Instance, path: &[String], content: &str) -> Result<(), ExchangeError> {
     let tail: Vec<&str> = path.iter().rev().take(4).map(String::as_str).collect();
     let in_axis = path.iter().any(|t| t == "SW-AXIS-CONT");
     let number = || {
-        content
-            .parse::<f64>()
-            .map_err(|_| format!("{}: `{content}` is not a number", instance.name))
+        content.parse::<f64>().map_err(|_| ExchangeError::Shape {
+            name: instance.name.clone(),
+            message: format!("`{content}` is not a number"),
+        })
     };
     match tail.as_slice() {
         ["SHORT-NAME", "SW-INSTANCE", ..] => instance.name = content.into(),

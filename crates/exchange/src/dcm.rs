@@ -97,11 +97,11 @@ fn unquote(rest: &str) -> Option<String> {
     (end > start).then(|| rest[start + 1..end].to_string())
 }
 
-fn numbers(rest: &str) -> Result<Vec<f64>, String> {
+fn numbers(rest: &str) -> Result<Vec<f64>, ExchangeError> {
     rest.split_whitespace()
         .map(|t| {
             t.parse::<f64>()
-                .map_err(|_| format!("`{t}` is not a number"))
+                .map_err(|_| ExchangeError::NotANumber(t.to_string()))
         })
         .collect()
 }
@@ -186,7 +186,7 @@ pub fn read(text: &str, source: &str) -> Result<Vec<Parameter>, ExchangeError> {
             Some(block) if keyword == "END" => {
                 let done = std::mem::replace(block, Block::placeholder());
                 open = None;
-                if let Some(p) = done.finish().map_err(|m| error(line_no, m))? {
+                if let Some(p) = done.finish().map_err(|e| error(line_no, e.to_string()))? {
                     out.push(p);
                 }
             }
@@ -244,17 +244,16 @@ impl Block {
         }
     }
 
-    fn finish(self) -> Result<Option<Parameter>, String> {
+    fn finish(self) -> Result<Option<Parameter>, ExchangeError> {
         if let Some(n) = self
             .declared
             .filter(|_| matches!(self.kind, Kind::Array | Kind::Curve))
         {
             if self.values.len() != n {
-                return Err(format!(
-                    "{}: {n} values declared, {} given",
-                    self.name,
-                    self.values.len()
-                ));
+                return Err(ExchangeError::Shape {
+                    name: self.name,
+                    message: format!("{n} values declared, {} given", self.values.len()),
+                });
             }
         }
         let value = match self.kind {
@@ -262,10 +261,10 @@ impl Block {
             Kind::Scalar => Value::scalar(&self.name, "FESTWERT", &self.values)?,
             Kind::Array => Value::Array(self.values),
             Kind::Curve => Value::curve(&self.name, self.axis, self.values)?,
-            Kind::Text => Value::Text(
-                self.text
-                    .ok_or_else(|| format!("{}: TEXTSTRING without TEXT", self.name))?,
-            ),
+            Kind::Text => Value::Text(self.text.ok_or_else(|| ExchangeError::Shape {
+                name: self.name.clone(),
+                message: "TEXTSTRING without TEXT".into(),
+            })?),
         };
         Ok(Some(Parameter {
             name: self.name,

@@ -41,23 +41,22 @@ pub enum Value {
 
 impl Value {
     /// The one value of a scalar block (`block` names its kind in the error).
-    pub fn scalar(name: &str, block: &str, values: &[f64]) -> Result<Value, String> {
+    pub fn scalar(name: &str, block: &str, values: &[f64]) -> Result<Value, ExchangeError> {
         match values {
             [x] => Ok(Value::Scalar(*x)),
-            _ => Err(format!(
-                "{name}: {block} has {} values, not one",
-                values.len()
+            _ => Err(shape(
+                name,
+                format!("{block} has {} values, not one", values.len()),
             )),
         }
     }
 
     /// A curve whose axis and values pair up.
-    pub fn curve(name: &str, axis: Vec<f64>, values: Vec<f64>) -> Result<Value, String> {
+    pub fn curve(name: &str, axis: Vec<f64>, values: Vec<f64>) -> Result<Value, ExchangeError> {
         if axis.len() != values.len() {
-            return Err(format!(
-                "{name}: {} axis points and {} values",
-                axis.len(),
-                values.len()
+            return Err(shape(
+                name,
+                format!("{} axis points and {} values", axis.len(), values.len()),
             ));
         }
         Ok(Value::Curve { axis, values })
@@ -91,6 +90,18 @@ pub enum ExchangeError {
     Roads(String),
     #[error("{0}")]
     Invalid(String),
+    #[error("`{0}` is not a number")]
+    NotANumber(String),
+    #[error(transparent)]
+    Config(#[from] roadid_io::ConfigFileError),
+    /// An error of the file `name` that does not say its place itself.
+    #[error("{name}: {error}")]
+    In {
+        name: String,
+        error: Box<ExchangeError>,
+    },
+    #[error("CDFX: the document could not be written: {0}")]
+    Write(String),
 }
 
 const PREFIX: &str = "roadid_";
@@ -369,27 +380,30 @@ pub fn export(config: &Config, format: Format) -> Result<String, ExchangeError> 
     match format {
         Format::Json => Ok(roadid_io::write_config(config)),
         Format::Dcm => dcm::write(&parameters(config)),
-        Format::Cdfx => Ok(cdfx::write(&parameters(config))),
+        Format::Cdfx => cdfx::write(&parameters(config)),
     }
 }
 
 /// Reads a configuration in any of the formats (sniffed), onto the default one. The
 /// message of an error names `name` once, with the line where there is one.
-pub fn import(name: &str, text: &str) -> Result<Config, String> {
+pub fn import(name: &str, text: &str) -> Result<Config, ExchangeError> {
     import_onto(&Config::default(), name, text)
 }
 
 /// As [`import`], but DCM and CDFX parameters go onto `base` (what the workbench has),
 /// so a file with a few parameters changes only those. JSON is a whole configuration.
-pub fn import_onto(base: &Config, name: &str, text: &str) -> Result<Config, String> {
+pub fn import_onto(base: &Config, name: &str, text: &str) -> Result<Config, ExchangeError> {
     let read = match Format::sniff(name, text) {
-        Format::Json => return roadid_io::read_config(text, name),
+        Format::Json => return Ok(roadid_io::read_config(text, name)?),
         Format::Dcm => dcm::read(text, name),
         Format::Cdfx => cdfx::read(text, name),
     };
     let located = |e: ExchangeError| match e {
-        ExchangeError::Syntax { .. } => e.to_string(),
-        other => format!("{name}: {other}"),
+        ExchangeError::Syntax { .. } => e,
+        other => ExchangeError::In {
+            name: name.to_string(),
+            error: Box::new(other),
+        },
     };
     let parameters = read.map_err(located)?;
     apply(base, &parameters).map_err(located)

@@ -31,8 +31,7 @@ fn edited() -> Config {
     c
 }
 
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn dcm_round_trip_gives_the_same_configuration() {
     let config = edited();
     let text = export(&config, Format::Dcm).unwrap();
@@ -43,8 +42,7 @@ fn dcm_round_trip_gives_the_same_configuration() {
     assert_eq!(import("set.dcm", &text), Ok(config));
 }
 
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn cdfx_round_trip_gives_the_same_configuration() {
     let config = edited();
     let xml = export(&config, Format::Cdfx).unwrap();
@@ -62,8 +60,7 @@ fn cdfx_round_trip_gives_the_same_configuration() {
     );
 }
 
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn a_hand_written_dcm_file_sets_what_it_names_and_nothing_else() {
     let text = include_str!("fixtures/hand-written.dcm");
     let config = import("hand-written.dcm", text).unwrap();
@@ -81,8 +78,7 @@ fn a_hand_written_dcm_file_sets_what_it_names_and_nothing_else() {
     assert_eq!(config, want);
 }
 
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn the_exported_curves_are_the_papers_table_2() {
     // Table 2 of the paper, (μmax, s_op) per road in Table 1's order, to its two or
     // three printed digits; ice with c3 = 0.001 (the misprint fixed, docs/method.md).
@@ -114,13 +110,16 @@ fn the_exported_curves_are_the_papers_table_2() {
 }
 
 fn dcm_error(body: &str) -> String {
-    import("bad.dcm", &format!("KONSERVIERUNG_FORMAT 2.0\n{body}")).unwrap_err()
+    import("bad.dcm", &format!("KONSERVIERUNG_FORMAT 2.0\n{body}"))
+        .unwrap_err()
+        .to_string()
 }
 
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn bad_files_are_errors_that_say_where_and_what() {
-    let say = |e: String| e;
+    fn say(e: impl std::fmt::Display) -> String {
+        e.to_string()
+    }
     assert!(say(dcm_error(
         "FESTWERT roadid_estimator_lambda\n WERT 0.9\nEND\n"
     ))
@@ -175,8 +174,7 @@ fn bad_files_are_errors_that_say_where_and_what() {
         .contains("double quote"));
 }
 
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn parameters_onto_a_base_keep_what_they_do_not_name() {
     let mut base = Config::default();
     base.input.channels.insert("vx".into(), "VehSpd".into());
@@ -192,14 +190,13 @@ fn parameters_onto_a_base_keep_what_they_do_not_name() {
 
 /// Issue 24: a CDFX file cut off anywhere inside its document is an error, not a set
 /// whose missing parameters silently become defaults; a value in CDATA is read.
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn a_truncated_cdfx_is_an_error_and_cdata_is_read() {
     let config = edited();
     let xml = export(&config, Format::Cdfx).unwrap();
     let end = xml.rfind("</MSRSW>").unwrap();
     for cut in [xml.len() / 3, xml.len() / 2, end] {
-        let err = import("cut.cdfx", &xml[..cut]).unwrap_err();
+        let err = import("cut.cdfx", &xml[..cut]).unwrap_err().to_string();
         assert!(err.contains("cut off"), "cut at {cut}: {err}");
     }
     let window = "<V>0.35</V>";

@@ -20,7 +20,7 @@ pub mod screen;
 pub mod table;
 pub mod units;
 
-pub use config_json::{read_config, write_config};
+pub use config_json::{read_config, write_config, ConfigFileError};
 pub use csv_log::{
     check_size, csv_field, read_csv, write_csv, CsvTable, MAX_COLUMNS, MAX_LOG_BYTES,
 };

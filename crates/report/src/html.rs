@@ -21,13 +21,23 @@
 //!   `\u003c` inside the JSON); the file has no script, loads nothing, and says so to the
 //!   browser with a Content-Security-Policy of `default-src 'none'`.
 
-use std::fmt::Write;
-
 use roadid_core::{Config, Wheel};
-use roadid_io::LogSummary;
+use roadid_io::{LogSummary, SignalOrigin};
 use serde_json::{json, Value};
 
-use crate::{identification_svg, plot::ALL_WHEELS, Analysis};
+use crate::analysis::Analysis;
+use crate::format::{fixed as fmt, percent};
+use crate::plot::{identification_svg, Plotted};
+
+/// Appends formatted text to a `String` (which cannot fail, unlike `write!`).
+macro_rules! put {
+    ($out:expr, $($arg:tt)*) => { $out.push_str(&format!($($arg)*)) };
+}
+
+/// [`put!`] and a line end.
+macro_rules! putln {
+    ($out:expr, $($arg:tt)*) => {{ put!($out, $($arg)*); $out.push('\n') }};
+}
 
 /// The `id` of the embedded JSON.
 pub const JSON_ID: &str = "roadid-report";
@@ -43,13 +53,34 @@ pub struct LogMeta {
     pub signals: Vec<(String, String)>,
 }
 
+impl LogMeta {
+    /// The report's view of a log read from `file_name` (its name, not its place on a
+    /// machine): the CLI's `roadid report` and the workbench's export say the same.
+    pub fn new(
+        file_name: &str,
+        sha256: Option<String>,
+        summary: LogSummary,
+        signals: &[SignalOrigin],
+    ) -> Self {
+        LogMeta {
+            file_name: file_name.to_string(),
+            sha256,
+            summary,
+            signals: signals
+                .iter()
+                .map(|s| (s.signal.to_string(), s.origin.to_string()))
+                .collect(),
+        }
+    }
+}
+
 /// SHA-256 of `bytes` in lower-case hex, as `sha256sum` prints it.
 pub fn sha256_hex(bytes: &[u8]) -> String {
     use sha2::Digest;
     sha2::Sha256::digest(bytes)
         .iter()
         .fold(String::with_capacity(64), |mut s, b| {
-            let _ = write!(s, "{b:02x}");
+            put!(s, "{b:02x}");
             s
         })
 }
@@ -98,7 +129,7 @@ pub fn summary(analysis: &Analysis, config: &Config, log: &LogMeta) -> Value {
         .iter()
         .map(|&w| {
             let sum = analysis.summary(w);
-            let m = analysis.metrics(w as usize);
+            let m = analysis.metrics(w);
             let truth = m.truth.as_ref().map(|t| {
                 json!({
                     "correct_road_share": t.correct_road_share.map(number),
@@ -120,7 +151,7 @@ pub fn summary(analysis: &Analysis, config: &Config, log: &LogMeta) -> Value {
                 "time_per_road_s": m.time_per_road_s.iter()
                     .map(|(road, t)| json!({"road": road, "seconds": number(*t)}))
                     .collect::<Vec<_>>(),
-                "skipped_samples": analysis.skipped[w as usize],
+                "skipped_samples": analysis.skipped[w.index()],
                 "truth": truth,
             })
         })
@@ -151,34 +182,25 @@ fn row(out: &mut String, cells: &[String]) {
     for (i, c) in cells.iter().enumerate() {
         let tag = if i == 0 { "th scope=\"row\"" } else { "td" };
         let close = if i == 0 { "th" } else { "td" };
-        let _ = write!(out, "<{tag}>{c}</{close}>");
+        put!(out, "<{tag}>{c}</{close}>");
     }
     out.push_str("</tr>\n");
 }
 
 fn table(out: &mut String, id: &str, caption: &str, head: &[&str], rows: &[Vec<String>]) {
-    let _ = write!(
+    put!(
         out,
         "<table id=\"{id}\"><caption>{}</caption>\n<thead><tr>",
         escape(caption)
     );
     for h in head {
-        let _ = write!(out, "<th scope=\"col\">{}</th>", escape(h));
+        put!(out, "<th scope=\"col\">{}</th>", escape(h));
     }
     out.push_str("</tr></thead>\n<tbody>\n");
     for r in rows {
         row(out, r);
     }
     out.push_str("</tbody></table>\n");
-}
-
-fn fmt(v: Option<f64>, digits: usize) -> String {
-    v.filter(|x| x.is_finite())
-        .map_or("–".into(), |x| format!("{x:.digits$}"))
-}
-
-fn percent(v: Option<f64>) -> String {
-    v.map_or("–".into(), |x| format!("{:.1} %", 100.0 * x))
 }
 
 /// Key–value rows of a configuration section, from its JSON.
@@ -252,7 +274,7 @@ fn results_section(out: &mut String, analysis: &Analysis) {
         .iter()
         .map(|&w| {
             let s = analysis.summary(w);
-            let m = analysis.metrics(w as usize);
+            let m = analysis.metrics(w);
             let t = m.truth.as_ref();
             vec![
                 w.code().to_uppercase(),
@@ -261,9 +283,9 @@ fn results_section(out: &mut String, analysis: &Analysis) {
                     .map_or("not identified".into(), escape),
                 fmt(s.final_mu_max, 3),
                 fmt(s.final_optimal_slip, 3),
-                percent(Some(m.identified_share)),
+                percent(Some(m.identified_share), 1),
                 m.switches.to_string(),
-                percent(t.and_then(|t| t.correct_road_share)),
+                percent(t.and_then(|t| t.correct_road_share), 1),
                 fmt(t.and_then(|t| t.mu_max_error_median), 3),
                 fmt(t.and_then(|t| t.mu_max_error_p95), 3),
                 t.and_then(|t| t.false_switches)
@@ -293,7 +315,7 @@ fn results_section(out: &mut String, analysis: &Analysis) {
     let time_rows: Vec<Vec<String>> = Wheel::ALL
         .iter()
         .map(|&w| {
-            let m = analysis.metrics(w as usize);
+            let m = analysis.metrics(w);
             let per_road = m
                 .time_per_road_s
                 .iter()
@@ -315,22 +337,24 @@ fn results_section(out: &mut String, analysis: &Analysis) {
 
 fn plots_section(out: &mut String, analysis: &Analysis) {
     out.push_str("<section id=\"plots\"><h2>Plots</h2>\n");
-    let figures = std::iter::once((ALL_WHEELS, "All four wheels".to_string())).chain(
-        Wheel::ALL
-            .iter()
-            .map(|&w| (w as usize, format!("Wheel {}", w.code().to_uppercase()))),
-    );
+    let caption = |p: Plotted| match p {
+        Plotted::One(w) => format!("Wheel {}", w.code().to_uppercase()),
+        Plotted::AllFour => "All four wheels".to_string(),
+    };
+    // The four overlaid first, then each wheel.
+    let figures = std::iter::once(Plotted::AllFour).chain(Wheel::ALL.map(Plotted::One));
+    let figures = figures.map(|p| (p, caption(p)));
     for (wheel, caption) in figures {
         match identification_svg(analysis, wheel, (1000, 860)) {
             Ok(svg) => {
-                let _ = writeln!(
+                putln!(
                     out,
                     "<figure>{svg}<figcaption>{}</figcaption></figure>",
                     escape(&caption)
                 );
             }
             Err(e) => {
-                let _ = writeln!(
+                putln!(
                     out,
                     "<p class=\"error\">{}: {}</p>",
                     escape(&caption),
@@ -400,7 +424,7 @@ thead th{background:#f6f8fa}figure{margin:0 0 1.5rem}figure svg{max-width:100%;h
 pub fn render(analysis: &Analysis, config: &Config, log: &LogMeta, created_utc: &str) -> String {
     let mut out = String::with_capacity(1 << 20);
     let title = format!("roadid report · {}", log.file_name);
-    let _ = write!(
+    put!(
         out,
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
          <meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; style-src 'unsafe-inline'\">\n\
@@ -419,7 +443,7 @@ pub fn render(analysis: &Analysis, config: &Config, log: &LogMeta, created_utc: 
     let json = summary(analysis, config, log)
         .to_string()
         .replace('<', "\\u003c");
-    let _ = write!(
+    put!(
         out,
         "<script type=\"application/json\" id=\"{JSON_ID}\">{json}</script>\n</body>\n</html>\n"
     );
@@ -493,7 +517,7 @@ pub fn gallery(entries: &[GalleryEntry], app: &str) -> String {
         ]);
     }
     let mut out = String::new();
-    let _ = write!(
+    put!(
         out,
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
          <meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; style-src 'unsafe-inline'\">\n\
@@ -537,18 +561,62 @@ pub fn is_report(name: &str, text: &str) -> bool {
 }
 
 /// The configuration a report was made with, validated; `source` names the file in errors.
-pub fn config_from_report(html: &str, source: &str) -> Result<Config, String> {
-    let json = embedded_json(html)
-        .ok_or_else(|| format!("{source}: not a roadid report (no embedded {JSON_ID} data)"))?;
-    let value: Value = serde_json::from_str(json)
-        .map_err(|e| format!("{source}: the report's data is damaged: {e}"))?;
+pub fn config_from_report(html: &str, source: &str) -> Result<Config, ReportDataError> {
+    let source_name = || source.to_string();
+    let json = embedded_json(html).ok_or_else(|| ReportDataError::NotAReport {
+        source_name: source_name(),
+    })?;
+    let value: Value = serde_json::from_str(json).map_err(|e| ReportDataError::Damaged {
+        source_name: source_name(),
+        message: e.to_string(),
+    })?;
     let config = value
         .get("config")
-        .ok_or_else(|| format!("{source}: the report's data has no configuration"))?;
-    roadid_io::read_config(
-        &config.to_string(),
-        &format!("{source} (embedded configuration)"),
-    )
+        .ok_or_else(|| ReportDataError::NoConfiguration {
+            source_name: source_name(),
+        })?;
+    let embedded = format!("{source} (embedded configuration)");
+    Ok(roadid_io::read_config(&config.to_string(), &embedded)?)
+}
+
+/// Why a report's configuration could not be read.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ReportDataError {
+    #[error("{source_name}: not a roadid report (no embedded {JSON_ID} data)")]
+    NotAReport { source_name: String },
+    #[error("{source_name}: the report's data is damaged: {message}")]
+    Damaged {
+        source_name: String,
+        message: String,
+    },
+    #[error("{source_name}: the report's data has no configuration")]
+    NoConfiguration { source_name: String },
+    #[error(transparent)]
+    Config(#[from] roadid_io::ConfigFileError),
+}
+
+/// A parameter set from any file an engineer opens: a roadid report (the configuration it
+/// was made with), or JSON, DCM or CDFX onto `current` ([`roadid_exchange::import_onto`]).
+/// The CLI's `--config` and the workbench's import read through this one function.
+pub fn read_parameter_file(
+    current: &Config,
+    name: &str,
+    text: &str,
+) -> Result<Config, ParameterFileError> {
+    if is_report(name, text) {
+        Ok(config_from_report(text, name)?)
+    } else {
+        Ok(roadid_exchange::import_onto(current, name, text)?)
+    }
+}
+
+/// Why a parameter file could not be read.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ParameterFileError {
+    #[error(transparent)]
+    Report(#[from] ReportDataError),
+    #[error(transparent)]
+    Exchange(#[from] roadid_exchange::ExchangeError),
 }
 
 /// Today's date and time in UTC, `YYYY-MM-DDTHH:MM:SSZ`, from seconds since 1970.
@@ -575,11 +643,9 @@ pub fn utc_timestamp(unix_s: i64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn timestamps_by_hand() {
         assert_eq!(utc_timestamp(0), "1970-01-01T00:00:00Z");
         // 2000-02-29 12:34:56 UTC: 951 827 696 s (a leap day in a century leap year).
@@ -588,8 +654,7 @@ mod tests {
         assert_eq!(utc_timestamp(20_799 * 86_400), "2026-12-12T00:00:00Z");
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn sha256_of_a_known_text() {
         // FIPS 180-2's "abc" example.
         assert_eq!(
@@ -598,8 +663,7 @@ mod tests {
         );
     }
 
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    #[wasm_bindgen_test(unsupported = test)]
     fn escaping() {
         assert_eq!(
             escape("<script>alert('x') & \"y\"</script>"),

@@ -1,6 +1,6 @@
 //! How well an identification did: the figures an engineer tunes against.
 //!
-//! Contract: [`metrics`] is pure arithmetic over an [`Analysis`], for one wheel;
+//! Contract: [`crate::metrics()`] is pure arithmetic over an [`crate::Analysis`], for one wheel;
 //! [`wheel_metrics`] the same over that wheel's parts alone ([`WheelParts`]), as a Web
 //! Worker has them (a test checks the two agree). The figures serialise (serde), to travel
 //! from a worker.
@@ -14,11 +14,11 @@
 //!     recognising the new road before the next change (`None`: not recognised);
 //!   - false switches: switches to a road that is not the true one at that sample.
 
-use roadid_core::Road;
+use roadid_core::{Road, Wheel};
 use roadid_io::{Labels, Truth};
 use serde::{Deserialize, Serialize};
 
-use crate::series::{Analysis, WheelSeries};
+use crate::series::WheelSeries;
 
 /// One road change of the truth and how long the identification took to follow it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -48,10 +48,10 @@ pub struct WheelMetrics {
 }
 
 /// The quantiles `qs` (ascending, nearest rank) of `values`, which it reorders: the
-/// values a sort would put at those ranks, found by selection in O(n) (sorting a 10-minute
-/// log's 600 000 errors twice per wheel was most of a re-run's page time on a log with
-/// truth). Each is selected among the values above the one before, so the second costs
-/// what is left of the first's selection, not a second pass over everything.
+/// values a sort would put at those ranks, found by selection in O(n) rather than a sort
+/// in O(n log n): every re-run on a log with truth computes them for every wheel. Each is
+/// selected among the values above the one before, so the second costs what is left of
+/// the first's selection, not a second pass over everything.
 fn quantiles<const N: usize>(values: &mut [f64], qs: [f64; N]) -> [Option<f64>; N] {
     let n = values.len();
     let mut from = 0;
@@ -73,17 +73,6 @@ fn quantiles<const N: usize>(values: &mut [f64], qs: [f64; N]) -> [Option<f64>; 
     })
 }
 
-pub fn metrics(analysis: &Analysis, wheel: usize) -> WheelMetrics {
-    let (a, w) = (analysis, wheel.min(3));
-    wheel_metrics(&WheelParts::new(
-        &a.wheels[w],
-        &a.time_s,
-        &a.roads,
-        &a.truth,
-        w,
-    ))
-}
-
 /// What one wheel's metrics are computed from: its series, the log's time, the road table
 /// and the wheel's truth. A Web Worker that has just computed the series has them all.
 pub struct WheelParts<'a> {
@@ -101,9 +90,9 @@ impl<'a> WheelParts<'a> {
         time_s: &'a [f64],
         roads: &'a [Road],
         truth: &'a Truth,
-        wheel: usize,
+        wheel: Wheel,
     ) -> Self {
-        let w = wheel.min(3);
+        let w = wheel.index();
         Self {
             series,
             time_s,
@@ -114,7 +103,7 @@ impl<'a> WheelParts<'a> {
     }
 }
 
-/// [`metrics`] of one wheel from its parts.
+/// [`crate::metrics()`] of one wheel from its parts.
 pub fn wheel_metrics(parts: &WheelParts) -> WheelMetrics {
     let s = parts.series;
     let t = parts.time_s;
@@ -212,6 +201,7 @@ fn latencies(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::{metrics, Analysis};
     use roadid_core::paper_road_table;
 
     const NONE: f64 = f64::NAN;
@@ -243,7 +233,7 @@ mod tests {
 
     #[test]
     fn figures_by_hand() {
-        let m = metrics(&analysis(), 0);
+        let m = metrics(&analysis(), Wheel::FrontLeft);
         assert!((m.identified_share - 0.9).abs() < 1e-12);
         // snow → ice (2) → snow (3) → ice (7): three switches.
         assert_eq!(m.switches, 3);
@@ -272,7 +262,7 @@ mod tests {
     fn without_truth_only_the_plain_figures() {
         let mut a = analysis();
         a.truth = Default::default();
-        let m = metrics(&a, 0);
+        let m = metrics(&a, Wheel::FrontLeft);
         assert_eq!(m.truth, None);
         assert_eq!(m.switches, 3);
         assert_eq!(quantiles(&mut [], [0.5]), [None]);

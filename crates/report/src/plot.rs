@@ -17,9 +17,10 @@ use std::ops::Range;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use roadid_core::Wheel;
 
+use crate::analysis::Analysis;
 use crate::downsample::{min_max_columns, BlockIndex, Columns};
-use crate::series::Analysis;
 
 /// Okabe–Ito: colour-blind-safe categorical colours.
 pub const ROAD_COLOURS: [RGBColor; 8] = [
@@ -40,8 +41,6 @@ const WHEEL_COLOURS: [RGBColor; 4] = [
     RGBColor(0, 158, 115),
     RGBColor(204, 121, 167),
 ];
-/// Pass as `wheel` to overlay all four wheels.
-pub const ALL_WHEELS: usize = 4;
 /// At most this many points in the μ-s scatter.
 pub const MAX_SCATTER_POINTS: usize = 3000;
 const FONT: (&str, u32) = ("sans-serif", 14);
@@ -50,6 +49,54 @@ const TIME_PANELS_SHARE: (u32, u32) = (2, 3);
 const MARGIN: u32 = 6;
 const Y_LABEL_WIDTH: u32 = 110;
 const CURSOR: RGBColor = RGBColor(200, 0, 0);
+
+/// Which wheels a figure shows: one, or all four overlaid (a colour each).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Plotted {
+    One(Wheel),
+    AllFour,
+}
+
+impl Plotted {
+    /// Every choice, in the order the page and the report list them.
+    pub const ALL: [Plotted; 5] = [
+        Plotted::One(Wheel::FrontLeft),
+        Plotted::One(Wheel::FrontRight),
+        Plotted::One(Wheel::RearLeft),
+        Plotted::One(Wheel::RearRight),
+        Plotted::AllFour,
+    ];
+
+    /// The wheels drawn, in [`Wheel::ALL`] order.
+    pub fn wheels(self) -> Vec<Wheel> {
+        match self {
+            Plotted::One(w) => vec![w],
+            Plotted::AllFour => Wheel::ALL.to_vec(),
+        }
+    }
+
+    /// The wheel whose figures (metrics, read-out) go with the plot: the plotted one, or
+    /// the front left when all four are overlaid.
+    pub fn figures_wheel(self) -> Wheel {
+        match self {
+            Plotted::One(w) => w,
+            Plotted::AllFour => Wheel::FrontLeft,
+        }
+    }
+
+    /// `fl` … `rr`, or `all`: as the CLI's `--wheel` and the page's wheel choice say it.
+    pub fn code(self) -> &'static str {
+        match self {
+            Plotted::One(w) => w.code(),
+            Plotted::AllFour => "all",
+        }
+    }
+
+    /// The choice whose [`Plotted::code`] is `code`.
+    pub fn from_code(code: &str) -> Option<Plotted> {
+        Plotted::ALL.into_iter().find(|p| p.code() == code)
+    }
+}
 
 /// The time at pixel column `x` of a plot `width` pixels wide showing `view`, if `x` is
 /// over the time panels' plotting area: how the page turns a mouse position into a time.
@@ -68,10 +115,14 @@ fn time_axis_pixels(width: u32) -> (f64, f64) {
 }
 
 /// A plotting failure, as text (backends' error types differ).
-pub type PlotError = String;
+/// A drawing backend's failure (plotters' error is generic over the backend, so its
+/// description is what is kept).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("plot: {0}")]
+pub struct PlotError(String);
 
 pub(crate) fn err<E: std::fmt::Debug>(e: E) -> PlotError {
-    format!("plot: {e:?}")
+    PlotError(format!("{e:?}"))
 }
 
 type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
@@ -185,24 +236,19 @@ fn number(y: &f64) -> String {
     format!("{y:.2}")
 }
 
-/// Draws the figure of `wheel` (0–3: fl fr rl rr; [`ALL_WHEELS`]: the four overlaid, a
-/// colour each) over the time range `view`; with a `cursor` time, a cursor line on the
+/// Draws the figure of the `plotted` wheel (or the four overlaid, a colour each) over the time range `view`; with a `cursor` time, a cursor line on the
 /// time panels, and the μ-s plane shows only the window [cursor − T, cursor] with the road
 /// recognised at the cursor drawn thick.
 pub fn draw_identification<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     analysis: &Analysis,
-    wheel: usize,
+    plotted: Plotted,
     view: (f64, f64),
     cursor: Option<f64>,
 ) -> Result<(), PlotError> {
     root.fill(&WHITE).map_err(err)?;
-    let overlay = wheel >= 4;
-    let shown: Vec<usize> = if overlay {
-        (0..4).collect()
-    } else {
-        vec![wheel]
-    };
+    let overlay = plotted == Plotted::AllFour;
+    let shown = plotted.wheels();
     let width = root.dim_in_pixel().0;
     let left_width = width * TIME_PANELS_SHARE.0 / TIME_PANELS_SHARE.1;
     let (left, right) = root.split_horizontally(left_width);
@@ -213,9 +259,15 @@ pub fn draw_identification<DB: DrawingBackend>(
     let decimate =
         |y: &[f64], index: &BlockIndex| runs(min_max_columns(t, |i| y[i], y.len(), index, &bins));
     // Alone, a wheel's series have their own colours; overlaid, each wheel has one.
-    let colour = |w: usize, alone: RGBColor| if overlay { WHEEL_COLOURS[w] } else { alone };
-    let series = |w: usize| (&analysis.wheels[w], analysis.block_indexes(w));
-    let truth = |w: usize| analysis.truth.mu_max[w].as_deref();
+    let colour = |w: Wheel, alone: RGBColor| {
+        if overlay {
+            WHEEL_COLOURS[w.index()]
+        } else {
+            alone
+        }
+    };
+    let series = |w: Wheel| (&analysis.wheels[w.index()], analysis.block_indexes(w));
+    let truth = |w: Wheel| analysis.truth.mu_max[w.index()].as_deref();
 
     // The y ranges from the block indexes: a redraw does not scan the whole log for them.
     let top = |index: &BlockIndex, y: &[f64]| index.max(|i| y[i]).unwrap_or(0.0);
@@ -358,12 +410,13 @@ fn draw_roads<DB: DrawingBackend>(
 fn draw_mu_slip<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     analysis: &Analysis,
-    wheels: &[usize],
+    wheels: &[Wheel],
     view: (f64, f64),
     mu_top: f64,
     cursor: Option<f64>,
 ) -> Result<(), PlotError> {
-    let s = &analysis.wheels[wheels.first().copied().unwrap_or(0)];
+    let first_wheel = wheels.first().copied().unwrap_or(Wheel::FrontLeft);
+    let s = &analysis.wheels[first_wheel.index()];
     let highlighted = cursor
         .and_then(|c| analysis.sample_at(c))
         .and_then(|i| s.road.get(i))
@@ -382,7 +435,7 @@ fn draw_mu_slip<DB: DrawingBackend>(
     let points: Vec<(f64, f64)> = wheels
         .iter()
         .flat_map(|&w| {
-            let s = &analysis.wheels[w];
+            let s = &analysis.wheels[w.index()];
             let range = first..end.max(first).min(s.slip.len()).min(s.mu.len());
             range.step_by(step).map(move |i| (s.slip[i], s.mu[i].abs()))
         })
@@ -540,13 +593,13 @@ fn legend_layout(
 /// The same plot as an SVG document.
 pub fn identification_svg(
     analysis: &Analysis,
-    wheel: usize,
+    plotted: Plotted,
     size: (u32, u32),
 ) -> Result<String, PlotError> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        draw_identification(&root, analysis, wheel, full_range(analysis), None)?;
+        draw_identification(&root, analysis, plotted, full_range(analysis), None)?;
     }
     Ok(svg)
 }
@@ -594,7 +647,8 @@ mod tests {
         );
         let analysis =
             crate::analyse(&sim.log, &sim.truth(), &roadid_core::Config::default()).unwrap();
-        let svg = identification_svg(&analysis, 0, (1000, 800)).unwrap();
+        let svg =
+            identification_svg(&analysis, Plotted::One(Wheel::FrontLeft), (1000, 800)).unwrap();
         for road in &analysis.roads {
             let text = format!(">\n{}\n</text>", road.name);
             // Once on the recognised-road axis, once in the legend.
@@ -621,8 +675,8 @@ mod tests {
         );
         let a = crate::analyse(&sim.log, &sim.truth(), &roadid_core::Config::default()).unwrap();
         let lines = |svg: &str| svg.matches("<polyline").count();
-        let one = identification_svg(&a, 0, (1000, 860)).unwrap();
-        let all = identification_svg(&a, ALL_WHEELS, (1000, 860)).unwrap();
+        let one = identification_svg(&a, Plotted::One(Wheel::FrontLeft), (1000, 860)).unwrap();
+        let all = identification_svg(&a, Plotted::AllFour, (1000, 860)).unwrap();
         assert!(
             lines(&all) > lines(&one),
             "{} vs {}",

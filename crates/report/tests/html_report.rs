@@ -94,14 +94,17 @@ fn the_report_holds_what_an_engineer_shares() {
 
 #[test]
 fn a_damaged_or_foreign_report_is_refused_with_a_reason() {
-    let err = config_from_report("<!DOCTYPE html><p>hello</p>", "page.html").unwrap_err();
+    let err = config_from_report("<!DOCTYPE html><p>hello</p>", "page.html")
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("page.html: not a roadid report"), "{err}");
     let damaged = "<script type=\"application/json\" id=\"roadid-report\">{\"config\": 3</script>";
     assert!(config_from_report(damaged, "r.html")
         .unwrap_err()
+        .to_string()
         .contains("damaged"));
     let wrong = "<script type=\"application/json\" id=\"roadid-report\">{\"config\": {\"estimator\": {\"window_s\": -1}}}</script>";
-    let err = config_from_report(wrong, "r.html").unwrap_err();
+    let err = config_from_report(wrong, "r.html").unwrap_err().to_string();
     assert!(err.starts_with("r.html (embedded configuration)"), "{err}");
 }
 

@@ -22,10 +22,11 @@
 //!   parameters with the others at their best, and the settings that no other beats in
 //!   both accuracy and latency.
 
+mod error;
 mod explore;
+pub use error::TuneError;
 pub use explore::{accuracy_and_latency, heat_map, pareto_front, HeatMap, Param};
-
-use roadid_core::{Config, Log};
+use roadid_core::{Config, Log, Wheel};
 use roadid_io::Truth;
 use roadid_report::{analyse, metrics};
 use serde::Deserialize;
@@ -46,9 +47,11 @@ pub enum Values {
 
 impl Values {
     /// The values, in order; a range includes `to` when a step lands on it (within 1e-9).
-    pub fn expand(&self, name: &str) -> Result<Vec<f64>, String> {
+    pub fn expand(&self, name: &str) -> Result<Vec<f64>, TuneError> {
         match self {
-            Values::List(v) if v.is_empty() => Err(format!("grid: {name} has no values")),
+            Values::List(v) if v.is_empty() => Err(TuneError::NoValues {
+                name: name.to_string(),
+            }),
             Values::List(v) => Ok(v.clone()),
             Values::Range { from, to, step } => {
                 if !(step.is_finite()
@@ -57,16 +60,17 @@ impl Values {
                     && to.is_finite()
                     && to >= from)
                 {
-                    return Err(format!(
-                        "grid: {name}: a range needs finite from ≤ to and step > 0"
-                    ));
+                    return Err(TuneError::BadRange {
+                        name: name.to_string(),
+                    });
                 }
                 // Counted in f64 first: a count past usize's range must not wrap to 0.
                 let count = ((to - from) / step + 1e-9).floor() + 1.0;
                 if count.is_nan() || count > MAX_VALUES as f64 {
-                    return Err(format!(
-                        "grid: {name}: {count:e} values, more than the {MAX_VALUES} a parameter may have"
-                    ));
+                    return Err(TuneError::TooManyValues {
+                        name: name.to_string(),
+                        count,
+                    });
                 }
                 let n = count as usize;
                 // Rounded to 12 significant digits: 0.1 + 2·0.1 is 0.3, not 0.30000000000000004.
@@ -109,12 +113,15 @@ pub struct Cell {
 }
 
 impl Grid {
-    pub fn from_json(text: &str, source: &str) -> Result<Grid, String> {
-        serde_json::from_str(text).map_err(|e| format!("{source}: {e}"))
+    pub fn from_json(text: &str, source: &str) -> Result<Grid, TuneError> {
+        serde_json::from_str(text).map_err(|e| TuneError::GridFile {
+            source_name: source.to_string(),
+            message: e.to_string(),
+        })
     }
 
     /// The cells, λ slowest and the road coefficient fastest.
-    pub fn cells(&self, base: &Config) -> Result<Vec<Cell>, String> {
+    pub fn cells(&self, base: &Config) -> Result<Vec<Cell>, TuneError> {
         let e = &base.estimator;
         let axis = |v: &Option<Values>, name: &str, default: f64| {
             v.as_ref().map_or(Ok(vec![default]), |v| v.expand(name))
@@ -142,13 +149,12 @@ impl Grid {
             .try_fold(1usize, usize::checked_mul)
             .filter(|&n| n <= MAX_CELLS);
         let Some(count) = count else {
-            return Err(format!(
-                "grid: {} × {} × {} × {} cells, more than the {MAX_CELLS} a sweep may have",
-                lambdas.len(),
-                windows.len(),
-                slips.len(),
-                road_values.len()
-            ));
+            return Err(TuneError::TooManyCells {
+                lambdas: lambdas.len(),
+                windows: windows.len(),
+                slips: slips.len(),
+                roads: road_values.len(),
+            });
         };
         let mut cells = Vec::with_capacity(count);
         for &forgetting_factor in &lambdas {
@@ -169,21 +175,18 @@ impl Grid {
     }
 }
 
-fn road_index(base: &Config, r: &RoadCoefficient) -> Result<usize, String> {
+fn road_index(base: &Config, r: &RoadCoefficient) -> Result<usize, TuneError> {
     if !["c1", "c2", "c3"].contains(&r.coefficient.as_str()) {
-        return Err(format!(
-            "grid: road coefficient {:?}: must be c1, c2 or c3",
-            r.coefficient
-        ));
+        return Err(TuneError::NoCoefficient(r.coefficient.clone()));
     }
     base.roads
         .iter()
         .position(|road| road.name == r.road)
-        .ok_or_else(|| format!("grid: no road {:?} in the table", r.road))
+        .ok_or_else(|| TuneError::NoRoad(r.road.clone()))
 }
 
 /// The configuration of `cell`: `base` with its values, validated by the core.
-pub fn configure(base: &Config, grid: &Grid, cell: &Cell) -> Result<Config, String> {
+pub fn configure(base: &Config, grid: &Grid, cell: &Cell) -> Result<Config, TuneError> {
     let mut config = base.clone();
     config.estimator.forgetting_factor = cell.forgetting_factor;
     config.estimator.window_s = cell.window_s;
@@ -198,7 +201,7 @@ pub fn configure(base: &Config, grid: &Grid, cell: &Cell) -> Result<Config, Stri
     }
     config
         .validate()
-        .map_err(|e| format!("grid cell {cell:?}: {e}"))?;
+        .map_err(|error| TuneError::InvalidCell(Box::new((cell.clone(), error))))?;
     Ok(config)
 }
 
@@ -231,7 +234,7 @@ impl Objective {
         "weighted",
     ];
 
-    pub fn parse(name: &str) -> Result<Objective, String> {
+    pub fn parse(name: &str) -> Result<Objective, TuneError> {
         Ok(match name {
             "wrong-road" => Objective::WrongRoad,
             "mu-max-error-median" => Objective::MuMaxErrorMedian,
@@ -240,10 +243,9 @@ impl Objective {
             "false-switches" => Objective::FalseSwitches,
             "weighted" => Objective::Weighted,
             _ => {
-                return Err(format!(
-                    "objective {name:?}: one of {}",
-                    Objective::NAMES.join(", ")
-                ))
+                return Err(TuneError::NoObjective {
+                    name: name.to_string(),
+                })
             }
         })
     }
@@ -290,13 +292,11 @@ pub struct ScoredLog<'a> {
 }
 
 /// Refuses a log without truth, saying why.
-pub fn check_truth(log: &ScoredLog) -> Result<(), String> {
+pub fn check_truth(log: &ScoredLog) -> Result<(), TuneError> {
     if log.truth.is_empty() {
-        return Err(format!(
-            "{}: no truth (mu_max_true or road_true columns), so a sweep cannot score it; \
-             simulator logs have it, or add the columns to the log",
-            log.name
-        ));
+        return Err(TuneError::NoTruth {
+            log: log.name.to_string(),
+        });
     }
     Ok(())
 }
@@ -311,14 +311,17 @@ fn mean(values: impl Iterator<Item = f64>) -> f64 {
 }
 
 /// The figures of one log under `config`.
-pub fn score_log(log: &ScoredLog, config: &Config) -> Result<Figures, String> {
-    let analysis = analyse(log.log, log.truth, config).map_err(|e| e.to_string())?;
+pub fn score_log(log: &ScoredLog, config: &Config) -> Result<Figures, TuneError> {
+    let analysis = analyse(log.log, log.truth, config)?;
     let duration_min = match (analysis.time_s.first(), analysis.time_s.last()) {
         (Some(a), Some(b)) if b > a => (b - a) / 60.0,
         _ => f64::NAN,
     };
     let end = analysis.time_s.last().copied().unwrap_or(0.0);
-    let wheels: Vec<_> = (0..4).filter_map(|w| metrics(&analysis, w).truth).collect();
+    let wheels: Vec<_> = Wheel::ALL
+        .into_iter()
+        .filter_map(|w| metrics(&analysis, w).truth)
+        .collect();
     let pick = |f: &dyn Fn(&roadid_report::TruthMetrics) -> Option<f64>| {
         mean(wheels.iter().filter_map(f).filter(|v| v.is_finite()))
     };
@@ -357,7 +360,7 @@ pub fn sweep(
     objective: Objective,
     jobs: usize,
     only_cell: Option<usize>,
-) -> Result<Vec<Row>, String> {
+) -> Result<Vec<Row>, TuneError> {
     sweep_with_progress(logs, base, grid, objective, jobs, only_cell, &|_, _| {})
 }
 
@@ -371,17 +374,16 @@ pub fn sweep_with_progress(
     jobs: usize,
     only_cell: Option<usize>,
     progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<Vec<Row>, String> {
+) -> Result<Vec<Row>, TuneError> {
     logs.iter().try_for_each(check_truth)?;
     let cells = grid.cells(base)?;
     let chosen: Vec<usize> = match only_cell {
         Some(k) if k < cells.len() => vec![k],
         Some(k) => {
-            return Err(format!(
-                "--cell {k}: the grid has {} cells (0 to {})",
-                cells.len(),
-                cells.len().saturating_sub(1)
-            ))
+            return Err(TuneError::NoCell {
+                cell: k,
+                cells: cells.len(),
+            })
         }
         None => (0..cells.len()).collect(),
     };
@@ -395,30 +397,41 @@ pub fn sweep_with_progress(
     let results = parallel_map(&pairs, jobs, progress, |&(c, l)| {
         score_log(&logs[l], &configs[c])
     });
+    let names: Vec<&str> = logs.iter().map(|l| l.name).collect();
     let mut rows = Vec::with_capacity(pairs.len() + chosen.len());
     for (c, &k) in chosen.iter().enumerate() {
-        let mut per_log = Vec::with_capacity(logs.len());
-        for (l, log) in logs.iter().enumerate() {
-            let figures = results[c * logs.len() + l].clone()?;
-            per_log.push(figures);
-            rows.push(Row {
-                cell_index: k,
-                cell: cells[k].clone(),
-                log: Some(log.name.to_string()),
-                figures,
-                score: objective.score(&figures),
-            });
-        }
-        let (figures, score) = combine(&per_log, objective);
-        rows.push(Row {
-            cell_index: k,
-            cell: cells[k].clone(),
-            log: None,
-            figures,
-            score,
-        });
+        let per_log = results[c * logs.len()..(c + 1) * logs.len()]
+            .iter()
+            .cloned()
+            .collect::<Result<Vec<Figures>, _>>()?;
+        rows.extend(cell_rows(k, &cells[k], &names, &per_log, objective));
     }
     Ok(rows)
+}
+
+/// One cell's rows, as `roadid sweep` writes them: each log's (`per_log[l]` scored on
+/// `logs[l]`), then the mean over the logs ([`combine`], the `*` row).
+pub fn cell_rows(
+    cell_index: usize,
+    cell: &Cell,
+    logs: &[&str],
+    per_log: &[Figures],
+    objective: Objective,
+) -> Vec<Row> {
+    let row = |log: Option<&str>, figures: Figures, score: f64| Row {
+        cell_index,
+        cell: cell.clone(),
+        log: log.map(str::to_string),
+        figures,
+        score,
+    };
+    let each = logs
+        .iter()
+        .zip(per_log)
+        .map(|(name, f)| row(Some(name), *f, objective.score(f)));
+    let (figures, score) = combine(per_log, objective);
+    each.chain(std::iter::once(row(None, figures, score)))
+        .collect()
 }
 
 /// A cell's figures and score over several logs: the mean of each figure and of the

@@ -11,7 +11,7 @@ fn a_range_whose_count_overflows_is_an_error_not_an_empty_sweep() {
         "g.json",
     )
     .unwrap();
-    let err = grid.cells(&Config::default()).unwrap_err();
+    let err = grid.cells(&Config::default()).unwrap_err().to_string();
     assert!(err.contains(&MAX_VALUES.to_string()), "{err}");
 }
 
@@ -23,7 +23,7 @@ fn too_many_cells_are_refused_naming_the_limit() {
         "g.json",
     )
     .unwrap();
-    let err = grid.cells(&Config::default()).unwrap_err();
+    let err = grid.cells(&Config::default()).unwrap_err().to_string();
     assert!(err.contains(&MAX_CELLS.to_string()), "{err}");
 }
 

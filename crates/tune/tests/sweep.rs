@@ -30,7 +30,8 @@ fn grid() -> Grid {
 /// Mean over wheels of the share on the true road, straight from the report's metrics.
 fn direct_correct_share(log: &Log, truth: &Truth, config: &Config) -> f64 {
     let analysis = roadid_report::analyse(log, truth, config).unwrap();
-    let shares: Vec<f64> = (0..4)
+    let shares: Vec<f64> = roadid_core::Wheel::ALL
+        .into_iter()
         .filter_map(|w| {
             roadid_report::metrics(&analysis, w)
                 .truth?
@@ -120,7 +121,7 @@ fn threads_and_splitting_by_cell_do_not_change_the_result() {
         .collect();
     assert_eq!(split, one);
     let err = sweep(&logs, &base, &grid, Objective::Weighted, 1, Some(9)).unwrap_err();
-    assert_eq!(err, "--cell 9: the grid has 9 cells (0 to 8)");
+    assert_eq!(err.to_string(), "--cell 9: the grid has 9 cells (0 to 8)");
 }
 
 #[test]
@@ -140,7 +141,8 @@ fn a_log_without_truth_is_refused_with_the_reason() {
         1,
         None,
     )
-    .unwrap_err();
+    .unwrap_err()
+    .to_string();
     assert!(
         err.starts_with("bench.csv: no truth (mu_max_true or road_true columns)"),
         "{err}"
@@ -150,7 +152,11 @@ fn a_log_without_truth_is_refused_with_the_reason() {
 #[test]
 fn bad_grids_say_what_is_wrong() {
     let base = Config::default();
-    let cells = |json: &str| Grid::from_json(json, "g.json").and_then(|g| g.cells(&base));
+    let cells = |json: &str| {
+        Grid::from_json(json, "g.json")
+            .and_then(|g| g.cells(&base))
+            .map_err(|e| e.to_string())
+    };
     assert!(cells(r#"{"lambda": [0.9]}"#)
         .unwrap_err()
         .starts_with("g.json: unknown field `lambda`"));
@@ -177,6 +183,7 @@ fn bad_grids_say_what_is_wrong() {
     let c = g.cells(&base).unwrap();
     assert!(configure(&base, &g, &c[0])
         .unwrap_err()
+        .to_string()
         .contains("forgetting"));
     // A road coefficient sweep changes that road only.
     let g = Grid::from_json(

@@ -1,4 +1,4 @@
 //! The workbench's Web Worker: trunk builds it beside the page (`data-type="worker"`).
 fn main() {
-    roadid_web::worker::start();
+    roadid_web::workers::worker::start();
 }

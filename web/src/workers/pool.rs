@@ -17,32 +17,37 @@
 //!   hold the logs the page still needs (the one identified last, the run's, the
 //!   sweep's) and the page tells them to forget the others when it sends a new one.
 //! - A new log is copied out for each worker in a task of its own, the first worker's
-//!   (the plotted wheel's) first: copying a 10-minute log for both workers in the task
-//!   that loads it made that task long. Whatever is posted to a worker meanwhile waits
-//!   behind its log, in order.
+//!   (the plotted wheel's) first, so that no one task of the page copies a long log for
+//!   every worker. Whatever is posted to a worker meanwhile waits behind its log, in order.
 //! - [`Analyser::sweep`] scores each (cell, log) pair of a sweep as one job, in
 //!   [`sweep_workers`] workers, each with one job at a time; [`Analyser::cancel_sweep`]
 //!   sends no more and drops the answers still on their way.
 //! - If a worker cannot start (its script is missing, say on a page served without it),
 //!   the pool falls back to the main thread for good and says so in [`Finished::place`].
 //! - A result's column buffers, once decoded (copied into the page's memory), go back
-//!   to the worker that sent them with its next run ([`crate::message::Spares`]): it fills
-//!   them rather than fault in fresh memory (a 10-minute log's result is 34 MB a wheel).
+//!   to the worker that sent them with its next run ([`crate::workers::message::Spares`]):
+//!   it fills them rather than fault in fresh memory.
 //! - [`Analyser::parse`] reads a file in a worker too: its bytes are transferred there,
 //!   parsed and hashed, and the table comes back.
+//! - The pool is re-entrant by construction: its state changes only inside `Pool::with`,
+//!   which queues every callback it owes (a `Call`) and runs them once the pool's borrow
+//!   has ended, so a callback may call the pool again.
 
 use std::cell::RefCell;
-use std::rc::Rc;
+use std::collections::VecDeque;
+use std::rc::{Rc, Weak};
 use std::sync::Arc;
 
 use roadid_core::{Config, Wheel};
+use roadid_io::ParsedLog;
 use roadid_report::{analyse, Analysis, WheelMetrics, WheelSeries};
+use roadid_tune::Figures;
 use wasm_bindgen::prelude::*;
 
-use crate::message::{log_request, parse_request, Reply, Request, Spares};
-use crate::state::LoadedLog;
-use roadid_io::ParsedLog;
-use roadid_tune::Figures;
+use crate::domain::log::LoadedLog;
+use crate::error::{MessageError, WebError};
+use crate::workers::message::{log_request, parse_request, Outgoing, Reply, Request, Spares};
+use crate::workers::outbox::{Outbox, Pending};
 
 /// The most workers the page starts: each holds its own copy of the logs.
 pub const MAX_WORKERS: usize = 8;
@@ -60,13 +65,13 @@ pub struct Finished {
     pub place: String,
 }
 
-pub type Done = Box<dyn FnOnce(Result<Finished, String>)>;
+pub type Done = Box<dyn FnOnce(Result<Finished, WebError>)>;
 /// The wheel on show and what to call with its analysis alone, ahead of the whole run.
 pub type Preview = (Wheel, Box<dyn FnOnce(Analysis)>);
 /// A parsed file and its SHA-256, or why not.
-pub type ParseDone = Box<dyn FnOnce(Result<(ParsedLog, String), String>)>;
+pub type ParseDone = Box<dyn FnOnce(Result<(ParsedLog, String), WebError>)>;
 /// One (cell, log) pair of a sweep scored, by their indexes, or why not.
-pub type CellDone = Rc<dyn Fn(usize, usize, Result<Figures, String>)>;
+pub type CellDone = Rc<dyn Fn(usize, usize, Result<Figures, WebError>)>;
 /// The four wheels' series, shared by a run's preview and its complete analysis.
 type Wheels = [(Arc<WheelSeries>, u64); 4];
 /// The four wheels' metrics, where a worker computed them.
@@ -101,15 +106,15 @@ impl Analyser {
     pub fn run(&self, log: Arc<LoadedLog>, config: Config, shown: Option<Preview>, done: Done) {
         match self {
             Analyser::MainThread => done(on_main_thread(&log, &config, now_ms())),
-            Analyser::Workers(pool) => Pool::request(
-                pool,
-                Job {
+            Analyser::Workers(pool) => {
+                let job = Job {
                     log,
                     config,
                     shown,
                     done,
-                },
-            ),
+                };
+                Pool::with(pool, |p| p.request(job))
+            }
         }
     }
 
@@ -118,11 +123,9 @@ impl Analyser {
     /// workers, or here. A new sweep or [`Analyser::cancel_sweep`] drops what is left of
     /// the previous one.
     pub fn sweep(&self, logs: Vec<Arc<LoadedLog>>, configs: Vec<Config>, done: CellDone) {
-        match self {
-            Analyser::Workers(pool) if !pool.borrow().failed => {
-                Pool::sweep(pool, logs, configs, done)
-            }
-            _ => {
+        match self.pool() {
+            Some(pool) => Pool::with(pool, |p| p.sweep(logs, configs, done)),
+            None => {
                 for (k, config) in configs.iter().enumerate() {
                     for (l, log) in logs.iter().enumerate() {
                         done(k, l, score_here(log, config));
@@ -135,32 +138,40 @@ impl Analyser {
     /// Stops a sweep: nothing more is sent, and results still on their way are dropped.
     pub fn cancel_sweep(&self) {
         if let Analyser::Workers(pool) = self {
-            pool.borrow_mut().sweep = None;
+            Pool::with(pool, |p| p.sweep = None);
         }
     }
 
     /// Parses a file's bytes (CSV or MDF4) and hashes them, in a worker when there is one:
     /// a big file then does not freeze the page. `done` is called once, on the main thread.
     pub fn parse(&self, name: &str, buffer: js_sys::ArrayBuffer, done: ParseDone) {
+        match self.pool() {
+            Some(pool) => Pool::with(pool, |p| p.parse(name, buffer, done)),
+            None => done(parse_here(name, &buffer)),
+        }
+    }
+
+    /// The pool, while its workers run.
+    fn pool(&self) -> Option<&Rc<RefCell<Pool>>> {
         match self {
-            Analyser::Workers(pool) if !pool.borrow().failed => {
-                Pool::parse(pool, name, buffer, done)
-            }
-            _ => done(parse_here(name, &buffer)),
+            Analyser::Workers(pool) if !pool.borrow().failed => Some(pool),
+            _ => None,
         }
     }
 }
 
-fn score_here(log: &LoadedLog, config: &Config) -> Result<Figures, String> {
+fn score_here(log: &LoadedLog, config: &Config) -> Result<Figures, WebError> {
     let scored = log.scored();
     roadid_tune::check_truth(&scored)?;
-    roadid_tune::score_log(&scored, config)
+    Ok(roadid_tune::score_log(&scored, config)?)
 }
 
+/// The browser's logical cores (at least one).
 fn cores() -> usize {
     web_sys::window()
         .map(|w| w.navigator().hardware_concurrency() as usize)
         .unwrap_or(1)
+        .max(1)
 }
 
 /// How many workers a sweep uses: one per core but one, which the page keeps, and at
@@ -169,10 +180,10 @@ pub fn sweep_workers(pool_size: usize) -> usize {
     cores().saturating_sub(1).clamp(1, pool_size.max(1))
 }
 
-fn parse_here(name: &str, buffer: &js_sys::ArrayBuffer) -> Result<(ParsedLog, String), String> {
+fn parse_here(name: &str, buffer: &js_sys::ArrayBuffer) -> Result<(ParsedLog, String), WebError> {
     let bytes = js_sys::Uint8Array::new(buffer).to_vec();
     let sha256 = roadid_report::html::sha256_hex(&bytes);
-    let parsed = roadid_io::parse_log(bytes, name).map_err(|e| e.to_string())?;
+    let parsed = roadid_io::parse_log(bytes, name)?;
     Ok((parsed, sha256))
 }
 
@@ -181,8 +192,8 @@ fn now_ms() -> f64 {
 }
 
 /// The four wheels identified here, on the main thread.
-fn on_main_thread(log: &LoadedLog, config: &Config, started: f64) -> Result<Finished, String> {
-    let analysis = analyse(&log.log, &log.truth, config).map_err(|e| e.to_string())?;
+fn on_main_thread(log: &LoadedLog, config: &Config, started: f64) -> Result<Finished, WebError> {
+    let analysis = analyse(&log.log, &log.truth, config)?;
     Ok(Finished {
         analysis,
         elapsed_ms: now_ms() - started,
@@ -190,26 +201,12 @@ fn on_main_thread(log: &LoadedLog, config: &Config, started: f64) -> Result<Fini
     })
 }
 
-fn finish(
-    log: &LoadedLog,
-    config: &Config,
-    (wheels, metrics): (Wheels, Metrics),
-    started: f64,
-    place: String,
-) -> Finished {
-    Finished {
-        analysis: assemble(log, config, wheels, metrics),
-        elapsed_ms: now_ms() - started,
-        place,
-    }
-}
-
 /// The analysis of the wheels in, with the metrics the workers computed beside them.
 fn assemble(log: &LoadedLog, config: &Config, wheels: Wheels, metrics: Metrics) -> Analysis {
     let mut analysis = Analysis::assemble(&log.axes, &log.truth, config, wheels);
-    for (w, m) in metrics.into_iter().enumerate() {
+    for (wheel, m) in Wheel::ALL.into_iter().zip(metrics) {
         if let Some(m) = m {
-            analysis.set_metrics(w, m);
+            analysis.set_metrics(wheel, m);
         }
     }
     analysis
@@ -245,7 +242,7 @@ struct Running {
 struct Sweep {
     logs: Vec<(Arc<LoadedLog>, u32)>,
     configs: Vec<String>,
-    queue: std::collections::VecDeque<(usize, usize)>,
+    queue: VecDeque<(usize, usize)>,
     in_flight: Vec<InFlight>,
     done: CellDone,
 }
@@ -257,44 +254,25 @@ struct InFlight {
     slot: usize,
 }
 
-/// What waits for a worker, in order: a message, or a log still to be copied out.
-pub enum Pending {
-    Message(crate::message::Outgoing),
-    /// A log to send, copied into the worker's own buffers when its turn comes, in a task
-    /// of its own (a 10-minute log is 53 MB to copy per worker: a transferred buffer
-    /// serves one worker only).
-    Log(u32, Arc<LoadedLog>),
+/// A callback the pool owes, run once its borrow has ended ([`Pool::with`]).
+enum Call {
+    Done(Done, Result<Finished, WebError>),
+    Preview(Box<dyn FnOnce(Analysis)>, Analysis),
+    Parsed(ParseDone, Result<(ParsedLog, String), WebError>),
+    Cell(CellDone, usize, usize, Result<Figures, WebError>),
+    /// A run no worker will answer: it runs here, on the main thread.
+    Here(Job),
 }
 
-/// What waits to be posted to a worker, in order: everything posted before it said it was
-/// listening, and everything behind a log not yet sent.
-#[derive(Default)]
-pub struct Outbox(std::collections::VecDeque<Pending>);
-
-impl Outbox {
-    pub fn is_empty(&self) -> bool {
-        self.0.is_empty()
-    }
-
-    pub fn push(&mut self, pending: Pending) {
-        self.0.push_back(pending);
-    }
-
-    /// Drops log `generation` if it waits here; true if it did.
-    pub fn drop_unsent_log(&mut self, generation: u32) -> bool {
-        let at = (self.0.iter()).position(|p| matches!(p, Pending::Log(g, _) if *g == generation));
-        at.and_then(|at| self.0.remove(at)).is_some()
-    }
-
-    /// What to post now: the messages up to and with the first log (one log per task);
-    /// and whether more waits.
-    pub fn next_batch(&mut self) -> (Vec<Pending>, bool) {
-        let second_log = (self.0.iter().enumerate())
-            .filter(|(_, p)| matches!(p, Pending::Log(..)))
-            .nth(1)
-            .map_or(self.0.len(), |(at, _)| at);
-        let batch: Vec<Pending> = self.0.drain(..second_log).collect();
-        (batch, !self.0.is_empty())
+impl Call {
+    fn run(self) {
+        match self {
+            Call::Done(done, result) => done(result),
+            Call::Preview(call, analysis) => call(analysis),
+            Call::Parsed(done, result) => done(result),
+            Call::Cell(done, cell, log, result) => done(cell, log, result),
+            Call::Here(job) => (job.done)(on_main_thread(&job.log, &job.config, now_ms())),
+        }
     }
 }
 
@@ -308,7 +286,7 @@ struct Slot {
 
 impl Slot {
     /// Posts `out` to the worker now; false if the post failed (no reply will come).
-    fn post_now(&self, out: &crate::message::Outgoing) -> bool {
+    fn post_now(&self, out: &Outgoing) -> bool {
         self.worker
             .post_message_with_transfer(&out.message, &out.transfer)
             .is_ok()
@@ -330,13 +308,28 @@ pub struct Pool {
     parsing: Vec<(u32, ParseDone)>,
     sweep: Option<Sweep>,
     failed: bool,
+    /// The callbacks owed, run when the pool is released.
+    calls: Vec<Call>,
     /// The pool itself, for the tasks it schedules.
-    me: std::rc::Weak<RefCell<Pool>>,
+    me: Weak<RefCell<Pool>>,
     /// The handlers, kept alive as long as the pool.
     _handlers: Vec<Closure<dyn FnMut(JsValue)>>,
 }
 
 impl Pool {
+    /// Changes the pool by `change`, then runs the callbacks it owes, with the pool
+    /// released: the one way in, so that a callback may call the pool again.
+    fn with(pool: &Rc<RefCell<Pool>>, change: impl FnOnce(&mut Pool)) {
+        let calls = {
+            let mut p = pool.borrow_mut();
+            change(&mut p);
+            std::mem::take(&mut p.calls)
+        };
+        for call in calls {
+            call.run();
+        }
+    }
+
     fn spawn(script: &str, count: usize) -> Option<Rc<RefCell<Pool>>> {
         let pool = Rc::new_cyclic(|me| {
             RefCell::new(Pool {
@@ -351,88 +344,56 @@ impl Pool {
                 parsing: Vec::new(),
                 sweep: None,
                 failed: false,
+                calls: Vec::new(),
                 _handlers: Vec::new(),
             })
         });
         for index in 0..count {
             let worker = web_sys::Worker::new(script).ok()?;
-            let on_message = {
-                let pool = Rc::downgrade(&pool);
-                Closure::<dyn FnMut(JsValue)>::new(move |ev: JsValue| {
-                    let data = ev
-                        .dyn_ref::<web_sys::MessageEvent>()
-                        .map(|e| e.data())
-                        .unwrap_or(JsValue::UNDEFINED);
-                    if let Some(pool) = pool.upgrade() {
-                        let reply = Reply::decode(&data);
-                        // Copied out: the buffers go back to the worker with its next run.
-                        if let Some(slot) = pool.borrow_mut().slots.get_mut(index) {
-                            slot.spares.reclaim_result(&data);
-                        }
-                        Pool::receive(&pool, index, reply);
-                    }
-                })
-            };
-            let on_error = {
-                let pool = Rc::downgrade(&pool);
-                Closure::<dyn FnMut(JsValue)>::new(move |ev: JsValue| {
-                    if let Some(e) = ev.dyn_ref::<web_sys::Event>() {
-                        e.prevent_default();
-                    }
-                    if let Some(pool) = pool.upgrade() {
-                        Pool::fail(&pool);
-                    }
-                })
-            };
-            worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
-            worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
-            let mut p = pool.borrow_mut();
-            p._handlers.extend([on_message, on_error]);
-            p.slots.push(Slot {
-                worker,
-                ready: false,
-                outbox: Default::default(),
-                spares: Spares::default(),
+            let handlers = [on_message(&pool, index), on_error(&pool)];
+            worker.set_onmessage(Some(handlers[0].as_ref().unchecked_ref()));
+            worker.set_onerror(Some(handlers[1].as_ref().unchecked_ref()));
+            Pool::with(&pool, |p| {
+                p._handlers.extend(handlers);
+                p.slots.push(Slot {
+                    worker,
+                    ready: false,
+                    outbox: Outbox::default(),
+                    spares: Spares::default(),
+                });
             });
         }
         Some(pool)
     }
 
-    fn request(pool: &Rc<RefCell<Pool>>, job: Job) {
-        let mut p = pool.borrow_mut();
-        if p.failed {
-            drop(p);
-            (job.done)(on_main_thread(&job.log, &job.config, now_ms()));
-        } else if p.running.is_some() {
-            p.waiting = Some(job);
+    fn request(&mut self, job: Job) {
+        if self.failed {
+            self.calls.push(Call::Here(job));
+        } else if self.running.is_some() {
+            self.waiting = Some(job);
         } else {
-            p.start(job);
-            drop(p);
-            Pool::run_unanswered(pool);
+            self.start(job);
+            self.run_unanswered();
         }
     }
 
     /// If a post failed, no worker will answer the run in flight: it runs here.
-    fn run_unanswered(pool: &Rc<RefCell<Pool>>) {
-        let unanswered = {
-            let mut p = pool.borrow_mut();
-            p.failed.then(|| p.running.take()).flatten()
-        };
-        if let Some(r) = unanswered {
-            (r.job.done)(on_main_thread(&r.job.log, &r.job.config, now_ms()));
+    fn run_unanswered(&mut self) {
+        if self.failed {
+            if let Some(r) = self.running.take() {
+                self.calls.push(Call::Here(r.job));
+            }
         }
     }
 
-    fn parse(pool: &Rc<RefCell<Pool>>, name: &str, buffer: js_sys::ArrayBuffer, done: ParseDone) {
-        let mut p = pool.borrow_mut();
-        p.next_id += 1;
-        let id = p.next_id;
-        p.parsing.push((id, done));
+    fn parse(&mut self, name: &str, buffer: js_sys::ArrayBuffer, done: ParseDone) {
+        self.next_id += 1;
+        let id = self.next_id;
+        self.parsing.push((id, done));
         // The last worker: the first ones take wheels 0 and 1 of a run.
-        let last = p.slots.len().saturating_sub(1);
-        p.send(last, parse_request(id, name, &buffer));
+        let last = self.slots.len().saturating_sub(1);
+        self.send(last, parse_request(id, name, &buffer));
     }
-
     /// The generation of `log` in the workers, sending it to them if it is new; the
     /// workers then forget every log the page no longer needs.
     fn ship(&mut self, log: &Arc<LoadedLog>) -> u32 {
@@ -473,8 +434,10 @@ impl Pool {
         leptos::prelude::set_timeout(
             move || {
                 if let Some(pool) = me.upgrade() {
-                    pool.borrow_mut().flush(index);
-                    Pool::run_unanswered(&pool);
+                    Pool::with(&pool, |p| {
+                        p.flush(index);
+                        p.run_unanswered();
+                    });
                 }
             },
             std::time::Duration::ZERO,
@@ -518,18 +481,12 @@ impl Pool {
         runs.into_iter().flatten().chain(sweep).cloned().collect()
     }
 
-    fn sweep(
-        pool: &Rc<RefCell<Pool>>,
-        logs: Vec<Arc<LoadedLog>>,
-        configs: Vec<Config>,
-        done: CellDone,
-    ) {
-        let mut p = pool.borrow_mut();
-        let slots = sweep_workers(p.slots.len());
+    fn sweep(&mut self, logs: Vec<Arc<LoadedLog>>, configs: Vec<Config>, done: CellDone) {
+        let slots = sweep_workers(self.slots.len());
         let queue = (0..configs.len())
             .flat_map(|c| (0..logs.len()).map(move |l| (c, l)))
             .collect();
-        p.sweep = Some(Sweep {
+        self.sweep = Some(Sweep {
             logs: logs.iter().map(|l| (l.clone(), 0)).collect(),
             configs: configs.iter().map(roadid_io::write_config).collect(),
             queue,
@@ -537,16 +494,15 @@ impl Pool {
             done,
         });
         for (k, log) in logs.iter().enumerate() {
-            let g = p.ship(log);
-            if let Some(s) = p.sweep.as_mut() {
+            let g = self.ship(log);
+            if let Some(s) = self.sweep.as_mut() {
                 s.logs[k].1 = g;
             }
         }
         for slot in 0..slots {
-            p.next_cell(slot);
+            self.next_cell(slot);
         }
     }
-
     /// Sends the sweep's next (cell, log) pair to worker `slot`, if any is left.
     fn next_cell(&mut self, slot: usize) {
         self.next_id += 1;
@@ -572,9 +528,8 @@ impl Pool {
     }
 
     /// A sweep's job came back: its callback, and the worker's next job.
-    fn cell_done(pool: &Rc<RefCell<Pool>>, job: u32, result: Result<Figures, String>) {
-        let mut p = pool.borrow_mut();
-        let Some(sweep) = p.sweep.as_mut() else {
+    fn cell_done(&mut self, job: u32, result: Result<Figures, WebError>) {
+        let Some(sweep) = self.sweep.as_mut() else {
             return;
         };
         let Some(at) = sweep.in_flight.iter().position(|f| f.job == job) else {
@@ -583,12 +538,10 @@ impl Pool {
         let InFlight {
             cell, log, slot, ..
         } = sweep.in_flight.remove(at);
-        let done = sweep.done.clone();
-        p.next_cell(slot);
-        drop(p);
-        done(cell, log, result);
+        self.calls
+            .push(Call::Cell(sweep.done.clone(), cell, log, result));
+        self.next_cell(slot);
     }
-
     fn start(&mut self, job: Job) {
         let started = now_ms();
         let generation = self.ship(&job.log);
@@ -629,7 +582,7 @@ impl Pool {
         self.send(index, request.encode());
     }
 
-    fn send(&mut self, index: usize, out: crate::message::Outgoing) {
+    fn send(&mut self, index: usize, out: Outgoing) {
         let Some(slot) = self.slots.get_mut(index) else {
             return;
         };
@@ -643,14 +596,11 @@ impl Pool {
         }
     }
 
-    fn receive(pool: &Rc<RefCell<Pool>>, index: usize, reply: Result<Reply, String>) {
-        let mut p = pool.borrow_mut();
-        let finished = match reply {
+    fn receive(&mut self, index: usize, reply: Result<Reply, MessageError>) {
+        match reply {
             Ok(Reply::Ready) => {
-                p.ready(index);
-                drop(p);
-                Pool::run_unanswered(pool);
-                return;
+                self.ready(index);
+                self.run_unanswered();
             }
             Ok(Reply::Result {
                 job,
@@ -658,81 +608,82 @@ impl Pool {
                 series,
                 skipped,
                 metrics,
-            }) => {
-                let Some(running) = p.running.as_mut().filter(|r| r.id == job) else {
-                    return;
-                };
-                running.wheels[wheel as usize] = Some((Arc::new(series), skipped));
-                running.metrics[wheel as usize] = metrics.map(|m| *m);
-                if running.wheels.iter().any(Option::is_none) {
-                    let preview = running.job.shown.take_if(|(w, _)| *w == wheel);
-                    let ahead = preview.map(|(_, call)| {
-                        let w = wheel as usize;
-                        let (mut wheels, mut metrics): (Wheels, Metrics) = Default::default();
-                        wheels[w] = running.wheels[w].clone().unwrap_or_default();
-                        metrics[w] = running.metrics[w].clone();
-                        let parts = (running.job.log.clone(), running.job.config.clone());
-                        (call, parts, wheels, metrics)
-                    });
-                    drop(p);
-                    if let Some((call, (log, config), wheels, metrics)) = ahead {
-                        call(assemble(&log, &config, wheels, metrics));
-                    }
-                    return;
-                }
-                let count = p.run_slots();
-                p.running.take().map(|r| {
-                    let wheels = (r.wheels.map(Option::unwrap_or_default), r.metrics);
-                    let place = format!("{count} Web Worker{}", if count == 1 { "" } else { "s" });
-                    let result = finish(&r.job.log, &r.job.config, wheels, r.started, place);
-                    (r.job.done, Ok(result))
-                })
-            }
+            }) => self.wheel_in(job, wheel, (series, skipped), metrics.map(|m| *m)),
             Ok(Reply::Parsed {
                 job,
                 parsed,
                 sha256,
             }) => {
-                let done = p.take_parse(job);
-                drop(p);
-                if let Some(done) = done {
-                    done(Ok((*parsed, sha256)));
+                if let Some(done) = self.take_parse(job) {
+                    self.calls.push(Call::Parsed(done, Ok((*parsed, sha256))));
                 }
-                return;
             }
-            Ok(Reply::Scored { job, figures }) => {
-                drop(p);
-                Pool::cell_done(pool, job, Ok(figures));
-                return;
-            }
-            Ok(Reply::Error { job, message }) => {
-                let is_cell = p
-                    .sweep
-                    .as_ref()
-                    .is_some_and(|s| s.in_flight.iter().any(|f| f.job == job));
-                if is_cell {
-                    drop(p);
-                    Pool::cell_done(pool, job, Err(message));
-                    return;
+            Ok(Reply::Scored { job, figures }) => self.cell_done(job, Ok(figures)),
+            Ok(Reply::Error { job, message }) => self.job_failed(job, WebError::Worker(message)),
+            Err(e) => {
+                if let Some(r) = self.running.take() {
+                    self.end_run(r.job.done, Err(e.into()));
                 }
-                if let Some(done) = p.take_parse(job) {
-                    drop(p);
-                    done(Err(message));
-                    return;
-                }
-                p.running
-                    .take_if(|r| r.id == job)
-                    .map(|r| (r.job.done, Err(message)))
             }
-            Err(e) => p.running.take().map(|r| (r.job.done, Err(e))),
-        };
-        let next = p.waiting.take();
-        drop(p);
-        if let Some((done, result)) = finished {
-            done(result);
         }
-        if let Some(job) = next {
-            Pool::request(pool, job);
+    }
+
+    /// One wheel of the run in flight is in: the preview if it is the wheel on show,
+    /// the whole result if it is the last.
+    fn wheel_in(
+        &mut self,
+        job: u32,
+        wheel: Wheel,
+        series: (WheelSeries, u64),
+        metrics: Option<WheelMetrics>,
+    ) {
+        let Some(running) = self.running.as_mut().filter(|r| r.id == job) else {
+            return;
+        };
+        let w = wheel.index();
+        running.wheels[w] = Some((Arc::new(series.0), series.1));
+        running.metrics[w] = metrics;
+        if running.wheels.iter().any(Option::is_none) {
+            if let Some((_, call)) = running.job.shown.take_if(|(shown, _)| *shown == wheel) {
+                let (mut wheels, mut metrics): (Wheels, Metrics) = Default::default();
+                wheels[w] = running.wheels[w].clone().unwrap_or_default();
+                metrics[w] = running.metrics[w].clone();
+                let analysis = assemble(&running.job.log, &running.job.config, wheels, metrics);
+                self.calls.push(Call::Preview(call, analysis));
+            }
+            return;
+        }
+        let count = self.run_slots();
+        if let Some(r) = self.running.take() {
+            let wheels = r.wheels.map(Option::unwrap_or_default);
+            let place = format!("{count} Web Worker{}", if count == 1 { "" } else { "s" });
+            let result = Finished {
+                analysis: assemble(&r.job.log, &r.job.config, wheels, r.metrics),
+                elapsed_ms: now_ms() - r.started,
+                place,
+            };
+            self.end_run(r.job.done, Ok(result));
+        }
+    }
+
+    /// Job `job` failed in a worker: a sweep's cell, a file's parse or the run's.
+    fn job_failed(&mut self, job: u32, error: WebError) {
+        let is_cell =
+            (self.sweep.as_ref()).is_some_and(|s| s.in_flight.iter().any(|f| f.job == job));
+        if is_cell {
+            self.cell_done(job, Err(error));
+        } else if let Some(done) = self.take_parse(job) {
+            self.calls.push(Call::Parsed(done, Err(error)));
+        } else if let Some(r) = self.running.take_if(|r| r.id == job) {
+            self.end_run(r.job.done, Err(error));
+        }
+    }
+
+    /// The run in flight ended: its callback, then the request that waited behind it.
+    fn end_run(&mut self, done: Done, result: Result<Finished, WebError>) {
+        self.calls.push(Call::Done(done, result));
+        if let Some(job) = self.waiting.take() {
+            self.request(job);
         }
     }
 
@@ -750,42 +701,72 @@ impl Pool {
     }
 
     /// A worker could not start: every run from now on is on the main thread.
-    fn fail(pool: &Rc<RefCell<Pool>>) {
-        let mut p = pool.borrow_mut();
-        if p.failed {
+    fn fail(&mut self) {
+        if self.failed {
             return;
         }
-        p.failed = true;
-        for slot in &p.slots {
+        self.failed = true;
+        for slot in &self.slots {
             slot.worker.terminate();
         }
-        let running = p.running.take().map(|r| r.job);
-        let waiting = p.waiting.take();
-        let parsing = std::mem::take(&mut p.parsing);
-        let sweep = p.sweep.take();
-        drop(p);
-        if let Some(s) = sweep {
-            let pairs = s
-                .in_flight
-                .iter()
-                .map(|f| (f.cell, f.log))
-                .chain(s.queue.iter().copied());
+        if let Some(s) = self.sweep.take() {
+            let pairs =
+                (s.in_flight.iter().map(|f| (f.cell, f.log))).chain(s.queue.iter().copied());
             for (cell, log) in pairs {
-                let stopped = "the Web Worker stopped; run the sweep again";
-                (s.done)(cell, log, Err(stopped.into()));
+                self.calls.push(Call::Cell(
+                    s.done.clone(),
+                    cell,
+                    log,
+                    Err(WebError::WorkerStopped),
+                ));
             }
         }
         // The files were handed to the worker and are gone from the page.
-        for (_, done) in parsing {
-            done(Err(
-                "the Web Worker stopped while reading the file: open it again".into(),
-            ));
+        for (_, done) in std::mem::take(&mut self.parsing) {
+            self.calls
+                .push(Call::Parsed(done, Err(WebError::WorkerStoppedReading)));
         }
         web_sys::console::warn_1(
             &"roadid: the Web Worker could not start; identifying on the main thread".into(),
         );
-        for job in running.into_iter().chain(waiting) {
-            Pool::request(pool, job);
+        let running = self.running.take().map(|r| r.job);
+        for job in running.into_iter().chain(self.waiting.take()) {
+            self.request(job);
         }
     }
+}
+
+/// Worker `index`'s message handler: the reply into the pool, its buffers kept for the
+/// worker's next run.
+fn on_message(pool: &Rc<RefCell<Pool>>, index: usize) -> Closure<dyn FnMut(JsValue)> {
+    let pool = Rc::downgrade(pool);
+    Closure::new(move |ev: JsValue| {
+        let data = ev
+            .dyn_ref::<web_sys::MessageEvent>()
+            .map(|e| e.data())
+            .unwrap_or(JsValue::UNDEFINED);
+        if let Some(pool) = pool.upgrade() {
+            let reply = Reply::decode(&data);
+            Pool::with(&pool, |p| {
+                // Copied out: the buffers go back to the worker with its next run.
+                if let Some(slot) = p.slots.get_mut(index) {
+                    slot.spares.reclaim_result(&data);
+                }
+                p.receive(index, reply);
+            });
+        }
+    })
+}
+
+/// A worker's error handler: the pool falls back to the main thread.
+fn on_error(pool: &Rc<RefCell<Pool>>) -> Closure<dyn FnMut(JsValue)> {
+    let pool = Rc::downgrade(pool);
+    Closure::new(move |ev: JsValue| {
+        if let Some(e) = ev.dyn_ref::<web_sys::Event>() {
+            e.prevent_default();
+        }
+        if let Some(pool) = pool.upgrade() {
+            Pool::with(&pool, Pool::fail);
+        }
+    })
 }

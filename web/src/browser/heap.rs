@@ -4,8 +4,7 @@
 //! - While a run is in flight the page holds up to three analyses of the log: the A/B
 //!   comparison's previous one, the current one and the new one. So the first two edits
 //!   after a load grow the page's wasm memory. The browser commits each new page of it on
-//!   its first write, which made those two re-runs of a 10-minute log 50–90 ms slower than
-//!   the later ones (`docs/benchmarks.md`).
+//!   its first write, so those two re-runs would pay for committing it.
 //! - [`warm`] takes that cost ahead of the edits: it allocates `bytes` at once (one growth
 //!   of the memory, which the browser may do by copying it), then writes it, [`CHUNK_BYTES`]
 //!   per task so that no task is long, then frees it.

@@ -4,81 +4,16 @@
 //! The heat map and the front are `roadid-tune`'s; the plot is `roadid-report`'s, on a
 //! canvas here as the identification plot is.
 
-use crate::canvas::Canvas;
 use leptos::prelude::*;
 use plotters::prelude::*;
-use roadid_tune::{accuracy_and_latency, heat_map, pareto_front, Cell, HeatMap, Param};
+use roadid_report::format::fixed;
+use roadid_tune::{heat_map, Cell, HeatMap, Param};
 
-use crate::tuning::{SweepRow, SweepState};
-
-/// A column the table sorts by: its header and a row's value.
-type Column = (&'static str, fn(&SweepRow) -> f64);
-
-const COLUMNS: [Column; 8] = [
-    ("score", |r| r.score),
-    ("λ", |r| r.cell.forgetting_factor),
-    ("T [s]", |r| r.cell.window_s),
-    ("min. slip", |r| r.cell.min_slip),
-    ("correct road", |r| r.figures.correct_road_share),
-    ("|μmax error| median", |r| r.figures.mu_max_error_median),
-    ("latency [s]", |r| r.figures.latency_s),
-    ("false switches /min", |r| r.figures.false_switches_per_min),
-];
-/// After the fixed columns: the worst log's score, then each log's.
-const WORST: usize = COLUMNS.len();
-/// The swept road coefficient's value, shown after the minimum slip when one is swept.
-const ROAD: usize = usize::MAX;
-/// The fixed column after which the road coefficient's goes.
-const AFTER_SLIP: usize = 3;
-
-fn worst(r: &SweepRow) -> f64 {
-    r.log_scores.iter().copied().fold(f64::NAN, f64::max)
-}
-
-fn column_value(r: &SweepRow, column: usize) -> f64 {
-    match column {
-        ROAD => r.cell.road_value.unwrap_or(f64::NAN),
-        c if c < WORST => (COLUMNS[c].1)(r),
-        WORST => worst(r),
-        c => r.log_scores.get(c - WORST - 1).copied().unwrap_or(f64::NAN),
-    }
-}
-
-/// A figure to `digits` decimals, "–" when it is not finite (the metrics panel's format).
-pub(crate) fn show(v: f64, digits: usize) -> String {
-    crate::app::fmt(v.is_finite().then_some(v), digits)
-}
-
-/// The rows' (accuracy, latency) points and, by row, those on the Pareto front: one
-/// computation for the table's mark and the plot.
-#[derive(Debug, Clone, PartialEq, Default)]
-struct Front {
-    points: Vec<(f64, f64)>,
-    rows: Vec<usize>,
-    cells: Vec<usize>,
-}
-
-fn front_of(rows: &[SweepRow]) -> Front {
-    let points: Vec<_> = rows
-        .iter()
-        .map(|r| accuracy_and_latency(&r.figures))
-        .collect();
-    let on_front = pareto_front(&points);
-    let cells = on_front.iter().map(|&i| rows[i].index).collect();
-    Front {
-        points,
-        rows: on_front,
-        cells,
-    }
-}
-
-/// The parameters that take more than one value in the sweep.
-fn swept(cells: &[Cell]) -> Vec<Param> {
-    Param::ALL
-        .into_iter()
-        .filter(|p| p.values(cells).len() > 1)
-        .collect()
-}
+use crate::browser::canvas::Canvas;
+use crate::domain::sweep::{
+    column_value, front_of, swept, worst, Front, SweepRow, SweepState, AFTER_SLIP, COLUMNS, ROAD,
+    WORST,
+};
 
 #[component]
 pub fn SweepResults(
@@ -86,21 +21,55 @@ pub fn SweepResults(
     apply: Callback<Cell>,
 ) -> impl IntoView {
     let sort = RwSignal::new((0usize, false));
-    let logs = move || state.with(|s| s.as_ref().map_or(Vec::new(), |s| s.logs.clone()));
-    let rows = move || state.with(|s| s.as_ref().map_or(Vec::new(), |s| s.rows.clone()));
-    let sorted = move || {
-        let mut r = rows();
-        let (column, descending) = sort.get();
-        r.sort_by(|a, b| {
-            let order = column_value(a, column).total_cmp(&column_value(b, column));
-            let order = if descending { order.reverse() } else { order };
-            order.then(a.index.cmp(&b.index))
-        });
-        r
-    };
     let front = Memo::new(move |_| {
         state.with(|s| s.as_ref().map_or(Front::default(), |s| front_of(&s.rows)))
     });
+    let empty = move || state.with(|s| s.as_ref().is_none_or(|s| s.rows.is_empty()));
+    view! {
+        <div id="sweep-output" hidden=empty>
+            <div class="scroll">
+            <table id="sweep-results" class="summary">
+                <caption>"Sweep: one row per cell, the mean over the logs (click a header to sort)"</caption>
+                <thead><tr>
+                    <SweepHeaders state=state sort=sort />
+                    <th scope="col" title="on the Pareto front of accuracy against latency">"Pareto"</th>
+                    <th scope="col"></th>
+                </tr></thead>
+                <tbody>
+                    <SweepRows state=state sort=sort front=front apply=apply />
+                </tbody>
+            </table>
+            </div>
+            <HeatMapView state=state />
+            <ParetoPlot state=state front=front />
+        </div>
+    }
+}
+
+/// The logs' names when there are several (a column each), else none.
+fn per_log_names(state: RwSignal<Option<SweepState>, LocalStorage>) -> Vec<String> {
+    let logs = state.with(|s| s.as_ref().map_or(Vec::new(), |s| s.logs.clone()));
+    if logs.len() > 1 {
+        logs
+    } else {
+        Vec::new()
+    }
+}
+
+fn road_swept(state: RwSignal<Option<SweepState>, LocalStorage>) -> bool {
+    state.with(|s| {
+        s.as_ref()
+            .is_some_and(|s| s.cells.iter().any(|c| c.road_value.is_some()))
+    })
+}
+
+/// The sortable headers: the fixed columns (and the road coefficient's, when one is
+/// swept), then the worst log's and each log's score.
+#[component]
+fn SweepHeaders(
+    state: RwSignal<Option<SweepState>, LocalStorage>,
+    sort: RwSignal<(usize, bool)>,
+) -> impl IntoView {
     let header = move |i: usize, name: String| {
         let pressed = move || {
             let (c, d) = sort.get();
@@ -116,82 +85,96 @@ pub fn SweepResults(
                 title="sort; again to reverse">{name}</button></th>
         }
     };
-    let road_swept = move || {
-        state.with(|s| {
-            s.as_ref()
-                .is_some_and(|s| s.cells.iter().any(|c| c.road_value.is_some()))
-        })
-    };
-    let headers = move || {
-        let many = logs();
-        let per_log = if many.len() > 1 { many } else { Vec::new() };
-        let road = road_swept().then(|| (ROAD, "road coefficient".to_string()));
-        let fixed = COLUMNS
+    move || {
+        let per_log = per_log_names(state);
+        let road = road_swept(state).then(|| (ROAD, "road coefficient".to_string()));
+        let columns = COLUMNS
             .iter()
             .enumerate()
             .map(|(i, (n, _))| (i, n.to_string()));
-        let (first, rest): (Vec<_>, Vec<_>) = fixed.partition(|(i, _)| *i <= AFTER_SLIP);
-        let fixed = first.into_iter().chain(road).chain(rest);
-        let extra = (!per_log.is_empty()).then(|| (WORST, "worst log".to_string()));
+        let (first, rest): (Vec<_>, Vec<_>) = columns.partition(|(i, _)| *i <= AFTER_SLIP);
+        let columns = first.into_iter().chain(road).chain(rest);
+        let worst = (!per_log.is_empty()).then(|| (WORST, "worst log".to_string()));
         let each = per_log
             .into_iter()
             .enumerate()
             .map(|(l, n)| (WORST + 1 + l, format!("score: {n}")));
-        fixed
-            .chain(extra)
+        columns
+            .chain(worst)
             .chain(each)
             .map(|(i, n)| header(i, n))
             .collect_view()
-    };
+    }
+}
+
+/// The rows in `sort`'s order (`(column, descending)`), ties in grid order.
+fn sorted_rows(
+    state: RwSignal<Option<SweepState>, LocalStorage>,
+    sort: (usize, bool),
+) -> Vec<SweepRow> {
+    let mut rows = state.with(|s| s.as_ref().map_or(Vec::new(), |s| s.rows.clone()));
+    let (column, descending) = sort;
+    rows.sort_by(|a, b| {
+        let order = column_value(a, column).total_cmp(&column_value(b, column));
+        let order = if descending { order.reverse() } else { order };
+        order.then(a.index.cmp(&b.index))
+    });
+    rows
+}
+
+#[component]
+fn SweepRows(
+    state: RwSignal<Option<SweepState>, LocalStorage>,
+    sort: RwSignal<(usize, bool)>,
+    front: Memo<Front>,
+    apply: Callback<Cell>,
+) -> impl IntoView {
+    move || {
+        let on_front = front.with(|f| f.cells.clone());
+        let many = !per_log_names(state).is_empty();
+        let road = road_swept(state);
+        sorted_rows(state, sort.get())
+            .into_iter()
+            .map(|r| {
+                let pareto = on_front.contains(&r.index);
+                sweep_row(r, pareto, many, road, apply)
+            })
+            .collect_view()
+    }
+}
+
+/// One cell's row; `many`: with the worst and each log's score; `road`: with the road
+/// coefficient's value.
+fn sweep_row(
+    r: SweepRow,
+    pareto: bool,
+    many: bool,
+    road: bool,
+    apply: Callback<Cell>,
+) -> impl IntoView {
+    let cell = r.cell.clone();
+    let f = r.figures;
+    let per_log = many.then(|| {
+        let worst = view! { <td class="worst">{fixed(Some(worst(&r)), 4)}</td> };
+        let each = r.log_scores.iter().map(|s| view! { <td class="log-score" data-score=format!("{s:?}")>{fixed(Some(*s), 4)}</td> }).collect_view();
+        (worst, each)
+    });
     view! {
-        <div id="sweep-output" hidden=move || state.with(|s| s.as_ref().is_none_or(|s| s.rows.is_empty()))>
-            <div class="scroll">
-            <table id="sweep-results" class="summary">
-                <caption>"Sweep: one row per cell, the mean over the logs (click a header to sort)"</caption>
-                <thead><tr>
-                    {headers}
-                    <th scope="col" title="on the Pareto front of accuracy against latency">"Pareto"</th>
-                    <th scope="col"></th>
-                </tr></thead>
-                <tbody>
-                    {move || {
-                        let on_front = front.with(|f| f.cells.clone());
-                        let many = logs().len() > 1;
-                        let road = road_swept();
-                        sorted().into_iter().map(|r| {
-                            let cell = r.cell.clone();
-                            let f = r.figures;
-                            let pareto = on_front.contains(&r.index);
-                            let per_log = many.then(|| {
-                                let worst = view! { <td class="worst">{show(worst(&r), 4)}</td> };
-                                let each = r.log_scores.iter().map(|s| view! { <td class="log-score" data-score=format!("{s:?}")>{show(*s, 4)}</td> }).collect_view();
-                                (worst, each)
-                            });
-                            view! {
-                                <tr data-cell=r.index.to_string() data-score=format!("{:?}", r.score)
-                                    data-pareto=pareto.to_string()>
-                                    <td>{show(r.score, 4)}</td>
-                                    <td>{r.cell.forgetting_factor.to_string()}</td>
-                                    <td>{r.cell.window_s.to_string()}</td>
-                                    <td>{r.cell.min_slip.to_string()}</td>
-                                    {road.then(|| view! { <td class="road-value">{r.cell.road_value.map_or("–".into(), |v| v.to_string())}</td> })}
-                                    <td>{show(100.0 * f.correct_road_share, 1)}" %"</td>
-                                    <td>{show(f.mu_max_error_median, 4)}</td>
-                                    <td>{show(f.latency_s, 3)}</td>
-                                    <td>{show(f.false_switches_per_min, 1)}</td>
-                                    {per_log}
-                                    <td>{if pareto { "●" } else { "" }}</td>
-                                    <td><button type="button" class="apply" on:click=move |_| apply.run(cell.clone())>"Apply"</button></td>
-                                </tr>
-                            }
-                        }).collect_view()
-                    }}
-                </tbody>
-            </table>
-            </div>
-            <HeatMapView state=state />
-            <ParetoPlot state=state front=front />
-        </div>
+        <tr data-cell=r.index.to_string() data-score=format!("{:?}", r.score)
+            data-pareto=pareto.to_string()>
+            <td>{fixed(Some(r.score), 4)}</td>
+            <td>{r.cell.forgetting_factor.to_string()}</td>
+            <td>{r.cell.window_s.to_string()}</td>
+            <td>{r.cell.min_slip.to_string()}</td>
+            {road.then(|| view! { <td class="road-value">{r.cell.road_value.map_or("–".into(), |v| v.to_string())}</td> })}
+            <td>{fixed(Some(100.0 * f.correct_road_share), 1)}" %"</td>
+            <td>{fixed(Some(f.mu_max_error_median), 4)}</td>
+            <td>{fixed(Some(f.latency_s), 3)}</td>
+            <td>{fixed(Some(f.false_switches_per_min), 1)}</td>
+            {per_log}
+            <td>{if pareto { "●" } else { "" }}</td>
+            <td><button type="button" class="apply" on:click=move |_| apply.run(cell.clone())>"Apply"</button></td>
+        </tr>
     }
 }
 
@@ -300,17 +283,17 @@ fn heat_table(map: HeatMap) -> impl IntoView {
     let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
         (a.min(v), b.max(v))
     });
-    let fixed: Vec<String> = map
+    let held: Vec<String> = map
         .fixed
         .iter()
         .filter_map(|(p, v)| v.map(|v| format!("{} = {v}", p.label())))
         .collect();
-    let caption = if fixed.is_empty() {
+    let caption = if held.is_empty() {
         "Score (brighter is better)".to_string()
     } else {
         format!(
             "Score (brighter is better), with {} as in the best cell",
-            fixed.join(", ")
+            held.join(", ")
         )
     };
     let corner = format!("{} ↓ / {} →", map.y.label(), map.x.label());
@@ -331,7 +314,7 @@ fn heat_table(map: HeatMap) -> impl IntoView {
                             let best = s.is_finite() && *s == lo;
                             view! {
                                 <td data-score=format!("{s:?}") class:best=best
-                                    style=format!("background: {background}; color: {text}")>{show(*s, 3)}</td>
+                                    style=format!("background: {background}; color: {text}")>{fixed(Some(*s), 3)}</td>
                             }
                         }).collect_view()}
                     </tr>
@@ -390,7 +373,7 @@ fn ParetoPlot(
             );
             let (key, value) = match drawn {
                 Ok(()) => ("data-front", on_front.len().to_string()),
-                Err(e) => ("data-error", e),
+                Err(e) => ("data-error", e.to_string()),
             };
             element.set_attribute(key, &value).ok();
         });

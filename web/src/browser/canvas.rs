@@ -5,9 +5,9 @@
 //! `measureText`, in the font `draw_text` sets: the advance width and the font's ascent
 //! plus descent, rounded to pixels. That needs no layout of the page. plotters' own
 //! measurement in the browser appends a `<span>` to the page and reads its
-//! `offsetHeight`, which forces a layout of the whole page for every label: about 16 ms
-//! of each redraw of the workbench's plot after a result, when the page's other updates
-//! have just changed it. The plotting code measures its labels through the backend
+//! `offsetHeight`, which forces a layout of the whole page for every label, and the
+//! page's other updates have just changed it when a result comes in. The plotting code
+//! measures its labels through the backend
 //! (`roadid_report::plot`'s legend does too), so every plot on the page is measured here.
 
 use plotters_backend::{

@@ -7,19 +7,34 @@
 //! [`roadid_report::analyse_wheel`] and [`roadid_report::wheel_metrics`] the CLI and the
 //! page use, and each `parse` with the
 //! file parsed by the same [`roadid_io::parse_log`], and each `score` with a sweep
-//! cell's figures by the same [`roadid_tune::score_log`] as `roadid sweep`.
-//! [`Worker::handle`] is the
-//! logic, free of the messaging, so the page's tests drive it directly.
+//! cell's figures by the same [`roadid_tune::score_log`] as `roadid sweep`. A job that
+//! fails is answered with its error's text. [`Worker::handle`] is the logic, free of the
+//! messaging, so the page's tests drive it directly.
 
-use roadid_core::Log;
+use roadid_core::{Log, Wheel};
+use roadid_io::Truth;
 use roadid_report::{analyse_wheel, wheel_metrics, WheelParts};
 
-use crate::message::{Reply, Request, Spares};
+use crate::workers::message::{Outgoing, Reply, Request, Spares};
+
+/// Why a job failed in the worker; its text goes back to the page. Only what a job can
+/// meet, so that the worker does not carry the page's other messages.
+#[derive(Debug, thiserror::Error)]
+enum JobError {
+    #[error("the worker does not hold log {0}")]
+    NotHeld(u32),
+    #[error(transparent)]
+    ConfigFile(#[from] roadid_io::ConfigFileError),
+    #[error(transparent)]
+    Config(#[from] roadid_core::ConfigError),
+    #[error(transparent)]
+    Tune(#[from] roadid_tune::TuneError),
+}
 
 /// What a worker holds between messages: logs and their truth, by generation.
 #[derive(Debug, Default)]
 pub struct Worker {
-    logs: Vec<(u32, Log, roadid_io::Truth)>,
+    logs: Vec<(u32, Log, Truth)>,
 }
 
 impl Worker {
@@ -67,38 +82,37 @@ impl Worker {
         }
     }
 
-    fn run(&self, job: u32, generation: u32, wheel: roadid_core::Wheel, json: &str) -> Reply {
-        let error = |message: String| Reply::Error { job, message };
-        let Some((_, log, truth)) = self.held(generation) else {
-            return error(format!("the worker does not hold log {generation}"));
-        };
-        let config = match roadid_io::read_config(json, "the worker's job") {
-            Ok(c) => c,
-            Err(e) => return error(e),
-        };
-        match analyse_wheel(log, &config, wheel) {
-            Ok((series, skipped)) => Reply::Result {
+    fn run(&self, job: u32, generation: u32, wheel: Wheel, json: &str) -> Reply {
+        self.wheel_result(job, generation, wheel, json)
+            .unwrap_or_else(|e| Reply::Error {
                 job,
-                wheel,
-                // Beside the series, in parallel with the other worker, not on the page.
-                metrics: Some(Box::new(wheel_metrics(&WheelParts::new(
-                    &series,
-                    &log.time_s,
-                    &config.roads,
-                    truth,
-                    wheel as usize,
-                )))),
-                series,
-                skipped,
-            },
-            Err(e) => error(e.to_string()),
-        }
+                message: e.to_string(),
+            })
     }
-}
 
-impl Worker {
-    fn held(&self, generation: u32) -> Option<&(u32, Log, roadid_io::Truth)> {
-        self.logs.iter().find(|(g, ..)| *g == generation)
+    fn wheel_result(
+        &self,
+        job: u32,
+        generation: u32,
+        wheel: Wheel,
+        json: &str,
+    ) -> Result<Reply, JobError> {
+        let (_, log, truth) = self.held(generation)?;
+        let config = roadid_io::read_config(json, "the worker's job")?;
+        let (series, skipped) = analyse_wheel(log, &config, wheel)?;
+        // Beside the series, in parallel with the other worker, not on the page.
+        let parts = WheelParts::new(&series, &log.time_s, &config.roads, truth, wheel);
+        Ok(Reply::Result {
+            job,
+            wheel,
+            metrics: Some(Box::new(wheel_metrics(&parts))),
+            series,
+            skipped,
+        })
+    }
+
+    fn held(&self, generation: u32) -> Result<&(u32, Log, Truth), JobError> {
+        (self.logs.iter().find(|(g, ..)| *g == generation)).ok_or(JobError::NotHeld(generation))
     }
 
     /// The generations held, oldest first.
@@ -107,22 +121,25 @@ impl Worker {
     }
 
     fn score(&self, job: u32, generation: u32, json: &str) -> Reply {
-        let error = |message: String| Reply::Error { job, message };
-        let Some((_, log, truth)) = self.held(generation) else {
-            return error(format!("the worker does not hold log {generation}"));
-        };
+        match self.figures(generation, json) {
+            Ok(figures) => Reply::Scored { job, figures },
+            Err(e) => Reply::Error {
+                job,
+                message: e.to_string(),
+            },
+        }
+    }
+
+    fn figures(&self, generation: u32, json: &str) -> Result<roadid_tune::Figures, JobError> {
+        let (_, log, truth) = self.held(generation)?;
         let scored = roadid_tune::ScoredLog {
             name: "the log",
             log,
             truth,
         };
-        let figures = roadid_tune::check_truth(&scored)
-            .and_then(|()| roadid_io::read_config(json, "the sweep's cell"))
-            .and_then(|config| roadid_tune::score_log(&scored, &config));
-        match figures {
-            Ok(figures) => Reply::Scored { job, figures },
-            Err(e) => error(e),
-        }
+        roadid_tune::check_truth(&scored)?;
+        let config = roadid_io::read_config(json, "the sweep's cell")?;
+        Ok(roadid_tune::score_log(&scored, &config)?)
     }
 }
 
@@ -132,7 +149,7 @@ pub fn start() {
     console_error_panic_hook::set_once();
     let scope: web_sys::DedicatedWorkerGlobalScope = js_sys::global().unchecked_into();
     let reply_to = scope.clone();
-    let post = move |out: crate::message::Outgoing| {
+    let post = move |out: Outgoing| {
         if reply_to
             .post_message_with_transfer(&out.message, &out.transfer)
             .is_err()
@@ -154,7 +171,7 @@ pub fn start() {
                         post(reply.encode_with(&mut spares));
                     }
                 }
-                Err(e) => web_sys::console::error_1(&e.into()),
+                Err(e) => web_sys::console::error_1(&e.to_string().into()),
             }
         });
     scope.set_onmessage(Some(on_message.as_ref().unchecked_ref()));

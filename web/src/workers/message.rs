@@ -25,7 +25,7 @@
 //!
 //! A result's buffers go back to the worker with the page's next `run`, under `spares`,
 //! once the page has copied the columns out ([`Spares`]): the worker fills them instead
-//! of faulting in a fresh 4.8 MB per column of a 10-minute log.
+//! of faulting in fresh memory for every column.
 
 use js_sys::{Array, ArrayBuffer, Float64Array, Object, Reflect, Uint32Array, Uint8Array};
 use roadid_core::{Log, Wheel};
@@ -33,6 +33,8 @@ use roadid_io::{Channel, Labels, ParsedLog, Table, Truth, Values};
 use roadid_report::{WheelMetrics, WheelSeries};
 use roadid_tune::Figures;
 use wasm_bindgen::{JsCast, JsValue};
+
+use crate::error::MessageError;
 
 /// A message and the buffers to transfer with it.
 pub struct Outgoing {
@@ -102,38 +104,49 @@ fn set(object: &Object, key: &str, value: &JsValue) {
     let _ = Reflect::set(object, &JsValue::from_str(key), value);
 }
 
-fn get(object: &JsValue, key: &str) -> Result<JsValue, String> {
+/// `what` is not `expected`.
+fn wrong(what: impl Into<String>, expected: &'static str) -> MessageError {
+    MessageError::Wrong {
+        what: what.into(),
+        expected,
+    }
+}
+
+/// The field `key`, named in backquotes as in the messages.
+fn field(key: &str) -> String {
+    format!("`{key}`")
+}
+
+fn get(object: &JsValue, key: &str) -> Result<JsValue, MessageError> {
     Reflect::get(object, &JsValue::from_str(key))
         .ok()
         .filter(|v| !v.is_undefined())
-        .ok_or_else(|| format!("worker message: no `{key}`"))
+        .ok_or_else(|| MessageError::Missing(key.to_string()))
 }
 
-fn number(object: &JsValue, key: &str) -> Result<f64, String> {
+fn number(object: &JsValue, key: &str) -> Result<f64, MessageError> {
     get(object, key)?
         .as_f64()
-        .ok_or_else(|| format!("worker message: `{key}` is not a number"))
+        .ok_or_else(|| wrong(field(key), "a number"))
 }
 
-fn index(object: &JsValue, key: &str) -> Result<u32, String> {
+fn index(object: &JsValue, key: &str) -> Result<u32, MessageError> {
     let v = number(object, key)?;
     (v >= 0.0 && v <= u32::MAX as f64 && v.fract() == 0.0)
         .then_some(v as u32)
-        .ok_or_else(|| format!("worker message: `{key}` = {v} is not a count"))
+        .ok_or_else(|| MessageError::NotACount {
+            key: key.to_string(),
+            value: v,
+        })
 }
 
-fn wheel(object: &JsValue) -> Result<Wheel, String> {
+fn wheel(object: &JsValue) -> Result<Wheel, MessageError> {
     let w = index(object, "wheel")? as usize;
-    Wheel::ALL
-        .get(w)
-        .copied()
-        .ok_or_else(|| format!("worker message: wheel {w} does not exist"))
+    Wheel::from_index(w).ok_or(MessageError::NoWheel(w))
 }
 
-fn kind(object: &JsValue) -> Result<String, String> {
-    get(object, "kind")?
-        .as_string()
-        .ok_or_else(|| "worker message: `kind` is not text".to_string())
+fn kind(object: &JsValue) -> Result<String, MessageError> {
+    text(object, "kind")
 }
 
 fn message(kind: &str) -> Object {
@@ -164,9 +177,9 @@ fn pack_into(columns: &[&[f64]], transfer: &Array, spares: &mut Spares) -> Array
 pub const MAX_SPARES: usize = 16;
 
 /// Emptied column buffers, kept to be filled again instead of allocated. The cost is
-/// memory held between runs: at most [`MAX_SPARES`] buffers on each side of each worker,
-/// on a 10-minute 1 kHz log 16 × 4.8 MB = 77 MB, which without them would be garbage
-/// waiting for the collector.
+/// memory held between runs: at most [`MAX_SPARES`] buffers on each side of each worker
+/// (one column of the log each), which without them would be garbage waiting for the
+/// collector.
 #[derive(Debug, Default)]
 pub struct Spares {
     buffers: Vec<ArrayBuffer>,
@@ -225,7 +238,7 @@ impl Spares {
     fn keep_all(&mut self, message: &JsValue, key: &str) {
         let Ok(list) = get(message, key).and_then(|v| {
             v.dyn_into::<Array>()
-                .map_err(|_| format!("worker message: `{key}` is not an array"))
+                .map_err(|_| wrong(field(key), "an array"))
         }) else {
             return;
         };
@@ -257,31 +270,31 @@ impl Spares {
     }
 }
 
-fn unpack<const N: usize>(object: &JsValue) -> Result<[Vec<f64>; N], String> {
+fn unpack<const N: usize>(object: &JsValue) -> Result<[Vec<f64>; N], MessageError> {
     let columns: Array = get(object, "columns")?
         .dyn_into()
-        .map_err(|_| "worker message: `columns` is not an array".to_string())?;
+        .map_err(|_| wrong(field("columns"), "an array"))?;
     if columns.length() as usize != N {
-        return Err(format!(
-            "worker message: {} columns, expected {N}",
-            columns.length()
-        ));
+        return Err(MessageError::Columns {
+            found: columns.length(),
+            expected: N,
+        });
     }
     let mut out: [Vec<f64>; N] = std::array::from_fn(|_| Vec::new());
     for (i, slot) in out.iter_mut().enumerate() {
         let column: Float64Array = columns
             .get(i as u32)
             .dyn_into()
-            .map_err(|_| format!("worker message: column {i} is not a Float64Array"))?;
+            .map_err(|_| wrong(format!("column {i}"), "a Float64Array"))?;
         *slot = column.to_vec();
     }
     Ok(out)
 }
 
-fn text(object: &JsValue, key: &str) -> Result<String, String> {
+fn text(object: &JsValue, key: &str) -> Result<String, MessageError> {
     get(object, key)?
         .as_string()
-        .ok_or_else(|| format!("worker message: `{key}` is not text"))
+        .ok_or_else(|| wrong(field(key), "text"))
 }
 
 /// A table's channels: `{name, unit, numbers}` or `{name, unit, labels, codes}`, text held
@@ -321,19 +334,20 @@ fn pack_labels(object: &Object, column: &Labels, transfer: &Array) {
 }
 
 /// What [`pack_labels`] put on `object`; `name` says whose it is in an error.
-fn unpack_labels(object: &JsValue, name: &str) -> Result<Labels, String> {
+fn unpack_labels(object: &JsValue, name: &str) -> Result<Labels, MessageError> {
+    let no = |part| MessageError::NoPart {
+        owner: name.to_string(),
+        part,
+    };
     let labels: Array = get(object, "labels")?
         .dyn_into()
-        .map_err(|_| format!("worker message: {name} has no labels"))?;
+        .map_err(|_| no("labels"))?;
     let labels: Vec<String> = labels
         .iter()
         .map(|l| l.as_string().unwrap_or_default())
         .collect();
-    let codes: Uint32Array = get(object, "codes")?
-        .dyn_into()
-        .map_err(|_| format!("worker message: {name} has no codes"))?;
-    Labels::from_parts(labels, codes.to_vec())
-        .ok_or_else(|| format!("worker message: {name}: a code without a label, or a label twice"))
+    let codes: Uint32Array = get(object, "codes")?.dyn_into().map_err(|_| no("codes"))?;
+    Labels::from_parts(labels, codes.to_vec()).ok_or_else(|| MessageError::Labels(name.into()))
 }
 
 /// Per wheel, truth's μmax (a column or null) and road (labels and codes, or null).
@@ -361,13 +375,16 @@ fn pack_truth(object: &Object, truth: &Truth, transfer: &Array) {
     set(object, "truth_road", &road);
 }
 
-fn unpack_truth(object: &JsValue) -> Result<Truth, String> {
-    let per_wheel = |key: &str| -> Result<Array, String> {
+fn unpack_truth(object: &JsValue) -> Result<Truth, MessageError> {
+    let per_wheel = |key: &str| -> Result<Array, MessageError> {
         let a: Array = get(object, key)?
             .dyn_into()
-            .map_err(|_| format!("worker message: `{key}` is not an array"))?;
+            .map_err(|_| wrong(field(key), "an array"))?;
         if a.length() != 4 {
-            return Err(format!("worker message: `{key}` has {} wheels", a.length()));
+            return Err(MessageError::Wheels {
+                key: key.to_string(),
+                found: a.length(),
+            });
         }
         Ok(a)
     };
@@ -378,7 +395,7 @@ fn unpack_truth(object: &JsValue) -> Result<Truth, String> {
         if !m.is_null() {
             let column: Float64Array = m
                 .dyn_into()
-                .map_err(|_| "worker message: truth μmax is not a Float64Array".to_string())?;
+                .map_err(|_| wrong("truth μmax", "a Float64Array"))?;
             truth.mu_max[w] = Some(column.to_vec());
         }
         let r = road.get(w as u32);
@@ -389,18 +406,18 @@ fn unpack_truth(object: &JsValue) -> Result<Truth, String> {
     Ok(truth)
 }
 
-fn unpack_channels(value: &JsValue) -> Result<Table, String> {
+fn unpack_channels(value: &JsValue) -> Result<Table, MessageError> {
     let channels: Array = value
         .clone()
         .dyn_into()
-        .map_err(|_| "worker message: `channels` is not an array".to_string())?;
+        .map_err(|_| wrong(field("channels"), "an array"))?;
     let mut table = Table::default();
     for c in channels.iter() {
         let (name, unit) = (text(&c, "name")?, text(&c, "unit")?);
         let values = if let Ok(numbers) = get(&c, "numbers") {
             let numbers: Float64Array = numbers
                 .dyn_into()
-                .map_err(|_| format!("worker message: channel {name} is not numbers"))?;
+                .map_err(|_| wrong(format!("channel {name}"), "numbers"))?;
             Values::Number(numbers.to_vec())
         } else {
             let column = unpack_labels(&c, &format!("channel {name}"))?;
@@ -503,7 +520,7 @@ impl Request {
         }
     }
 
-    pub fn decode(object: &JsValue) -> Result<Request, String> {
+    pub fn decode(object: &JsValue) -> Result<Request, MessageError> {
         match kind(object)?.as_str() {
             "log" => {
                 let [time_s, vehicle_speed_m_s, longitudinal_accel_m_s2, w0, w1, w2, w3, t0, t1, t2, t3] =
@@ -532,19 +549,20 @@ impl Request {
                 job: index(object, "job")?,
                 generation: index(object, "generation")?,
                 wheel: wheel(object)?,
-                config_json: get(object, "config")?
-                    .as_string()
-                    .ok_or("worker message: `config` is not text")?,
+                config_json: text(object, "config")?,
             }),
             "parse" => Ok(Request::Parse {
                 job: index(object, "job")?,
                 name: text(object, "name")?,
                 bytes: get(object, "bytes")?
                     .dyn_into::<Uint8Array>()
-                    .map_err(|_| "worker message: `bytes` is not a Uint8Array".to_string())?
+                    .map_err(|_| wrong(field("bytes"), "a Uint8Array"))?
                     .to_vec(),
             }),
-            other => Err(format!("worker message: unknown request `{other}`")),
+            other => Err(MessageError::Unknown {
+                direction: "request",
+                kind: other.to_string(),
+            }),
         }
     }
 }
@@ -624,7 +642,7 @@ impl Reply {
         }
     }
 
-    pub fn decode(object: &JsValue) -> Result<Reply, String> {
+    pub fn decode(object: &JsValue) -> Result<Reply, MessageError> {
         match kind(object)?.as_str() {
             "ready" => Ok(Reply::Ready),
             "result" => {
@@ -642,7 +660,7 @@ impl Reply {
             "parsed" => {
                 let lines: Float64Array = get(object, "lines")?
                     .dyn_into()
-                    .map_err(|_| "worker message: `lines` is not a Float64Array".to_string())?;
+                    .map_err(|_| wrong(field("lines"), "a Float64Array"))?;
                 Ok(Reply::Parsed {
                     job: index(object, "job")?,
                     sha256: text(object, "sha256")?,
@@ -655,10 +673,9 @@ impl Reply {
             "scored" => {
                 let f: Float64Array = get(object, "figures")?
                     .dyn_into()
-                    .map_err(|_| "worker message: `figures` is not a Float64Array".to_string())?;
+                    .map_err(|_| wrong(field("figures"), "a Float64Array"))?;
                 let [correct_road_share, mu_max_error_median, mu_max_error_p95, latency_s, false_switches_per_min] =
-                    <[f64; 5]>::try_from(f.to_vec())
-                        .map_err(|_| "worker message: 5 figures expected".to_string())?;
+                    <[f64; 5]>::try_from(f.to_vec()).map_err(|_| MessageError::Figures)?;
                 Ok(Reply::Scored {
                     job: index(object, "job")?,
                     figures: Figures {
@@ -676,7 +693,10 @@ impl Reply {
                     .as_string()
                     .unwrap_or_else(|| "the worker failed".into()),
             }),
-            other => Err(format!("worker message: unknown reply `{other}`")),
+            other => Err(MessageError::Unknown {
+                direction: "reply",
+                kind: other.to_string(),
+            }),
         }
     }
 }

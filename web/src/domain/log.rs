@@ -1,0 +1,273 @@
+//! The log the workbench works on: where it came from, how its file was mapped onto the
+//! estimator's signals, and what the plausibility screen found.
+//!
+//! Contract:
+//! - A simulator scenario is generated here ([`scenario_log`]); a file is parsed (in a
+//!   Web Worker, or by [`file_log`]) and mapped with the configuration's `input`
+//!   ([`open_parsed`]). The parsed file is kept, so that choosing another channel maps it
+//!   again ([`map_file`]) without reading it again.
+//! - A configured channel the file does not have is passed over when a file is opened (the
+//!   signal is guessed, and the signal table says so); a channel chosen in the table is
+//!   strict.
+
+use std::sync::Arc;
+
+use roadid_core::{Config, Log};
+use roadid_io::{LogSummary, Origin, ParsedLog, SignalOrigin, Truth};
+use roadid_report::{Analysis, LogAxes};
+use roadid_sim::{simulate, SimOptions};
+
+use crate::error::WebError;
+
+/// The scenario the workbench opens on.
+pub const DEMO_SCENARIO: &str = "paper-joint-braking";
+
+/// A loaded log and where it came from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadedLog {
+    pub source: String,
+    pub log: Log,
+    /// Its time and vehicle speed, shared with every analysis of the whole log.
+    pub axes: LogAxes,
+    /// Shared with every analysis of the whole log.
+    pub truth: Arc<Truth>,
+    /// For a file: each signal, where it came from, and the log channel it reads (if any);
+    /// empty for a simulated log, whose signals are the simulator's own.
+    pub signals: Vec<SignalRow>,
+    /// The same, as the log reader gave them (for the report).
+    pub origins: Vec<SignalOrigin>,
+    /// The parsed file, kept to map it again when the engineer changes the mapping.
+    pub parsed: Option<Arc<ParsedLog>>,
+    pub summary: LogSummary,
+    /// SHA-256 of the file's bytes, for the report; `None` for a simulated log.
+    pub sha256: Option<String>,
+    /// Where it was fetched from (`?log=`, a share link), to put in share links.
+    pub url: Option<String>,
+}
+
+impl LoadedLog {
+    /// One line for the page: length, rate, gaps, non-finite samples, channels.
+    pub fn describe(&self) -> String {
+        let s = &self.summary;
+        let rate = if s.median_dt_s > 0.0 {
+            1.0 / s.median_dt_s
+        } else {
+            0.0
+        };
+        let mut parts = vec![
+            format!("{} samples", s.samples),
+            format!("{:.2} s", s.duration_s),
+            format!("{rate:.0} Hz"),
+            format!("{} irregular intervals", s.irregular_intervals),
+        ];
+        if s.non_finite_samples > 0 {
+            let at = s.first_non_finite_line.map_or_else(
+                || format!("sample {}", s.first_non_finite_sample.unwrap_or(0)),
+                |l| format!("line {l}"),
+            );
+            parts.push(format!(
+                "{} with NaN or inf (first at {at})",
+                s.non_finite_samples
+            ));
+        }
+        if !s.channels.is_empty() {
+            parts.push(format!("{} channels", s.channels.len()));
+        }
+        format!("{} · {}", self.source, parts.join(" · "))
+    }
+}
+
+/// One row of the signal table: the estimator's signal, where it came from, and the
+/// channel it reads (none for a derived signal).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SignalRow {
+    pub signal: String,
+    pub origin: String,
+    pub channel: Option<String>,
+}
+
+impl SignalRow {
+    pub fn of(s: &SignalOrigin) -> SignalRow {
+        SignalRow {
+            signal: s.signal.to_string(),
+            origin: s.origin.to_string(),
+            channel: match &s.origin {
+                Origin::Measured { channel, .. } => Some(channel.clone()),
+                Origin::Derived(_) => None,
+            },
+        }
+    }
+}
+
+impl LoadedLog {
+    /// This log as a sweep scores it: its name, log and truth.
+    pub fn scored(&self) -> roadid_tune::ScoredLog<'_> {
+        roadid_tune::ScoredLog {
+            name: &self.source,
+            log: &self.log,
+            truth: &self.truth,
+        }
+    }
+}
+
+/// A simulator scenario, generated in the browser.
+pub fn scenario_log(name: &str) -> Result<LoadedLog, WebError> {
+    let scenario =
+        roadid_sim::scenario(name).ok_or_else(|| WebError::NoScenario(name.to_string()))?;
+    let sim = simulate(&scenario, SimOptions::default());
+    Ok(LoadedLog {
+        source: format!("scenario {name}"),
+        truth: Arc::new(sim.truth()),
+        summary: roadid_io::summarise(&sim.log, Vec::new(), &[]),
+        axes: LogAxes::of(&sim.log),
+        log: sim.log,
+        signals: Vec::new(),
+        origins: Vec::new(),
+        parsed: None,
+        sha256: None,
+        url: None,
+    })
+}
+
+/// A CSV or MDF4 file the engineer opened, mapped with the configuration's `input`.
+///
+/// A configured channel this file does not have is passed over (its signal is guessed,
+/// and the signal table says so): a mapping kept from another logger's files must not
+/// keep this one from opening. Choosing a channel in the table is strict again.
+pub fn file_log(name: &str, bytes: Vec<u8>, config: &Config) -> Result<LoadedLog, WebError> {
+    let sha256 = roadid_report::html::sha256_hex(&bytes);
+    let parsed = roadid_io::parse_log(bytes, name)?;
+    open_parsed(name, parsed, sha256, config)
+}
+
+/// A parsed file (from [`file_log`], or from a Web Worker) mapped as [`file_log`] maps it.
+pub fn open_parsed(
+    name: &str,
+    parsed: ParsedLog,
+    sha256: String,
+    config: &Config,
+) -> Result<LoadedLog, WebError> {
+    let mut usable = config.clone();
+    usable
+        .input
+        .channels
+        .retain(|_, channel| parsed.table.channel(channel).is_some());
+    map_file(name, Arc::new(parsed), Some(sha256), &usable)
+}
+
+/// Maps a parsed file (again) with `config.input`; `sha256` is the file's.
+pub fn map_file(
+    name: &str,
+    parsed: Arc<ParsedLog>,
+    sha256: Option<String>,
+    config: &Config,
+) -> Result<LoadedLog, WebError> {
+    let loaded = roadid_io::log_from_table(&parsed.table, &parsed.lines, name, config)?;
+    Ok(LoadedLog {
+        source: name.to_string(),
+        axes: LogAxes::of(&loaded.log),
+        log: loaded.log,
+        truth: Arc::new(loaded.truth),
+        signals: loaded.signals.iter().map(SignalRow::of).collect(),
+        origins: loaded.signals,
+        parsed: Some(parsed),
+        summary: loaded.summary,
+        sha256,
+        url: None,
+    })
+}
+
+/// The static report of `analysis`, as `roadid report` writes it for the same file.
+pub fn report_html(
+    log: &LoadedLog,
+    analysis: &Analysis,
+    config: &Config,
+    now_unix_s: i64,
+) -> String {
+    let meta = roadid_report::html::LogMeta::new(
+        &log.source,
+        log.sha256.clone(),
+        log.summary.clone(),
+        &log.origins,
+    );
+    let created = roadid_report::html::utc_timestamp(now_unix_s);
+    roadid_report::html::render(analysis, config, &meta, &created)
+}
+
+/// `config` with `signal` read from `channel`, or guessed again for `None`.
+pub fn with_channel(config: &Config, signal: &str, channel: Option<&str>) -> Config {
+    let mut next = config.clone();
+    match channel {
+        Some(c) => next
+            .input
+            .channels
+            .insert(signal.to_string(), c.to_string()),
+        None => next.input.channels.remove(signal),
+    };
+    next
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn demo_identifies_each_road_of_the_joint_braking() {
+        let log = scenario_log(DEMO_SCENARIO).unwrap();
+        let analysis = roadid_report::analyse(&log.log, &log.truth, &Config::default()).unwrap();
+        let s = analysis.summary(roadid_core::Wheel::FrontLeft);
+        assert_eq!(s.final_road.as_deref(), Some("snow"));
+    }
+
+    #[test]
+    fn a_file_is_mapped_again_when_a_channel_is_chosen() {
+        let csv = b"time,vx,ax,omega_fl,omega_fr,omega_rl,omega_rr,torque_fl,torque_fr,torque_rl,torque_rr,speed2 [km/h]\n\
+                    0,10,0,33,33,33,33,0,0,0,0,72\n0.001,10,0,33,33,33,33,0,0,0,0,72\n";
+        let config = Config::default();
+        let loaded = file_log("m.csv", csv.to_vec(), &config).unwrap();
+        assert_eq!(loaded.log.vehicle_speed_m_s[0], 10.0);
+        let hash = roadid_report::html::sha256_hex(csv);
+        assert_eq!(loaded.sha256.as_deref(), Some(hash.as_str()));
+        let vx = &loaded.signals[1];
+        assert_eq!(
+            (vx.signal.as_str(), vx.channel.as_deref()),
+            ("vx", Some("vx"))
+        );
+        let chosen = with_channel(&config, "vx", Some("speed2"));
+        let again = map_file(
+            "m.csv",
+            loaded.parsed.clone().unwrap(),
+            loaded.sha256.clone(),
+            &chosen,
+        )
+        .unwrap();
+        assert_eq!(again.sha256, loaded.sha256, "the file is the same file");
+        assert_eq!(again.log.vehicle_speed_m_s[0], 20.0, "72 km/h");
+        assert!(again.signals[1].origin.contains("(configured)"));
+        assert_eq!(
+            again.describe(),
+            "m.csv · 2 samples · 0.00 s · 1000 Hz · 0 irregular intervals · 12 channels"
+        );
+        let back = with_channel(&chosen, "vx", None);
+        assert!(back.input.channels.is_empty());
+    }
+
+    #[test]
+    fn a_mapping_for_channels_this_file_lacks_does_not_block_it() {
+        let csv = b"time,vx,ax,omega_fl,omega_fr,omega_rl,omega_rr,torque_fl,torque_fr,torque_rl,torque_rr\n\
+                    0,10,0,33,33,33,33,0,0,0,0\n0.001,10,0,33,33,33,33,0,0,0,0\n";
+        let config = with_channel(&Config::default(), "vx", Some("VehSpd"));
+        let loaded = file_log("other.csv", csv.to_vec(), &config).unwrap();
+        assert_eq!(loaded.signals[1].origin, "measured: vx [no unit] (guessed)");
+    }
+
+    #[test]
+    fn bad_file_is_a_message() {
+        assert!(
+            file_log("x.csv", b"time,vx,ax\n0,1,0\n".to_vec(), &Config::default())
+                .unwrap_err()
+                .to_string()
+                .contains("omega_fl")
+        );
+    }
+}

@@ -1,0 +1,20 @@
+//! The workbench's domain: plain Rust over the core, with no browser in it, so that it is
+//! tested natively. The components in [`crate::ui`] render it and dispatch to it.
+//!
+//! - [`log`]: the loaded log, where it came from and how its file was mapped.
+//! - [`parameters`]: the gate every edit goes through, and the stored configurations.
+//! - [`history`]: undo and redo.
+//! - [`run`]: which identification is on show while runs start, preview and finish.
+//! - [`view`]: the plot's time view.
+//! - [`replay`]: the log through the streaming estimator, as in the car.
+//! - [`sweep`]: the tuning panel's grid, answers and results table.
+//! - [`share`]: the state a share link carries.
+
+pub mod history;
+pub mod log;
+pub mod parameters;
+pub mod replay;
+pub mod run;
+pub mod share;
+pub mod sweep;
+pub mod view;

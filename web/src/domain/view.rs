@@ -1,0 +1,106 @@
+//! The plot's time view (zoom about a time and pan, never leaving the log) and the
+//! read-out under it.
+
+use roadid_core::Wheel;
+use roadid_report::format::fixed;
+use roadid_report::Analysis;
+
+/// The narrowest time range the plot zooms to \[s\].
+pub const MIN_SPAN_S: f64 = 0.01;
+
+/// `view` zoomed by `factor` (below 1 zooms in) about the time `at`, within `full`.
+pub fn zoom(view: (f64, f64), full: (f64, f64), at: f64, factor: f64) -> (f64, f64) {
+    let full_span = full.1 - full.0;
+    let span = ((view.1 - view.0) * factor).clamp(MIN_SPAN_S.min(full_span), full_span);
+    let share = if view.1 > view.0 {
+        ((at - view.0) / (view.1 - view.0)).clamp(0.0, 1.0)
+    } else {
+        0.5
+    };
+    let start = at - share * span;
+    clamp_view((start, start + span), full)
+}
+
+/// `view` moved by `by_s` seconds, within `full`.
+pub fn pan(view: (f64, f64), full: (f64, f64), by_s: f64) -> (f64, f64) {
+    clamp_view((view.0 + by_s, view.1 + by_s), full)
+}
+
+/// Keeps the span and slides the range inside `full`.
+fn clamp_view(view: (f64, f64), full: (f64, f64)) -> (f64, f64) {
+    let span = (view.1 - view.0).min(full.1 - full.0);
+    let start = view.0.clamp(full.0, full.1 - span);
+    (start, start + span)
+}
+
+/// The read-out under the plot at time `cursor_s`, for `wheel`: time, speed, slip, |μ|,
+/// road, μmax and s_op; with a `reference_s` (shift-click), the changes from there.
+pub fn readout(
+    a: &Analysis,
+    wheel: Wheel,
+    cursor_s: f64,
+    reference_s: Option<f64>,
+) -> Option<String> {
+    let i = a.sample_at(cursor_s)?;
+    let s = &a.wheels[wheel.index()];
+    let road = (s.road.get(i))
+        .filter(|r| !r.is_nan())
+        .and_then(|&r| a.roads.get(r as usize))
+        .map_or("–".into(), |r| r.name.clone());
+    let at = |v: &[f64], d: usize| fixed(v.get(i).copied(), d);
+    let here = format!(
+        "t {:.3} s · v {} m/s · slip {} · |μ| {} · road {road} · μmax {} · s_op {}",
+        a.time_s[i],
+        at(&a.vehicle_speed_m_s, 2),
+        at(&s.slip, 3),
+        fixed(s.mu.get(i).map(|m| m.abs()), 3),
+        at(&s.mu_max, 3),
+        at(&s.optimal_slip, 3),
+    );
+    let delta = reference_s.and_then(|r| {
+        let j = a.sample_at(r)?;
+        let d = |v: &[f64]| fixed(v.get(i).zip(v.get(j)).map(|(b, a)| b - a), 3);
+        Some(format!(
+            " · Δ from {:.3} s: Δt {:.3} s, Δv {} m/s, Δμmax {}",
+            a.time_s[j],
+            a.time_s[i] - a.time_s[j],
+            d(&a.vehicle_speed_m_s),
+            d(&s.mu_max)
+        ))
+    });
+    Some(here + &delta.unwrap_or_default())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zoom_keeps_the_time_under_the_mouse_and_stays_inside() {
+        let full = (0.0, 10.0);
+        // Zoom in 2× about t = 2.5 in the full view: 2.5 stays a quarter of the way across.
+        assert_eq!(zoom(full, full, 2.5, 0.5), (1.25, 6.25));
+        // Zooming out never leaves the log; never narrower than MIN_SPAN_S.
+        assert_eq!(zoom((1.25, 6.25), full, 2.5, 10.0), full);
+        let tiny = zoom(full, full, 5.0, 1e-9);
+        assert!((tiny.1 - tiny.0 - MIN_SPAN_S).abs() < 1e-12);
+        // Pan slides but keeps the span; at the end it stops.
+        assert_eq!(pan((1.0, 3.0), full, 2.0), (3.0, 5.0));
+        assert_eq!(pan((7.0, 9.0), full, 5.0), (8.0, 10.0));
+        assert_eq!(pan((1.0, 3.0), full, -5.0), (0.0, 2.0));
+    }
+
+    #[test]
+    fn the_readout_says_the_values_at_the_cursor_and_the_change_from_the_reference() {
+        let log = crate::domain::log::scenario_log("snow-braking").unwrap();
+        let a =
+            roadid_report::analyse(&log.log, &log.truth, &roadid_core::Config::default()).unwrap();
+        let (t0, t1) = (a.time_s[100], a.time_s[2000]);
+        let text = readout(&a, Wheel::FrontLeft, t1, Some(t0)).unwrap();
+        assert!(text.starts_with(&format!("t {t1:.3} s · v ")), "{text}");
+        let dv = a.vehicle_speed_m_s[2000] - a.vehicle_speed_m_s[100];
+        assert!(text.contains(&format!("Δv {dv:.3} m/s")), "{text}");
+        assert!(text.contains(&format!("Δt {:.3} s", t1 - t0)), "{text}");
+        assert_eq!(readout(&a, Wheel::FrontLeft, a.time_s[0] - 1.0, None), None);
+    }
+}

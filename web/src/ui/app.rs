@@ -1,0 +1,67 @@
+//! The workbench page: the shared state given by context, and the panels laid out.
+
+use leptos::prelude::*;
+
+use crate::ui::buttons::{ReportButton, ShareButton};
+use crate::ui::estimator::EstimatorPanel;
+use crate::ui::log::LogPanel;
+use crate::ui::metrics::MetricsPanel;
+use crate::ui::parameter_set::ParameterSetPanel;
+use crate::ui::plot::PlotPanel;
+use crate::ui::replay::ReplayPanel;
+use crate::ui::results::{ErrorBox, ResultTable, RunStatus};
+use crate::ui::roads::RoadPanel;
+use crate::ui::tuning::TuningPanel;
+use crate::ui::vehicle::VehiclePanel;
+use crate::ui::workbench::Workbench;
+use crate::workers::pool::Analyser;
+
+/// The workbench; `analyser` decides where the identification runs.
+#[component]
+pub fn App(analyser: Analyser) -> impl IntoView {
+    let workbench = Workbench::new(analyser);
+    workbench.provide();
+    workbench.connect();
+    workbench.open_from_url();
+    view! {
+        <header class="bar">
+            <h1>"roadid"</h1>
+            <span class="subtitle">"road friction identification by road type recognition"</span>
+        </header>
+        <main class="workbench" on:dragover=|ev: leptos::ev::DragEvent| ev.prevent_default()
+            on:drop=move |ev| drop_file(workbench, ev)>
+            <aside class="panel">
+                <LogPanel />
+                <ErrorBox />
+                <ParameterSetPanel />
+                <EstimatorPanel />
+                <VehiclePanel />
+            </aside>
+            <section class="results">
+                <div class="buttons">
+                    <RunStatus />
+                    <ReportButton />
+                    <ShareButton />
+                </div>
+                <ResultTable />
+                <PlotPanel />
+                <ReplayPanel />
+                <MetricsPanel />
+                <RoadPanel />
+                <TuningPanel />
+            </section>
+        </main>
+    }
+}
+
+/// A log dropped anywhere on the page opens.
+fn drop_file(workbench: Workbench, ev: leptos::ev::DragEvent) {
+    ev.prevent_default();
+    let file = ev
+        .data_transfer()
+        .and_then(|d| d.files())
+        .and_then(|f| f.get(0));
+    if let Some(file) = file {
+        workbench.load_file(file);
+    }
+}

@@ -1,0 +1,36 @@
+//! The one way the page edits a number of the configuration.
+
+use leptos::prelude::*;
+use roadid_core::bounds::Bounds;
+use roadid_core::Config;
+
+use crate::domain::parameters::edit_number;
+use crate::ui::workbench::use_workbench;
+
+/// A number of the configuration, typed as text. It is written only if it is a number
+/// within `bounds` (the core's for its field, [`crate::domain::parameters::bounds`]) and
+/// the configuration it makes passes the core's validation; otherwise the field is marked
+/// invalid, the error shows, and the configuration in use stays.
+#[component]
+pub fn NumberField(
+    id: String,
+    label: String,
+    bounds: Option<Bounds>,
+    get: impl Fn(&Config) -> f64 + Copy + Send + Sync + 'static,
+    set: impl Fn(&mut Config, f64) + Copy + 'static,
+) -> impl IntoView {
+    let workbench = use_workbench();
+    let invalid = RwSignal::new(false);
+    let name = label.clone();
+    let on_change = move |ev: leptos::ev::Event| {
+        let config = workbench.config.get_untracked();
+        let next = edit_number(&config, &name, &event_target_value(&ev), bounds, set);
+        invalid.set(!workbench.apply(next));
+    };
+    let value = move || workbench.config.with(|c| get(c)).to_string();
+    view! {
+        <input id=id type="text" inputmode="decimal" prop:value=value aria-label=label
+            aria-invalid=move || invalid.get().to_string() class:invalid=move || invalid.get()
+            on:change=on_change />
+    }
+}

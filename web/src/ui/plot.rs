@@ -1,0 +1,217 @@
+//! The identification plot with a linked time axis: mouse wheel zooms about the pointer,
+//! drag pans, double-click resets; keys `+` `-` zoom, arrows pan, `0` resets. Moving over
+//! the time panels sets the cursor, shown on every panel and read out below; the μ-s plane
+//! then shows the window at the cursor. Shift-click sets the delta reference.
+
+use std::sync::Arc;
+
+use leptos::html;
+use leptos::prelude::*;
+use plotters::prelude::IntoDrawingArea;
+use roadid_report::plot::{full_range, time_at_pixel, Plotted};
+use roadid_report::{draw_identification, Analysis};
+
+use crate::browser::canvas::Canvas;
+use crate::domain::view::{pan, readout, zoom};
+use crate::ui::workbench::use_workbench;
+
+/// What the plot shows and the engineer's view of it.
+#[derive(Clone, Copy)]
+struct PlotState {
+    canvas: NodeRef<html::Canvas>,
+    /// The analysis on show for the plotted wheel (the run's preview while it is ahead).
+    shown: Signal<Option<Arc<Analysis>>>,
+    plotted: RwSignal<Plotted>,
+    /// The zoomed time range; `None`: the whole log.
+    view_s: RwSignal<Option<(f64, f64)>>,
+    cursor_s: RwSignal<Option<f64>>,
+    reference_s: RwSignal<Option<f64>>,
+    /// Where a drag started: the time under the pointer and the view then.
+    drag_from: StoredValue<Option<(f64, (f64, f64))>>,
+}
+
+/// What was drawn last, to skip a redraw of the same picture (a preview's result in). It
+/// holds the analysis, so that no other can take its address.
+type Picture = (Arc<Analysis>, Plotted, (f64, f64), Option<f64>);
+
+impl PlotState {
+    fn full(self) -> (f64, f64) {
+        untrack(|| self.shown.get()).map_or((0.0, 1.0), |a| full_range(&a))
+    }
+
+    fn view(self) -> (f64, f64) {
+        self.view_s.get().unwrap_or_else(|| self.full())
+    }
+
+    /// The time under the mouse, if it is over the time panels (the canvas may be scaled
+    /// by CSS).
+    fn time_at(self, ev: &leptos::ev::MouseEvent) -> Option<f64> {
+        let element = self.canvas.get_untracked()?;
+        let rect = element.get_bounding_client_rect();
+        let scale = f64::from(element.width()) / rect.width().max(1.0);
+        let x = (f64::from(ev.client_x()) - rect.left()) * scale;
+        time_at_pixel(element.width(), self.view(), x)
+    }
+
+    fn on_wheel(self, ev: leptos::ev::WheelEvent) {
+        let Some(at) = self.time_at(&ev) else { return };
+        ev.prevent_default();
+        let factor = if ev.delta_y() > 0.0 { 1.25 } else { 0.8 };
+        self.view_s
+            .set(Some(zoom(self.view(), self.full(), at, factor)));
+    }
+
+    fn on_move(self, ev: leptos::ev::MouseEvent) {
+        let at = self.time_at(&ev);
+        if let (Some((from, start)), Some(at)) = (self.drag_from.get_value(), at) {
+            if ev.buttons() & 1 == 1 {
+                // The time under the pointer stays put: shift by what it moved, in the start view.
+                self.view_s.set(Some(pan(start, self.full(), from - at)));
+                return;
+            }
+        }
+        self.cursor_s.set(at);
+    }
+
+    fn on_key(self, ev: leptos::ev::KeyboardEvent) {
+        let (v, full) = (self.view(), self.full());
+        let middle = (v.0 + v.1) / 2.0;
+        let step = (v.1 - v.0) / 10.0;
+        let next = match ev.key().as_str() {
+            "+" | "=" => Some(zoom(
+                v,
+                full,
+                self.cursor_s.get_untracked().unwrap_or(middle),
+                0.8,
+            )),
+            "-" => Some(zoom(v, full, middle, 1.25)),
+            "ArrowLeft" => Some(pan(v, full, -step)),
+            "ArrowRight" => Some(pan(v, full, step)),
+            "0" => None,
+            _ => return,
+        };
+        ev.prevent_default();
+        self.view_s.set(next);
+    }
+
+    /// Shift-click sets the delta reference; shift-click off the time panels clears it.
+    fn on_click(self, ev: leptos::ev::MouseEvent) {
+        if ev.shift_key() {
+            let at = self.time_at(&ev);
+            self.reference_s.update(|r| {
+                *r = if r.is_some() && at.is_none() {
+                    None
+                } else {
+                    at
+                }
+            });
+        }
+    }
+
+    /// Draws the plot whenever what it shows changes, unless it is the picture on screen.
+    fn draw_on_change(self) {
+        let drawn: StoredValue<Option<Picture>> = StoredValue::new(None);
+        Effect::new(move |_| {
+            let (Some(element), Some(analysis)) = (self.canvas.get(), self.shown.get()) else {
+                return;
+            };
+            let picture = (
+                analysis,
+                self.plotted.get(),
+                self.view(),
+                self.cursor_s.get(),
+            );
+            let same = drawn.with_value(|d| {
+                d.as_ref().is_some_and(|d| {
+                    Arc::ptr_eq(&d.0, &picture.0)
+                        && (d.1, d.2, d.3) == (picture.1, picture.2, picture.3)
+                })
+            });
+            if same {
+                return;
+            }
+            let Some(backend) = Canvas::new(element.clone()) else {
+                return;
+            };
+            let root = backend.into_drawing_area();
+            let (a, plotted, v, cursor) = &picture;
+            match draw_identification(&root, a, *plotted, *v, *cursor) {
+                Err(e) => element.set_attribute("data-error", &e.to_string()).ok(),
+                Ok(()) => {
+                    element
+                        .set_attribute("data-view", &format!("{:.4} {:.4}", v.0, v.1))
+                        .ok();
+                    drawn.set_value(Some(picture));
+                    element.set_attribute("data-drawn", "true").ok()
+                }
+            };
+        });
+    }
+
+    /// A new result (another log, another edit) keeps the view if it still fits.
+    fn keep_view_if_it_fits(self) {
+        Effect::new(move |_| {
+            self.shown.track();
+            if let Some(v) = self.view_s.get_untracked() {
+                let f = self.full();
+                if v.0 < f.0 || v.1 > f.1 {
+                    self.view_s.set(None);
+                }
+            }
+        });
+    }
+
+    fn readout(self) -> Option<String> {
+        let (a, cursor) = (self.shown.get()?, self.cursor_s.get()?);
+        let wheel = self.plotted.get().figures_wheel();
+        readout(&a, wheel, cursor, self.reference_s.get())
+    }
+}
+
+#[component]
+pub fn PlotPanel() -> impl IntoView {
+    let workbench = use_workbench();
+    let (runs, plotted) = (workbench.runs, workbench.plotted);
+    let state = PlotState {
+        canvas: NodeRef::new(),
+        shown: Signal::derive(move || runs.with(|r| r.shown(plotted.get()))),
+        plotted,
+        view_s: RwSignal::new(None),
+        cursor_s: RwSignal::new(None),
+        reference_s: RwSignal::new(None),
+        drag_from: StoredValue::new(None),
+    };
+    state.keep_view_if_it_fits();
+    state.draw_on_change();
+    // The options' values are their places in `Plotted::ALL`: 0–3 a wheel, 4 all four.
+    let choose = move |ev: leptos::ev::Event| {
+        let at = event_target_value(&ev).parse().unwrap_or(0);
+        plotted.set(Plotted::ALL.get(at).copied().unwrap_or(Plotted::ALL[0]));
+    };
+    let options = Plotted::ALL.into_iter().enumerate().map(|(i, p)| {
+        let label = if p == Plotted::AllFour {
+            "all four"
+        } else {
+            p.code()
+        };
+        view! { <option value=i.to_string()>{label}</option> }
+    });
+    view! {
+        <div class="plot">
+            <label for="wheel">"Wheel"</label>
+            <select id="wheel" on:change=choose>{options.collect_view()}</select>
+            <span class="hint">"wheel: zoom · drag: pan · double-click or 0: reset · + − ← → · shift-click: delta reference"</span>
+            <canvas id="plot" node_ref=state.canvas width="1000" height="800" tabindex="0"
+                aria-label="identification plot; arrows pan, plus and minus zoom, 0 resets"
+                on:wheel=move |ev| state.on_wheel(ev)
+                on:mousedown=move |ev| state.drag_from.set_value(state.time_at(&ev).map(|t| (t, state.view())))
+                on:mousemove=move |ev| state.on_move(ev)
+                on:mouseup=move |_| state.drag_from.set_value(None)
+                on:mouseleave=move |_| { state.drag_from.set_value(None); state.cursor_s.set(None) }
+                on:dblclick=move |_| state.view_s.set(None)
+                on:click=move |ev| state.on_click(ev)
+                on:keydown=move |ev| state.on_key(ev)></canvas>
+            <p id="readout" class="readout">{move || state.readout()}</p>
+        </div>
+    }
+}

@@ -1,0 +1,271 @@
+//! The workbench's shared state, given to every panel by context ([`Workbench::provide`],
+//! [`use_workbench`]), as leptos's own examples share theirs.
+//!
+//! Contract:
+//! - Four signals are the page's state: the log, the configuration, the runs
+//!   ([`crate::domain::run::Runs`]) and the error on show; the plotted wheel, the status
+//!   line and undo go with them. Panels read them and change them through the methods
+//!   here, which keep the rules in one place: an edit goes through the core's validation
+//!   ([`Workbench::apply`]), an error keeps what is open, and every change of the log or
+//!   the configuration starts a run ([`Workbench::connect`]).
+//! - The configuration survives a reload (`localStorage`); an unreadable stored one is
+//!   ignored.
+
+use std::sync::Arc;
+
+use leptos::prelude::*;
+use roadid_core::Config;
+use roadid_report::plot::Plotted;
+
+use crate::browser::{files, heap, storage, url};
+use crate::domain::history::Undo;
+use crate::domain::log::{open_parsed, scenario_log, LoadedLog, DEMO_SCENARIO};
+use crate::domain::parameters::{stored_config, STORAGE_KEY};
+use crate::domain::run::{RunId, Runs};
+use crate::domain::share;
+use crate::error::WebError;
+use crate::workers::pool::{Analyser, Done, ParseDone};
+
+/// The signals every panel shares. Copy: each is a handle.
+#[derive(Clone, Copy)]
+pub struct Workbench {
+    pub analyser: StoredValue<Analyser, LocalStorage>,
+    pub log: RwSignal<Option<Arc<LoadedLog>>>,
+    pub config: RwSignal<Config>,
+    pub runs: RwSignal<Runs>,
+    pub error: RwSignal<Option<WebError>>,
+    pub plotted: RwSignal<Plotted>,
+    pub status: RwSignal<Option<String>>,
+    pub undo: RwSignal<Undo>,
+}
+
+/// The workbench of the page, as [`Workbench::provide`] gave it.
+pub fn use_workbench() -> Workbench {
+    expect_context::<Workbench>()
+}
+
+impl Workbench {
+    /// The page's state on opening: the demo scenario and the stored configuration.
+    pub fn new(analyser: Analyser) -> Workbench {
+        let demo = scenario_log(DEMO_SCENARIO).ok().map(Arc::new);
+        let config = stored_config(storage::load(STORAGE_KEY).as_deref()).unwrap_or_default();
+        Workbench {
+            analyser: StoredValue::new_local(analyser),
+            log: RwSignal::new(demo),
+            undo: RwSignal::new(Undo::new(config.clone())),
+            config: RwSignal::new(config),
+            runs: RwSignal::new(Runs::default()),
+            error: RwSignal::new(None),
+            plotted: RwSignal::new(Plotted::One(roadid_core::Wheel::FrontLeft)),
+            status: RwSignal::new(None),
+        }
+    }
+
+    /// Gives the workbench to every component below.
+    pub fn provide(self) {
+        provide_context(self);
+    }
+
+    /// Shows `error`; what is open stays.
+    pub fn fail(self, error: impl Into<WebError>) {
+        self.error.set(Some(error.into()));
+    }
+
+    pub fn clear_error(self) {
+        self.error.set(None);
+    }
+
+    /// Applies a configuration that passed the core's validation, or shows why not; true
+    /// if it was applied.
+    pub fn apply(self, next: Result<Config, WebError>) -> bool {
+        match next {
+            Ok(config) => {
+                self.clear_error();
+                self.config.set(config);
+                true
+            }
+            Err(e) => {
+                self.fail(e);
+                false
+            }
+        }
+    }
+
+    /// Makes `log` the current log.
+    pub fn open(self, log: LoadedLog) {
+        self.log.set(Some(Arc::new(log)));
+    }
+
+    /// Undoes (or, `back` false, redoes) the last change of the configuration.
+    pub fn step(self, back: bool) {
+        let target = self
+            .undo
+            .try_update(|u| if back { u.undo() } else { u.redo() })
+            .flatten();
+        if let Some(config) = target {
+            self.clear_error();
+            self.config.set(config);
+        }
+    }
+
+    /// Reads `file` and opens it as the current log: parsed in a Web Worker (the page
+    /// stays responsive), mapped here.
+    pub fn load_file(self, file: web_sys::File) {
+        let name = file.name();
+        files::read_log_file(
+            file,
+            move |e| self.fail(e),
+            move |buffer| {
+                let open = self.opener(name.clone(), None);
+                self.analyser.with_value(|a| a.parse(&name, buffer, open));
+            },
+        );
+    }
+
+    /// What becomes of a parsed file: mapped with the configuration and made the current
+    /// log. `url` is where it was fetched from; a file the engineer opened also clears the
+    /// error on show.
+    fn opener(self, name: String, url: Option<String>) -> ParseDone {
+        Box::new(move |parsed| {
+            let loaded = parsed.and_then(|(parsed, sha256)| {
+                open_parsed(&name, parsed, sha256, &self.config.get_untracked())
+            });
+            match loaded {
+                Ok(mut l) => {
+                    if url.is_none() {
+                        self.clear_error();
+                    }
+                    l.url = url;
+                    self.open(l);
+                }
+                Err(e) => self.fail(e),
+            }
+        })
+    }
+
+    /// Opens what the page's URL names: a share link's state (`#s=`), else `?config=`;
+    /// then the log of the share link or of `?log=`. The parameter set comes first, so
+    /// the log is mapped with its channel names. Failures show; what is open stays.
+    pub fn open_from_url(self) {
+        let mut log_url = url::query("log");
+        let mut config_url = url::query("config");
+        match share::decode(&url::fragment()) {
+            Ok(Some(shared)) => {
+                self.config.set(shared.config);
+                config_url = None;
+                log_url = shared.log_url.or(log_url);
+            }
+            Ok(None) => {}
+            Err(e) => self.fail(e),
+        }
+        if config_url.is_none() && log_url.is_none() {
+            return;
+        }
+        leptos::task::spawn_local(async move {
+            if let Some(at) = config_url {
+                let read = self.fetch_config(&at).await;
+                if let Err(e) = read {
+                    self.fail(e);
+                }
+            }
+            if let Some(at) = log_url {
+                if let Err(e) = self.fetch_log(at).await {
+                    self.fail(e);
+                }
+            }
+        });
+    }
+
+    async fn fetch_config(self, at: &str) -> Result<(), WebError> {
+        let bytes = url::fetch_bytes(at, share::MAX_CONFIG_BYTES).await?;
+        let text = String::from_utf8(bytes)
+            .map_err(|_| WebError::fetch(at, crate::error::FetchFailure::NotText))?;
+        let current = self.config.get_untracked();
+        let config = roadid_report::html::read_parameter_file(&current, at, &text)?;
+        self.config.set(config);
+        Ok(())
+    }
+
+    async fn fetch_log(self, at: String) -> Result<(), WebError> {
+        let name = share::file_name(&at);
+        let buffer = url::fetch_buffer(&at, roadid_io::MAX_LOG_BYTES).await?;
+        let open = self.opener(name.clone(), Some(at));
+        self.analyser.with_value(|a| a.parse(&name, buffer, open));
+        Ok(())
+    }
+
+    /// The page's rules over time: the configuration is stored and recorded for undo as it
+    /// changes, and every change of the log or the configuration starts a run.
+    pub fn connect(self) {
+        Effect::new(move |_| {
+            let config = self.config.get();
+            // Where storage refuses, the configuration lasts as long as the page.
+            storage::save(STORAGE_KEY, &roadid_io::write_config(&config));
+            let changed = self.undo.with_untracked(|u| u.current() != &config);
+            if changed {
+                self.undo.update(|u| {
+                    u.observe(&config);
+                });
+            }
+        });
+        Effect::new(move |_| {
+            let Some(log) = self.log.get() else { return };
+            let config = self.config.get();
+            self.run(log, config);
+        });
+    }
+
+    /// Identifies `log` under `config`, the plotted wheel first.
+    fn run(self, log: Arc<LoadedLog>, config: Config) {
+        self.status.set(Some("identifying…".into()));
+        let run = self.runs.try_update(Runs::start).unwrap_or_default();
+        let shown = match self.plotted.get_untracked() {
+            Plotted::One(wheel) => {
+                let previewed = log.clone();
+                let call = move |analysis| {
+                    self.runs.update(|r| {
+                        r.preview(run, wheel, &previewed, analysis);
+                    })
+                };
+                Some((wheel, Box::new(call) as Box<dyn FnOnce(_)>))
+            }
+            Plotted::AllFour => None,
+        };
+        let done = self.on_done(run, log.clone());
+        self.analyser
+            .with_value(|a| a.run(log, config, shown, done));
+    }
+
+    /// What a run's end does: the result goes to the runs, the status line says how long
+    /// it took, an error shows.
+    fn on_done(self, run: RunId, log: Arc<LoadedLog>) -> Done {
+        Box::new(move |outcome| match outcome {
+            Ok(finished) => {
+                let (elapsed_ms, place) = (finished.elapsed_ms, finished.place);
+                let analysis = finished.analysis;
+                let Some(finish) = self
+                    .runs
+                    .try_update(|r| r.finish(run, log, analysis))
+                    .flatten()
+                else {
+                    return;
+                };
+                if finish.new_log {
+                    // A new log: the next two edits would grow the heap by an analysis each.
+                    let bytes = self.runs.with_untracked(|r| {
+                        r.result()
+                            .map_or(0, |a| a.wheels.iter().map(|w| w.bytes()).sum::<usize>())
+                    });
+                    heap::warm(2 * bytes);
+                }
+                self.status
+                    .set(Some(format!("identified in {elapsed_ms:.0} ms in {place}")));
+            }
+            Err(e) => {
+                self.runs.update(|r| r.fail(run));
+                self.status.set(None);
+                self.fail(e);
+            }
+        })
+    }
+}
