@@ -23,6 +23,8 @@ pub enum WebError {
     #[error(transparent)]
     Tune(Box<TuneError>),
     #[error(transparent)]
+    NoTruth(#[from] roadid_tune::NoTruth),
+    #[error(transparent)]
     ShareLink(Box<ShareLinkError>),
     #[error(transparent)]
     List(Box<ListError>),

@@ -30,17 +30,24 @@ pub enum TuneError {
     #[error("grid: no road {0:?} in the table")]
     NoRoad(String),
     /// A cell the core's validation refused, and why (boxed: the rest are small).
-    #[error("grid cell {:?}: {}", .0.0, .0.1)]
+    #[error("grid cell ({}): {}", .0.0, .0.1)]
     InvalidCell(Box<(Cell, ConfigError)>),
     #[error("objective {name:?}: one of {}", crate::Objective::NAMES.join(", "))]
     NoObjective { name: String },
-    #[error(
-        "{log}: no truth (mu_max_true or road_true columns), so a sweep cannot score it; \
-         simulator logs have it, or add the columns to the log"
-    )]
-    NoTruth { log: String },
+    #[error(transparent)]
+    NoTruth(#[from] NoTruth),
     #[error(transparent)]
     Config(#[from] ConfigError),
     #[error("--cell {cell}: the grid has {cells} cells (0 to {})", cells.saturating_sub(1))]
     NoCell { cell: usize, cells: usize },
+}
+
+/// A log without truth, which a sweep cannot score.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error(
+    "{log}: no truth (mu_max_true or road_true columns), so a sweep cannot score it; \
+     simulator logs have it, or add the columns to the log"
+)]
+pub struct NoTruth {
+    pub log: String,
 }

@@ -24,9 +24,9 @@
 
 mod error;
 mod explore;
-pub use error::TuneError;
+pub use error::{NoTruth, TuneError};
 pub use explore::{accuracy_and_latency, heat_map, pareto_front, HeatMap, Param};
-use roadid_core::{Config, Log, Wheel};
+use roadid_core::{Config, ConfigError, Log, Wheel};
 use roadid_io::Truth;
 use roadid_report::{analyse, metrics};
 use serde::Deserialize;
@@ -110,6 +110,22 @@ pub struct Cell {
     pub min_slip: f64,
     /// The swept road coefficient's value, if one is swept.
     pub road_value: Option<f64>,
+}
+
+impl std::fmt::Display for Cell {
+    /// `forgetting_factor 0.9, window_s 0.2, min_slip 0.03` (and `road value 1.1`), by the
+    /// configuration's keys.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "forgetting_factor {}, window_s {}, min_slip {}",
+            self.forgetting_factor, self.window_s, self.min_slip
+        )?;
+        match self.road_value {
+            Some(v) => write!(f, ", road value {v}"),
+            None => Ok(()),
+        }
+    }
 }
 
 impl Grid {
@@ -292,9 +308,9 @@ pub struct ScoredLog<'a> {
 }
 
 /// Refuses a log without truth, saying why.
-pub fn check_truth(log: &ScoredLog) -> Result<(), TuneError> {
+pub fn check_truth(log: &ScoredLog) -> Result<(), NoTruth> {
     if log.truth.is_empty() {
-        return Err(TuneError::NoTruth {
+        return Err(NoTruth {
             log: log.name.to_string(),
         });
     }
@@ -311,7 +327,7 @@ fn mean(values: impl Iterator<Item = f64>) -> f64 {
 }
 
 /// The figures of one log under `config`.
-pub fn score_log(log: &ScoredLog, config: &Config) -> Result<Figures, TuneError> {
+pub fn score_log(log: &ScoredLog, config: &Config) -> Result<Figures, ConfigError> {
     let analysis = analyse(log.log, log.truth, config)?;
     let duration_min = match (analysis.time_s.first(), analysis.time_s.last()) {
         (Some(a), Some(b)) if b > a => (b - a) / 60.0,

@@ -17,18 +17,28 @@ use roadid_report::{analyse_wheel, wheel_metrics, WheelParts};
 
 use crate::workers::message::{Outgoing, Reply, Request, Spares};
 
-/// Why a job failed in the worker; its text goes back to the page. Only what a job can
-/// meet, so that the worker does not carry the page's other messages.
+/// A job for a log the worker was told to forget, or never sent.
 #[derive(Debug, thiserror::Error)]
-enum JobError {
-    #[error("the worker does not hold log {0}")]
-    NotHeld(u32),
-    #[error(transparent)]
-    ConfigFile(#[from] roadid_io::ConfigFileError),
-    #[error(transparent)]
-    Config(#[from] roadid_core::ConfigError),
-    #[error(transparent)]
-    Tune(#[from] roadid_tune::TuneError),
+#[error("the worker does not hold log {0}")]
+struct NotHeld(u32);
+
+/// Job `job`'s error answer: the error's text, which is what crosses to the page. Taken by
+/// `&dyn Display`, so that one function renders every crate's error.
+fn failed(job: u32, error: &dyn std::fmt::Display) -> Reply {
+    Reply::Error {
+        job,
+        message: error.to_string(),
+    }
+}
+
+/// The value of `result`, or job `job`'s error answer returned.
+macro_rules! or_answer {
+    ($job:expr, $result:expr) => {
+        match $result {
+            Ok(value) => value,
+            Err(e) => return failed($job, &e),
+        }
+    };
 }
 
 /// What a worker holds between messages: logs and their truth, by generation.
@@ -73,46 +83,29 @@ impl Worker {
                         parsed: Box::new(parsed),
                         sha256,
                     },
-                    Err(e) => Reply::Error {
-                        job,
-                        message: e.to_string(),
-                    },
+                    Err(e) => failed(job, &e),
                 })
             }
         }
     }
 
     fn run(&self, job: u32, generation: u32, wheel: Wheel, json: &str) -> Reply {
-        self.wheel_result(job, generation, wheel, json)
-            .unwrap_or_else(|e| Reply::Error {
-                job,
-                message: e.to_string(),
-            })
-    }
-
-    fn wheel_result(
-        &self,
-        job: u32,
-        generation: u32,
-        wheel: Wheel,
-        json: &str,
-    ) -> Result<Reply, JobError> {
-        let (_, log, truth) = self.held(generation)?;
-        let config = roadid_io::read_config(json, "the worker's job")?;
-        let (series, skipped) = analyse_wheel(log, &config, wheel)?;
+        let (_, log, truth) = or_answer!(job, self.held(generation));
+        let config = or_answer!(job, roadid_io::read_config(json, "the worker's job"));
+        let (series, skipped) = or_answer!(job, analyse_wheel(log, &config, wheel));
         // Beside the series, in parallel with the other worker, not on the page.
         let parts = WheelParts::new(&series, &log.time_s, &config.roads, truth, wheel);
-        Ok(Reply::Result {
+        Reply::Result {
             job,
             wheel,
             metrics: Some(Box::new(wheel_metrics(&parts))),
             series,
             skipped,
-        })
+        }
     }
 
-    fn held(&self, generation: u32) -> Result<&(u32, Log, Truth), JobError> {
-        (self.logs.iter().find(|(g, ..)| *g == generation)).ok_or(JobError::NotHeld(generation))
+    fn held(&self, generation: u32) -> Result<&(u32, Log, Truth), NotHeld> {
+        (self.logs.iter().find(|(g, ..)| *g == generation)).ok_or(NotHeld(generation))
     }
 
     /// The generations held, oldest first.
@@ -121,25 +114,16 @@ impl Worker {
     }
 
     fn score(&self, job: u32, generation: u32, json: &str) -> Reply {
-        match self.figures(generation, json) {
-            Ok(figures) => Reply::Scored { job, figures },
-            Err(e) => Reply::Error {
-                job,
-                message: e.to_string(),
-            },
-        }
-    }
-
-    fn figures(&self, generation: u32, json: &str) -> Result<roadid_tune::Figures, JobError> {
-        let (_, log, truth) = self.held(generation)?;
+        let (_, log, truth) = or_answer!(job, self.held(generation));
         let scored = roadid_tune::ScoredLog {
             name: "the log",
             log,
             truth,
         };
-        roadid_tune::check_truth(&scored)?;
-        let config = roadid_io::read_config(json, "the sweep's cell")?;
-        Ok(roadid_tune::score_log(&scored, &config)?)
+        or_answer!(job, roadid_tune::check_truth(&scored));
+        let config = or_answer!(job, roadid_io::read_config(json, "the sweep's cell"));
+        let figures = or_answer!(job, roadid_tune::score_log(&scored, &config));
+        Reply::Scored { job, figures }
     }
 }
 
