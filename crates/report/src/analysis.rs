@@ -281,6 +281,22 @@ mod tests {
         )
     }
 
+    /// A series through its columns and back, as a worker's reply carries it.
+    #[test]
+    fn columns_and_back_are_the_same_series() {
+        let sim = simulated("split-mu-braking");
+        let analysis = analyse(&sim.log, &sim.truth(), &Config::default()).unwrap();
+        let wheel = &analysis.wheels[0];
+        let back = WheelSeries::from_columns(wheel.columns().map(<[f64]>::to_vec));
+        let bits = |w: &WheelSeries| {
+            w.columns()
+                .map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>())
+        };
+        assert_eq!(bits(&back), bits(wheel));
+        // Seven columns of one f64 per sample.
+        assert_eq!(wheel.bytes(), 7 * 8 * sim.log.len());
+    }
+
     /// The split-μ scenario: every wheel on its own road, so a wheel's columns landing in
     /// another's place would show.
     #[test]

@@ -136,33 +136,3 @@ pub(crate) fn series_sink<'a>(
     let radius = config.vehicle.wheel_radius_m;
     move |i, e| series.push(e, omega.get(i).copied().unwrap_or(NONE) * radius)
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::analysis::analyse;
-
-    /// The simulator's scenario `name` at its default options.
-    fn simulated(name: &str) -> roadid_sim::SimLog {
-        roadid_sim::simulate(
-            &roadid_sim::scenario(name).unwrap(),
-            roadid_sim::SimOptions::default(),
-        )
-    }
-
-    /// A series through its columns and back, as a worker's reply carries it.
-    #[test]
-    fn columns_and_back_are_the_same_series() {
-        let sim = simulated("split-mu-braking");
-        let analysis = analyse(&sim.log, &sim.truth(), &Config::default()).unwrap();
-        let wheel = &analysis.wheels[0];
-        let back = WheelSeries::from_columns(wheel.columns().map(<[f64]>::to_vec));
-        let bits = |w: &WheelSeries| {
-            w.columns()
-                .map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>())
-        };
-        assert_eq!(bits(&back), bits(wheel));
-        // Seven columns of one f64 per sample.
-        assert_eq!(wheel.bytes(), 7 * 8 * sim.log.len());
-    }
-}

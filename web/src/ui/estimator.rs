@@ -4,76 +4,59 @@
 use leptos::prelude::*;
 use roadid_core::Config;
 
-use crate::domain::parameters::{bounds, edit};
-use crate::ui::number::NumberField;
+use crate::domain::parameters::edit;
+use crate::ui::number::{number_fields, Field};
 use crate::ui::workbench::use_workbench;
 
-/// One estimator number: its id, label, unit, field (for the core's bounds) and access.
-type Field = (
-    &'static str,
-    &'static str,
-    &'static str,
-    &'static str,
-    fn(&Config) -> f64,
-    fn(&mut Config, f64),
-);
-
 const FIELDS: [Field; 5] = [
-    (
-        "forgetting-factor",
-        "forgetting factor λ",
-        "",
-        "forgetting_factor",
-        |c| c.estimator.forgetting_factor,
-        |c, v| c.estimator.forgetting_factor = v,
-    ),
-    (
-        "window",
-        "window T",
-        "s",
-        "window_s",
-        |c| c.estimator.window_s,
-        |c, v| c.estimator.window_s = v,
-    ),
-    (
-        "min-slip",
-        "minimum slip",
-        "",
-        "min_slip",
-        |c| c.estimator.min_slip,
-        |c, v| c.estimator.min_slip = v,
-    ),
-    (
-        "min-confidence",
-        "ambiguity gate (min. confidence)",
-        "",
-        "min_confidence",
-        |c| c.estimator.min_confidence,
-        |c, v| c.estimator.min_confidence = v,
-    ),
-    (
-        "min-speed",
-        "minimum speed",
-        "m/s",
-        "min_speed_m_s",
-        |c| c.estimator.min_speed_m_s,
-        |c, v| c.estimator.min_speed_m_s = v,
-    ),
+    Field {
+        id: "forgetting-factor",
+        label: "forgetting factor λ",
+        unit: "",
+        key: "forgetting_factor",
+        get: |c| c.estimator.forgetting_factor,
+        set: |c, v| c.estimator.forgetting_factor = v,
+    },
+    Field {
+        id: "window",
+        label: "window T",
+        unit: "s",
+        key: "window_s",
+        get: |c| c.estimator.window_s,
+        set: |c, v| c.estimator.window_s = v,
+    },
+    Field {
+        id: "min-slip",
+        label: "minimum slip",
+        unit: "",
+        key: "min_slip",
+        get: |c| c.estimator.min_slip,
+        set: |c, v| c.estimator.min_slip = v,
+    },
+    Field {
+        id: "min-confidence",
+        label: "ambiguity gate (min. confidence)",
+        unit: "",
+        key: "min_confidence",
+        get: |c| c.estimator.min_confidence,
+        set: |c, v| c.estimator.min_confidence = v,
+    },
+    Field {
+        id: "min-speed",
+        label: "minimum speed",
+        unit: "m/s",
+        key: "min_speed_m_s",
+        get: |c| c.estimator.min_speed_m_s,
+        set: |c, v| c.estimator.min_speed_m_s = v,
+    },
 ];
 
 #[component]
 pub fn EstimatorPanel() -> impl IntoView {
-    let fields = FIELDS.map(|(id, label, unit, field, get, set)| {
-        view! {
-            <label for=id>{label}" "<span class="unit">{unit}</span></label>
-            <NumberField id=id.to_string() label=label.to_string()
-                bounds=bounds("estimator", field) get=get set=set />
-        }
-    });
     view! {
         <fieldset>
             <legend>"Estimator"</legend>
-            {fields.into_iter().collect_view()}
+            {number_fields("estimator", &FIELDS)}
             <Switch id="continuous" label="continuous μmax (k·μmax)"
                 get=|c| c.estimator.continuous_mu_max set=|c, on| c.estimator.continuous_mu_max = on />
             <Switch id="full-window" label="identify from a full window only"

@@ -4,7 +4,7 @@ use leptos::prelude::*;
 use roadid_core::bounds::Bounds;
 use roadid_core::Config;
 
-use crate::domain::parameters::edit_number;
+use crate::domain::parameters::{bounds, edit_number};
 use crate::ui::workbench::use_workbench;
 
 /// A number of the configuration, typed as text. It is written only if it is a number
@@ -33,4 +33,28 @@ pub fn NumberField(
             aria-invalid=move || invalid.get().to_string() class:invalid=move || invalid.get()
             on:change=on_change />
     }
+}
+
+/// One number of a configuration section, as a panel lists it: its element id, its label
+/// and unit, its key in the section (for the core's bounds), and how to read and write it.
+pub struct Field {
+    pub id: &'static str,
+    pub label: &'static str,
+    pub unit: &'static str,
+    pub key: &'static str,
+    pub get: fn(&Config) -> f64,
+    pub set: fn(&mut Config, f64),
+}
+
+/// `fields` of the configuration's `section`, each a label and a [`NumberField`].
+pub fn number_fields(section: &'static str, fields: &[Field]) -> impl IntoView {
+    let fields = fields.iter().map(|f| {
+        let unit = (!f.unit.is_empty()).then(|| view! { " "<span class="unit">{f.unit}</span> });
+        view! {
+            <label for=f.id>{f.label}{unit}</label>
+            <NumberField id=f.id.to_string() label=f.label.to_string()
+                bounds=bounds(section, f.key) get=f.get set=f.set />
+        }
+    });
+    fields.collect_view()
 }
