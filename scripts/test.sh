@@ -47,7 +47,7 @@ serve_answers() {
 run "cargo fmt --check" cargo fmt --all --check
 run "imports grouped: std, external, crate" python3 scripts/group-imports.py --check
 run "no import loops between modules" python3 scripts/import-loops.py
-run "no function in web/ over 80 lines" python3 scripts/long-functions.py web/src
+run "no function in web/ over 80 lines" python3 scripts/long-functions.py web
 run "clippy (host)" cargo clippy --workspace --all-targets --locked -- -D warnings
 run "clippy (wasm32)" cargo clippy "${WASM_CRATES[@]}" --lib --tests --target wasm32-unknown-unknown --locked -- -D warnings
 run "clippy (wasm32 benchmarks)" cargo clippy -p roadid-core --bench pipeline_wasm -p roadid-sim --bench generate_wasm -p roadid-io --bench csv_parse_wasm -p roadid-web --bench redraw_wasm --bench worker_wasm --target wasm32-unknown-unknown --locked -- -D warnings

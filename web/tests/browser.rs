@@ -64,6 +64,18 @@ async fn demo_then_edits() {
         .map(|s| s.clear());
     roadid_web::mount_on_main_thread();
     settle().await;
+    the_demo_is_identified_and_drawn().await;
+    an_invalid_lambda_keeps_the_result().await;
+    a_high_minimum_slip_identifies_nothing().await;
+    the_metrics_and_the_road_table_follow_edits().await;
+    an_invalid_c1_changes_nothing().await;
+    the_configuration_is_stored_and_undone().await;
+    a_named_set_round_trips().await;
+    a_replay_ends_where_the_batch_did().await;
+    the_plot_zooms_and_reads_out_at_the_cursor().await;
+}
+
+async fn the_demo_is_identified_and_drawn() {
     assert_eq!(
         texts("#results tbody td.road"),
         ["snow"; 4],
@@ -71,7 +83,9 @@ async fn demo_then_edits() {
     );
     let plot = document().get_element_by_id("plot").expect("canvas");
     assert_eq!(plot.get_attribute("data-drawn").as_deref(), Some("true"));
+}
 
+async fn an_invalid_lambda_keeps_the_result() {
     // An invalid λ: an inline error, the input flagged, the old result kept.
     set_input("forgetting-factor", "1.5");
     settle().await;
@@ -82,7 +96,9 @@ async fn demo_then_edits() {
         .unwrap_or_default()
         .contains("1.5 is outside"));
     assert_eq!(texts("#results tbody td.road"), ["snow"; 4]);
+}
 
+async fn a_high_minimum_slip_identifies_nothing() {
     // A minimum slip above every slip in the log: nothing is ever identified.
     set_input("forgetting-factor", "0.98");
     set_input("min-slip", "0.5");
@@ -94,17 +110,14 @@ async fn demo_then_edits() {
     assert_eq!(texts("#results tbody td.road"), ["not identified"; 4]);
 
     // Metrics, now and before the last edit (min_slip 0.5 identified nothing).
-    let row = |label: &str| {
-        let rows = texts("#metrics tbody tr");
-        rows.into_iter()
-            .find(|r| r.starts_with(label))
-            .unwrap_or_default()
-    };
     assert!(
-        row("identified").starts_with("identified0 %"),
+        metric_row("identified").starts_with("identified0 %"),
         "{}",
-        row("identified")
+        metric_row("identified")
     );
+}
+
+async fn the_metrics_and_the_road_table_follow_edits() {
     // Back to a working threshold, then the road table: snow's c1 raised from 0.195 to
     // 0.6 moves its derived μmax, and the demo's last road is no longer snow.
     set_input("min-slip", "0.03");
@@ -119,7 +132,7 @@ async fn demo_then_edits() {
         "{now}"
     );
     assert_eq!(cell("#metrics tbody tr:first-child td.before"), "0 %");
-    let latency = row("latency after each road change");
+    let latency = metric_row("latency after each road change");
     assert!(
         latency.contains("wet asphalt at") && latency.contains("snow at"),
         "{latency}"
@@ -133,7 +146,9 @@ async fn demo_then_edits() {
         "{:?}",
         texts("#results tbody td.road")
     );
+}
 
+async fn an_invalid_c1_changes_nothing() {
     // An invalid c1: the core's message names the road and the field; nothing changes.
     let before = texts("#results tbody td.road");
     set_input("road-1-c1", "-1");
@@ -146,7 +161,9 @@ async fn demo_then_edits() {
     );
     assert_eq!(texts("#results tbody td.road"), before);
     assert_eq!(cell("#roads tr[data-road='1'] td.mu-max"), "0.595");
+}
 
+async fn the_configuration_is_stored_and_undone() {
     // The configuration is kept for the next visit.
     let stored = web_sys::window()
         .and_then(|w| w.local_storage().ok().flatten())
@@ -176,7 +193,9 @@ async fn demo_then_edits() {
         .dyn_into()
         .expect("input");
     assert_eq!(input.value(), "0.5");
+}
 
+async fn a_named_set_round_trips() {
     // A named parameter set: saved, the window changed, then loaded back.
     let window_before = value_of("window");
     set_text("set-name", "wet tests");
@@ -205,7 +224,9 @@ async fn demo_then_edits() {
     click("delete-set");
     settle().await;
     assert!(!texts("#sets option").contains(&"wet tests".to_string()));
+}
 
+async fn a_replay_ends_where_the_batch_did() {
     // A replay as fast as it goes: the streaming estimator ends where the batch run did.
     let batch = texts("#results tbody td.road");
     let speed: web_sys::HtmlSelectElement = document()
@@ -227,8 +248,14 @@ async fn demo_then_edits() {
     }
     assert_eq!(replay.get_attribute("data-status").as_deref(), Some("done"));
     assert_eq!(texts("#results tbody td.road"), batch);
+}
 
-    the_plot_zooms_and_reads_out_at_the_cursor().await;
+/// The metrics table's row that starts with `label`, as text.
+fn metric_row(label: &str) -> String {
+    let rows = texts("#metrics tbody tr");
+    rows.into_iter()
+        .find(|r| r.starts_with(label))
+        .unwrap_or_default()
 }
 
 fn value_of(id: &str) -> String {

@@ -206,12 +206,18 @@ fn a_worker_answers_each_wheel_as_the_batch_analysis_does() {
         }),
         None
     );
+    each_wheel_is_the_batchs(&mut worker, &config, &batch);
+    a_cell_is_scored_as_directly(&mut worker, &config, &log);
+    stale_jobs_and_refused_configurations_are_errors(&mut worker, &config);
+}
+
+fn each_wheel_is_the_batchs(worker: &mut Worker, config: &Config, batch: &roadid_report::Analysis) {
     for wheel in Wheel::ALL {
         let reply = worker.handle(Request::Run {
             job: 5,
             generation: 1,
             wheel,
-            config_json: roadid_io::write_config(&config),
+            config_json: roadid_io::write_config(config),
         });
         match reply {
             Some(Reply::Result {
@@ -233,11 +239,18 @@ fn a_worker_answers_each_wheel_as_the_batch_analysis_does() {
             other => panic!("{wheel:?}: {other:?}"),
         }
     }
+}
+
+fn a_cell_is_scored_as_directly(
+    worker: &mut Worker,
+    config: &Config,
+    log: &roadid_web::domain::log::LoadedLog,
+) {
     // A sweep's cell: the same figures as scoring the log directly.
     let scored = worker.handle(Request::Score {
         job: 8,
         generation: 1,
-        config_json: roadid_io::write_config(&config),
+        config_json: roadid_io::write_config(config),
     });
     let direct = roadid_tune::score_log(
         &roadid_tune::ScoredLog {
@@ -245,7 +258,7 @@ fn a_worker_answers_each_wheel_as_the_batch_analysis_does() {
             log: &log.log,
             truth: &log.truth,
         },
-        &config,
+        config,
     )
     .unwrap();
     assert_eq!(
@@ -267,12 +280,15 @@ fn a_worker_answers_each_wheel_as_the_batch_analysis_does() {
             figures: direct
         })
     );
+}
+
+fn stale_jobs_and_refused_configurations_are_errors(worker: &mut Worker, config: &Config) {
     // A job for a log the worker does not hold, and a configuration the core refuses.
     let stale = worker.handle(Request::Run {
         job: 6,
         generation: 2,
         wheel: Wheel::FrontLeft,
-        config_json: roadid_io::write_config(&config),
+        config_json: roadid_io::write_config(config),
     });
     assert!(
         matches!(&stale, Some(Reply::Error { job: 6, message }) if message.contains("does not hold log 2")),
