@@ -52,6 +52,12 @@ run "clippy (host)" cargo clippy --workspace --all-targets --locked -- -D warnin
 run "clippy (wasm32)" cargo clippy "${WASM_CRATES[@]}" --lib --tests --target wasm32-unknown-unknown --locked -- -D warnings
 run "clippy (wasm32 benchmarks)" cargo clippy -p roadid-core --bench pipeline_wasm -p roadid-sim --bench generate_wasm -p roadid-io --bench csv_parse_wasm -p roadid-web --bench redraw_wasm --bench worker_wasm --target wasm32-unknown-unknown --locked -- -D warnings
 run "rustdoc (no broken links)" env RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --locked
+# The real-MDF corpus (crates/io/tests/corpus.rs) lives beside the checkout; where it is
+# not, its test is skipped, and said here.
+if [ ! -d ../shared/mdf-corpus ]; then
+  echo "warning: ../shared/mdf-corpus is not here: the MDF corpus test is skipped"
+  export ROADID_SKIP_CORPUS=1
+fi
 run "cargo test (native)" cargo test --workspace --locked
 run "trunk and wasm-bindgen-cli built" wait_tools
 run "wasm-bindgen-test (headless Chromium)" cargo test -p roadid-core -p roadid-web --target wasm32-unknown-unknown --locked

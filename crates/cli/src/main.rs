@@ -73,6 +73,9 @@ enum Command {
         #[arg(long)]
         config: Option<PathBuf>,
     },
+    /// Print every channel of a log (CSV or MDF4) as the file holds it, one CSV row each:
+    /// group, name, unit, samples, min, max, master. Nothing is mapped or resampled.
+    Channels { log: PathBuf },
     /// Simulate a scenario into a log with truth columns.
     Simulate {
         name: Option<String>,
@@ -193,6 +196,7 @@ fn run(command: Command) -> CliResult {
             identify(&log, &load_config(config.as_deref())?, out.as_deref())
         }
         Command::Inspect { log, config } => inspect(&log, &load_config(config.as_deref())?),
+        Command::Channels { log } => channels(&log),
         Command::Simulate { list: true, .. } | Command::Simulate { name: None, .. } => {
             write_out(None, |w| {
                 for s in roadid_sim::scenarios() {
@@ -610,6 +614,29 @@ fn write_row(
         e.target_slip,
         flags.join("|"),
     )
+}
+
+fn channels(path: &Path) -> CliResult {
+    let bytes = read_log_bytes(path)?;
+    let list = roadid_io::list_channels(bytes, &path.display().to_string())?;
+    write_out(None, |w| {
+        writeln!(w, "group,name,unit,samples,min,max,master")?;
+        for c in &list {
+            let (min, max) = c.range.unzip();
+            writeln!(
+                w,
+                "{},{},{},{},{},{},{}",
+                c.group,
+                csv_text(&c.name),
+                csv_text(&c.unit),
+                c.samples,
+                opt(min),
+                opt(max),
+                c.master
+            )?;
+        }
+        Ok(())
+    })
 }
 
 fn inspect(path: &Path, config: &Config) -> CliResult {

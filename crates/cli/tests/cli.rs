@@ -422,3 +422,30 @@ fn a_road_name_like_a_formula_is_written_as_text() {
     let ice = roads.lines().nth(1).unwrap();
     assert!(ice.starts_with("\"'=HYPERLINK(\"\"x\"\")\","), "{ice}");
 }
+
+/// `roadid channels` lists every channel as the file holds it: the header, then one row
+/// per channel of each group, the master first; names that need quoting are quoted.
+#[test]
+fn channels_lists_every_channel_with_its_count_and_range() {
+    let csv = scratch(
+        "channels.csv",
+        "time,\"speed, rear [km/h]\",note\n0,10,a\n0.5,12.5,b\n1,11,c\n",
+    );
+    let out = stdout(&roadid(&["channels", arg(&csv)]));
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "group,name,unit,samples,min,max,master");
+    assert_eq!(lines[1], "0,time,,3,0,1,true");
+    assert_eq!(lines[2], "0,\"speed, rear\",km/h,3,10,12.5,false");
+    assert_eq!(lines[3], "0,note,,3,,,false");
+    // An MDF4 file written by asammdf: its master and channels, by group.
+    let mdf =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures/mdf/braking-dz.mf4");
+    let out = stdout(&roadid(&["channels", arg(&mdf)]));
+    let master = out.lines().nth(1).unwrap_or_default();
+    assert!(
+        master.starts_with("0,time,s,") && master.ends_with(",true"),
+        "{out}"
+    );
+    let missing = stderr_of_failure(&roadid(&["channels", "no-such-log.mf4"]));
+    assert!(missing.contains("no-such-log.mf4"), "{missing}");
+}

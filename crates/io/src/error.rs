@@ -113,8 +113,6 @@ pub enum LogError {
     },
     #[error("{file}: not a readable MDF4 file: {message}")]
     Mdf { file: String, message: String },
-    #[error("{file}: the MDF4 file holds compressed (##DZ) data blocks, which roadid cannot read yet; export it uncompressed (in asammdf: save with compression=0)")]
-    MdfCompressed { file: String },
     #[error("{file}: no channel group of this MDF4 file has a master (time) channel")]
     NoTimeMaster { file: String },
     #[error("{file}:{line}: {message}")]

@@ -7,8 +7,9 @@
 //! unit conversion ([`units`]), the signals Section 2 derives ([`mod@derive`]) and the
 //! plausibility screen ([`screen`]).
 //! [`load_log`] does all of it. Results and simulated logs go the other way: a [`Table`]
-//! written by [`csv_log::write_csv`].
+//! written by [`csv_log::write_csv`]. [`channels`] lists every channel of a file as it is.
 
+pub mod channels;
 pub mod config_json;
 pub mod csv_log;
 pub mod derive;
@@ -16,10 +17,13 @@ pub mod error;
 pub mod guess;
 pub mod log;
 pub mod mdf;
+pub mod mdf_data;
+pub mod mdf_finalise;
 pub mod screen;
 pub mod table;
 pub mod units;
 
+pub use channels::{list_channels, ChannelSummary};
 pub use config_json::{read_config, write_config, ConfigFileError};
 pub use csv_log::{
     check_size, csv_field, read_csv, write_csv, CsvTable, MAX_COLUMNS, MAX_LOG_BYTES,

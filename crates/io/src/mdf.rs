@@ -9,11 +9,11 @@
 //! - The time base is the master of the group with the most records. Channels of other
 //!   groups are resampled onto it by linear interpolation (NaN outside their own time
 //!   range); a channel name that appears in two groups is taken from the first.
-//! - Sorted files and `##DL`-split data are read directly. Unsorted files (several
-//!   channel groups in one data group, told apart by record ids) are first rewritten
-//!   in memory as column-oriented MDF 4.2 by `mf4-rs`, which reads them. Compressed
-//!   (`##DZ`) data blocks are not supported by `mf4-rs`: they are refused with an error
-//!   that says so and how to export without compression.
+//! - Each data group's records are first joined into one uncompressed block
+//!   ([`crate::mdf_data`]: data lists, `##DZ` compression, records straddling blocks).
+//!   Unsorted files (several channel groups in one data group, told apart by record ids)
+//!   are then rewritten in memory as column-oriented MDF 4.2 by `mf4-rs`, which reads
+//!   them. The data joined and inflated is held to the log readers' size limit.
 //! - Before `mf4-rs` parses anything, every block reachable from the header is checked to
 //!   lie inside the file with its links; damaged links are an error, not a crash.
 //! - A data list that names one data block twice is refused: each mention would be read
@@ -25,7 +25,7 @@
 //!   as corrupt before any sample is decoded (a damaged count would otherwise ask for
 //!   terabytes of memory).
 //! - Errors: a truncated or corrupt file ([`LogError::Mdf`]), no channel group with a
-//!   master channel ([`LogError::NoTimeMaster`]), compressed data ([`LogError::MdfCompressed`]).
+//!   master channel ([`LogError::NoTimeMaster`]).
 
 use mf4_rs::api::channel::Channel as MdfChannel;
 use mf4_rs::api::channel_group::ChannelGroup;
@@ -38,9 +38,9 @@ use mf4_rs::parsing::raw_channel::RawChannel;
 use crate::error::LogError;
 use crate::table::{Channel, Table, Values};
 
-/// Does `bytes` start like an MDF file?
+/// Does `bytes` start like an MDF file (finalised or not)?
 pub fn is_mdf(bytes: &[u8]) -> bool {
-    bytes.starts_with(b"MDF     ")
+    bytes.starts_with(b"MDF     ") || crate::mdf_finalise::is_unfinalised(bytes)
 }
 
 fn mdf_error(file: &str, e: MdfError) -> LogError {
@@ -57,11 +57,11 @@ fn is_unsorted(mdf: &MDF) -> bool {
     })
 }
 
-/// One group's time axis and numeric channels.
-struct Group {
-    master_name: String,
-    time_s: Vec<f64>,
-    channels: Vec<Channel>,
+/// One channel group of a file: its time axis (the master channel, if it has one), named
+/// as in the file, and its numeric channels.
+pub struct Group {
+    pub master: Option<(String, Vec<f64>)>,
+    pub channels: Vec<Channel>,
 }
 
 /// A group claiming more records than the file has bytes for is corrupt: refuse it
@@ -85,16 +85,17 @@ fn check_record_count(group: &ChannelGroup<'_>, file: &str) -> Result<(), LogErr
     Ok(())
 }
 
-fn read_group(group: &ChannelGroup<'_>, file: &str) -> Result<Option<Group>, LogError> {
-    let Some(master) = group.master_channel() else {
-        return Ok(None);
-    };
+fn read_group(group: &ChannelGroup<'_>, file: &str) -> Result<Group, LogError> {
     check_record_count(group, file)?;
-    let master_name = master
-        .name()
-        .map_err(|e| mdf_error(file, e))?
-        .unwrap_or_else(|| "time".into());
-    let time_s = master.values_as_f64().map_err(|e| mdf_error(file, e))?;
+    let master = match group.master_channel() {
+        Some(m) => {
+            let name = m.name().map_err(|e| mdf_error(file, e))?;
+            let time_s = m.values_as_f64().map_err(|e| mdf_error(file, e))?;
+            Some((name.unwrap_or_else(|| "time".into()), time_s))
+        }
+        None => None,
+    };
+    let records = group.raw_channel_group().block.cycles_nr;
     let mut channels = Vec::new();
     for channel in group.channels() {
         let block = channel.block();
@@ -117,16 +118,12 @@ fn read_group(group: &ChannelGroup<'_>, file: &str) -> Result<Option<Group>, Log
                 .collect(),
             None => channel.values_as_f64().map_err(|e| mdf_error(file, e))?,
         };
-        if name.is_empty() || values.len() != time_s.len() {
+        if name.is_empty() || values.len() as u64 != records {
             continue;
         }
         channels.push(Channel::number(name, unit, values));
     }
-    Ok(Some(Group {
-        master_name,
-        time_s,
-        channels,
-    }))
+    Ok(Group { master, channels })
 }
 
 /// A parsed conversion: raw value to physical value.
@@ -208,7 +205,7 @@ fn resample(from: &[f64], values: &[f64], to: &[f64]) -> Vec<f64> {
 /// out of bounds, which in wasm aborts the app), so the block graph is walked once here
 /// first: headers and link tables only, O(blocks).
 /// Returns whether any data block is compressed (`##DZ`).
-fn check_block_graph(bytes: &[u8]) -> Result<bool, String> {
+fn check_block_graph(bytes: &[u8]) -> Result<(), String> {
     const HEADER: usize = 24;
     let read_u64 = |at: usize| -> Option<u64> {
         Some(u64::from_le_bytes(
@@ -218,7 +215,6 @@ fn check_block_graph(bytes: &[u8]) -> Result<bool, String> {
     let mut pending = vec![64u64]; // the HD block follows the 64-byte ID block
     let mut seen = std::collections::HashSet::new();
     let mut listed = std::collections::HashSet::new();
-    let mut compressed = false;
     while let Some(addr) = pending.pop() {
         if addr == 0 || !seen.insert(addr) {
             continue;
@@ -246,9 +242,7 @@ fn check_block_graph(bytes: &[u8]) -> Result<bool, String> {
                 "block at {addr:#x} claims {length} bytes and {links} links, past the end"
             ));
         }
-        let id = bytes.get(at..at + 4);
-        compressed |= id == Some(b"##DZ");
-        let is_list = id == Some(b"##DL");
+        let is_list = bytes.get(at..at + 4) == Some(b"##DL");
         for i in 0..links as usize {
             let Some(link) = read_u64(at + HEADER + 8 * i) else {
                 continue;
@@ -277,48 +271,55 @@ fn check_block_graph(bytes: &[u8]) -> Result<bool, String> {
             bytes.len()
         ));
     }
-    Ok(compressed)
+    Ok(())
 }
 
-/// Parses an MDF4 log. `file` names the source in error messages.
-pub fn read_mdf(bytes: Vec<u8>, file: &str) -> Result<Table, LogError> {
+/// Every channel group of an MDF4 file, in the file's order, each with its master and
+/// numeric channels as read (not resampled). `file` names the source in error messages.
+pub fn read_groups(bytes: Vec<u8>, file: &str) -> Result<Vec<Group>, LogError> {
     crate::csv_log::check_size(bytes.len() as u64, file)?;
-    let compressed = check_block_graph(&bytes).map_err(|message| LogError::Mdf {
+    let unreadable = |message: String| LogError::Mdf {
         file: file.to_string(),
         message,
-    })?;
-    if compressed {
-        return Err(LogError::MdfCompressed {
-            file: file.to_string(),
-        });
-    }
+    };
+    check_block_graph(&bytes).map_err(&unreadable)?;
+    let bytes = if crate::mdf_finalise::is_unfinalised(&bytes) {
+        crate::mdf_finalise::finalise(bytes).map_err(|e| unreadable(e.to_string()))?
+    } else {
+        bytes
+    };
+    let bytes = crate::mdf_data::flatten_data(bytes, crate::csv_log::MAX_LOG_BYTES as usize)
+        .map_err(|e| unreadable(e.to_string()))?;
     let mut mdf = MDF::from_bytes(bytes).map_err(|e| mdf_error(file, e))?;
     if is_unsorted(&mdf) {
         let sorted = sorted_copy(&mdf).map_err(|e| mdf_error(file, e))?;
         mdf = MDF::from_bytes(sorted).map_err(|e| mdf_error(file, e))?;
     }
-    let mut groups = Vec::new();
-    for group in mdf.channel_groups() {
-        if let Some(g) = read_group(&group, file)? {
-            groups.push(g);
-        }
-    }
-    let base = groups
+    mdf.channel_groups()
+        .iter()
+        .map(|g| read_group(g, file))
+        .collect()
+}
+
+/// Parses an MDF4 log into one table on one time base. `file` names the source in error
+/// messages.
+pub fn read_mdf(bytes: Vec<u8>, file: &str) -> Result<Table, LogError> {
+    let timed: Vec<(String, Vec<f64>, Vec<Channel>)> = read_groups(bytes, file)?
+        .into_iter()
+        .filter_map(|g| g.master.map(|(name, time)| (name, time, g.channels)))
+        .collect();
+    let base = timed
         .iter()
         .enumerate()
-        .max_by_key(|(i, g)| (g.time_s.len(), std::cmp::Reverse(*i)))
+        .max_by_key(|(i, g)| (g.1.len(), std::cmp::Reverse(*i)))
         .map(|(i, _)| i)
         .ok_or_else(|| LogError::NoTimeMaster {
             file: file.to_string(),
         })?;
-    let time = groups[base].time_s.clone();
-    let mut channels = vec![Channel::number(
-        groups[base].master_name.clone(),
-        "s",
-        time.clone(),
-    )];
-    for (i, group) in groups.into_iter().enumerate() {
-        for mut channel in group.channels {
+    let time = timed[base].1.clone();
+    let mut channels = vec![Channel::number(timed[base].0.clone(), "s", time.clone())];
+    for (i, (_, group_time, group_channels)) in timed.into_iter().enumerate() {
+        for mut channel in group_channels {
             if channels
                 .iter()
                 .any(|c| c.name.eq_ignore_ascii_case(&channel.name))
@@ -327,7 +328,7 @@ pub fn read_mdf(bytes: Vec<u8>, file: &str) -> Result<Table, LogError> {
             }
             if i != base {
                 if let Values::Number(v) = &channel.values {
-                    channel.values = Values::Number(resample(&group.time_s, v, &time));
+                    channel.values = Values::Number(resample(&group_time, v, &time));
                 }
             }
             channels.push(channel);

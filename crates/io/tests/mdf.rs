@@ -155,11 +155,33 @@ fn a_slower_channel_group_is_interpolated_onto_the_fastest() {
     assert!((got[11] - (want[10] + want[12]) / 2.0).abs() < 1e-12);
 }
 
+/// asammdf's compressed (`##DZ`) writing of the same log reads as the CSV twin.
 #[test]
-fn compressed_blocks_are_refused_with_a_reason() {
-    let err = load("braking-dz.mf4").unwrap_err();
-    assert!(matches!(err, LogError::MdfCompressed { .. }), "{err:?}");
-    assert!(err.to_string().contains("uncompressed"), "{err}");
+fn compressed_blocks_read_as_their_csv_twin() {
+    let (twin, dz) = (twin(), load("braking-dz.mf4").unwrap());
+    let (a, b) = (&dz.log, &twin.log);
+    assert!(close(&a.time_s, &b.time_s, 1e-12), "time");
+    assert!(
+        close(&a.vehicle_speed_m_s, &b.vehicle_speed_m_s, 1e-12),
+        "vx"
+    );
+    for w in 0..4 {
+        assert!(close(
+            &a.wheel_speed_rad_s[w],
+            &b.wheel_speed_rad_s[w],
+            1e-12
+        ));
+        assert!(close(&a.wheel_torque_nm[w], &b.wheel_torque_nm[w], 1e-12));
+    }
+    let (got, want) = (identification(&dz), identification(&twin));
+    assert_eq!(got.len(), want.len());
+    for (k, (g, w)) in got.iter().zip(&want).enumerate() {
+        assert_eq!(g.map(|x| x.0), w.map(|x| x.0), "road at sample {k}");
+        assert!(
+            g.zip(*w).is_none_or(|(g, w)| (g.1 - w.1).abs() < 1e-9),
+            "μmax at {k}"
+        );
+    }
 }
 
 #[test]
@@ -219,13 +241,20 @@ proptest::proptest! {
     }
 
     /// One byte of a real file flipped anywhere: an error, or a log whose results can be
-    /// trusted (flipped samples are screened out, not identified from).
+    /// trusted (flipped samples are screened out, not identified from). The files: plain,
+    /// split over a data list, compressed, and unfinalised.
     #[test]
     fn a_flipped_byte_never_gives_untrustworthy_results(
         at in 0usize..65_000,
         mask in 1u8..=255,
+        kind in 0usize..4,
     ) {
-        let mut bytes = fixture("braking.mf4");
+        let mut bytes = match kind {
+            0 => fixture("braking.mf4"),
+            1 => fixture("braking-dl.mf4"),
+            2 => fixture("braking-dz.mf4"),
+            _ => unfinalised(fixture("braking.mf4")),
+        };
         let at = at % bytes.len();
         bytes[at] ^= mask;
         if let Ok(loaded) = load_log(bytes, "flipped.mf4", &Config::default()) {
@@ -239,6 +268,54 @@ proptest::proptest! {
         bytes.extend(tail);
         let _ = load_log(bytes, "random.mf4", &Config::default());
     }
+}
+
+/// `bytes` (a sorted file with one data block) as a logger leaves it before closing it:
+/// `UnFinMF `, the flags for record counts and the last data block's length, both unset.
+fn unfinalised(mut bytes: Vec<u8>) -> Vec<u8> {
+    let u64_at = |b: &[u8], at: usize| u64::from_le_bytes(b[at..at + 8].try_into().unwrap());
+    bytes[..8].copy_from_slice(b"UnFinMF ");
+    bytes[60..62].copy_from_slice(&0x05u16.to_le_bytes());
+    let group = u64_at(&bytes, 64 + 24) as usize; // the header's first data group
+    let (channel_group, data) = (
+        u64_at(&bytes, group + 32) as usize,
+        u64_at(&bytes, group + 40) as usize,
+    );
+    let links = u64_at(&bytes, channel_group + 16) as usize;
+    let cycles = channel_group + 24 + 8 * links + 8;
+    bytes[cycles..cycles + 8].fill(0);
+    assert_eq!(&bytes[data..data + 4], b"##DT", "one data block");
+    // A logger's data block is the last one, still growing: a copy at the end, with the
+    // length of an empty block.
+    let block = bytes[data..data + u64_at(&bytes, data + 8) as usize].to_vec();
+    bytes.resize(bytes.len().div_ceil(8) * 8, 0);
+    let at = bytes.len() as u64;
+    bytes.extend(block);
+    bytes[group + 40..group + 48].copy_from_slice(&at.to_le_bytes());
+    let at = at as usize;
+    bytes[at + 8..at + 16].copy_from_slice(&24u64.to_le_bytes());
+    bytes
+}
+
+/// An unfinalised file (a logger's, not yet closed) is finalised from its data: it reads
+/// as the closed file does, and a record cut off by the end of logging is left out.
+#[test]
+fn an_unfinalised_file_reads_as_the_finalised_one() {
+    let closed = load("braking.mf4").unwrap();
+    let bytes = unfinalised(fixture("braking.mf4"));
+    let open = load_log(bytes.clone(), "unfinalised.mf4", &Config::default()).unwrap();
+    assert_eq!(open.log.time_s, closed.log.time_s);
+    assert_eq!(open.log.wheel_speed_rad_s, closed.log.wheel_speed_rad_s);
+    let cut = load_log(
+        bytes[..bytes.len() - 3].to_vec(),
+        "cut.mf4",
+        &Config::default(),
+    )
+    .unwrap();
+    assert_eq!(
+        cut.log.time_s[..],
+        closed.log.time_s[..closed.log.len() - 1]
+    );
 }
 
 /// Issue 24: a data list that names one data block 50 000 times (0.47 MB) is refused

@@ -1,0 +1,294 @@
+//! Each data group's records as one contiguous, uncompressed `##DT` block, made in memory
+//! before `mf4-rs` reads the file.
+//!
+//! Contract:
+//! - An MDF4 data group's records may be split over a data list (`##DL`, or `##HL` over
+//!   lists), and any piece may be compressed (`##DZ`: deflate, or deflate of the records
+//!   transposed byte-column by byte-column). The pieces are one byte stream: a record may
+//!   straddle two blocks. `mf4-rs` reads each block alone and drops the straddling
+//!   records, shifting every later one, and it reads no `##DZ` at all.
+//! - [`flatten_data`] therefore joins, for every data group whose data is not a single
+//!   `##DT`, all of its pieces in order (inflated and transposed back as the file says)
+//!   into one new `##DT` block appended to the file, and points the data group at it; and
+//!   likewise each variable-length channel's signal data into one `##SD` block.
+//!   Nothing else of the file changes, so its channels, conversions and names read as
+//!   before.
+//! - A piece that does not inflate to the length its block declares, a compressed block
+//!   of another kind than records, or a block of an unknown kind where records are due is
+//!   an error that says which block; the links themselves were checked before
+//!   (`mdf::check_block_graph`).
+
+use std::fmt;
+
+/// The common block header: id, reserved, length, link count.
+const HEADER: usize = 24;
+
+/// Why a data group's records could not be joined.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DataError {
+    /// Where the block is in the file.
+    pub at: u64,
+    pub why: &'static str,
+}
+
+impl fmt::Display for DataError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "the data block at {:#x} {}", self.at, self.why)
+    }
+}
+
+fn u64_at(bytes: &[u8], at: usize) -> Option<u64> {
+    Some(u64::from_le_bytes(
+        bytes.get(at..at.checked_add(8)?)?.try_into().ok()?,
+    ))
+}
+
+/// A block's id (`DT`, `DL`, …), length and links; `None` where no block is (a zero link).
+fn block(bytes: &[u8], addr: u64) -> Option<(&[u8], usize, Vec<u64>)> {
+    let at = usize::try_from(addr).ok().filter(|&a| a != 0)?;
+    if bytes.get(at..at + 2)? != b"##" {
+        return None;
+    }
+    let id = bytes.get(at + 2..at + 4)?;
+    let length = usize::try_from(u64_at(bytes, at + 8)?).ok()?;
+    // The links lie inside the block (the block graph was checked against the file).
+    let links = usize::try_from(u64_at(bytes, at + 16)?).ok()?;
+    let links = links.min(length.saturating_sub(HEADER) / 8);
+    let links = (0..links)
+        .map(|i| u64_at(bytes, at + HEADER + 8 * i))
+        .collect::<Option<Vec<u64>>>()?;
+    Some((id, length, links))
+}
+
+/// The file with every data group's records in one `##DT` block; unchanged (the same
+/// vector) when each already is.
+pub fn flatten_data(mut bytes: Vec<u8>, limit: usize) -> Result<Vec<u8>, DataError> {
+    let mut groups = Vec::new();
+    // The header block follows the 64-byte identification block; its first link is the
+    // first data group, and each data group's first link the next.
+    let mut next = block(&bytes, 64)
+        .and_then(|(_, _, l)| l.first().copied())
+        .unwrap_or(0);
+    while next != 0 && groups.len() < 1 << 16 {
+        let Some((_, _, links)) = block(&bytes, next) else {
+            break;
+        };
+        groups.push((next, links.get(2).copied().unwrap_or(0)));
+        next = links.first().copied().unwrap_or(0);
+    }
+    // (block holding the link, its link index, the kind its data must become).
+    let mut joins = Vec::new();
+    for &(group, data) in &groups {
+        joins.push((group, 2, data, *b"DT"));
+        // Variable-length channels keep their values in signal data (`##SD`), which may
+        // be split and compressed the same way: the channel's sixth link.
+        for channel in channels(&bytes, group) {
+            let data = block(&bytes, channel).and_then(|(_, _, l)| l.get(5).copied());
+            joins.push((channel, 5, data.unwrap_or(0), *b"SD"));
+        }
+    }
+    let mut total = 0;
+    for (holder, link, data, kind) in joins {
+        let found = block(&bytes, data).map(|(id, ..)| [id[0], id[1]]);
+        if data == 0 || found == Some(kind) || !matches!(found, Some(k) if JOINED.contains(&k)) {
+            continue;
+        }
+        let mut joined = Vec::new();
+        pieces(&bytes, data, kind, limit.saturating_sub(total), &mut joined)?;
+        total += joined.len();
+        let at = append_block(&mut bytes, kind, &joined);
+        let link = holder as usize + HEADER + 8 * link;
+        bytes[link..link + 8].copy_from_slice(&at.to_le_bytes());
+    }
+    Ok(bytes)
+}
+
+/// The kinds of block that are joined: lists and compressed blocks.
+const JOINED: [[u8; 2]; 3] = [*b"DL", *b"HL", *b"DZ"];
+
+/// The channel blocks of data group `group`: every channel group's channels, and the
+/// channels they are composed of, each once.
+fn channels(bytes: &[u8], group: u64) -> Vec<u64> {
+    let link = |addr: u64, i: usize| block(bytes, addr).and_then(|(_, _, l)| l.get(i).copied());
+    let mut out = Vec::new();
+    let mut seen = std::collections::HashSet::new();
+    let mut pending: Vec<u64> = Vec::new();
+    let mut cg = link(group, 1).unwrap_or(0);
+    while cg != 0 && seen.insert(cg) {
+        pending.extend(link(cg, 1));
+        cg = link(cg, 0).unwrap_or(0);
+    }
+    while let Some(cn) = pending.pop() {
+        let is_channel = block(bytes, cn).is_some_and(|(id, ..)| id == b"CN");
+        if cn == 0 || !is_channel || !seen.insert(cn) || out.len() >= 1 << 20 {
+            continue;
+        }
+        out.push(cn);
+        pending.extend(link(cn, 0)); // the next channel
+        pending.extend(link(cn, 1)); // the channels it is composed of
+    }
+    out
+}
+
+/// Appends the records of the block at `addr` (a data block, a compressed one, or a list
+/// of them) to `out`, at most `limit` bytes in all.
+fn pieces(
+    bytes: &[u8],
+    addr: u64,
+    kind: [u8; 2],
+    limit: usize,
+    out: &mut Vec<u8>,
+) -> Result<(), DataError> {
+    let error = |why| DataError { at: addr, why };
+    let (id, length, links) = block(bytes, addr).ok_or(error("is cut off"))?;
+    let at = addr as usize;
+    let body = bytes
+        .get(at + HEADER + 8 * links.len()..at + length)
+        .ok_or(error("is cut off"))?;
+    match id {
+        id if id == kind => out.extend_from_slice(body),
+        b"DZ" => inflate(body, kind, limit.saturating_sub(out.len()), out).map_err(error)?,
+        b"DL" => {
+            let mut list = Some(addr);
+            let mut lists = 0;
+            while let Some(l) = list.filter(|&l| l != 0) {
+                lists += 1;
+                if lists > 1 << 20 {
+                    return Err(error("starts a chain of data lists that does not end"));
+                }
+                let (_, _, links) = block(bytes, l).ok_or(error("is cut off"))?;
+                for &piece in links.iter().skip(1).filter(|&&p| p != 0) {
+                    pieces(bytes, piece, kind, limit, out)?;
+                }
+                list = links.first().copied();
+            }
+        }
+        b"HL" => {
+            let first = links.first().copied().unwrap_or(0);
+            if first != 0 {
+                pieces(bytes, first, kind, limit, out)?;
+            }
+        }
+        _ => {
+            return Err(error(
+                "is not of the kind its link wants, a list or a compressed block",
+            ))
+        }
+    }
+    if out.len() > limit {
+        return Err(error("holds more data than the file may inflate to"));
+    }
+    Ok(())
+}
+
+/// A `##DZ` block's body inflated (and transposed back) onto `out`: its header is the
+/// original block's kind, the zip type, the transposition's column count, and the
+/// original and compressed lengths.
+fn inflate(
+    body: &[u8],
+    kind: [u8; 2],
+    limit: usize,
+    out: &mut Vec<u8>,
+) -> Result<(), &'static str> {
+    let field = |from: usize, to: usize| body.get(from..to).ok_or("is cut off");
+    let kind_found = field(0, 2)?;
+    let zip_type = field(2, 3)?[0];
+    let columns = u32::from_le_bytes(field(4, 8)?.try_into().map_err(|_| "is cut off")?);
+    let original = u64::from_le_bytes(field(8, 16)?.try_into().map_err(|_| "is cut off")?);
+    let compressed = u64::from_le_bytes(field(16, 24)?.try_into().map_err(|_| "is cut off")?);
+    if kind_found != kind {
+        return Err("compresses another kind of block than its link wants");
+    }
+    let original = usize::try_from(original).ok().filter(|&n| n <= limit);
+    let original = original.ok_or("inflates to more than the file may hold")?;
+    let data = usize::try_from(compressed)
+        .ok()
+        .and_then(|n| body.get(24..24 + n))
+        .ok_or("is cut off")?;
+    let plain = miniz_oxide::inflate::decompress_to_vec_zlib_with_limit(data, original)
+        .map_err(|_| "does not inflate (a damaged compressed block)")?;
+    if plain.len() != original {
+        return Err("inflates to another length than it declares");
+    }
+    match zip_type {
+        0 => out.extend_from_slice(&plain),
+        1 => out.extend_from_slice(&untranspose(&plain, columns as usize)),
+        _ => return Err("uses a compression other than deflate"),
+    }
+    Ok(())
+}
+
+/// Transposed data back in record order: the first `rows × columns` bytes were written
+/// column by column (`columns` bytes a record); the rest stays as it is.
+fn untranspose(data: &[u8], columns: usize) -> Vec<u8> {
+    if columns == 0 {
+        return data.to_vec();
+    }
+    let rows = data.len() / columns;
+    let mut out = vec![0; data.len()];
+    for c in 0..columns {
+        for r in 0..rows {
+            out[r * columns + c] = data[c * rows + r];
+        }
+    }
+    out[rows * columns..].copy_from_slice(&data[rows * columns..]);
+    out
+}
+
+/// Appends a block of `kind` (`DT`, `SD`) holding `data` (8-byte aligned, as blocks are)
+/// and gives its address.
+fn append_block(bytes: &mut Vec<u8>, kind: [u8; 2], data: &[u8]) -> u64 {
+    bytes.resize(bytes.len().div_ceil(8) * 8, 0);
+    let at = bytes.len() as u64;
+    bytes.extend_from_slice(b"##");
+    bytes.extend_from_slice(&kind);
+    bytes.extend_from_slice(&[0; 4]);
+    bytes.extend_from_slice(&((HEADER + data.len()) as u64).to_le_bytes());
+    bytes.extend_from_slice(&0u64.to_le_bytes());
+    bytes.extend_from_slice(data);
+    at
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn transposed_bytes_come_back_in_record_order() {
+        // Three records of two bytes (a1 a2, b1 b2, c1 c2) and one byte left over,
+        // written column by column: a1 b1 c1 a2 b2 c2, then the rest.
+        let transposed = [1, 3, 5, 2, 4, 6, 9];
+        assert_eq!(untranspose(&transposed, 2), [1, 2, 3, 4, 5, 6, 9]);
+        assert_eq!(untranspose(&transposed, 0), transposed);
+    }
+
+    /// A `##DZ` body: the header fields, then `data`.
+    fn dz_body(zip_type: u8, columns: u32, original: usize, data: &[u8]) -> Vec<u8> {
+        let mut body = b"DT".to_vec();
+        body.extend([zip_type, 0]);
+        body.extend(columns.to_le_bytes());
+        body.extend((original as u64).to_le_bytes());
+        body.extend((data.len() as u64).to_le_bytes());
+        body.extend(data);
+        body
+    }
+
+    #[test]
+    fn compressed_records_inflate_and_damage_is_an_error() {
+        let records: Vec<u8> = (0..200u8).collect();
+        let zipped = miniz_oxide::deflate::compress_to_vec_zlib(&records, 6);
+        let mut out = Vec::new();
+        inflate(&dz_body(0, 0, 200, &zipped), *b"DT", 1000, &mut out).unwrap();
+        assert_eq!(out, records);
+        // Cut short, or declaring more than it holds: an error, not a guess.
+        let mut out = Vec::new();
+        let cut = &zipped[..zipped.len() / 2];
+        let dt = *b"DT";
+        assert!(inflate(&dz_body(0, 0, 200, cut), dt, 1000, &mut out).is_err());
+        assert!(inflate(&dz_body(0, 0, 300, &zipped), dt, 1000, &mut out).is_err());
+        assert!(inflate(&dz_body(0, 0, 200, &zipped), dt, 100, &mut out).is_err());
+        assert!(inflate(&dz_body(2, 0, 200, &zipped), dt, 1000, &mut out).is_err());
+        // Signal data where records are due: the file is inconsistent.
+        assert!(inflate(&dz_body(0, 0, 200, &zipped), *b"SD", 1000, &mut out).is_err());
+    }
+}
