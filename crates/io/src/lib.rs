@@ -17,6 +17,7 @@ pub mod error;
 pub mod guess;
 pub mod log;
 pub mod mdf;
+pub mod mdf3;
 pub mod mdf_data;
 pub mod mdf_finalise;
 pub mod screen;

@@ -13,7 +13,8 @@
 //!   ([`crate::mdf_data`]: data lists, `##DZ` compression, records straddling blocks).
 //!   Unsorted files (several channel groups in one data group, told apart by record ids)
 //!   are then rewritten in memory as column-oriented MDF 4.2 by `mf4-rs`, which reads
-//!   them. The data joined and inflated is held to the log readers' size limit.
+//!   them. The data joined and inflated is held to the log readers' size limit. An MDF
+//!   4.00 file is read as the 4.10 file it also is; MDF 3.x by [`crate::mdf3`].
 //! - Before `mf4-rs` parses anything, every block reachable from the header is checked to
 //!   lie inside the file with its links; damaged links are an error, not a crash.
 //! - A data list that names one data block twice is refused: each mention would be read
@@ -282,6 +283,12 @@ pub fn read_groups(bytes: Vec<u8>, file: &str) -> Result<Vec<Group>, LogError> {
         file: file.to_string(),
         message,
     };
+    let version = bytes
+        .get(28..30)
+        .map_or(0, |v| u16::from_le_bytes([v[0], v[1]]));
+    if version < 400 {
+        return crate::mdf3::read_groups(&bytes, file);
+    }
     check_block_graph(&bytes).map_err(&unreadable)?;
     let bytes = if crate::mdf_finalise::is_unfinalised(&bytes) {
         crate::mdf_finalise::finalise(bytes).map_err(|e| unreadable(e.to_string()))?
@@ -290,6 +297,7 @@ pub fn read_groups(bytes: Vec<u8>, file: &str) -> Result<Vec<Group>, LogError> {
     };
     let bytes = crate::mdf_data::flatten_data(bytes, crate::csv_log::MAX_LOG_BYTES as usize)
         .map_err(|e| unreadable(e.to_string()))?;
+    let bytes = as_version_4_10(bytes);
     let mut mdf = MDF::from_bytes(bytes).map_err(|e| mdf_error(file, e))?;
     if is_unsorted(&mdf) {
         let sorted = sorted_copy(&mdf).map_err(|e| mdf_error(file, e))?;
@@ -299,6 +307,18 @@ pub fn read_groups(bytes: Vec<u8>, file: &str) -> Result<Vec<Group>, LogError> {
         .iter()
         .map(|g| read_group(g, file))
         .collect()
+}
+
+/// An MDF 4.00 file as 4.10, which `mf4-rs` reads: 4.10 gave meaning to fields 4.00 left
+/// reserved (zero) and added blocks (`##DZ`, joined beforehand), but moved none of the
+/// blocks' fields, so a 4.00 file is a valid 4.10 one.
+fn as_version_4_10(mut bytes: Vec<u8>) -> Vec<u8> {
+    let version = bytes.get(28..30).map(|v| u16::from_le_bytes([v[0], v[1]]));
+    if version.is_some_and(|v| (400..410).contains(&v)) {
+        bytes[8..16].copy_from_slice(b"4.10    ");
+        bytes[28..30].copy_from_slice(&410u16.to_le_bytes());
+    }
+    bytes
 }
 
 /// Parses an MDF4 log into one table on one time base. `file` names the source in error

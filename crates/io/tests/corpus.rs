@@ -35,14 +35,8 @@ use Expect::{Differs, Matches, Refused};
 const EXPECTED: &[(&str, Expect)] = &[
     ("asammdf__ASAP2_Demo_V171.mf4", Matches),
     ("asammdf__test_batch.mf4", Matches),
-    (
-        "asammdf__test_meas_3.20.mdf",
-        Refused("not a readable MDF4 file"),
-    ),
-    (
-        "asammdf__test_meas_4.00.mf4",
-        Refused("File version too low"),
-    ),
+    ("asammdf__test_meas_3.20.mdf", Matches),
+    ("asammdf__test_meas_4.00.mf4", Matches),
     (
         "css-api-examples__LOG_00000000_00000048_00000001.MF4",
         Matches,

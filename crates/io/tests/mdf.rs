@@ -416,3 +416,133 @@ fn a_conversion_formula_is_applied_or_refused_by_name() {
         other => panic!("{:?}", other.map(|p| p.table.channels.len())),
     }
 }
+
+/// A small MDF 3.20 file written here block by block from the format's description: one
+/// channel group of three records, a time master (float64, ns with a linear conversion
+/// of 1e-9) and a 12-bit count at bit 68 with the conversion `conversion` (type,
+/// parameters).
+fn mdf3_file(conversion: (u16, &[f64])) -> Vec<u8> {
+    let mut b = vec![0u8; 64];
+    b[..8].copy_from_slice(b"MDF     ");
+    b[8..16].copy_from_slice(b"3.20    ");
+    b[28..30].copy_from_slice(&320u16.to_le_bytes());
+    let put_u16 = |b: &mut Vec<u8>, v: u16| b.extend(v.to_le_bytes());
+    let put_u32 = |b: &mut Vec<u8>, v: usize| b.extend((v as u32).to_le_bytes());
+    // HD at 64: first DG at 300.
+    b.extend(b"HD");
+    put_u16(&mut b, 208);
+    put_u32(&mut b, 300);
+    b.resize(300, 0);
+    // DG at 300: no next, CG at 400, data at 1000, one group, no record ids.
+    b.extend(b"DG");
+    put_u16(&mut b, 28);
+    for v in [0, 400, 0, 1000] {
+        put_u32(&mut b, v);
+    }
+    put_u16(&mut b, 1);
+    put_u16(&mut b, 0);
+    b.resize(400, 0);
+    // CG at 400: first CN at 450, 2 channels, 10-byte records, 3 of them.
+    b.extend(b"CG");
+    put_u16(&mut b, 26);
+    for v in [0, 450, 0] {
+        put_u32(&mut b, v);
+    }
+    put_u16(&mut b, 1);
+    put_u16(&mut b, 2);
+    put_u16(&mut b, 10);
+    put_u32(&mut b, 3);
+    let channel = |b: &mut Vec<u8>,
+                   at: usize,
+                   next: usize,
+                   cc: usize,
+                   master: bool,
+                   name: &str,
+                   bit: u16,
+                   bits: u16,
+                   kind: u16| {
+        b.resize(at, 0);
+        b.extend(b"CN");
+        b.extend(228u16.to_le_bytes());
+        for v in [next, cc, 0, 0, 0] {
+            b.extend((v as u32).to_le_bytes());
+        }
+        b.extend(u16::from(master).to_le_bytes());
+        let mut short = [0u8; 32];
+        short[..name.len()].copy_from_slice(name.as_bytes());
+        b.extend(short);
+        b.extend([0u8; 128]);
+        b.extend(bit.to_le_bytes());
+        b.extend(bits.to_le_bytes());
+        b.extend(kind.to_le_bytes());
+        b.resize(at + 228, 0);
+    };
+    let cc = |b: &mut Vec<u8>, at: usize, unit: &str, kind: u16, params: &[f64]| {
+        b.resize(at, 0);
+        b.extend(b"CC");
+        b.extend(((46 + 8 * params.len()) as u16).to_le_bytes());
+        b.extend([0u8; 18]);
+        let mut u = [0u8; 20];
+        u[..unit.len()].copy_from_slice(unit.as_bytes());
+        b.extend(u);
+        b.extend(kind.to_le_bytes());
+        b.extend((params.len() as u16).to_le_bytes());
+        for p in params {
+            b.extend(p.to_le_bytes());
+        }
+    };
+    channel(&mut b, 450, 680, 0, true, "t", 0, 64, 3);
+    channel(&mut b, 680, 0, 920, false, "count", 68, 12, 0);
+    cc(&mut b, 920, "rpm", conversion.0, conversion.1);
+    b.resize(1000, 0);
+    // Records: t as float64, then the 12-bit count at bit 68 (byte 8, bit 4).
+    for (t, count) in [(0.0f64, 0u16), (0.01, 100), (0.02, 4095)] {
+        b.extend(t.to_le_bytes());
+        b.extend(((count << 4) | 0x5).to_le_bytes());
+    }
+    b
+}
+
+/// MDF 3: values by hand from the file written above; a conversion it does not read is
+/// an error naming the channel, never raw counts taken as physical.
+#[test]
+fn an_mdf3_file_is_read_and_an_unread_conversion_is_named() {
+    let file = mdf3_file((0, &[1.0, 0.5]));
+    let list = roadid_io::list_channels(file, "small.mdf").unwrap();
+    let count = list
+        .iter()
+        .find(|c| c.name == "count")
+        .unwrap_or_else(|| panic!("{list:?}"));
+    // p1 + p2 · raw: 1 + 0.5·0 = 1 and 1 + 0.5·4095 = 2048.5.
+    assert_eq!(
+        (count.samples, count.range, count.unit.as_str()),
+        (3, Some((1.0, 2048.5)), "rpm")
+    );
+    let t = list.iter().find(|c| c.master).unwrap();
+    assert_eq!((t.name.as_str(), t.range), ("t", Some((0.0, 0.02))));
+    let polynomial = mdf3_file((6, &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0]));
+    let err = roadid_io::list_channels(polynomial, "poly.mdf")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("\"count\"") && err.contains("conversion type 6"),
+        "{err}"
+    );
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(fuzz_cases()))]
+
+    /// The MDF 3 reader on damaged files: an error or a table, never a panic.
+    #[test]
+    fn a_damaged_mdf3_file_never_panics(at in 0usize..1100, mask in 1u8..=255, cut in 0usize..1100) {
+        let mut bytes = mdf3_file((0, &[1.0, 0.5]));
+        let at = at % bytes.len();
+        bytes[at] ^= mask;
+        bytes.truncate(bytes.len() - cut.min(bytes.len() - 1));
+        let _ = roadid_io::list_channels(bytes.clone(), "damaged.mdf");
+        if let Ok(loaded) = load_log(bytes, "damaged.mdf", &Config::default()) {
+            common::assert_trustworthy(&loaded);
+        }
+    }
+}
