@@ -640,7 +640,35 @@ fn channels(path: &Path) -> CliResult {
 }
 
 fn inspect(path: &Path, config: &Config) -> CliResult {
-    let loaded = load_log(path, config)?;
+    let bytes = read_log_bytes(path)?;
+    let name = path.display().to_string();
+    let parsed = roadid_io::parse_log(bytes, &name)?;
+    let loaded = match roadid_io::log_from_table(&parsed.table, &parsed.lines, &name, config) {
+        Ok(l) => l,
+        Err(e) => {
+            // What was found and what was not, every signal, before the error.
+            write_out(None, |w| {
+                writeln!(w, "signal,origin")?;
+                for (signal, found) in roadid_io::signal_sources(&parsed.table, &name, config) {
+                    let origin = match found {
+                        Ok(origin) => origin,
+                        Err(roadid_io::LogError::MissingChannel { hint, .. }) => {
+                            format!("not found ({hint})")
+                        }
+                        Err(e) => format!("not read: {e}"),
+                    };
+                    writeln!(w, "{signal},{}", csv_text(&origin))?;
+                }
+                writeln!(
+                    w,
+                    "\nchannels,{}",
+                    csv_text(&parsed.table.names().join(" "))
+                )
+            })?;
+            return Err(e.into());
+        }
+    };
+    warn_about(path, &loaded.summary);
     let s = &loaded.summary;
     write_out(None, |w| {
         writeln!(w, "signal,origin")?;

@@ -449,3 +449,29 @@ fn channels_lists_every_channel_with_its_count_and_range() {
     let missing = stderr_of_failure(&roadid(&["channels", "no-such-log.mf4"]));
     assert!(missing.contains("no-such-log.mf4"), "{missing}");
 }
+
+/// `roadid inspect` on a log that does not load shows every signal, found or not, before
+/// the error: the user sees what was guessed, not only the first thing missing.
+#[test]
+fn inspect_shows_every_signal_when_some_are_missing() {
+    let csv = scratch(
+        "half.csv",
+        "time,vx [km/h],omega_fl,omega_fr\n0,36,30,30\n0.001,36,30,30\n",
+    );
+    let out = roadid(&["inspect", arg(&csv)]);
+    assert_eq!(out.status.code(), Some(2));
+    let text = String::from_utf8_lossy(&out.stdout);
+    let row = |signal: &str| {
+        text.lines()
+            .find(|l| l.starts_with(&format!("{signal},")))
+            .unwrap_or_default()
+            .to_string()
+    };
+    assert!(row("time").contains("measured: time"), "{text}");
+    assert!(row("omega_fl").contains("measured: omega_fl"), "{text}");
+    assert!(row("omega_rl").contains("not found"), "{text}");
+    assert!(row("torque_fl").contains("not found"), "{text}");
+    assert!(row("vx").contains("measured: vx [km/h]"), "{text}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("\"omega_rl\" is missing"), "{err}");
+}

@@ -220,7 +220,10 @@ fn read_text(bytes: &[u8], file: &str) -> Result<CsvTable, LogError> {
         .map(|((name, unit), values)| Channel { name, unit, values })
         .collect();
     Ok(CsvTable {
-        table: Table { channels },
+        table: Table {
+            channels,
+            time_base: None,
+        },
         source_lines: lines,
     })
 }
@@ -538,6 +541,7 @@ mod tests {
                 Channel::number("mu", "", vec![f64::NAN, -0.25, 1e-17]),
                 Channel::text("road", vec!["a".into(), "b, with comma".into(), "".into()]),
             ],
+            time_base: None,
         };
         let mut bytes = Vec::new();
         write_csv(&table, &mut bytes).unwrap();

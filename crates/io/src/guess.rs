@@ -178,6 +178,7 @@ mod tests {
                 .iter()
                 .map(|n| Channel::number(*n, "", vec![0.0]))
                 .collect(),
+            time_base: None,
         }
     }
 

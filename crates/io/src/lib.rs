@@ -31,8 +31,8 @@ pub use csv_log::{
 };
 pub use error::LogError;
 pub use log::{
-    load_log, log_from_table, parse_log, summarise, Labels, LoadedLog, LogSummary, Origin,
-    ParsedLog, SignalOrigin, Truth,
+    load_log, log_from_table, parse_log, signal_sources, summarise, Labels, LoadedLog, LogSummary,
+    Origin, ParsedLog, SignalOrigin, Truth,
 };
 pub use screen::SignalCheck;
 pub use table::{Channel, Table, Values};

@@ -263,7 +263,11 @@ impl Mapper<'_> {
                 )),
             };
         }
-        Ok(guess(self.table, signal).map(|i| (&self.table.channels[i], true)))
+        // The file's own time base first: an MDF master, whatever its name.
+        let master = (signal == "time").then_some(self.table.time_base).flatten();
+        let found = master.filter(|&i| i < self.table.channels.len());
+        let found = found.or_else(|| guess(self.table, signal));
+        Ok(found.map(|i| (&self.table.channels[i], true)))
     }
 
     fn missing(&self, signal: &str, hint: &str) -> LogError {
@@ -479,6 +483,50 @@ fn keep_wheels(
         keep(names[2], rl),
         keep(names[3], rr),
     ]
+}
+
+/// Where each of the estimator's signals would come from in `table`, each found on its
+/// own: its channel (configured or guessed) and unit, how it would be derived, or why it
+/// cannot be had. A missing signal does not hide the others: `roadid inspect` shows this
+/// for a log that does not load.
+pub fn signal_sources(
+    table: &Table,
+    file: &str,
+    config: &Config,
+) -> Vec<(&'static str, Result<String, LogError>)> {
+    let m = Mapper {
+        table,
+        file,
+        lines: &[],
+        config,
+    };
+    let origin = |r: Result<Resolved, LogError>| r.map(|(_, o)| o.to_string());
+    let mut out = vec![(
+        "time",
+        origin(m.required("time", Quantity::Time, "time in s or ms")),
+    )];
+    let omega_hint = "wheel speed in rad/s, rpm, or a rim speed in km/h; map it in input.channels";
+    for s in ["omega_fl", "omega_fr", "omega_rl", "omega_rr"] {
+        out.push((s, origin(m.required(s, Quantity::WheelSpeed, omega_hint))));
+    }
+    let mut drive = None;
+    let names = ["torque_fl", "torque_fr", "torque_rl", "torque_rr"];
+    for (name, wheel) in names.into_iter().zip(Wheel::ALL) {
+        out.push((name, origin(m.torque(wheel, &mut drive))));
+    }
+    let optional = |signal, quantity, derived: &str| {
+        m.measured(signal, quantity)
+            .map(|r| r.map_or_else(|| derived.to_string(), |(_, o)| o.to_string()))
+    };
+    out.push((
+        "vx",
+        optional("vx", Quantity::Speed, "derived from the wheel speeds"),
+    ));
+    out.push((
+        "ax",
+        optional("ax", Quantity::Acceleration, "derived from vx"),
+    ));
+    out
 }
 
 /// Maps a parsed table to the estimator's log, its truth, its summary and its origins.

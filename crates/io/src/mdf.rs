@@ -359,7 +359,11 @@ pub fn read_mdf(bytes: Vec<u8>, file: &str) -> Result<Table, LogError> {
             file: file.to_string(),
         });
     }
-    Ok(Table { channels })
+    // The first channel is the base group's master, found by its type.
+    Ok(Table {
+        channels,
+        time_base: Some(0),
+    })
 }
 
 /// The file rewritten column-oriented (every channel group in its own data group).

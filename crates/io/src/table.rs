@@ -57,6 +57,9 @@ impl Channel {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Table {
     pub channels: Vec<Channel>,
+    /// The channel the file itself says is time (an MDF master channel, found by its
+    /// channel type, whatever its name), if the file says.
+    pub time_base: Option<usize>,
 }
 
 impl Table {

@@ -318,6 +318,20 @@ fn an_unfinalised_file_reads_as_the_finalised_one() {
     );
 }
 
+/// The master channel is the time base by its channel type, whatever its name: renamed
+/// to one no guess knows, it is still read as time.
+#[test]
+fn the_master_channel_is_time_whatever_its_name() {
+    let mut bytes = fixture("braking.mf4");
+    let name = b"##TX\0\0\0\0\x20\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0time\0";
+    let at = (bytes.windows(name.len()).position(|w| w == name)).expect("the master's name");
+    bytes[at + 24..at + 28].copy_from_slice(b"Ztq1");
+    let renamed = load_log(bytes, "renamed.mf4", &Config::default()).unwrap();
+    let time = &renamed.signals[0];
+    assert!(time.origin.to_string().contains("Ztq1"), "{}", time.origin);
+    assert_eq!(renamed.log.time_s, load("braking.mf4").unwrap().log.time_s);
+}
+
 /// Issue 24: a data list that names one data block 50 000 times (0.47 MB) is refused
 /// before anything is read, instead of taking gigabytes.
 #[test]

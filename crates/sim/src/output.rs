@@ -71,7 +71,10 @@ impl SimLog {
         ));
         ch.push(Channel::number("gear", "", self.aux.gear.clone()));
         ch.push(Channel::number("throttle", "", self.aux.throttle.clone()));
-        Table { channels: ch }
+        Table {
+            channels: ch,
+            time_base: None,
+        }
     }
 
     /// The truth as the log reader would give it from [`SimLog::to_table`], without the round trip.

@@ -14,6 +14,7 @@ fn without(table: &Table, dropped: &[&str]) -> Table {
             .filter(|c| !dropped.iter().any(|d| c.name == *d))
             .cloned()
             .collect(),
+        time_base: None,
     }
 }
 

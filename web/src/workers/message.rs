@@ -612,6 +612,9 @@ impl Reply {
                     "channels",
                     &pack_channels(&parsed.table, &transfer),
                 );
+                if let Some(i) = parsed.table.time_base {
+                    set(&object, "time_base", &(i as u32).into());
+                }
                 let lines: Vec<f64> = parsed.lines.iter().map(|&l| l as f64).collect();
                 set(&object, "lines", &pack(&[&lines], &transfer).get(0));
                 object
@@ -665,7 +668,13 @@ impl Reply {
                     job: index(object, "job")?,
                     sha256: text(object, "sha256")?,
                     parsed: Box::new(ParsedLog {
-                        table: unpack_channels(&get(object, "channels")?)?,
+                        table: Table {
+                            time_base: (get(object, "time_base").is_ok())
+                                .then(|| index(object, "time_base"))
+                                .transpose()?
+                                .map(|i| i as usize),
+                            ..unpack_channels(&get(object, "channels")?)?
+                        },
                         lines: lines.to_vec().into_iter().map(|l| l as u64).collect(),
                     }),
                 })
