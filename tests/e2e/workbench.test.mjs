@@ -174,6 +174,58 @@ test('a log with a float32-max torque sample lists it under the log and still id
   await page.close();
 });
 
+test('a compressed MDF4 log and an unfinalised one identify in the browser as the plain one', async () => {
+  const { page, errors } = await openWorkbench();
+  // asammdf's plain writing of the log: the reference.
+  await page.setInputFiles('#log-file', join(root, 'tests/fixtures/mdf/braking.mf4'));
+  await page.waitForFunction(() => document.querySelector('#results tbody td.road')?.textContent === 'dry cement');
+  const identified = () => page.$$eval('#results tbody tr', (rows) => rows.map((r) => r.textContent));
+  const plain = await identified();
+  // The same log with ##DZ-compressed data blocks, parsed in the Web Worker.
+  await page.setInputFiles('#log-file', join(root, 'tests/fixtures/mdf/braking-dz.mf4'));
+  await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('braking-dz.mf4 · 642 samples'));
+  await page.waitForFunction((want) => {
+    const rows = [...document.querySelectorAll('#results tbody tr')].map((r) => r.textContent);
+    return JSON.stringify(rows) === want;
+  }, JSON.stringify(plain));
+  // The time signal is the file's master channel.
+  const time = await page.$eval('#signals tr[data-signal="time"] td.origin', (td) => td.textContent);
+  assert.match(time, /^measured: time/);
+  // The plain file as a logger leaves it before closing it (UnFinMF, no record count, its
+  // data block's length unset), finalised in the worker from the data.
+  const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
+  const open = join(dir, 'unfinalised.mf4');
+  await writeFile(open, unfinalised(await readFile(join(root, 'tests/fixtures/mdf/braking.mf4'))));
+  await page.setInputFiles('#log-file', open);
+  await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('unfinalised.mf4 · 642 samples'));
+  await page.waitForFunction((want) => {
+    const rows = [...document.querySelectorAll('#results tbody tr')].map((r) => r.textContent);
+    return JSON.stringify(rows) === want;
+  }, JSON.stringify(plain));
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+/** `bytes` (a sorted MDF4 file with one data block) made unfinalised, as a logger leaves
+ * it: the data block moved to the end with the length of an empty block, the channel
+ * group's record count zero, `UnFinMF ` and the flags that say so. */
+function unfinalised(bytes) {
+  const b = Buffer.from(bytes);
+  const u64 = (at) => Number(b.readBigUInt64LE(at));
+  const group = u64(64 + 24);
+  const [channelGroup, data] = [u64(group + 32), u64(group + 40)];
+  b.writeBigUInt64LE(0n, channelGroup + 24 + 8 * u64(channelGroup + 16) + 8);
+  const block = Buffer.from(b.subarray(data, data + u64(data + 8)));
+  const pad = Buffer.alloc((8 - (b.length % 8)) % 8);
+  const at = b.length + pad.length;
+  const out = Buffer.concat([b, pad, block]);
+  out.writeBigUInt64LE(BigInt(at), group + 40);
+  out.writeBigUInt64LE(24n, at + 8);
+  out.write('UnFinMF ', 0, 'latin1');
+  out.writeUInt16LE(0x05, 60);
+  return out;
+}
+
 test('an MDF4 log from asammdf loads, shows where each signal came from, and identifies', async () => {
   const { page, errors } = await openWorkbench();
   await page.setInputFiles('#log-file', join(root, 'tests/fixtures/mdf/braking.mf4'));
