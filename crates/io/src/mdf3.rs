@@ -158,7 +158,7 @@ fn data_group(
     let mut records: Vec<Vec<u8>> = vec![Vec::new(); groups.len()];
     let mut pos = data;
     let total: usize = groups.iter().map(|g| g.2.saturating_mul(g.1 + ids)).sum();
-    if data == 0 || pos.saturating_add(total) > r.bytes.len() {
+    if total > 0 && (data == 0 || pos.saturating_add(total) > r.bytes.len()) {
         return Err(unsupported(
             r.file,
             format!("records past the end of the file (at {data:#x})"),
