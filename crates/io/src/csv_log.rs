@@ -223,6 +223,7 @@ fn read_text(bytes: &[u8], file: &str) -> Result<CsvTable, LogError> {
         table: Table {
             channels,
             time_base: None,
+            notes: Vec::new(),
         },
         source_lines: lines,
     })
@@ -542,6 +543,7 @@ mod tests {
                 Channel::text("road", vec!["a".into(), "b, with comma".into(), "".into()]),
             ],
             time_base: None,
+            notes: Vec::new(),
         };
         let mut bytes = Vec::new();
         write_csv(&table, &mut bytes).unwrap();

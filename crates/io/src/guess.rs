@@ -179,6 +179,7 @@ mod tests {
                 .map(|n| Channel::number(*n, "", vec![0.0]))
                 .collect(),
             time_base: None,
+            notes: Vec::new(),
         }
     }
 

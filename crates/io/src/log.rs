@@ -175,15 +175,17 @@ pub struct LogSummary {
     /// What the plausibility screen found in each of the estimator's signals
     /// ([`crate::screen`]), in signal order.
     pub checks: Vec<SignalCheck>,
+    /// What reading the file did beyond parsing it ([`crate::Table::notes`]).
+    pub notes: Vec<String>,
 }
 
 impl LogSummary {
-    /// One line per signal the screen changed: what, how many, where first.
+    /// What reading the file did, then one line per signal the screen changed: what, how
+    /// many, where first.
     pub fn warnings(&self) -> Vec<String> {
-        self.checks
-            .iter()
-            .filter(|c| c.has_findings())
-            .map(ToString::to_string)
+        let checks = self.checks.iter().filter(|c| c.has_findings());
+        (self.notes.iter().cloned())
+            .chain(checks.map(ToString::to_string))
             .collect()
     }
 }
@@ -630,6 +632,7 @@ pub fn log_from_table(
         lines,
     );
     summary.checks = checks;
+    summary.notes = table.notes.clone();
     Ok(LoadedLog {
         truth: truth(table),
         summary,
@@ -717,6 +720,7 @@ pub fn summarise(log: &Log, channels: Vec<String>, lines: &[u64]) -> LogSummary 
         first_non_finite_line: first_non_finite_sample.and_then(|i| lines.get(i).copied()),
         channels,
         checks: Vec::new(),
+        notes: Vec::new(),
     }
 }
 

@@ -324,6 +324,11 @@ fn as_version_4_10(mut bytes: Vec<u8>) -> Vec<u8> {
 /// Parses an MDF4 log into one table on one time base. `file` names the source in error
 /// messages.
 pub fn read_mdf(bytes: Vec<u8>, file: &str) -> Result<Table, LogError> {
+    let notes = if crate::mdf_finalise::is_unfinalised(&bytes) {
+        vec![crate::mdf_finalise::NOTE.to_string()]
+    } else {
+        Vec::new()
+    };
     let timed: Vec<(String, Vec<f64>, Vec<Channel>)> = read_groups(bytes, file)?
         .into_iter()
         .filter_map(|g| g.master.map(|(name, time)| (name, time, g.channels)))
@@ -363,6 +368,7 @@ pub fn read_mdf(bytes: Vec<u8>, file: &str) -> Result<Table, LogError> {
     Ok(Table {
         channels,
         time_base: Some(0),
+        notes,
     })
 }
 

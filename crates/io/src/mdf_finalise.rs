@@ -19,6 +19,10 @@ const HEADER: usize = 24;
 /// The identification of an unfinalised file.
 pub const UNFINALISED: &[u8; 8] = b"UnFinMF ";
 
+/// What the log's summary says of a file that was finalised here.
+pub const NOTE: &str = "the file was unfinalised (UnFinMF, a logger's that was not \
+    closed): its record counts were taken from its data, as asammdf does";
+
 /// Why an unfinalised file could not be finalised.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FinaliseError(pub String);

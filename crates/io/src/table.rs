@@ -60,6 +60,9 @@ pub struct Table {
     /// The channel the file itself says is time (an MDF master channel, found by its
     /// channel type, whatever its name), if the file says.
     pub time_base: Option<usize>,
+    /// What reading the file did beyond parsing it, one line each for a person (an
+    /// unfinalised MDF4 finalised in memory).
+    pub notes: Vec<String>,
 }
 
 impl Table {

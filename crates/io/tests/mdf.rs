@@ -305,6 +305,10 @@ fn an_unfinalised_file_reads_as_the_finalised_one() {
     let bytes = unfinalised(fixture("braking.mf4"));
     let open = load_log(bytes.clone(), "unfinalised.mf4", &Config::default()).unwrap();
     assert_eq!(open.log.time_s, closed.log.time_s);
+    // The log's summary says so (`roadid inspect`, the page's list under the log).
+    let said = open.summary.warnings();
+    assert!(said.iter().any(|w| w.contains("unfinalised")), "{said:?}");
+    assert!(closed.summary.warnings().is_empty());
     assert_eq!(open.log.wheel_speed_rad_s, closed.log.wheel_speed_rad_s);
     let cut = load_log(
         bytes[..bytes.len() - 3].to_vec(),

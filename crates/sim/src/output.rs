@@ -74,6 +74,7 @@ impl SimLog {
         Table {
             channels: ch,
             time_base: None,
+            notes: Vec::new(),
         }
     }
 

@@ -15,6 +15,7 @@ fn without(table: &Table, dropped: &[&str]) -> Table {
             .cloned()
             .collect(),
         time_base: None,
+        notes: Vec::new(),
     }
 }
 

@@ -406,6 +406,16 @@ fn unpack_truth(object: &JsValue) -> Result<Truth, MessageError> {
     Ok(truth)
 }
 
+/// A parsed file's notes; none where the message has none.
+fn unpack_notes(object: &JsValue) -> Vec<String> {
+    let notes = get(object, "notes")
+        .ok()
+        .and_then(|n| n.dyn_into::<Array>().ok());
+    notes.map_or(Vec::new(), |n| {
+        n.iter().filter_map(|v| v.as_string()).collect()
+    })
+}
+
 fn unpack_channels(value: &JsValue) -> Result<Table, MessageError> {
     let channels: Array = value
         .clone()
@@ -615,6 +625,13 @@ impl Reply {
                 if let Some(i) = parsed.table.time_base {
                     set(&object, "time_base", &(i as u32).into());
                 }
+                let notes: Array = parsed
+                    .table
+                    .notes
+                    .iter()
+                    .map(|n| JsValue::from_str(n))
+                    .collect();
+                set(&object, "notes", &notes);
                 let lines: Vec<f64> = parsed.lines.iter().map(|&l| l as f64).collect();
                 set(&object, "lines", &pack(&[&lines], &transfer).get(0));
                 object
@@ -673,6 +690,7 @@ impl Reply {
                                 .then(|| index(object, "time_base"))
                                 .transpose()?
                                 .map(|i| i as usize),
+                            notes: unpack_notes(object),
                             ..unpack_channels(&get(object, "channels")?)?
                         },
                         lines: lines.to_vec().into_iter().map(|l| l as u64).collect(),
