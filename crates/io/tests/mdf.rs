@@ -46,10 +46,11 @@ fn identification(loaded: &LoadedLog) -> Vec<Option<(usize, f64)>> {
     out
 }
 
+/// Plain, split over a data list, and compressed (`##DZ`, asammdf's `compression=1`).
 #[test]
 fn sorted_dl_split_and_linear_files_read_as_their_csv_twin() {
     let twin = twin();
-    for name in ["braking.mf4", "braking-dl.mf4"] {
+    for name in ["braking.mf4", "braking-dl.mf4", "braking-dz.mf4"] {
         let mdf = load(name).unwrap();
         let (a, b) = (&mdf.log, &twin.log);
         assert!(close(&a.time_s, &b.time_s, 1e-12), "{name}: time");
@@ -153,35 +154,6 @@ fn a_slower_channel_group_is_interpolated_onto_the_fastest() {
     );
     assert!((got[10] - want[10]).abs() < 1e-12);
     assert!((got[11] - (want[10] + want[12]) / 2.0).abs() < 1e-12);
-}
-
-/// asammdf's compressed (`##DZ`) writing of the same log reads as the CSV twin.
-#[test]
-fn compressed_blocks_read_as_their_csv_twin() {
-    let (twin, dz) = (twin(), load("braking-dz.mf4").unwrap());
-    let (a, b) = (&dz.log, &twin.log);
-    assert!(close(&a.time_s, &b.time_s, 1e-12), "time");
-    assert!(
-        close(&a.vehicle_speed_m_s, &b.vehicle_speed_m_s, 1e-12),
-        "vx"
-    );
-    for w in 0..4 {
-        assert!(close(
-            &a.wheel_speed_rad_s[w],
-            &b.wheel_speed_rad_s[w],
-            1e-12
-        ));
-        assert!(close(&a.wheel_torque_nm[w], &b.wheel_torque_nm[w], 1e-12));
-    }
-    let (got, want) = (identification(&dz), identification(&twin));
-    assert_eq!(got.len(), want.len());
-    for (k, (g, w)) in got.iter().zip(&want).enumerate() {
-        assert_eq!(g.map(|x| x.0), w.map(|x| x.0), "road at sample {k}");
-        assert!(
-            g.zip(*w).is_none_or(|(g, w)| (g.1 - w.1).abs() < 1e-9),
-            "μmax at {k}"
-        );
-    }
 }
 
 #[test]
