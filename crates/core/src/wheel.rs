@@ -41,11 +41,6 @@ impl Wheel {
         Wheel::ALL.get(index).copied()
     }
 
-    /// The wheel whose code ([`Wheel::code`]) is `code`.
-    pub fn from_code(code: &str) -> Option<Wheel> {
-        Wheel::ALL.into_iter().find(|w| w.code() == code)
-    }
-
     pub fn is_front(self) -> bool {
         matches!(self, Wheel::FrontLeft | Wheel::FrontRight)
     }
@@ -56,13 +51,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn indexes_and_codes_go_both_ways() {
+    fn indexes_go_both_ways() {
         for (i, w) in Wheel::ALL.into_iter().enumerate() {
             assert_eq!(w.index(), i);
             assert_eq!(Wheel::from_index(i), Some(w));
-            assert_eq!(Wheel::from_code(w.code()), Some(w));
         }
         assert_eq!(Wheel::from_index(4), None);
-        assert_eq!(Wheel::from_code("all"), None);
     }
 }

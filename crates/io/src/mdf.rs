@@ -205,14 +205,9 @@ fn resample(from: &[f64], values: &[f64], to: &[f64]) -> Vec<f64> {
 /// `mf4-rs` follows links without checking all of them (a damaged link can make it index
 /// out of bounds, which in wasm aborts the app), so the block graph is walked once here
 /// first: headers and link tables only, O(blocks).
-/// Returns whether any data block is compressed (`##DZ`).
 fn check_block_graph(bytes: &[u8]) -> Result<(), String> {
-    const HEADER: usize = 24;
-    let read_u64 = |at: usize| -> Option<u64> {
-        Some(u64::from_le_bytes(
-            bytes.get(at..at.checked_add(8)?)?.try_into().ok()?,
-        ))
-    };
+    use crate::mdf_data::HEADER;
+    let read_u64 = |at: usize| crate::mdf_data::u64_at(bytes, at);
     let mut pending = vec![64u64]; // the HD block follows the 64-byte ID block
     let mut seen = std::collections::HashSet::new();
     let mut listed = std::collections::HashSet::new();
@@ -283,10 +278,7 @@ pub fn read_groups(bytes: Vec<u8>, file: &str) -> Result<Vec<Group>, LogError> {
         file: file.to_string(),
         message,
     };
-    let version = bytes
-        .get(28..30)
-        .map_or(0, |v| u16::from_le_bytes([v[0], v[1]]));
-    if version < 400 {
+    if version(&bytes) < 400 {
         return crate::mdf3::read_groups(&bytes, file);
     }
     check_block_graph(&bytes).map_err(&unreadable)?;
@@ -309,12 +301,19 @@ pub fn read_groups(bytes: Vec<u8>, file: &str) -> Result<Vec<Group>, LogError> {
         .collect()
 }
 
+/// The identification block's version number (`320` for 3.20, `410` for 4.10); 0 if the
+/// file is too short to have one.
+fn version(bytes: &[u8]) -> u16 {
+    bytes
+        .get(28..30)
+        .map_or(0, |v| u16::from_le_bytes([v[0], v[1]]))
+}
+
 /// An MDF 4.00 file as 4.10, which `mf4-rs` reads: 4.10 gave meaning to fields 4.00 left
 /// reserved (zero) and added blocks (`##DZ`, joined beforehand), but moved none of the
 /// blocks' fields, so a 4.00 file is a valid 4.10 one.
 fn as_version_4_10(mut bytes: Vec<u8>) -> Vec<u8> {
-    let version = bytes.get(28..30).map(|v| u16::from_le_bytes([v[0], v[1]]));
-    if version.is_some_and(|v| (400..410).contains(&v)) {
+    if (400..410).contains(&version(&bytes)) {
         bytes[8..16].copy_from_slice(b"4.10    ");
         bytes[28..30].copy_from_slice(&410u16.to_le_bytes());
     }

@@ -21,7 +21,7 @@
 use std::fmt;
 
 /// The common block header: id, reserved, length, link count.
-const HEADER: usize = 24;
+pub(crate) const HEADER: usize = 24;
 
 /// Why a data group's records could not be joined.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,14 +37,14 @@ impl fmt::Display for DataError {
     }
 }
 
-fn u64_at(bytes: &[u8], at: usize) -> Option<u64> {
+pub(crate) fn u64_at(bytes: &[u8], at: usize) -> Option<u64> {
     Some(u64::from_le_bytes(
         bytes.get(at..at.checked_add(8)?)?.try_into().ok()?,
     ))
 }
 
 /// A block's id (`DT`, `DL`, …), length and links; `None` where no block is (a zero link).
-fn block(bytes: &[u8], addr: u64) -> Option<(&[u8], usize, Vec<u64>)> {
+pub(crate) fn block(bytes: &[u8], addr: u64) -> Option<(&[u8], usize, Vec<u64>)> {
     let at = usize::try_from(addr).ok().filter(|&a| a != 0)?;
     if bytes.get(at..at + 2)? != b"##" {
         return None;

@@ -15,7 +15,8 @@
 
 use std::collections::HashMap;
 
-const HEADER: usize = 24;
+use crate::mdf_data::{block, u64_at, HEADER};
+
 /// The identification of an unfinalised file.
 pub const UNFINALISED: &[u8; 8] = b"UnFinMF ";
 
@@ -41,26 +42,18 @@ pub fn is_unfinalised(bytes: &[u8]) -> bool {
     bytes.starts_with(UNFINALISED)
 }
 
-fn u64_at(bytes: &[u8], at: usize) -> Option<u64> {
-    Some(u64::from_le_bytes(
-        bytes.get(at..at.checked_add(8)?)?.try_into().ok()?,
-    ))
-}
-
 fn u32_at(bytes: &[u8], at: usize) -> Option<u32> {
     Some(u32::from_le_bytes(
         bytes.get(at..at.checked_add(4)?)?.try_into().ok()?,
     ))
 }
 
-/// A block's links and where its data section starts.
+/// A block's links and where its data section starts ([`crate::mdf_data`]'s reading of a
+/// block).
 fn links(bytes: &[u8], addr: u64) -> Option<(Vec<u64>, usize)> {
-    let at = usize::try_from(addr).ok()?;
-    let count = usize::try_from(u64_at(bytes, at + 16)?).ok()?.min(1 << 16);
-    let links = (0..count)
-        .map(|i| u64_at(bytes, at + HEADER + 8 * i))
-        .collect::<Option<Vec<u64>>>()?;
-    Some((links, at + HEADER + 8 * count))
+    let (_, _, links) = block(bytes, addr)?;
+    let data = usize::try_from(addr).ok()? + HEADER + 8 * links.len();
+    Some((links, data))
 }
 
 /// One channel group's record: its count's place in the file, and its length (`None`: a

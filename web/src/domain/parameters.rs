@@ -8,7 +8,7 @@
 //! - [`edit_number`] is the gate for a typed-in number: not a number, or outside the
 //!   core's bounds for its field ([`roadid_core::bounds`]), never reaches [`edit`].
 
-use roadid_core::bounds::{bounds_of, Bounds};
+use roadid_core::bounds::Bounds;
 use roadid_core::Config;
 
 use crate::error::WebError;
@@ -20,12 +20,6 @@ pub fn edit(config: &Config, change: impl FnOnce(&mut Config)) -> Result<Config,
     change(&mut next);
     next.validate()?;
     Ok(next)
-}
-
-/// The core's bounds of the configuration number `section.field`, if it has any (a road's
-/// coefficients are checked by the road's own validation instead).
-pub fn bounds(section: &str, field: &str) -> Option<Bounds> {
-    bounds_of(section, field)
 }
 
 /// Reads a typed-in parameter; `bounds` is its valid range, where it has one.
@@ -87,6 +81,7 @@ pub fn set_name(key: &str) -> Option<&str> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use roadid_core::bounds::bounds_of;
 
     #[test]
     fn parameters_are_gated() {
@@ -151,7 +146,7 @@ mod tests {
     #[test]
     fn a_number_is_gated_by_the_cores_bounds_then_by_the_whole_configuration() {
         let config = Config::default();
-        let lambda = bounds("estimator", "forgetting_factor");
+        let lambda = bounds_of("estimator", "forgetting_factor");
         let set = |c: &mut Config, v| c.estimator.forgetting_factor = v;
         let next = edit_number(&config, "forgetting factor λ", "0.9", lambda, set).unwrap();
         assert_eq!(next.estimator.forgetting_factor, 0.9);
@@ -185,7 +180,7 @@ mod tests {
             ("vehicle", "wheel_inertia_kg_m2"),
             ("vehicle", "rolling_resistance_coeff"),
         ] {
-            assert!(bounds(section, field).is_some(), "{section}.{field}");
+            assert!(bounds_of(section, field).is_some(), "{section}.{field}");
         }
     }
 }

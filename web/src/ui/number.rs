@@ -1,14 +1,14 @@
 //! The one way the page edits a number of the configuration.
 
 use leptos::prelude::*;
-use roadid_core::bounds::Bounds;
+use roadid_core::bounds::{bounds_of, Bounds};
 use roadid_core::Config;
 
-use crate::domain::parameters::{bounds, edit_number};
+use crate::domain::parameters::edit_number;
 use crate::ui::workbench::use_workbench;
 
 /// A number of the configuration, typed as text. It is written only if it is a number
-/// within `bounds` (the core's for its field, [`crate::domain::parameters::bounds`]) and
+/// within `bounds` (the core's for its field, [`roadid_core::bounds::bounds_of`]) and
 /// the configuration it makes passes the core's validation; otherwise the field is marked
 /// invalid, the error shows, and the configuration in use stays.
 #[component]
@@ -53,7 +53,7 @@ pub fn number_fields(section: &'static str, fields: &[Field]) -> impl IntoView {
         view! {
             <label for=f.id>{f.label}{unit}</label>
             <NumberField id=f.id.to_string() label=f.label.to_string()
-                bounds=bounds(section, f.key) get=f.get set=f.set />
+                bounds=bounds_of(section, f.key) get=f.get set=f.set />
         }
     });
     fields.collect_view()
