@@ -13,7 +13,7 @@
 use std::sync::Arc;
 
 use roadid_core::{Config, Log};
-use roadid_io::{LogSummary, Origin, ParsedLog, SignalOrigin, Truth};
+use roadid_io::{LogError, LogSummary, Origin, ParsedLog, SignalOrigin, Truth};
 use roadid_report::{Analysis, LogAxes};
 use roadid_sim::{simulate, SimOptions};
 
@@ -135,9 +135,15 @@ pub fn scenario_log(name: &str) -> Result<LoadedLog, WebError> {
 /// and the signal table says so): a mapping kept from another logger's files must not
 /// keep this one from opening. Choosing a channel in the table is strict again.
 pub fn file_log(name: &str, bytes: Vec<u8>, config: &Config) -> Result<LoadedLog, WebError> {
-    let sha256 = roadid_report::html::sha256_hex(&bytes);
-    let parsed = roadid_io::parse_log(bytes, name)?;
+    let (parsed, sha256) = parse_file(name, bytes)?;
     open_parsed(name, parsed, sha256, config)
+}
+
+/// A file's bytes parsed (CSV or MDF) and hashed (SHA-256, for the report): what a Web
+/// Worker or the page's main thread hands to [`open_parsed`].
+pub fn parse_file(name: &str, bytes: Vec<u8>) -> Result<(ParsedLog, String), LogError> {
+    let sha256 = roadid_report::html::sha256_hex(&bytes);
+    Ok((roadid_io::parse_log(bytes, name)?, sha256))
 }
 
 /// A parsed file (from [`file_log`], or from a Web Worker) mapped as [`file_log`] maps it.

@@ -44,7 +44,7 @@ use roadid_report::{analyse, Analysis, WheelMetrics, WheelSeries};
 use roadid_tune::Figures;
 use wasm_bindgen::prelude::*;
 
-use crate::domain::log::LoadedLog;
+use crate::domain::log::{parse_file, LoadedLog};
 use crate::error::{MessageError, WebError};
 use crate::workers::message::{log_request, parse_request, Outgoing, Reply, Request, Spares};
 use crate::workers::outbox::{Outbox, Pending};
@@ -182,9 +182,7 @@ pub fn sweep_workers(pool_size: usize) -> usize {
 
 fn parse_here(name: &str, buffer: &js_sys::ArrayBuffer) -> Result<(ParsedLog, String), WebError> {
     let bytes = js_sys::Uint8Array::new(buffer).to_vec();
-    let sha256 = roadid_report::html::sha256_hex(&bytes);
-    let parsed = roadid_io::parse_log(bytes, name)?;
-    Ok((parsed, sha256))
+    Ok(parse_file(name, bytes)?)
 }
 
 fn now_ms() -> f64 {

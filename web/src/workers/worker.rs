@@ -15,6 +15,7 @@ use roadid_core::{Log, Wheel};
 use roadid_io::Truth;
 use roadid_report::{analyse_wheel, wheel_metrics, WheelParts};
 
+use crate::domain::log::parse_file;
 use crate::workers::message::{Outgoing, Reply, Request, Spares};
 
 /// A job for a log the worker was told to forget, or never sent.
@@ -75,17 +76,14 @@ impl Worker {
                 wheel,
                 config_json,
             } => Some(self.run(job, generation, wheel, &config_json)),
-            Request::Parse { job, name, bytes } => {
-                let sha256 = roadid_report::html::sha256_hex(&bytes);
-                Some(match roadid_io::parse_log(bytes, &name) {
-                    Ok(parsed) => Reply::Parsed {
-                        job,
-                        parsed: Box::new(parsed),
-                        sha256,
-                    },
-                    Err(e) => failed(job, &e),
-                })
-            }
+            Request::Parse { job, name, bytes } => Some(match parse_file(&name, bytes) {
+                Ok((parsed, sha256)) => Reply::Parsed {
+                    job,
+                    parsed: Box::new(parsed),
+                    sha256,
+                },
+                Err(e) => failed(job, &e),
+            }),
         }
     }
 
