@@ -376,7 +376,7 @@ fn a_worker_parses_a_file_as_the_page_would() {
         name: "drive.csv".into(),
         bytes: CSV.as_bytes().to_vec(),
     });
-    let want = roadid_io::parse_log(CSV.as_bytes().to_vec(), "drive.csv").unwrap();
+    let want = roadid_io::parse_log(CSV.as_bytes().to_vec(), "drive.csv", &[]).unwrap();
     let Some(Reply::Parsed {
         job: 11,
         parsed,

@@ -34,6 +34,7 @@ use anyhow::{anyhow, bail};
 use clap::{Parser, Subcommand};
 use roadid_core::{identify_log, Config, Wheel, WheelEstimate};
 use roadid_exchange::Format;
+use roadid_io::Database;
 
 #[derive(Parser)]
 #[command(
@@ -61,6 +62,8 @@ enum Command {
     /// Identify mu_max and s_op over a log; CSV, one row per sample per wheel.
     Identify {
         log: PathBuf,
+        #[command(flatten)]
+        dbc: DbcArgs,
         #[arg(long)]
         config: Option<PathBuf>,
         #[arg(long)]
@@ -70,12 +73,20 @@ enum Command {
     /// log's summary. Nothing is identified.
     Inspect {
         log: PathBuf,
+        #[command(flatten)]
+        dbc: DbcArgs,
         #[arg(long)]
         config: Option<PathBuf>,
     },
     /// Print every channel of a log (CSV or MDF4) as the file holds it, one CSV row each:
-    /// group, name, unit, samples, min, max, master. Nothing is mapped or resampled.
-    Channels { log: PathBuf },
+    /// group, name, unit, samples, min, max, master, bus (a raw bus-logging group's frame
+    /// fields; with --dbc, the decoded messages follow as groups). Nothing is mapped or
+    /// resampled.
+    Channels {
+        log: PathBuf,
+        #[command(flatten)]
+        dbc: DbcArgs,
+    },
     /// Simulate a scenario into a log with truth columns.
     Simulate {
         name: Option<String>,
@@ -91,6 +102,8 @@ enum Command {
     /// Write the static HTML report of a log: plots, metrics, configuration, metadata.
     Report {
         log: PathBuf,
+        #[command(flatten)]
+        dbc: DbcArgs,
         #[arg(long)]
         config: Option<PathBuf>,
         #[arg(long)]
@@ -109,6 +122,8 @@ enum Command {
         /// Logs with truth: files, or folders whose .csv and .mf4 files are all taken.
         #[arg(long, num_args = 1.., required = true)]
         logs: Vec<PathBuf>,
+        #[command(flatten)]
+        dbc: DbcArgs,
         #[arg(long)]
         grid: PathBuf,
         /// wrong-road, mu-max-error-median, mu-max-error-p95, latency, false-switches, weighted.
@@ -131,6 +146,8 @@ enum Command {
     /// Draw the identification plot of a log as SVG.
     Plot {
         log: PathBuf,
+        #[command(flatten)]
+        dbc: DbcArgs,
         #[arg(long)]
         config: Option<PathBuf>,
         #[arg(long, default_value = "fl")]
@@ -138,6 +155,27 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+}
+
+/// The DBC files that decode a log's raw bus frames (MDF4 bus logging).
+#[derive(clap::Args)]
+struct DbcArgs {
+    /// A DBC file that decodes the log's raw CAN, CAN FD or LIN frames; give it again for
+    /// each further DBC (the first that defines an identifier decodes it).
+    #[arg(long = "dbc", value_name = "FILE")]
+    files: Vec<PathBuf>,
+}
+
+impl DbcArgs {
+    fn read(&self) -> anyhow::Result<Vec<Database>> {
+        self.files
+            .iter()
+            .map(|path| {
+                let bytes = fs::read(path).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+                Ok(Database::parse(&bytes, &path.display().to_string())?)
+            })
+            .collect()
+    }
 }
 
 #[derive(Subcommand)]
@@ -192,11 +230,21 @@ fn run(command: Command) -> CliResult {
     match command {
         Command::Config { action } => config_command(action),
         Command::Roads { config } => roads(&load_config(config.as_deref())?),
-        Command::Identify { log, config, out } => {
-            identify(&log, &load_config(config.as_deref())?, out.as_deref())
+        Command::Identify {
+            log,
+            dbc,
+            config,
+            out,
+        } => identify(
+            &log,
+            &dbc.read()?,
+            &load_config(config.as_deref())?,
+            out.as_deref(),
+        ),
+        Command::Inspect { log, dbc, config } => {
+            inspect(&log, &dbc.read()?, &load_config(config.as_deref())?)
         }
-        Command::Inspect { log, config } => inspect(&log, &load_config(config.as_deref())?),
-        Command::Channels { log } => channels(&log),
+        Command::Channels { log, dbc } => channels(&log, &dbc.read()?),
         Command::Simulate { list: true, .. } | Command::Simulate { name: None, .. } => {
             write_out(None, |w| {
                 for s in roadid_sim::scenarios() {
@@ -214,13 +262,21 @@ fn run(command: Command) -> CliResult {
         } => simulate(&name, seed, rate, out.as_deref()),
         Command::Plot {
             log,
+            dbc,
             config,
             wheel,
             out,
-        } => plot(&log, &load_config(config.as_deref())?, &wheel, &out),
+        } => plot(
+            &log,
+            &dbc.read()?,
+            &load_config(config.as_deref())?,
+            &wheel,
+            &out,
+        ),
         Command::Gallery { dir, app } => gallery(&dir, &app),
         Command::Sweep {
             logs,
+            dbc,
             grid,
             objective,
             config,
@@ -237,15 +293,19 @@ fn run(command: Command) -> CliResult {
             };
             sweep(
                 &logs,
+                &dbc.read()?,
                 &grid,
                 &load_config(config.as_deref())?,
                 &options,
                 out.as_deref(),
             )
         }
-        Command::Report { log, config, out } => {
-            report(&log, &load_config(config.as_deref())?, &out)
-        }
+        Command::Report {
+            log,
+            dbc,
+            config,
+            out,
+        } => report(&log, &dbc.read()?, &load_config(config.as_deref())?, &out),
     }
 }
 
@@ -283,10 +343,26 @@ fn load_config(path: Option<&Path>) -> anyhow::Result<Config> {
     )?)
 }
 
-/// Reads a CSV or MDF4 log; the size limit is checked before the file is read.
-fn load_log(path: &Path, config: &Config) -> anyhow::Result<roadid_io::LoadedLog> {
-    let bytes = read_log_bytes(path)?;
-    let loaded = roadid_io::load_log(bytes, &path.display().to_string(), config)?;
+/// Reads a CSV or MDF log, its bus frames decoded with `dbcs`; the size limit is checked
+/// before the file is read.
+fn load_log(
+    path: &Path,
+    dbcs: &[Database],
+    config: &Config,
+) -> anyhow::Result<roadid_io::LoadedLog> {
+    map_log(path, read_log_bytes(path)?, dbcs, config)
+}
+
+/// A log's bytes parsed and mapped to the estimator's signals, its warnings on stderr.
+fn map_log(
+    path: &Path,
+    bytes: Vec<u8>,
+    dbcs: &[Database],
+    config: &Config,
+) -> anyhow::Result<roadid_io::LoadedLog> {
+    let name = path.display().to_string();
+    let parsed = roadid_io::parse_log(bytes, &name, dbcs)?;
+    let loaded = roadid_io::log_from_table(&parsed.table, &parsed.lines, &name, config)?;
     warn_about(path, &loaded.summary);
     Ok(loaded)
 }
@@ -309,11 +385,10 @@ fn read_log_bytes(path: &Path) -> anyhow::Result<Vec<u8>> {
 }
 
 /// The static HTML report of a log, as the workbench's "Export report" writes it.
-fn report(path: &Path, config: &Config, out: &Path) -> CliResult {
+fn report(path: &Path, dbcs: &[Database], config: &Config, out: &Path) -> CliResult {
     let bytes = read_log_bytes(path)?;
     let sha256 = roadid_report::html::sha256_hex(&bytes);
-    let loaded = roadid_io::load_log(bytes, &path.display().to_string(), config)?;
-    warn_about(path, &loaded.summary);
+    let loaded = map_log(path, bytes, dbcs, config)?;
     let analysis = roadid_report::analyse_on(cores(), &loaded.log, &loaded.truth, config)?;
     // The file's name, not its place on this machine: the workbench knows only that.
     let file_name = path.file_name().map_or_else(
@@ -366,6 +441,7 @@ fn log_files(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
 
 fn sweep(
     paths: &[PathBuf],
+    dbcs: &[Database],
     grid: &Path,
     base: &Config,
     o: &SweepOptions,
@@ -377,7 +453,7 @@ fn sweep(
     let files = log_files(paths)?;
     let loaded = files
         .iter()
-        .map(|f| load_log(f, base).map(|l| (f.display().to_string(), l)))
+        .map(|f| load_log(f, dbcs, base).map(|l| (f.display().to_string(), l)))
         .collect::<Result<Vec<_>, _>>()?;
     let logs: Vec<_> = loaded
         .iter()
@@ -541,8 +617,8 @@ fn csv_text(s: &str) -> String {
 pub const IDENTIFY_COLUMNS: &str =
     "time,wheel,slip,mu,fx,fz,road,mu_max,s_op,confidence,mu_max_table,scale,scale_std,target_slip,flags";
 
-fn identify(path: &Path, config: &Config, out: Option<&Path>) -> CliResult {
-    let loaded = load_log(path, config)?;
+fn identify(path: &Path, dbcs: &[Database], config: &Config, out: Option<&Path>) -> CliResult {
+    let loaded = load_log(path, dbcs, config)?;
     let names: Vec<String> = config.roads.iter().map(|r| csv_text(&r.name)).collect();
     let mut result = Ok(());
     let mut counts = [roadid_core::FlagCounts::default(); 4];
@@ -616,33 +692,47 @@ fn write_row(
     )
 }
 
-fn channels(path: &Path) -> CliResult {
+fn channels(path: &Path, dbcs: &[Database]) -> CliResult {
     let bytes = read_log_bytes(path)?;
-    let list = roadid_io::list_channels(bytes, &path.display().to_string())?;
+    let list = roadid_io::list_channels(bytes, &path.display().to_string(), dbcs)?;
     write_out(None, |w| {
-        writeln!(w, "group,name,unit,samples,min,max,master")?;
+        writeln!(w, "group,name,unit,samples,min,max,master,bus")?;
         for c in &list {
             let (min, max) = c.range.unzip();
             writeln!(
                 w,
-                "{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{}",
                 c.group,
                 csv_text(&c.name),
                 csv_text(&c.unit),
                 c.samples,
                 opt(min),
                 opt(max),
-                c.master
+                c.master,
+                c.bus
             )?;
         }
         Ok(())
-    })
+    })?;
+    let raw: Vec<String> = list
+        .iter()
+        .filter(|c| c.bus && c.master && c.samples > 0)
+        .map(|c| c.group.to_string())
+        .collect();
+    if dbcs.is_empty() && !raw.is_empty() {
+        eprintln!(
+            "roadid: {}: note: group {} log raw bus frames; --dbc FILE decodes them into signals",
+            path.display(),
+            raw.join(", ")
+        );
+    }
+    Ok(())
 }
 
-fn inspect(path: &Path, config: &Config) -> CliResult {
+fn inspect(path: &Path, dbcs: &[Database], config: &Config) -> CliResult {
     let bytes = read_log_bytes(path)?;
     let name = path.display().to_string();
-    let parsed = roadid_io::parse_log(bytes, &name)?;
+    let parsed = roadid_io::parse_log(bytes, &name, dbcs)?;
     let loaded = match roadid_io::log_from_table(&parsed.table, &parsed.lines, &name, config) {
         Ok(l) => l,
         Err(e) => {
@@ -735,10 +825,10 @@ fn simulate(name: &str, seed: u64, rate: f64, out: Option<&Path>) -> CliResult {
     write_out(out, |w| roadid_io::write_csv(&sim.to_table(), w))
 }
 
-fn plot(path: &Path, config: &Config, wheel: &str, out: &Path) -> CliResult {
+fn plot(path: &Path, dbcs: &[Database], config: &Config, wheel: &str, out: &Path) -> CliResult {
     let plotted = roadid_report::plot::Plotted::from_code(wheel)
         .ok_or_else(|| anyhow!("--wheel {wheel:?}: must be one of fl, fr, rl, rr, all"))?;
-    let loaded = load_log(path, config)?;
+    let loaded = load_log(path, dbcs, config)?;
     let analysis = roadid_report::analyse_on(cores(), &loaded.log, &loaded.truth, config)?;
     let svg = roadid_report::identification_svg(&analysis, plotted, (1000, 860))?;
     write_out(Some(out), |w| w.write_all(svg.as_bytes()))

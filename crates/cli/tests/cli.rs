@@ -433,17 +433,17 @@ fn channels_lists_every_channel_with_its_count_and_range() {
     );
     let out = stdout(&roadid(&["channels", arg(&csv)]));
     let lines: Vec<&str> = out.lines().collect();
-    assert_eq!(lines[0], "group,name,unit,samples,min,max,master");
-    assert_eq!(lines[1], "0,time,,3,0,1,true");
-    assert_eq!(lines[2], "0,\"speed, rear\",km/h,3,10,12.5,false");
-    assert_eq!(lines[3], "0,note,,3,,,false");
+    assert_eq!(lines[0], "group,name,unit,samples,min,max,master,bus");
+    assert_eq!(lines[1], "0,time,,3,0,1,true,false");
+    assert_eq!(lines[2], "0,\"speed, rear\",km/h,3,10,12.5,false,false");
+    assert_eq!(lines[3], "0,note,,3,,,false,false");
     // An MDF4 file written by asammdf: its master and channels, by group.
     let mdf =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures/mdf/braking-dz.mf4");
     let out = stdout(&roadid(&["channels", arg(&mdf)]));
     let master = out.lines().nth(1).unwrap_or_default();
     assert!(
-        master.starts_with("0,time,s,") && master.ends_with(",true"),
+        master.starts_with("0,time,s,") && master.ends_with(",true,false"),
         "{out}"
     );
     let missing = stderr_of_failure(&roadid(&["channels", "no-such-log.mf4"]));
@@ -474,4 +474,50 @@ fn inspect_shows_every_signal_when_some_are_missing() {
     assert!(row("vx").contains("measured: vx [km/h]"), "{text}");
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("\"omega_rl\" is missing"), "{err}");
+}
+
+/// Every command that reads a log takes `--dbc FILE`, repeatable, and reads it before the
+/// log: a DBC that is not there, or not DBC, is said with its name (and its line).
+#[test]
+fn every_log_command_takes_dbc_files() {
+    let csv = scratch("dbc-log.csv", "time,vx\n0,1\n0.001,1\n");
+    let broken = scratch(
+        "broken.dbc",
+        "VERSION \"\"\n\nBO_ 291 Brakes: 8 ECU\n SG_ P : 0|16@1+ (0.01,0 [0|250] \"bar\" X\n",
+    );
+    let good = scratch(
+        "good.dbc",
+        "VERSION \"\"\n\nBO_ 291 Brakes: 8 ECU\n SG_ P : 0|16@1+ (0.01,0) [0|250] \"bar\" X\n",
+    );
+    let grid = scratch("dbc-grid.json", "{\"lambda\": [0.99]}");
+    let commands: [&[&str]; 6] = [
+        &["identify", arg(&csv)],
+        &["inspect", arg(&csv)],
+        &["channels", arg(&csv)],
+        &["report", arg(&csv), "--out", "/dev/null"],
+        &["plot", arg(&csv), "--out", "/dev/null"],
+        &["sweep", "--logs", arg(&csv), "--grid", arg(&grid)],
+    ];
+    for command in commands {
+        let with = |dbcs: &[&str]| {
+            let mut args = command.to_vec();
+            for dbc in dbcs {
+                args.extend(["--dbc", dbc]);
+            }
+            stderr_of_failure(&roadid(&args))
+        };
+        let message = with(&[arg(&good), arg(&broken)]);
+        assert!(
+            message.contains("broken.dbc: line 4, column"),
+            "{command:?}: {message}"
+        );
+        let message = with(&["no-such.dbc"]);
+        assert!(message.contains("no-such.dbc"), "{command:?}: {message}");
+    }
+    // A CSV log with a DBC is read as it is: the DBC decodes only bus frames.
+    let out = stdout(&roadid(&["channels", arg(&csv), "--dbc", arg(&good)]));
+    assert!(
+        out.lines().nth(2).unwrap_or_default().starts_with("0,vx,"),
+        "{out}"
+    );
 }

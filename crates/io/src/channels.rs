@@ -4,8 +4,12 @@
 //! Contract: [`list_channels`] gives, per channel group in the file's order (a CSV file is
 //! one group), its master channel first (when it has one), then each numeric channel: its
 //! name and unit as written, its sample count, and the least and greatest of its finite
-//! values (none when it has none). Nothing is resampled, mapped or converted beyond the
+//! values (none when it has none), and whether the group logs raw bus frames (then its
+//! channels are the frames' fields; with DBC files, the decoded messages follow as groups
+//! of their own). Nothing is resampled, mapped or converted beyond the
 //! file's own conversions; text channels (CSV) are listed with their count only.
+
+use roadid_can::Database;
 
 use crate::error::LogError;
 use crate::table::{Channel, Values};
@@ -22,10 +26,13 @@ pub struct ChannelSummary {
     pub range: Option<(f64, f64)>,
     /// Whether it is its group's master (time) channel.
     pub master: bool,
+    /// Whether its group logs raw bus frames (its channels are frame fields, which a DBC
+    /// decodes into signals).
+    pub bus: bool,
 }
 
 impl ChannelSummary {
-    fn of(group: usize, channel: &Channel, master: bool) -> ChannelSummary {
+    fn of(group: usize, channel: &Channel, master: bool, bus: bool) -> ChannelSummary {
         let range = match &channel.values {
             Values::Number(v) => finite_range(v),
             Values::Text(_) => None,
@@ -37,6 +44,7 @@ impl ChannelSummary {
             samples: channel.len(),
             range,
             master,
+            bus,
         }
     }
 }
@@ -48,24 +56,28 @@ fn finite_range(values: &[f64]) -> Option<(f64, f64)> {
     Some(finite.fold((first, first), |(lo, hi), v| (lo.min(v), hi.max(v))))
 }
 
-/// The channels of the log in `bytes` (CSV or MDF4); `file` names it in errors.
-pub fn list_channels(bytes: Vec<u8>, file: &str) -> Result<Vec<ChannelSummary>, LogError> {
+/// The channels of the log in `bytes` (CSV or MDF); `file` names it in errors. With
+/// `databases`, the signals decoded from an MDF4 file's bus frames follow the file's own
+/// groups, one group per message.
+pub fn list_channels(
+    bytes: Vec<u8>,
+    file: &str,
+    databases: &[Database],
+) -> Result<Vec<ChannelSummary>, LogError> {
     if crate::mdf::is_mdf(&bytes) {
-        let groups = crate::mdf::read_groups(bytes, file)?;
+        let groups = crate::mdf::read_groups(bytes, file, databases)?;
         let mut out = Vec::new();
         for (g, group) in groups.into_iter().enumerate() {
+            let bus = group.bus.is_some();
             if let Some((name, time)) = group.master {
-                out.push(ChannelSummary::of(
-                    g,
-                    &Channel::number(name, "s", time),
-                    true,
-                ));
+                let master = Channel::number(name, "s", time);
+                out.push(ChannelSummary::of(g, &master, true, bus));
             }
             out.extend(
                 group
                     .channels
                     .iter()
-                    .map(|c| ChannelSummary::of(g, c, false)),
+                    .map(|c| ChannelSummary::of(g, c, false, bus)),
             );
         }
         Ok(out)
@@ -73,7 +85,7 @@ pub fn list_channels(bytes: Vec<u8>, file: &str) -> Result<Vec<ChannelSummary>, 
         let csv = crate::csv_log::read_csv(&bytes, file)?;
         let channels = csv.table.channels.iter().enumerate();
         Ok(channels
-            .map(|(i, c)| ChannelSummary::of(0, c, i == 0))
+            .map(|(i, c)| ChannelSummary::of(0, c, i == 0, false))
             .collect())
     }
 }
@@ -85,7 +97,7 @@ mod tests {
     #[test]
     fn a_csv_is_one_group_its_first_column_the_master() {
         let csv = b"time,vx [km/h],road\n0,36,dry\n0.5,nan,dry\n1,-3.5,wet\n";
-        let list = list_channels(csv.to_vec(), "l.csv").unwrap();
+        let list = list_channels(csv.to_vec(), "l.csv", &[]).unwrap();
         fn line(c: &ChannelSummary) -> (&str, &str, usize, Option<(f64, f64)>, bool) {
             (&c.name, &c.unit, c.samples, c.range, c.master)
         }

@@ -115,6 +115,14 @@ pub enum LogError {
     Mdf { file: String, message: String },
     #[error("{file}: no channel group of this MDF4 file has a master (time) channel")]
     NoTimeMaster { file: String },
+    #[error(transparent)]
+    Dbc(#[from] roadid_can::DbcError),
+    #[error(
+        "{file}: the log holds raw bus frames ({structures}) and no decoded signals; \
+         give the DBC file(s) that decode them with --dbc FILE (the CLI's; the \
+         workbench does not decode bus frames yet)"
+    )]
+    NeedsDbc { file: String, structures: String },
     #[error("{file}:{line}: {message}")]
     Malformed {
         file: String,

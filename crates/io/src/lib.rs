@@ -9,6 +9,7 @@
 //! [`load_log`] does all of it. Results and simulated logs go the other way: a [`Table`]
 //! written by [`csv_log::write_csv`]. [`channels`] lists every channel of a file as it is.
 
+pub mod bus;
 pub mod channels;
 pub mod config_json;
 pub mod csv_log;
@@ -20,6 +21,7 @@ pub mod mdf;
 pub mod mdf3;
 pub mod mdf_data;
 pub mod mdf_finalise;
+pub mod mdf_sort;
 pub mod screen;
 pub mod table;
 pub mod units;
@@ -34,5 +36,6 @@ pub use log::{
     load_log, log_from_table, parse_log, signal_sources, summarise, Labels, LoadedLog, LogSummary,
     Origin, ParsedLog, SignalOrigin, Truth,
 };
+pub use roadid_can::{Database, DbcError};
 pub use screen::SignalCheck;
 pub use table::{Channel, Table, Values};

@@ -21,6 +21,7 @@
 //! - Optional truth: `mu_max_true`, `road_true`, or per wheel `mu_max_true_fl` …
 //!   (a per-wheel column wins over the shared one).
 
+use roadid_can::Database;
 use roadid_core::input::DrivenAxle;
 use roadid_core::limits::{SignalKind, SignalLimits};
 use roadid_core::{Config, Log, Wheel};
@@ -676,11 +677,17 @@ pub struct ParsedLog {
     pub lines: Vec<u64>,
 }
 
-/// Parses a log's bytes, CSV or MDF4 (told apart by the MDF4 identification block).
-pub fn parse_log(bytes: Vec<u8>, file: &str) -> Result<ParsedLog, LogError> {
+/// Parses a log's bytes, CSV or MDF (told apart by the MDF identification block); an
+/// MDF4 file's raw bus frames are decoded with `databases` (DBC files), which a CSV log
+/// does not use.
+pub fn parse_log(
+    bytes: Vec<u8>,
+    file: &str,
+    databases: &[Database],
+) -> Result<ParsedLog, LogError> {
     if crate::mdf::is_mdf(&bytes) {
         Ok(ParsedLog {
-            table: crate::mdf::read_mdf(bytes, file)?,
+            table: crate::mdf::read_mdf(bytes, file, databases)?,
             lines: Vec::new(),
         })
     } else {
@@ -692,9 +699,10 @@ pub fn parse_log(bytes: Vec<u8>, file: &str) -> Result<ParsedLog, LogError> {
     }
 }
 
-/// Reads a log from its bytes all the way to a [`LoadedLog`].
+/// Reads a log from its bytes all the way to a [`LoadedLog`], with no DBC file (see
+/// [`parse_log`] for raw bus frames).
 pub fn load_log(bytes: Vec<u8>, file: &str, config: &Config) -> Result<LoadedLog, LogError> {
-    let parsed = parse_log(bytes, file)?;
+    let parsed = parse_log(bytes, file, &[])?;
     log_from_table(&parsed.table, &parsed.lines, file, config)
 }
 

@@ -32,9 +32,9 @@ use mf4_rs::api::channel::Channel as MdfChannel;
 use mf4_rs::api::channel_group::ChannelGroup;
 use mf4_rs::api::mdf::MDF;
 use mf4_rs::blocks::conversion::ConversionType;
-use mf4_rs::column::{to_column_oriented_bytes, ColumnOptions};
 use mf4_rs::error::MdfError;
 use mf4_rs::parsing::raw_channel::RawChannel;
+use roadid_can::{Database, DbcError, Frames};
 
 use crate::error::LogError;
 use crate::table::{Channel, Table, Values};
@@ -51,18 +51,16 @@ fn mdf_error(file: &str, e: MdfError) -> LogError {
     }
 }
 
-/// True when some data group interleaves several channel groups by record id.
-fn is_unsorted(mdf: &MDF) -> bool {
-    mdf.channel_groups().iter().any(|g| {
-        g.raw_data_group().block.record_id_len > 0 && g.raw_data_group().channel_groups.len() > 1
-    })
-}
-
 /// One channel group of a file: its time axis (the master channel, if it has one), named
 /// as in the file, and its numeric channels.
 pub struct Group {
     pub master: Option<(String, Vec<f64>)>,
     pub channels: Vec<Channel>,
+    /// For a raw bus-logging group, its structure's name (`CAN_DataFrame`): its channels
+    /// are frame fields, not signals.
+    pub bus: Option<String>,
+    /// A bus group's data frames, when it has them.
+    pub frames: Option<Frames>,
 }
 
 /// A group claiming more records than the file has bytes for is corrupt: refuse it
@@ -98,6 +96,7 @@ fn read_group(group: &ChannelGroup<'_>, file: &str) -> Result<Group, LogError> {
     };
     let records = group.raw_channel_group().block.cycles_nr;
     let mut channels = Vec::new();
+    let (mut bus, mut frames) = (None, None);
     for channel in group.channels() {
         let block = channel.block();
         if matches!(block.channel_type, 2 | 3) {
@@ -122,9 +121,23 @@ fn read_group(group: &ChannelGroup<'_>, file: &str) -> Result<Group, LogError> {
         if name.is_empty() || values.len() as u64 != records {
             continue;
         }
+        let structure = crate::bus::structure(&channel, &name, group.mmap(), file)?;
         channels.push(Channel::number(name, unit, values));
+        if let Some(structure) = structure {
+            channels.extend(crate::bus::fields(group, &structure, file)?);
+            if structure.carries_signals() {
+                let time = master.as_ref().map_or(&[][..], |m| m.1.as_slice());
+                frames = Some(crate::bus::frames(group, &structure, time, file)?);
+            }
+            bus = Some(structure.name);
+        }
     }
-    Ok(Group { master, channels })
+    Ok(Group {
+        master,
+        channels,
+        bus,
+        frames,
+    })
 }
 
 /// A parsed conversion: raw value to physical value.
@@ -271,8 +284,22 @@ fn check_block_graph(bytes: &[u8]) -> Result<(), String> {
 }
 
 /// Every channel group of an MDF4 file, in the file's order, each with its master and
-/// numeric channels as read (not resampled). `file` names the source in error messages.
-pub fn read_groups(bytes: Vec<u8>, file: &str) -> Result<Vec<Group>, LogError> {
+/// numeric channels as read (not resampled), then, when `databases` are given, one group
+/// per message decoded from the bus frames. `file` names the source in error messages.
+pub fn read_groups(
+    bytes: Vec<u8>,
+    file: &str,
+    databases: &[Database],
+) -> Result<Vec<Group>, LogError> {
+    let mut groups = read_file_groups(bytes, file)?;
+    if !databases.is_empty() {
+        let decoded = decoded_groups(&groups, databases)?;
+        groups.extend(decoded);
+    }
+    Ok(groups)
+}
+
+fn read_file_groups(bytes: Vec<u8>, file: &str) -> Result<Vec<Group>, LogError> {
     crate::csv_log::check_size(bytes.len() as u64, file)?;
     let unreadable = |message: String| LogError::Mdf {
         file: file.to_string(),
@@ -289,16 +316,65 @@ pub fn read_groups(bytes: Vec<u8>, file: &str) -> Result<Vec<Group>, LogError> {
     };
     let bytes = crate::mdf_data::flatten_data(bytes, crate::csv_log::MAX_LOG_BYTES as usize)
         .map_err(|e| unreadable(e.to_string()))?;
-    let bytes = as_version_4_10(bytes);
-    let mut mdf = MDF::from_bytes(bytes).map_err(|e| mdf_error(file, e))?;
-    if is_unsorted(&mdf) {
-        let sorted = sorted_copy(&mdf).map_err(|e| mdf_error(file, e))?;
-        mdf = MDF::from_bytes(sorted).map_err(|e| mdf_error(file, e))?;
-    }
+    let bytes =
+        crate::mdf_sort::sort(as_version_4_10(bytes)).map_err(|e| unreadable(e.to_string()))?;
+    let mdf = MDF::from_bytes(bytes).map_err(|e| mdf_error(file, e))?;
     mdf.channel_groups()
         .iter()
         .map(|g| read_group(g, file))
         .collect()
+}
+
+/// The bus groups' data frames, in time order, decoded with `databases`: one group per
+/// message (and multiplex case), its master named `time`. An error when frames exist and
+/// not one has an identifier the databases define.
+fn decoded_groups(groups: &[Group], databases: &[Database]) -> Result<Vec<Group>, LogError> {
+    let buses: Vec<&Frames> = groups.iter().filter_map(|g| g.frames.as_ref()).collect();
+    let frames = match buses.as_slice() {
+        [] => return Ok(Vec::new()),
+        [one] => std::borrow::Cow::Borrowed(*one),
+        many => std::borrow::Cow::Owned(merged(many)),
+    };
+    let decoding = roadid_can::decode(&frames, databases);
+    if decoding.groups.is_empty() && !frames.is_empty() {
+        let files: Vec<&str> = databases.iter().map(|d| d.file.as_str()).collect();
+        return Err(DbcError::no_matching_frame(
+            &files,
+            decoding.undefined.keys().copied(),
+            databases.iter().flat_map(Database::ids),
+        )
+        .into());
+    }
+    Ok(decoding
+        .groups
+        .into_iter()
+        .map(|g| Group {
+            master: Some(("time".to_string(), g.time_s)),
+            channels: g
+                .signals
+                .into_iter()
+                .map(|s| Channel::number(s.name, s.unit, s.values))
+                .collect(),
+            bus: None,
+            frames: None,
+        })
+        .collect())
+}
+
+/// Several groups' frames as one stream in time order (stable: equal times keep their
+/// groups' order).
+fn merged(buses: &[&Frames]) -> Frames {
+    let mut order: Vec<(usize, usize)> = buses
+        .iter()
+        .enumerate()
+        .flat_map(|(b, f)| (0..f.len()).map(move |i| (b, i)))
+        .collect();
+    order.sort_by(|x, y| buses[x.0].time_s[x.1].total_cmp(&buses[y.0].time_s[y.1]));
+    let mut out = Frames::with_capacity(order.len());
+    for (b, i) in order {
+        out.push(buses[b].time_s[i], buses[b].id[i], buses[b].payload(i));
+    }
+    out
 }
 
 /// The identification block's version number (`320` for 3.20, `410` for 4.10); 0 if the
@@ -322,16 +398,31 @@ fn as_version_4_10(mut bytes: Vec<u8>) -> Vec<u8> {
 
 /// Parses an MDF4 log into one table on one time base. `file` names the source in error
 /// messages.
-pub fn read_mdf(bytes: Vec<u8>, file: &str) -> Result<Table, LogError> {
-    let notes = if crate::mdf_finalise::is_unfinalised(&bytes) {
+pub fn read_mdf(bytes: Vec<u8>, file: &str, databases: &[Database]) -> Result<Table, LogError> {
+    let mut notes = if crate::mdf_finalise::is_unfinalised(&bytes) {
         vec![crate::mdf_finalise::NOTE.to_string()]
     } else {
         Vec::new()
     };
-    let timed: Vec<(String, Vec<f64>, Vec<Channel>)> = read_groups(bytes, file)?
+    let groups = read_groups(bytes, file, databases)?;
+    let raw_buses = bus_structures(&groups, databases);
+    // Bus groups hold frames, not signals: they give no channel (and no time base).
+    let timed: Vec<(String, Vec<f64>, Vec<Channel>)> = groups
         .into_iter()
+        .filter(|g| g.bus.is_none())
         .filter_map(|g| g.master.map(|(name, time)| (name, time, g.channels)))
         .collect();
+    if let Some(structures) = raw_buses {
+        if timed.is_empty() {
+            return Err(LogError::NeedsDbc {
+                file: file.to_string(),
+                structures,
+            });
+        }
+        notes.push(format!(
+            "raw bus frames ({structures}) are not decoded: a DBC file decodes them"
+        ));
+    }
     let base = timed
         .iter()
         .enumerate()
@@ -371,11 +462,19 @@ pub fn read_mdf(bytes: Vec<u8>, file: &str) -> Result<Table, LogError> {
     })
 }
 
-/// The file rewritten column-oriented (every channel group in its own data group).
-fn sorted_copy(mdf: &MDF) -> Result<Vec<u8>, MdfError> {
-    let groups = mdf.channel_groups();
-    let bytes = groups.first().map_or(&[][..], |g| g.mmap());
-    to_column_oriented_bytes(bytes, &ColumnOptions::default()).map(|(sorted, _)| sorted)
+/// The names of the bus structures with data frames that no database decodes, listed
+/// for a person (`CAN_DataFrame in group 0`); `None` when there are none.
+fn bus_structures(groups: &[Group], databases: &[Database]) -> Option<String> {
+    if !databases.is_empty() {
+        return None;
+    }
+    let raw: Vec<String> = groups
+        .iter()
+        .enumerate()
+        .filter(|(_, g)| g.frames.as_ref().is_some_and(|f| !f.is_empty()))
+        .filter_map(|(i, g)| Some(format!("{} in group {i}", g.bus.as_ref()?)))
+        .collect();
+    (!raw.is_empty()).then(|| raw.join(", "))
 }
 
 #[cfg(test)]
@@ -395,7 +494,7 @@ mod tests {
     fn text_and_garbage_are_not_mdf() {
         assert!(!is_mdf(b"time,vx\n"));
         assert!(matches!(
-            read_mdf(b"MDF     4.10    garbage".to_vec(), "g.mf4"),
+            read_mdf(b"MDF     4.10    garbage".to_vec(), "g.mf4", &[]),
             Err(LogError::Mdf { .. })
         ));
     }

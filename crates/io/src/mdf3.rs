@@ -278,6 +278,8 @@ fn group(channels: &[Cn], records: &[u8], size: usize) -> Group {
     Group {
         master,
         channels: channels.collect(),
+        bus: None,
+        frames: None,
     }
 }
 

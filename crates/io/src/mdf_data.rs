@@ -112,12 +112,21 @@ fn channels(bytes: &[u8], group: u64) -> Vec<u64> {
     let link = |addr: u64, i: usize| block(bytes, addr).and_then(|(_, _, l)| l.get(i).copied());
     let mut out = Vec::new();
     let mut seen = std::collections::HashSet::new();
-    let mut pending: Vec<u64> = Vec::new();
     let mut cg = link(group, 1).unwrap_or(0);
-    while cg != 0 && seen.insert(cg) {
-        pending.extend(link(cg, 1));
+    while cg != 0 && seen.insert(cg) && out.len() < 1 << 20 {
+        out.extend(channels_of_group(bytes, cg));
         cg = link(cg, 0).unwrap_or(0);
     }
+    out
+}
+
+/// The channel blocks of the channel group at `group`, and the channels they are
+/// composed of, each once.
+pub(crate) fn channels_of_group(bytes: &[u8], group: u64) -> Vec<u64> {
+    let link = |addr: u64, i: usize| block(bytes, addr).and_then(|(_, _, l)| l.get(i).copied());
+    let mut out = Vec::new();
+    let mut seen = std::collections::HashSet::new();
+    let mut pending: Vec<u64> = link(group, 1).into_iter().collect();
     while let Some(cn) = pending.pop() {
         let is_channel = block(bytes, cn).is_some_and(|(id, ..)| id == b"CN");
         if cn == 0 || !is_channel || !seen.insert(cn) || out.len() >= 1 << 20 {
@@ -237,7 +246,7 @@ fn untranspose(data: &[u8], columns: usize) -> Vec<u8> {
 
 /// Appends a block of `kind` (`DT`, `SD`) holding `data` (8-byte aligned, as blocks are)
 /// and gives its address.
-fn append_block(bytes: &mut Vec<u8>, kind: [u8; 2], data: &[u8]) -> u64 {
+pub(crate) fn append_block(bytes: &mut Vec<u8>, kind: [u8; 2], data: &[u8]) -> u64 {
     bytes.resize(bytes.len().div_ceil(8) * 8, 0);
     let at = bytes.len() as u64;
     bytes.extend_from_slice(b"##");

@@ -388,15 +388,15 @@ fn with_formula(formula: &str) -> Vec<u8> {
 /// parse is an error naming the channel, never raw values read as physical ones.
 #[test]
 fn a_conversion_formula_is_applied_or_refused_by_name() {
-    let parsed = roadid_io::parse_log(with_formula("X * 2 + 1"), "f.mf4").unwrap();
-    let raw = roadid_io::parse_log(fixture("braking.mf4"), "plain.mf4").unwrap();
+    let parsed = roadid_io::parse_log(with_formula("X * 2 + 1"), "f.mf4", &[]).unwrap();
+    let raw = roadid_io::parse_log(fixture("braking.mf4"), "plain.mf4", &[]).unwrap();
     let (converted, original) = (&parsed.table.channels[1], &raw.table.channels[1]);
     assert_eq!(converted.name, original.name);
     let (got, want) = (converted.numbers().unwrap(), original.numbers().unwrap());
     for (g, w) in got.iter().zip(want) {
         assert_eq!(*g, w * 2.0 + 1.0);
     }
-    match roadid_io::parse_log(with_formula("X * / 2"), "bad.mf4") {
+    match roadid_io::parse_log(with_formula("X * / 2"), "bad.mf4", &[]) {
         Err(LogError::MdfFormula {
             channel, formula, ..
         }) => {
@@ -498,7 +498,7 @@ fn mdf3_file(conversion: (u16, &[f64])) -> Vec<u8> {
 #[test]
 fn an_mdf3_file_is_read_and_an_unread_conversion_is_named() {
     let file = mdf3_file((0, &[1.0, 0.5]));
-    let list = roadid_io::list_channels(file, "small.mdf").unwrap();
+    let list = roadid_io::list_channels(file, "small.mdf", &[]).unwrap();
     let count = list
         .iter()
         .find(|c| c.name == "count")
@@ -511,7 +511,7 @@ fn an_mdf3_file_is_read_and_an_unread_conversion_is_named() {
     let t = list.iter().find(|c| c.master).unwrap();
     assert_eq!((t.name.as_str(), t.range), ("t", Some((0.0, 0.02))));
     let polynomial = mdf3_file((6, &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0]));
-    let err = roadid_io::list_channels(polynomial, "poly.mdf")
+    let err = roadid_io::list_channels(polynomial, "poly.mdf", &[])
         .unwrap_err()
         .to_string();
     assert!(
@@ -530,7 +530,7 @@ proptest::proptest! {
         let at = at % bytes.len();
         bytes[at] ^= mask;
         bytes.truncate(bytes.len() - cut.min(bytes.len() - 1));
-        let _ = roadid_io::list_channels(bytes.clone(), "damaged.mdf");
+        let _ = roadid_io::list_channels(bytes.clone(), "damaged.mdf", &[]);
         if let Ok(loaded) = load_log(bytes, "damaged.mdf", &Config::default()) {
             common::assert_trustworthy(&loaded);
         }

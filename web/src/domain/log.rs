@@ -143,7 +143,7 @@ pub fn file_log(name: &str, bytes: Vec<u8>, config: &Config) -> Result<LoadedLog
 /// Worker or the page's main thread hands to [`open_parsed`].
 pub fn parse_file(name: &str, bytes: Vec<u8>) -> Result<(ParsedLog, String), LogError> {
     let sha256 = roadid_report::html::sha256_hex(&bytes);
-    Ok((roadid_io::parse_log(bytes, name)?, sha256))
+    Ok((roadid_io::parse_log(bytes, name, &[])?, sha256))
 }
 
 /// A parsed file (from [`file_log`], or from a Web Worker) mapped as [`file_log`] maps it.
