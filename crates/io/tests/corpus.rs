@@ -70,6 +70,20 @@ fn corpus() -> PathBuf {
     )
 }
 
+/// The corpus, or `None` (said on stderr) where it is not beside the checkout and
+/// `ROADID_SKIP_CORPUS` is set, as `scripts/test.sh` sets it and says so.
+fn corpus_here() -> Option<PathBuf> {
+    let dir = corpus();
+    if std::env::var_os("ROADID_SKIP_CORPUS").is_some() && !dir.exists() {
+        eprintln!(
+            "{}: no MDF corpus here; ROADID_SKIP_CORPUS is set",
+            dir.display()
+        );
+        return None;
+    }
+    Some(dir)
+}
+
 /// Whether `ours` equals asammdf's `theirs`: exactly, or to 1e-9 of its magnitude.
 fn same_value(ours: f64, theirs: f64) -> bool {
     (ours - theirs).abs() <= 1e-9 * theirs.abs().max(1.0)
@@ -115,15 +129,9 @@ fn mismatches(manifest: &Value, ours: &[ChannelSummary]) -> (Vec<String>, usize)
 
 #[test]
 fn the_corpus_is_read_as_asammdf_reads_it_or_refused_with_a_reason() {
-    let dir = corpus();
-    // scripts/test.sh says so where the corpus is not beside the checkout.
-    if std::env::var_os("ROADID_SKIP_CORPUS").is_some() && !dir.exists() {
-        eprintln!(
-            "{}: no MDF corpus here; ROADID_SKIP_CORPUS is set",
-            dir.display()
-        );
+    let Some(dir) = corpus_here() else {
         return;
-    }
+    };
     let manifest: Value = serde_json::from_str(
         &std::fs::read_to_string(dir.join("manifest.json"))
             .unwrap_or_else(|e| panic!("{}: {e} (set ROADID_MDF_CORPUS)", dir.display())),
@@ -184,14 +192,9 @@ fn the_corpus_is_read_as_asammdf_reads_it_or_refused_with_a_reason() {
 /// group, its timestamps and every signal's values, to 1e-9 of their magnitude.
 #[test]
 fn the_raw_can_log_decodes_as_asammdf_decoded_it() {
-    let dir = corpus();
-    if std::env::var_os("ROADID_SKIP_CORPUS").is_some() && !dir.exists() {
-        eprintln!(
-            "{}: no MDF corpus here; ROADID_SKIP_CORPUS is set",
-            dir.display()
-        );
+    let Some(dir) = corpus_here() else {
         return;
-    }
+    };
     let read = |name: &str| std::fs::read(dir.join(name)).expect("a corpus file");
     let dbc = roadid_io::Database::parse(&read("dbc/canmod-gps.dbc"), "canmod-gps.dbc")
         .expect("the DBC parses");
@@ -242,14 +245,9 @@ fn the_raw_can_log_decodes_as_asammdf_decoded_it() {
 /// DBC that defines none of the log's frames (list both sides' identifiers).
 #[test]
 fn raw_frames_without_a_matching_dbc_are_refused_with_what_to_do() {
-    let dir = corpus();
-    if std::env::var_os("ROADID_SKIP_CORPUS").is_some() && !dir.exists() {
-        eprintln!(
-            "{}: no MDF corpus here; ROADID_SKIP_CORPUS is set",
-            dir.display()
-        );
+    let Some(dir) = corpus_here() else {
         return;
-    }
+    };
     let raw = "css-api-examples__datastore_00000005-60FEB5A8.MF4";
     let bytes = std::fs::read(dir.join("files").join(raw)).unwrap();
     let config = roadid_core::Config::default();
@@ -279,14 +277,9 @@ fn raw_frames_without_a_matching_dbc_are_refused_with_what_to_do() {
 /// its DBC after the same damage: read, or refused with an error, never a panic.
 #[test]
 fn damaged_bus_logs_are_read_or_refused() {
-    let dir = corpus();
-    if std::env::var_os("ROADID_SKIP_CORPUS").is_some() && !dir.exists() {
-        eprintln!(
-            "{}: no MDF corpus here; ROADID_SKIP_CORPUS is set",
-            dir.display()
-        );
+    let Some(dir) = corpus_here() else {
         return;
-    }
+    };
     let dbc = std::fs::read(dir.join("dbc/canmod-gps.dbc")).unwrap();
     let dbc = roadid_io::Database::parse(&dbc, "canmod-gps.dbc").unwrap();
     let files = [
