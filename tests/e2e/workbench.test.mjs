@@ -206,6 +206,36 @@ test('a compressed MDF4 log and an unfinalised one identify in the browser as th
   await page.close();
 });
 
+test('a raw CAN log opens with its DBC and identifies in the browser as in the CLI', async () => {
+  const { page, errors } = await openWorkbench();
+  // The simulator's joint-braking run as raw CAN frames (tests/fixtures/can/), and the
+  // CLI's identification of it with its DBC: each wheel's road at the end of the log.
+  const mf4 = join(root, 'tests/fixtures/can/joint-braking.mf4');
+  const dbc = join(root, 'tests/fixtures/can/joint-braking.dbc');
+  const rows = roadid('identify', mf4, '--dbc', dbc).trim().split('\n').slice(1).map((l) => l.split(','));
+  const lastRoad = (wheel) => rows.filter((r) => r[1] === wheel && r[6]).at(-1)[6];
+  const want = ['fl', 'fr', 'rl', 'rr'].map(lastRoad);
+  // The frames alone: the page says to give the DBC, and what was open stays.
+  await page.setInputFiles('#log-file', mf4);
+  await page.waitForSelector('#error:not([hidden])');
+  assert.match(await page.textContent('#error'), /raw bus frames \(CAN_DataFrame in group 0\).*open or drop the DBC with the log/);
+  // The log and its DBC chosen together: decoded in the worker, mapped, identified.
+  await page.setInputFiles('#log-file', [mf4, dbc]);
+  await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('joint-braking.mf4 · 1000 samples'));
+  assert.match(await page.textContent('#dbc-files'), /CAN databases: joint-braking\.dbc/);
+  const wheel = await page.$eval('#signals tr[data-signal="omega_fl"] td.origin', (td) => td.textContent);
+  assert.match(wheel, /WheelSpeedFL \[rad\/s\]/);
+  await page.waitForFunction((roads) => {
+    const shown = [...document.querySelectorAll('#results tbody td.road')].map((td) => td.textContent);
+    return JSON.stringify(shown) === roads;
+  }, JSON.stringify(want));
+  // The DBC is kept: the log opened again alone decodes as before.
+  await page.setInputFiles('#log-file', mf4);
+  await page.waitForFunction(() => !document.querySelector('#error') || document.querySelector('#error').hidden);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 /** `bytes` (a sorted MDF4 file with one data block) made unfinalised, as a logger leaves
  * it: the data block moved to the end with the length of an empty block, the channel
  * group's record count zero, `UnFinMF ` and the flags that say so. */

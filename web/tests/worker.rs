@@ -375,6 +375,7 @@ fn a_worker_parses_a_file_as_the_page_would() {
         job: 11,
         name: "drive.csv".into(),
         bytes: CSV.as_bytes().to_vec(),
+        dbcs: Vec::new(),
     });
     let want = roadid_io::parse_log(CSV.as_bytes().to_vec(), "drive.csv", &[]).unwrap();
     let Some(Reply::Parsed {
@@ -421,10 +422,58 @@ fn a_worker_parses_a_file_as_the_page_would() {
         job: 12,
         name: "notes.csv".into(),
         bytes: b"hello".to_vec(),
+        dbcs: Vec::new(),
     });
     assert!(
         matches!(&bad, Some(Reply::Error { job: 12, message }) if message.contains("notes.csv")),
         "{bad:?}"
+    );
+}
+
+const RAW_CAN: &[u8] = include_bytes!("../../tests/fixtures/can/joint-braking.mf4");
+const RAW_CAN_DBC: &[u8] = include_bytes!("../../tests/fixtures/can/joint-braking.dbc");
+
+/// A raw CAN log and its DBC, sent to a worker through the message as the page sends
+/// them: the worker decodes the frames into the same table as the native reader; a DBC
+/// that is not DBC comes back as the reader's error, with its line.
+#[wasm_bindgen_test]
+fn a_worker_decodes_a_raw_can_log_with_the_dbc_sent_along() {
+    use roadid_web::domain::log::DbcFile;
+    let dbc = DbcFile {
+        name: "joint-braking.dbc".into(),
+        bytes: RAW_CAN_DBC.to_vec(),
+    };
+    let request = |dbc: DbcFile| Request::Parse {
+        job: 21,
+        name: "joint-braking.mf4".into(),
+        bytes: RAW_CAN.to_vec(),
+        dbcs: vec![dbc],
+    };
+    // Through the message, as the page sends it.
+    let sent = Request::decode(&request(dbc.clone()).encode().message).unwrap();
+    let mut worker = Worker::default();
+    let Some(Reply::Parsed { parsed, .. }) = worker.handle(sent) else {
+        panic!("not parsed")
+    };
+    let database = roadid_io::Database::parse(RAW_CAN_DBC, "joint-braking.dbc").unwrap();
+    let want = roadid_io::parse_log(RAW_CAN.to_vec(), "joint-braking.mf4", &[database]).unwrap();
+    // The same channels and samples (bit for bit: NaN where a message had not come yet).
+    assert_eq!(parsed.table.names(), want.table.names());
+    for (a, b) in parsed.table.channels.iter().zip(&want.table.channels) {
+        let bits = |c: &roadid_io::Channel| -> Vec<u64> {
+            c.numbers().unwrap().iter().map(|v| v.to_bits()).collect()
+        };
+        assert_eq!((bits(a), &a.unit), (bits(b), &b.unit), "{}", a.name);
+    }
+    assert!(parsed.table.channel("WheelSpeedFL").is_some());
+    let broken = DbcFile {
+        bytes: b"VERSION \"\"\n\nBO_ 1 M: 8 X\n SG_ S : 0|8@1+ (1,0 [0|1] \"\" X\n".to_vec(),
+        ..dbc
+    };
+    let reply = worker.handle(request(broken));
+    assert!(
+        matches!(&reply, Some(Reply::Error { job: 21, message }) if message.contains("joint-braking.dbc: line 4")),
+        "{reply:?}"
     );
 }
 

@@ -36,6 +36,8 @@ use roadid_core::{identify_log, Config, Wheel, WheelEstimate};
 use roadid_exchange::Format;
 use roadid_io::Database;
 
+mod mf4_out;
+
 #[derive(Parser)]
 #[command(
     name = "roadid",
@@ -59,7 +61,8 @@ enum Command {
         #[arg(long)]
         config: Option<PathBuf>,
     },
-    /// Identify mu_max and s_op over a log; CSV, one row per sample per wheel.
+    /// Identify mu_max and s_op over a log: CSV, one row per sample per wheel; or with
+    /// `--out result.mf4` an MDF 4.10 file of the same results, per wheel a channel.
     Identify {
         log: PathBuf,
         #[command(flatten)]
@@ -96,6 +99,10 @@ enum Command {
         seed: u64,
         #[arg(long, default_value_t = 1000.0)]
         rate: f64,
+        /// With `--out run.mf4`: the rate of each CAN message, in Hz.
+        #[arg(long, default_value_t = 100.0)]
+        can_rate: f64,
+        /// A CSV log, or with an .mf4 name the raw CAN bus log, and its DBC beside it.
         #[arg(long)]
         out: Option<PathBuf>,
     },
@@ -257,9 +264,10 @@ fn run(command: Command) -> CliResult {
             name: Some(name),
             seed,
             rate,
+            can_rate,
             out,
             ..
-        } => simulate(&name, seed, rate, out.as_deref()),
+        } => simulate(&name, seed, rate, can_rate, out.as_deref()),
         Command::Plot {
             log,
             dbc,
@@ -617,8 +625,32 @@ fn csv_text(s: &str) -> String {
 pub const IDENTIFY_COLUMNS: &str =
     "time,wheel,slip,mu,fx,fz,road,mu_max,s_op,confidence,mu_max_table,scale,scale_std,target_slip,flags";
 
+/// Whether `out` names an MF4 file (by its extension).
+fn is_mf4(out: Option<&Path>) -> bool {
+    out.and_then(Path::extension)
+        .is_some_and(|e| e.eq_ignore_ascii_case("mf4"))
+}
+
 fn identify(path: &Path, dbcs: &[Database], config: &Config, out: Option<&Path>) -> CliResult {
     let loaded = load_log(path, dbcs, config)?;
+    let counts = match out.filter(|_| is_mf4(out)) {
+        Some(mf4) => {
+            let (bytes, estimator) = mf4_out::identification_mf4(&loaded.log, config)?;
+            fs::write(mf4, bytes).map_err(|e| anyhow!("{}: {e}", mf4.display()))?;
+            estimator.flag_counts()
+        }
+        None => identify_csv(&loaded, config, out)?,
+    };
+    report_flags(path, counts);
+    Ok(())
+}
+
+/// The identification as CSV, one row per sample and wheel; each wheel's flag counts.
+fn identify_csv(
+    loaded: &roadid_io::LoadedLog,
+    config: &Config,
+    out: Option<&Path>,
+) -> anyhow::Result<[roadid_core::FlagCounts; 4]> {
     let names: Vec<String> = config.roads.iter().map(|r| csv_text(&r.name)).collect();
     let mut result = Ok(());
     let mut counts = [roadid_core::FlagCounts::default(); 4];
@@ -635,6 +667,11 @@ fn identify(path: &Path, dbcs: &[Database], config: &Config, out: Option<&Path>)
         counts = estimator.flag_counts();
         std::mem::replace(&mut result, Ok(()))
     })?;
+    Ok(counts)
+}
+
+/// Each wheel's flagged samples, one line on stderr per wheel that has any.
+fn report_flags(path: &Path, counts: [roadid_core::FlagCounts; 4]) {
     for (wheel, counts) in Wheel::ALL.iter().zip(counts) {
         let flagged: Vec<String> = counts
             .named()
@@ -651,7 +688,6 @@ fn identify(path: &Path, dbcs: &[Database], config: &Config, out: Option<&Path>)
             );
         }
     }
-    Ok(())
 }
 
 /// The machine's cores, for the runs that split the wheels across threads.
@@ -809,7 +845,9 @@ fn inspect(path: &Path, dbcs: &[Database], config: &Config) -> CliResult {
     })
 }
 
-fn simulate(name: &str, seed: u64, rate: f64, out: Option<&Path>) -> CliResult {
+/// A scenario's log: CSV, or for an `.mf4` output the raw CAN frames of its measured
+/// signals at `can_rate` per message, with their DBC beside it (`run.dbc`).
+fn simulate(name: &str, seed: u64, rate: f64, can_rate: f64, out: Option<&Path>) -> CliResult {
     let scenario = roadid_sim::scenario(name)
         .ok_or_else(|| anyhow!("no scenario {name:?}; `roadid simulate --list` lists them"))?;
     if !(rate.is_finite() && (1.0..=10_000.0).contains(&rate)) {
@@ -822,7 +860,23 @@ fn simulate(name: &str, seed: u64, rate: f64, out: Option<&Path>) -> CliResult {
             rate_hz: rate,
         },
     );
-    write_out(out, |w| roadid_io::write_csv(&sim.to_table(), w))
+    let raw_can = out.filter(|p| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("mf4")));
+    let Some(path) = raw_can else {
+        return write_out(out, |w| roadid_io::write_csv(&sim.to_table(), w));
+    };
+    if !(can_rate.is_finite() && (1.0..=1000.0).contains(&can_rate)) {
+        bail!("--can-rate {can_rate}: must be between 1 and 1000 Hz");
+    }
+    let raw = sim.to_raw_can(can_rate);
+    let dbc = path.with_extension("dbc");
+    fs::write(path, &raw.mf4).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+    fs::write(&dbc, raw.dbc).map_err(|e| anyhow!("{}: {e}", dbc.display()))?;
+    eprintln!(
+        "roadid: wrote {} (raw CAN at {can_rate} Hz) and its DBC {}",
+        path.display(),
+        dbc.display()
+    );
+    Ok(())
 }
 
 fn plot(path: &Path, dbcs: &[Database], config: &Config, wheel: &str, out: &Path) -> CliResult {

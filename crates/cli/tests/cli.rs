@@ -521,3 +521,158 @@ fn every_log_command_takes_dbc_files() {
         "{out}"
     );
 }
+
+/// The raw-CAN workflow end to end: a scenario written as raw CAN frames at 100 Hz per
+/// message with its DBC (`simulate --out run.mf4`), identified with `--dbc`, against the
+/// same run's 1 kHz CSV twin. The bus log is a tenth of the rate, staggered and quantised,
+/// so the roads agree on most samples, not all (they part near each road change, where
+/// the recognition's latency in samples differs); μmax agrees closely where they agree.
+#[test]
+fn a_raw_can_log_with_its_dbc_identifies_as_its_csv_twin() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let (mf4, csv) = (dir.join("joint.mf4"), dir.join("joint.csv"));
+    let scenario = "paper-joint-braking";
+    stdout(&roadid(&["simulate", scenario, "--out", arg(&mf4)]));
+    stdout(&roadid(&["simulate", scenario, "--out", arg(&csv)]));
+    let dbc = dir.join("joint.dbc");
+    assert!(dbc.exists(), "the DBC is written beside the MF4");
+    let can = stdout(&roadid(&["identify", arg(&mf4), "--dbc", arg(&dbc)]));
+    let twin = stdout(&roadid(&["identify", arg(&csv)]));
+    // (time, wheel, road, mu_max) of each identified row.
+    fn rows(text: &str) -> Vec<(f64, String, String, f64)> {
+        text.lines()
+            .skip(1)
+            .filter_map(|l| {
+                let f: Vec<&str> = l.split(',').collect();
+                let mu: f64 = f[7].parse().ok()?;
+                Some((f[0].parse().ok()?, f[1].to_string(), f[6].to_string(), mu))
+            })
+            .collect()
+    }
+    let (can, twin) = (rows(&can), rows(&twin));
+    assert!(
+        can.len() > 3500,
+        "{} identified CAN rows of 4000",
+        can.len()
+    );
+    let mut agree = 0;
+    let mut mu_differences = Vec::new();
+    for (t, wheel, road, mu) in &can {
+        // The twin's row at the same time and wheel (1 kHz: within half a millisecond).
+        let near = twin
+            .iter()
+            .filter(|r| &r.1 == wheel && (r.0 - t).abs() <= 5e-4)
+            .min_by(|a, b| (a.0 - t).abs().total_cmp(&(b.0 - t).abs()));
+        if let Some(other) = near.filter(|o| &o.2 == road) {
+            agree += 1;
+            mu_differences.push((mu - other.3).abs());
+        }
+    }
+    let share = agree as f64 / can.len() as f64;
+    mu_differences.sort_by(f64::total_cmp);
+    let median = mu_differences[mu_differences.len() / 2];
+    // Measured 2026-12-20: 0.87-0.90 of the samples, median |Δμmax| 0.002.
+    assert!(share >= 0.8, "the roads agree on {share:.3} of the samples");
+    assert!(median <= 0.01, "median |Δμmax| {median}");
+    // And each wheel ends on the twin's road.
+    for wheel in ["fl", "fr", "rl", "rr"] {
+        let last = |r: &[(f64, String, String, f64)]| {
+            r.iter().rev().find(|x| x.1 == wheel).map(|x| x.2.clone())
+        };
+        assert_eq!(last(&can), last(&twin), "wheel {wheel}'s last road");
+    }
+}
+
+/// `identify --out result.mf4`: the results as MDF 4.10, per wheel a channel of each
+/// numeric column, the roads as codes with a value-to-text conversion. Its layout is what
+/// asammdf read from it (`tests/fixtures/can/identification.json`, written by
+/// `scripts/make-can-fixtures.py`: names, units, counts, and road texts that are the
+/// table's names); its values are the CSV output's, sample by sample.
+#[test]
+fn identify_writes_mf4_that_asammdf_reads_with_the_csv_values() {
+    let fixtures = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures/can");
+    let (log, dbc) = (
+        fixtures.join("joint-braking.mf4"),
+        fixtures.join("joint-braking.dbc"),
+    );
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("result.mf4");
+    let args = ["identify", arg(&log), "--dbc", arg(&dbc)];
+    stdout(&roadid(&[&args[..], &["--out", arg(&out)]].concat()));
+    let csv = stdout(&roadid(&args));
+    let bytes = std::fs::read(&out).unwrap();
+    let groups = roadid_io::mdf::read_groups(bytes, "result.mf4", &[]).unwrap();
+    let asammdf: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(fixtures.join("identification.json")).unwrap())
+            .unwrap();
+    let asammdf = asammdf.as_object().unwrap();
+    let group = &groups[0];
+    let (_, time) = group.master.as_ref().unwrap();
+    let mut names = vec![("time".to_string(), "s".to_string(), time.len())];
+    names.extend(
+        group
+            .channels
+            .iter()
+            .map(|c| (c.name.clone(), c.unit.clone(), c.len())),
+    );
+    let theirs: Vec<(String, String, usize)> = asammdf
+        .iter()
+        .map(|(n, c)| {
+            (
+                n.clone(),
+                c["unit"].as_str().unwrap().into(),
+                c["samples"].as_u64().unwrap() as usize,
+            )
+        })
+        .collect();
+    // (serde_json's objects are sorted by name.)
+    names.sort();
+    assert_eq!(names, theirs, "the channels asammdf reads");
+    // The roads asammdf showed are the table's names, or "not identified".
+    let table: Vec<String> = roadid_core_roads();
+    let texts = asammdf["road_fl"]["texts"].as_array().unwrap();
+    assert!(texts.iter().all(|t| {
+        let t = t.as_str().unwrap();
+        t == "not identified" || table.iter().any(|r| r == t)
+    }));
+    // Sample by sample, the MF4's columns are the CSV's: the roads as their texts (the
+    // reader reads a value-to-text channel as texts), numbers exactly (both print the same
+    // f64; the CSV in shortest round-trip form).
+    let column = |name: &str| group.channels.iter().find(|c| c.name == name).unwrap();
+    let road = match &column("road_fl").values {
+        roadid_io::Values::Text(t) => t.clone(),
+        other => panic!("road_fl read as {other:?}"),
+    };
+    let mu_max = column("mu_max_fl").numbers().unwrap();
+    let fx = column("fx_fl").numbers().unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    let fl: Vec<&Vec<&str>> = rows.iter().filter(|r| r[1] == "fl").collect();
+    assert_eq!(fl.len(), road.len());
+    for (k, row) in fl.iter().enumerate() {
+        let shown = if row[6].is_empty() {
+            "not identified"
+        } else {
+            row[6]
+        };
+        assert_eq!(road[k], shown, "sample {k}: road");
+        let number = |text: &str| text.parse::<f64>().unwrap_or(f64::NAN);
+        assert!(
+            number(row[7]).total_cmp(&mu_max[k]).is_eq(),
+            "sample {k}: mu_max"
+        );
+        assert!(number(row[4]).total_cmp(&fx[k]).is_eq(), "sample {k}: fx");
+    }
+}
+
+/// The default road table's names, as `roadid roads` prints them.
+fn roadid_core_roads() -> Vec<String> {
+    let text = stdout(&roadid(&["roads"]));
+    text.lines()
+        .skip(1)
+        .filter_map(|l| l.split(',').next())
+        .map(|n| n.trim_matches('"').to_string())
+        .collect()
+}

@@ -119,8 +119,8 @@ pub enum LogError {
     Dbc(#[from] roadid_can::DbcError),
     #[error(
         "{file}: the log holds raw bus frames ({structures}) and no decoded signals; \
-         give the DBC file(s) that decode them with --dbc FILE (the CLI's; the \
-         workbench does not decode bus frames yet)"
+         give the DBC file(s) that decode them (--dbc FILE in the CLI; in the \
+         workbench, open or drop the DBC with the log)"
     )]
     NeedsDbc { file: String, structures: String },
     #[error("{file}:{line}: {message}")]

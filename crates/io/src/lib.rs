@@ -10,6 +10,7 @@
 //! written by [`csv_log::write_csv`]. [`channels`] lists every channel of a file as it is.
 
 pub mod bus;
+pub mod bus_write;
 pub mod channels;
 pub mod config_json;
 pub mod csv_log;
@@ -22,6 +23,7 @@ pub mod mdf3;
 pub mod mdf_data;
 pub mod mdf_finalise;
 pub mod mdf_sort;
+pub mod mdf_write;
 pub mod screen;
 pub mod table;
 pub mod units;

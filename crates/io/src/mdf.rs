@@ -5,7 +5,8 @@
 //! - [`read_mdf`] gives a [`Table`]: its first channel is the time base, named as the
 //!   file's master channel, then every numeric channel of every channel group, with its
 //!   unit and with the file's conversions (linear, formula, tables) applied by `mf4-rs`.
-//!   Invalid samples are NaN.
+//!   Invalid samples are NaN. A value-to-text conversion whose every result is a text
+//!   makes a text channel (its samples' texts).
 //! - The time base is the master of the group with the most records. Channels of other
 //!   groups are resampled onto it by linear interpolation (NaN outside their own time
 //!   range); a channel name that appears in two groups is taken from the first.
@@ -33,6 +34,7 @@ use mf4_rs::api::channel_group::ChannelGroup;
 use mf4_rs::api::mdf::MDF;
 use mf4_rs::blocks::conversion::ConversionType;
 use mf4_rs::error::MdfError;
+use mf4_rs::parsing::decoder::DecodedValue;
 use mf4_rs::parsing::raw_channel::RawChannel;
 use roadid_can::{Database, DbcError, Frames};
 
@@ -110,6 +112,12 @@ fn read_group(group: &ChannelGroup<'_>, file: &str) -> Result<Group, LogError> {
             .unit()
             .map_err(|e| mdf_error(file, e))?
             .unwrap_or_default();
+        if let Some(texts) = texts(&channel, file)? {
+            if !name.is_empty() && texts.len() as u64 == records {
+                channels.push(Channel::text(name, texts));
+            }
+            continue;
+        }
         let values = match formula(&channel, &name, file)? {
             Some(convert) => raw_values(group, &channel)
                 .map_err(|e| mdf_error(file, e))?
@@ -138,6 +146,25 @@ fn read_group(group: &ChannelGroup<'_>, file: &str) -> Result<Group, LogError> {
         bus,
         frames,
     })
+}
+
+/// A channel whose value-to-text conversion gives every sample a text (a road, a gear
+/// state), as those texts (empty where a sample is invalid); `None` for any other channel,
+/// and for a value-to-text conversion that also gives numbers (text and scale).
+fn texts(channel: &MdfChannel<'_>, file: &str) -> Result<Option<Vec<String>>, LogError> {
+    let conversion = channel.conversion().map_err(|e| mdf_error(file, e))?;
+    if !conversion.is_some_and(|c| c.cc_type == ConversionType::ValueToText) {
+        return Ok(None);
+    }
+    let values = channel.values().map_err(|e| mdf_error(file, e))?;
+    Ok(values
+        .into_iter()
+        .map(|v| match v {
+            Some(DecodedValue::String(text)) => Some(text),
+            None => Some(String::new()),
+            Some(_) => None,
+        })
+        .collect())
 }
 
 /// A parsed conversion: raw value to physical value.

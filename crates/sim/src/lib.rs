@@ -9,6 +9,7 @@
 //! (ABS and PID), [`model`] (equations and integration), [`run`] (sensors, recording),
 //! [`mod@scenario`] (presets).
 
+pub mod can;
 pub mod control;
 pub mod model;
 pub mod output;

@@ -134,16 +134,57 @@ pub fn scenario_log(name: &str) -> Result<LoadedLog, WebError> {
 /// A configured channel this file does not have is passed over (its signal is guessed,
 /// and the signal table says so): a mapping kept from another logger's files must not
 /// keep this one from opening. Choosing a channel in the table is strict again.
-pub fn file_log(name: &str, bytes: Vec<u8>, config: &Config) -> Result<LoadedLog, WebError> {
-    let (parsed, sha256) = parse_file(name, bytes)?;
+pub fn file_log(
+    name: &str,
+    bytes: Vec<u8>,
+    dbcs: &[DbcFile],
+    config: &Config,
+) -> Result<LoadedLog, WebError> {
+    let (parsed, sha256) = parse_file(name, bytes, dbcs)?;
     open_parsed(name, parsed, sha256, config)
 }
 
-/// A file's bytes parsed (CSV or MDF) and hashed (SHA-256, for the report): what a Web
-/// Worker or the page's main thread hands to [`open_parsed`].
-pub fn parse_file(name: &str, bytes: Vec<u8>) -> Result<(ParsedLog, String), LogError> {
+/// A DBC file the engineer gave the page: kept while the page is open, it decodes the
+/// raw CAN frames of the MDF4 logs opened after it (or with it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DbcFile {
+    pub name: String,
+    pub bytes: Vec<u8>,
+}
+
+impl DbcFile {
+    /// Whether a file of this name is a DBC (by its extension).
+    pub fn is_dbc(name: &str) -> bool {
+        name.rsplit_once('.')
+            .is_some_and(|(_, ext)| ext.eq_ignore_ascii_case("dbc"))
+    }
+}
+
+/// `dbcs` with `file` added, replacing one of the same name.
+pub fn with_dbc(dbcs: &[DbcFile], file: DbcFile) -> Vec<DbcFile> {
+    let mut out: Vec<DbcFile> = dbcs
+        .iter()
+        .filter(|d| d.name != file.name)
+        .cloned()
+        .collect();
+    out.push(file);
+    out
+}
+
+/// A file's bytes parsed (CSV or MDF; raw bus frames decoded with `dbcs`) and hashed
+/// (SHA-256, for the report): what a Web Worker or the page's main thread hands to
+/// [`open_parsed`].
+pub fn parse_file(
+    name: &str,
+    bytes: Vec<u8>,
+    dbcs: &[DbcFile],
+) -> Result<(ParsedLog, String), LogError> {
+    let databases = dbcs
+        .iter()
+        .map(|d| roadid_io::Database::parse(&d.bytes, &d.name))
+        .collect::<Result<Vec<_>, _>>()?;
     let sha256 = roadid_report::html::sha256_hex(&bytes);
-    Ok((roadid_io::parse_log(bytes, name, &[])?, sha256))
+    Ok((roadid_io::parse_log(bytes, name, &databases)?, sha256))
 }
 
 /// A parsed file (from [`file_log`], or from a Web Worker) mapped as [`file_log`] maps it.
@@ -230,7 +271,7 @@ mod tests {
         let csv = b"time,vx,ax,omega_fl,omega_fr,omega_rl,omega_rr,torque_fl,torque_fr,torque_rl,torque_rr,speed2 [km/h]\n\
                     0,10,0,33,33,33,33,0,0,0,0,72\n0.001,10,0,33,33,33,33,0,0,0,0,72\n";
         let config = Config::default();
-        let loaded = file_log("m.csv", csv.to_vec(), &config).unwrap();
+        let loaded = file_log("m.csv", csv.to_vec(), &[], &config).unwrap();
         assert_eq!(loaded.log.vehicle_speed_m_s[0], 10.0);
         let hash = roadid_report::html::sha256_hex(csv);
         assert_eq!(loaded.sha256.as_deref(), Some(hash.as_str()));
@@ -263,17 +304,20 @@ mod tests {
         let csv = b"time,vx,ax,omega_fl,omega_fr,omega_rl,omega_rr,torque_fl,torque_fr,torque_rl,torque_rr\n\
                     0,10,0,33,33,33,33,0,0,0,0\n0.001,10,0,33,33,33,33,0,0,0,0\n";
         let config = with_channel(&Config::default(), "vx", Some("VehSpd"));
-        let loaded = file_log("other.csv", csv.to_vec(), &config).unwrap();
+        let loaded = file_log("other.csv", csv.to_vec(), &[], &config).unwrap();
         assert_eq!(loaded.signals[1].origin, "measured: vx [no unit] (guessed)");
     }
 
     #[test]
     fn bad_file_is_a_message() {
-        assert!(
-            file_log("x.csv", b"time,vx,ax\n0,1,0\n".to_vec(), &Config::default())
-                .unwrap_err()
-                .to_string()
-                .contains("omega_fl")
-        );
+        assert!(file_log(
+            "x.csv",
+            b"time,vx,ax\n0,1,0\n".to_vec(),
+            &[],
+            &Config::default()
+        )
+        .unwrap_err()
+        .to_string()
+        .contains("omega_fl"));
     }
 }

@@ -2,6 +2,7 @@
 
 use leptos::prelude::*;
 
+use crate::browser::files;
 use crate::ui::buttons::{ReportButton, ShareButton};
 use crate::ui::estimator::EstimatorPanel;
 use crate::ui::log::LogPanel;
@@ -54,14 +55,11 @@ pub fn App(analyser: Analyser) -> impl IntoView {
     }
 }
 
-/// A log dropped anywhere on the page opens.
+/// A log dropped anywhere on the page opens; DBC files dropped with it (or before it)
+/// decode its CAN frames.
 fn drop_file(workbench: Workbench, ev: leptos::ev::DragEvent) {
     ev.prevent_default();
-    let file = ev
-        .data_transfer()
-        .and_then(|d| d.files())
-        .and_then(|f| f.get(0));
-    if let Some(file) = file {
-        workbench.load_file(file);
+    if let Some(list) = ev.data_transfer().and_then(|d| d.files()) {
+        workbench.load_files(files::all(&list));
     }
 }

@@ -20,10 +20,22 @@ pub fn LogPanel() -> impl IntoView {
         }
         Err(e) => workbench.fail(e),
     };
-    let open_file = move |ev: leptos::ev::Event| {
-        if let Some(file) = files::chosen_file(&ev) {
-            workbench.load_file(file);
-        }
+    let open_files = move |ev: leptos::ev::Event| workbench.load_files(files::chosen_files(&ev));
+    let dbcs = move || {
+        let names: Vec<String> = workbench
+            .dbcs
+            .get()
+            .iter()
+            .map(|d| d.name.clone())
+            .collect();
+        (!names.is_empty()).then(|| {
+            view! {
+                <p id="dbc-files">
+                    "CAN databases: " {names.join(", ")} " "
+                    <button on:click=move |_| workbench.dbcs.set(Vec::new())>"Forget"</button>
+                </p>
+            }
+        })
     };
     let scenarios = roadid_sim::scenarios().into_iter().map(|s| {
         view! { <option value=s.name selected=s.name == DEMO_SCENARIO>{s.name}</option> }
@@ -39,8 +51,9 @@ pub fn LogPanel() -> impl IntoView {
             <legend>"Log"</legend>
             <label for="scenario">"Simulator scenario"</label>
             <select id="scenario" on:change=pick_scenario>{scenarios.collect_view()}</select>
-            <label for="log-file">"Open a log (CSV or MDF4), or drop it on the page"</label>
-            <input id="log-file" type="file" accept=".csv,.mf4,.mdf,.MF4,text/csv" on:change=open_file />
+            <label for="log-file">"Open a log (CSV or MDF4), with the DBC files of a raw CAN log, or drop them on the page"</label>
+            <input id="log-file" type="file" multiple accept=".csv,.mf4,.mdf,.MF4,.dbc,.DBC,text/csv" on:change=open_files />
+            {dbcs}
             <p class="source" id="log-source">{move || log.get().map(|l| l.describe())}</p>
             <ul class="warnings" id="log-warnings" aria-label="What the plausibility checks found in the log">
                 {warnings}

@@ -222,9 +222,10 @@ impl Tuning {
                 move |e| workbench.fail(e),
                 move |buffer| {
                     let added = self.adder(name.clone());
+                    let dbcs = workbench.dbcs.get_untracked();
                     workbench
                         .analyser
-                        .with_value(|a| a.parse(&name, buffer, added));
+                        .with_value(|a| a.parse(&name, buffer, &dbcs, added));
                 },
             );
         }

@@ -19,7 +19,7 @@ use roadid_report::plot::Plotted;
 
 use crate::browser::{files, heap, storage, url};
 use crate::domain::history::Undo;
-use crate::domain::log::{open_parsed, scenario_log, LoadedLog, DEMO_SCENARIO};
+use crate::domain::log::{open_parsed, scenario_log, with_dbc, DbcFile, LoadedLog, DEMO_SCENARIO};
 use crate::domain::parameters::{stored_config, STORAGE_KEY};
 use crate::domain::run::{RunId, Runs};
 use crate::domain::share;
@@ -37,6 +37,9 @@ pub struct Workbench {
     pub plotted: RwSignal<Plotted>,
     pub status: RwSignal<Option<String>>,
     pub undo: RwSignal<Undo>,
+    /// The DBC files given while the page is open: they decode the raw CAN frames of the
+    /// logs opened after them.
+    pub dbcs: RwSignal<Vec<DbcFile>>,
 }
 
 /// The workbench of the page, as [`Workbench::provide`] gave it.
@@ -58,6 +61,7 @@ impl Workbench {
             error: RwSignal::new(None),
             plotted: RwSignal::new(Plotted::One(roadid_core::Wheel::FrontLeft)),
             status: RwSignal::new(None),
+            dbcs: RwSignal::new(Vec::new()),
         }
     }
 
@@ -109,7 +113,8 @@ impl Workbench {
     }
 
     /// Reads `file` and opens it as the current log: parsed in a Web Worker (the page
-    /// stays responsive), mapped here.
+    /// stays responsive) with the DBC files given so far, mapped here. (A DBC file goes
+    /// through [`Workbench::load_files`].)
     pub fn load_file(self, file: web_sys::File) {
         let name = file.name();
         files::read_log_file(
@@ -117,9 +122,53 @@ impl Workbench {
             move |e| self.fail(e),
             move |buffer| {
                 let open = self.opener(name.clone(), None);
-                self.analyser.with_value(|a| a.parse(&name, buffer, open));
+                let dbcs = self.dbcs.get_untracked();
+                self.analyser
+                    .with_value(|a| a.parse(&name, buffer, &dbcs, open));
             },
         );
+    }
+
+    /// Opens the files chosen or dropped together: the DBC files are read and kept
+    /// first, so that they decode the log among them.
+    pub fn load_files(self, chosen: Vec<web_sys::File>) {
+        let (dbcs, logs): (Vec<_>, Vec<_>) =
+            chosen.into_iter().partition(|f| DbcFile::is_dbc(&f.name()));
+        leptos::task::spawn_local(async move {
+            for file in dbcs {
+                match files::read_bytes(file.clone()).await {
+                    Ok(bytes) => self.keep_dbc(file.name(), bytes),
+                    Err(e) => self.fail(e),
+                }
+            }
+            for file in logs {
+                self.load_file(file);
+            }
+        });
+    }
+
+    /// Keeps a DBC file (replacing one of the same name) once it parses; one that does
+    /// not parse is shown and not kept.
+    fn keep_dbc(self, name: String, bytes: Vec<u8>) {
+        match roadid_io::Database::parse(&bytes, &name) {
+            Ok(db) => {
+                let messages = db.messages.len();
+                self.dbcs.update(|d| {
+                    *d = with_dbc(
+                        d,
+                        DbcFile {
+                            name: name.clone(),
+                            bytes,
+                        },
+                    )
+                });
+                self.clear_error();
+                self.status.set(Some(format!(
+                    "{name}: {messages} messages; it decodes the CAN frames of the logs opened next"
+                )));
+            }
+            Err(e) => self.fail(roadid_io::LogError::from(e)),
+        }
     }
 
     /// What becomes of a parsed file: mapped with the configuration and made the current
@@ -190,7 +239,9 @@ impl Workbench {
         let name = share::file_name(&at);
         let buffer = url::fetch_buffer(&at, roadid_io::MAX_LOG_BYTES).await?;
         let open = self.opener(name.clone(), Some(at));
-        self.analyser.with_value(|a| a.parse(&name, buffer, open));
+        let dbcs = self.dbcs.get_untracked();
+        self.analyser
+            .with_value(|a| a.parse(&name, buffer, &dbcs, open));
         Ok(())
     }
 

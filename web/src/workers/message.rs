@@ -34,6 +34,7 @@ use roadid_report::{WheelMetrics, WheelSeries};
 use roadid_tune::Figures;
 use wasm_bindgen::{JsCast, JsValue};
 
+use crate::domain::log::DbcFile;
 use crate::error::MessageError;
 
 /// A message and the buffers to transfer with it.
@@ -88,6 +89,7 @@ pub enum Request {
         job: u32,
         name: String,
         bytes: Vec<u8>,
+        dbcs: Vec<DbcFile>,
     },
     /// Score the held log and truth under a configuration (one cell of a sweep).
     Score {
@@ -465,11 +467,55 @@ pub fn log_request(generation: u32, log: &Log, truth: &Truth) -> Outgoing {
 
 /// A `parse` request for a file the page holds as an `ArrayBuffer`: the buffer is
 /// transferred, not copied (the page's copy is gone after the post).
-pub fn parse_request(job: u32, name: &str, buffer: &js_sys::ArrayBuffer) -> Outgoing {
+/// DBC files as an array of `{name, bytes}` (copied: the page keeps its own).
+fn encode_dbcs(dbcs: &[DbcFile]) -> Array {
+    dbcs.iter()
+        .map(|d| {
+            let object = Object::new();
+            set(&object, "name", &JsValue::from_str(&d.name));
+            set(&object, "bytes", &Uint8Array::from(d.bytes.as_slice()));
+            JsValue::from(object)
+        })
+        .collect()
+}
+
+/// A `Uint8Array` field's bytes.
+fn bytes(object: &JsValue, key: &'static str) -> Result<Vec<u8>, MessageError> {
+    Ok(get(object, key)?
+        .dyn_into::<Uint8Array>()
+        .map_err(|_| wrong(field(key), "a Uint8Array"))?
+        .to_vec())
+}
+
+/// The DBC files of a parse request (none when the field is absent).
+fn decode_dbcs(object: &JsValue) -> Result<Vec<DbcFile>, MessageError> {
+    let Ok(list) = get(object, "dbcs") else {
+        return Ok(Vec::new());
+    };
+    let list: Array = list
+        .dyn_into()
+        .map_err(|_| wrong(field("dbcs"), "an array"))?;
+    list.iter()
+        .map(|d| {
+            Ok(DbcFile {
+                name: text(&d, "name")?,
+                bytes: bytes(&d, "bytes")?,
+            })
+        })
+        .collect()
+}
+
+pub fn parse_request(
+    job: u32,
+    name: &str,
+    buffer: &js_sys::ArrayBuffer,
+    dbcs: &[DbcFile],
+) -> Outgoing {
     let object = message("parse");
     set(&object, "job", &job.into());
     set(&object, "name", &JsValue::from_str(name));
     set(&object, "bytes", &Uint8Array::new(buffer));
+    set(&object, "dbcs", &encode_dbcs(dbcs));
     Outgoing {
         message: object.into(),
         transfer: Array::of1(buffer),
@@ -514,13 +560,19 @@ impl Request {
                 set(&object, "config", &JsValue::from_str(config_json));
                 object
             }
-            Request::Parse { job, name, bytes } => {
+            Request::Parse {
+                job,
+                name,
+                bytes,
+                dbcs,
+            } => {
                 let object = message("parse");
                 set(&object, "job", &(*job).into());
                 set(&object, "name", &JsValue::from_str(name));
                 let array = Uint8Array::from(bytes.as_slice());
                 transfer.push(&array.buffer());
                 set(&object, "bytes", &array);
+                set(&object, "dbcs", &encode_dbcs(dbcs));
                 object
             }
         };
@@ -564,10 +616,8 @@ impl Request {
             "parse" => Ok(Request::Parse {
                 job: index(object, "job")?,
                 name: text(object, "name")?,
-                bytes: get(object, "bytes")?
-                    .dyn_into::<Uint8Array>()
-                    .map_err(|_| wrong(field("bytes"), "a Uint8Array"))?
-                    .to_vec(),
+                bytes: bytes(object, "bytes")?,
+                dbcs: decode_dbcs(object)?,
             }),
             other => Err(MessageError::Unknown {
                 direction: "request",

@@ -44,7 +44,7 @@ use roadid_report::{analyse, Analysis, WheelMetrics, WheelSeries};
 use roadid_tune::Figures;
 use wasm_bindgen::prelude::*;
 
-use crate::domain::log::{parse_file, LoadedLog};
+use crate::domain::log::{parse_file, DbcFile, LoadedLog};
 use crate::error::{MessageError, WebError};
 use crate::workers::message::{log_request, parse_request, Outgoing, Reply, Request, Spares};
 use crate::workers::outbox::{Outbox, Pending};
@@ -142,12 +142,19 @@ impl Analyser {
         }
     }
 
-    /// Parses a file's bytes (CSV or MDF4) and hashes them, in a worker when there is one:
-    /// a big file then does not freeze the page. `done` is called once, on the main thread.
-    pub fn parse(&self, name: &str, buffer: js_sys::ArrayBuffer, done: ParseDone) {
+    /// Parses a file's bytes (CSV or MDF4, raw bus frames decoded with `dbcs`) and hashes
+    /// them, in a worker when there is one: a big file then does not freeze the page.
+    /// `done` is called once, on the main thread.
+    pub fn parse(
+        &self,
+        name: &str,
+        buffer: js_sys::ArrayBuffer,
+        dbcs: &[DbcFile],
+        done: ParseDone,
+    ) {
         match self.pool() {
-            Some(pool) => Pool::with(pool, |p| p.parse(name, buffer, done)),
-            None => done(parse_here(name, &buffer)),
+            Some(pool) => Pool::with(pool, |p| p.parse(name, buffer, dbcs, done)),
+            None => done(parse_here(name, &buffer, dbcs)),
         }
     }
 
@@ -180,9 +187,13 @@ pub fn sweep_workers(pool_size: usize) -> usize {
     cores().saturating_sub(1).clamp(1, pool_size.max(1))
 }
 
-fn parse_here(name: &str, buffer: &js_sys::ArrayBuffer) -> Result<(ParsedLog, String), WebError> {
+fn parse_here(
+    name: &str,
+    buffer: &js_sys::ArrayBuffer,
+    dbcs: &[DbcFile],
+) -> Result<(ParsedLog, String), WebError> {
     let bytes = js_sys::Uint8Array::new(buffer).to_vec();
-    Ok(parse_file(name, bytes)?)
+    Ok(parse_file(name, bytes, dbcs)?)
 }
 
 fn now_ms() -> f64 {
@@ -384,13 +395,19 @@ impl Pool {
         }
     }
 
-    fn parse(&mut self, name: &str, buffer: js_sys::ArrayBuffer, done: ParseDone) {
+    fn parse(
+        &mut self,
+        name: &str,
+        buffer: js_sys::ArrayBuffer,
+        dbcs: &[DbcFile],
+        done: ParseDone,
+    ) {
         self.next_id += 1;
         let id = self.next_id;
         self.parsing.push((id, done));
         // The last worker: the first ones take wheels 0 and 1 of a run.
         let last = self.slots.len().saturating_sub(1);
-        self.send(last, parse_request(id, name, &buffer));
+        self.send(last, parse_request(id, name, &buffer, dbcs));
     }
     /// The generation of `log` in the workers, sending it to them if it is new; the
     /// workers then forget every log the page no longer needs.

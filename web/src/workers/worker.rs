@@ -76,7 +76,12 @@ impl Worker {
                 wheel,
                 config_json,
             } => Some(self.run(job, generation, wheel, &config_json)),
-            Request::Parse { job, name, bytes } => Some(match parse_file(&name, bytes) {
+            Request::Parse {
+                job,
+                name,
+                bytes,
+                dbcs,
+            } => Some(match parse_file(&name, bytes, &dbcs) {
                 Ok((parsed, sha256)) => Reply::Parsed {
                     job,
                     parsed: Box::new(parsed),

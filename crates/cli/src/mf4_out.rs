@@ -1,0 +1,94 @@
+//! `roadid identify LOG --out result.mf4`: the identification as an MDF 4.10 file, to open
+//! beside the measurement in asammdf or CANape.
+//!
+//! Contract: one channel group on the log's time, with per wheel (`_fl`, `_fr`, `_rl`,
+//! `_rr`) the columns of the CSV output that are numbers: `slip`, `mu`, `fx` \[N\], `fz`
+//! \[N\], `road` (the road's index in the table, with a value-to-text conversion to its
+//! name; "not identified" where none is), `mu_max`, `s_op`, `confidence`, and `flags` (the
+//! quality flags' bits, `roadid_core::SampleFlags`). A sample without a value is NaN.
+
+use roadid_core::{Config, Log, Wheel, WheelEstimate};
+use roadid_io::mdf_write::{write_mf4, Column, ColumnGroup};
+
+/// The numeric columns of one wheel, filled sample by sample.
+#[derive(Default)]
+struct WheelColumns {
+    slip: Vec<f64>,
+    mu: Vec<f64>,
+    fx: Vec<f64>,
+    fz: Vec<f64>,
+    road: Vec<f64>,
+    mu_max: Vec<f64>,
+    s_op: Vec<f64>,
+    confidence: Vec<f64>,
+    flags: Vec<f64>,
+}
+
+impl WheelColumns {
+    fn push(&mut self, e: &WheelEstimate) {
+        let nan = |v: Option<f64>| v.unwrap_or(f64::NAN);
+        let id = e.identification;
+        self.slip.push(nan(e.slip));
+        self.mu.push(nan(e.mu));
+        self.fx.push(nan(e.fx_n));
+        self.fz.push(nan(e.fz_n));
+        self.road.push(nan(id.map(|d| d.road as f64)));
+        self.mu_max.push(nan(id.map(|d| d.mu_max)));
+        self.s_op.push(nan(id.map(|d| d.optimal_slip)));
+        self.confidence.push(nan(id.map(|d| d.confidence)));
+        self.flags.push(f64::from(e.flags.bits()));
+    }
+
+    fn columns(self, wheel: Wheel, roads: &[(i64, String)]) -> Vec<Column> {
+        let c = wheel.code();
+        let plain = |name: &str, unit: &str, values: Vec<f64>| Column {
+            name: format!("{name}_{c}"),
+            unit: unit.to_string(),
+            values,
+            ..Column::default()
+        };
+        vec![
+            plain("slip", "", self.slip),
+            plain("mu", "", self.mu),
+            plain("fx", "N", self.fx),
+            plain("fz", "N", self.fz),
+            Column {
+                labels: roads.to_vec(),
+                default: "not identified".into(),
+                ..plain("road", "", self.road)
+            },
+            plain("mu_max", "", self.mu_max),
+            plain("s_op", "", self.s_op),
+            plain("confidence", "", self.confidence),
+            plain("flags", "", self.flags),
+        ]
+    }
+}
+
+/// The identification of `log` as an MF4 file's bytes, and the estimator (its flag
+/// counts).
+pub fn identification_mf4(
+    log: &Log,
+    config: &Config,
+) -> Result<(Vec<u8>, roadid_core::Estimator), roadid_core::ConfigError> {
+    let mut wheels: [WheelColumns; 4] = Default::default();
+    let estimator = roadid_core::identify_log(log, config, |_, estimates| {
+        for (columns, e) in wheels.iter_mut().zip(estimates) {
+            columns.push(e);
+        }
+    })?;
+    let roads: Vec<(i64, String)> = (config.roads.iter().enumerate())
+        .map(|(i, r)| (i as i64, r.name.clone()))
+        .collect();
+    let columns = Wheel::ALL
+        .into_iter()
+        .zip(wheels)
+        .flat_map(|(w, c)| c.columns(w, &roads))
+        .collect();
+    let group = ColumnGroup {
+        name: "roadid identification".into(),
+        time_s: log.time_s.clone(),
+        columns,
+    };
+    Ok((write_mf4(&[group]), estimator))
+}
