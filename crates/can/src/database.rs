@@ -1,4 +1,4 @@
-//! A DBC file, parsed by `can-dbc` and laid out for decoding.
+//! A DBC file, parsed ([`crate::dbc`]) and laid out for decoding.
 //!
 //! Contract: [`Database::parse`] takes a DBC file's bytes (UTF-8, or Windows-1252 as many
 //! tools write them) and gives, per message, its identifier (standard or extended), its
@@ -15,11 +15,7 @@
 
 use std::collections::HashMap;
 
-use can_dbc::{
-    ByteOrder, Dbc, MessageId, MultiplexIndicator, SignalExtendedValueType, ValueDescription,
-    ValueType,
-};
-
+use crate::dbc::{Dbc, Message, Mux, Signal};
 use crate::error::DbcError;
 pub use crate::frame_id::FrameId;
 use crate::layout::{Kind, Layout};
@@ -64,42 +60,54 @@ pub struct Database {
     pub j1939: bool,
 }
 
-fn frame_id(id: MessageId) -> FrameId {
-    match id {
-        MessageId::Standard(id) => FrameId {
-            id: u32::from(id),
-            extended: false,
-        },
-        MessageId::Extended(id) => FrameId { id, extended: true },
-    }
-}
-
 /// The DBC text: UTF-8 as it is, else Windows-1252.
 fn text(bytes: &[u8]) -> std::borrow::Cow<'_, str> {
     match std::str::from_utf8(bytes) {
         Ok(text) => std::borrow::Cow::Borrowed(text),
-        Err(_) => can_dbc::encodings::WINDOWS_1252.decode(bytes).0,
+        Err(_) => std::borrow::Cow::Owned(windows_1252(bytes)),
     }
+}
+
+/// Windows-1252 text: Latin-1 but for 0x80-0x9F, where it has typographic signs.
+fn windows_1252(bytes: &[u8]) -> String {
+    const HIGH: [char; 32] = [
+        '€', '\u{81}', '‚', 'ƒ', '„', '…', '†', '‡', 'ˆ', '‰', 'Š', '‹', 'Œ', '\u{8d}', 'Ž',
+        '\u{8f}', '\u{90}', '‘', '’', '“', '”', '•', '–', '—', '˜', '™', 'š', '›', 'œ', '\u{9d}',
+        'ž', 'Ÿ',
+    ];
+    bytes
+        .iter()
+        .map(|&b| match b {
+            0x80..=0x9F => HIGH[usize::from(b - 0x80)],
+            _ => char::from(b),
+        })
+        .collect()
 }
 
 impl Database {
     /// Parses a DBC file; `file` names it in errors.
     pub fn parse(bytes: &[u8], file: &str) -> Result<Database, DbcError> {
         let text = text(bytes);
-        let dbc = Dbc::try_from(text.as_ref()).map_err(|e| DbcError::from_parser(file, e))?;
+        let dbc = crate::dbc::parse(&text).map_err(|e| DbcError::Syntax {
+            file: file.to_string(),
+            line: e.line,
+            column: e.column,
+            expected: format!("expected {}", e.expected),
+        })?;
+        Database::plan(&dbc, file)
+    }
+
+    /// The database of a parsed DBC: each signal laid out, with its conditions.
+    pub fn plan(dbc: &Dbc, file: &str) -> Result<Database, DbcError> {
         let messages = dbc
             .messages
             .iter()
-            .map(|m| plan_message(&dbc, m, file))
+            .map(|m| plan_message(dbc, m, file))
             .collect::<Result<_, _>>()?;
-        let j1939 = dbc.attribute_values_database.iter().any(|a| {
-            a.name == "ProtocolType"
-                && matches!(&a.value, can_dbc::AttributeValue::String(p) if p == "J1939")
-        });
         Ok(Database {
             file: file.to_string(),
             messages,
-            j1939,
+            j1939: dbc.j1939,
         })
     }
 
@@ -109,44 +117,29 @@ impl Database {
     }
 }
 
-fn kind(dbc: &Dbc, id: MessageId, signal: &can_dbc::Signal) -> Kind {
+fn kind(dbc: &Dbc, id: FrameId, signal: &Signal) -> Kind {
     let float = dbc
-        .signal_extended_value_type_list
+        .float_signals
         .iter()
-        .find(|t| t.message_id == id && t.signal_name == signal.name)
-        .map(|t| t.signal_extended_value_type);
-    match (float, signal.value_type) {
-        (Some(SignalExtendedValueType::IEEEfloat32Bit), _) => Kind::Float32,
-        (Some(SignalExtendedValueType::IEEEdouble64bit), _) => Kind::Float64,
-        (_, ValueType::Signed) => Kind::Signed,
-        (_, ValueType::Unsigned) => Kind::Unsigned,
+        .find(|(m, s, _)| *m == id && *s == signal.name)
+        .map(|f| f.2);
+    match (float, signal.signed) {
+        (Some(1), _) => Kind::Float32,
+        (Some(2), _) => Kind::Float64,
+        (_, true) => Kind::Signed,
+        (_, false) => Kind::Unsigned,
     }
 }
 
-fn value_table(dbc: &Dbc, id: MessageId, name: &str) -> Vec<(i64, String)> {
-    dbc.value_descriptions
+fn value_table(dbc: &Dbc, id: FrameId, name: &str) -> Vec<(i64, String)> {
+    dbc.value_tables
         .iter()
-        .find_map(|v| match v {
-            ValueDescription::Signal {
-                message_id,
-                name: signal,
-                value_descriptions,
-            } if *message_id == id && signal == name => Some(
-                value_descriptions
-                    .iter()
-                    .map(|d| (d.id, d.description.clone()))
-                    .collect(),
-            ),
-            _ => None,
-        })
+        .find(|v| v.message == id && v.signal == name)
+        .map(|v| v.entries.clone())
         .unwrap_or_default()
 }
 
-fn plan_message(
-    dbc: &Dbc,
-    message: &can_dbc::Message,
-    file: &str,
-) -> Result<MessagePlan, DbcError> {
+fn plan_message(dbc: &Dbc, message: &Message, file: &str) -> Result<MessagePlan, DbcError> {
     let signals = &message.signals;
     let index: HashMap<&str, usize> = signals
         .iter()
@@ -155,9 +148,7 @@ fn plan_message(
         .collect();
     // Each signal's own switch and ranges: SG_MUL_VAL_ where the DBC has it, else the
     // message's multiplexor and the signal's `m` value.
-    let multiplexor = signals
-        .iter()
-        .position(|s| s.multiplexer_indicator == MultiplexIndicator::Multiplexor);
+    let multiplexor = signals.iter().position(|s| s.mux == Mux::Multiplexor);
     let own: Vec<Option<Vec<Requirement>>> = signals
         .iter()
         .map(|s| own_requirements(dbc, message, s, &index, multiplexor))
@@ -171,9 +162,9 @@ fn plan_message(
             reason,
         };
         let layout = Layout::new(
-            signal.start_bit,
+            signal.start,
             signal.size,
-            signal.byte_order == ByteOrder::BigEndian,
+            signal.big_endian,
             kind(dbc, message.id, signal),
             signal.factor,
             signal.offset,
@@ -189,7 +180,7 @@ fn plan_message(
         });
     }
     Ok(MessagePlan {
-        id: frame_id(message.id),
+        id: message.id,
         name: message.name.clone(),
         signals: plans,
     })
@@ -200,20 +191,18 @@ fn plan_message(
 /// given an unsatisfiable range).
 fn own_requirements(
     dbc: &Dbc,
-    message: &can_dbc::Message,
-    signal: &can_dbc::Signal,
+    message: &Message,
+    signal: &Signal,
     index: &HashMap<&str, usize>,
     multiplexor: Option<usize>,
 ) -> Option<Vec<Requirement>> {
     let extended: Vec<Requirement> = dbc
-        .extended_multiplex
+        .extended_mux
         .iter()
-        .filter(|e| e.message_id == message.id && e.signal_name == signal.name)
+        .filter(|e| e.message == message.id && e.signal == signal.name)
         .flat_map(|e| {
-            let switch = index.get(e.multiplexor_signal_name.as_str()).copied();
-            e.mappings
-                .iter()
-                .map(move |m| (switch, m.min_value, m.max_value))
+            let switch = index.get(e.switch.as_str()).copied();
+            e.ranges.iter().map(move |&(min, max)| (switch, min, max))
         })
         .filter_map(|(switch, min, max)| {
             Some(Requirement {
@@ -226,9 +215,8 @@ fn own_requirements(
     if !extended.is_empty() {
         return Some(extended);
     }
-    match signal.multiplexer_indicator {
-        MultiplexIndicator::MultiplexedSignal(v)
-        | MultiplexIndicator::MultiplexorAndMultiplexedSignal(v) => Some(vec![Requirement {
+    match signal.mux {
+        Mux::Multiplexed(v) | Mux::Both(v) => Some(vec![Requirement {
             switch: multiplexor?,
             min: v,
             max: v,

@@ -1,7 +1,5 @@
 //! What can go wrong with a DBC file or its frames, said for the person who gave them.
 
-use can_dbc::DbcError as ParserError;
-
 use crate::frame_id::FrameId;
 
 #[derive(Debug, Clone, thiserror::Error, PartialEq)]
@@ -14,9 +12,6 @@ pub enum DbcError {
         column: usize,
         expected: String,
     },
-    /// Syntax that parses but does not make a database (a number out of range).
-    #[error("{file}: {reason}")]
-    Invalid { file: String, reason: String },
     /// A signal whose bits cannot be read.
     #[error("{file}: message {message}, signal {signal}: {reason}")]
     Signal {
@@ -38,35 +33,6 @@ pub enum DbcError {
 }
 
 impl DbcError {
-    pub(crate) fn from_parser(file: &str, error: ParserError) -> DbcError {
-        match error {
-            ParserError::Pest(e) => {
-                let (line, column) = match e.line_col {
-                    pest::error::LineColLocation::Pos(at) => at,
-                    pest::error::LineColLocation::Span(at, _) => at,
-                };
-                let expected = match &e.variant {
-                    pest::error::ErrorVariant::ParsingError { positives, .. } => positives
-                        .iter()
-                        .map(|r| format!("{r:?}"))
-                        .collect::<Vec<_>>()
-                        .join(" or "),
-                    pest::error::ErrorVariant::CustomError { message } => message.clone(),
-                };
-                DbcError::Syntax {
-                    file: file.to_string(),
-                    line,
-                    column,
-                    expected: format!("expected {expected}"),
-                }
-            }
-            other => DbcError::Invalid {
-                file: file.to_string(),
-                reason: other.to_string(),
-            },
-        }
-    }
-
     /// The error for frames none of whose identifiers `databases` defines.
     pub fn no_matching_frame(
         files: &[&str],
