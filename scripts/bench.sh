@@ -3,7 +3,7 @@
 #   criterion natively (pipeline, incremental vs naive window), then the same pipeline
 #   in wasm in headless Chromium (wasm-bindgen-test's bench harness), then the ratio;
 #   then the simulator generating each scenario at 1 kHz, natively and in wasm; the CSV
-#   parse rate, natively and in wasm; a plot redraw after a zoom, one wheel's block
+#   parse rate, natively and in wasm; the MDF4 read rate (plain and ##DZ), natively and in wasm; the DBC decode rate; a plot redraw after a zoom, one wheel's block
 #   indexes (beside the one-pass reference) and metrics, in wasm; one wheel's run as a
 #   Web Worker answers it and the page's decoding of the reply, in wasm; and the
 #   workbench's longest main-thread task in Chromium (tests/e2e/measure-main-thread.mjs);
@@ -14,14 +14,17 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 source scripts/env.sh
-native=$(mktemp) wasm=$(mktemp) sim_native=$(mktemp) sim_wasm=$(mktemp) csv_native=$(mktemp) csv_wasm=$(mktemp) redraw=$(mktemp) worker=$(mktemp)
-trap 'rm -f "$native" "$wasm" "$sim_native" "$sim_wasm" "$csv_native" "$csv_wasm" "$redraw" "$worker"' EXIT
+native=$(mktemp) wasm=$(mktemp) sim_native=$(mktemp) sim_wasm=$(mktemp) csv_native=$(mktemp) csv_wasm=$(mktemp) mdf_native=$(mktemp) mdf_wasm=$(mktemp) can=$(mktemp) redraw=$(mktemp) worker=$(mktemp)
+trap 'rm -f "$native" "$wasm" "$sim_native" "$sim_wasm" "$csv_native" "$csv_wasm" "$mdf_native" "$mdf_wasm" "$can" "$redraw" "$worker"' EXIT
 cargo bench -p roadid-core --bench pipeline --locked -- --warm-up-time 1 --measurement-time 5 | tee "$native"
 cargo bench -p roadid-core --bench pipeline_wasm --target wasm32-unknown-unknown --locked | tee "$wasm"
 cargo bench -p roadid-sim --bench generate --locked -- --warm-up-time 1 --measurement-time 3 | tee "$sim_native"
 cargo bench -p roadid-sim --bench generate_wasm --target wasm32-unknown-unknown --locked | tee "$sim_wasm"
 cargo bench -p roadid-io --bench csv_parse --locked -- --warm-up-time 1 --measurement-time 5 | tee "$csv_native"
 cargo bench -p roadid-io --bench csv_parse_wasm --target wasm32-unknown-unknown --locked | tee "$csv_wasm"
+cargo bench -p roadid-io --bench mdf_read --locked -- --warm-up-time 1 --measurement-time 5 | tee "$mdf_native"
+cargo bench -p roadid-io --bench mdf_read_wasm --target wasm32-unknown-unknown --locked | tee "$mdf_wasm"
+cargo bench -p roadid-can --bench decode --locked -- --warm-up-time 1 --measurement-time 3 | tee "$can"
 cargo bench -p roadid-web --bench redraw_wasm --target wasm32-unknown-unknown --locked | tee "$redraw"
 cargo bench -p roadid-web --bench worker_wasm --target wasm32-unknown-unknown --locked | tee "$worker"
 # The median of criterion's "time: [low median high]" after a benchmark's name, in ms.
@@ -46,6 +49,13 @@ cn=$(median_ms "$csv_native" 'csv/read_csv/100MB')
 cw=$(median_ms "$csv_wasm" 'csv/read_csv/100MB (wasm)')
 ln=$(median_ms "$csv_native" 'csv/load_log/100MB')
 echo "read_csv of $mb MB: native $cn ms ($(awk -v m="$mb" -v t="$cn" 'BEGIN { printf "%.0f", m / (t / 1000) }') MB/s), wasm $cw ms ($(awk -v m="$mb" -v t="$cw" 'BEGIN { printf "%.0f", m / (t / 1000) }') MB/s), wasm/native $(awk -v a="$cw" -v b="$cn" 'BEGIN { printf "%.2f", a / b }'); load_log native $ln ms"
+for kind in plain dz; do
+  bytes=$(sed 's/\x1b\[[0-9;]*m//g' "$mdf_wasm" | grep -o "input $kind: [0-9]*" | awk '{ print $3 / 1e6 }')
+  mn=$(median_ms "$mdf_native" "mdf/read/$kind/")
+  mw=$(median_ms "$mdf_wasm" "mdf/read/$kind (wasm)")
+  echo "MDF4 read ($kind, $bytes MB of file): native $mn ms ($(awk -v m="$bytes" -v t="$mn" 'BEGIN { printf "%.0f", m / (t / 1000) }') MB/s), wasm $mw ms, wasm/native $(awk -v a="$mw" -v b="$mn" 'BEGIN { printf "%.2f", a / b }')"
+done
+echo "DBC decode of 1M frames: $(median_ms "$can" 'dbc/decode/1M frames') ms"
 echo "plot redraw after a zoom (wasm): 10k samples $(median_ms "$redraw" 'redraw 10k samples') ms, 1M samples $(median_ms "$redraw" 'redraw 1M samples') ms"
 echo "one wheel's block indexes, 600k samples (wasm): $(median_ms "$redraw" 'block indexes of one wheel') ms, one-pass reference $(median_ms "$redraw" 'block indexes one pass') ms; its metrics $(median_ms "$redraw" 'metrics of one wheel') ms"
 echo "a re-run, per wheel, 600k samples (wasm): the worker's run $(median_ms "$worker" "worker/one wheel's run") ms, the page's decoding of its reply $(median_ms "$worker" 'page/decode one wheel') ms"

@@ -50,7 +50,7 @@ run "no import loops between modules" python3 scripts/import-loops.py
 run "no function in web/ over 80 lines" python3 scripts/long-functions.py web
 run "clippy (host)" cargo clippy --workspace --all-targets --locked -- -D warnings
 run "clippy (wasm32)" cargo clippy "${WASM_CRATES[@]}" --lib --tests --target wasm32-unknown-unknown --locked -- -D warnings
-run "clippy (wasm32 benchmarks)" cargo clippy -p roadid-core --bench pipeline_wasm -p roadid-sim --bench generate_wasm -p roadid-io --bench csv_parse_wasm -p roadid-web --bench redraw_wasm --bench worker_wasm --target wasm32-unknown-unknown --locked -- -D warnings
+run "clippy (wasm32 benchmarks)" cargo clippy -p roadid-core --bench pipeline_wasm -p roadid-sim --bench generate_wasm -p roadid-io --bench csv_parse_wasm --bench mdf_read_wasm -p roadid-web --bench redraw_wasm --bench worker_wasm --target wasm32-unknown-unknown --locked -- -D warnings
 run "rustdoc (no broken links)" env RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --locked
 # The real-MDF corpus (crates/io/tests/corpus.rs) lives beside the checkout; where it is
 # not, its test is skipped, and said here.

@@ -8,7 +8,8 @@
 //!   straddle two blocks. `mf4-rs` reads each block alone and drops the straddling
 //!   records, shifting every later one, and it reads no `##DZ` at all.
 //! - [`flatten_data`] therefore joins, for every data group whose data is not a single
-//!   `##DT`, all of its pieces in order (inflated and transposed back as the file says)
+//!   `##DT` (nor a plain list of `##DT` blocks of whole records, which `mf4-rs` reads as
+//!   it is), all of its pieces in order (inflated and transposed back as the file says)
 //!   into one new `##DT` block appended to the file, and points the data group at it; and
 //!   likewise each variable-length channel's signal data into one `##SD` block.
 //!   Nothing else of the file changes, so its channels, conversions and names read as
@@ -93,6 +94,9 @@ pub fn flatten_data(mut bytes: Vec<u8>, limit: usize) -> Result<Vec<u8>, DataErr
         if data == 0 || found == Some(kind) || !matches!(found, Some(k) if JOINED.contains(&k)) {
             continue;
         }
+        if kind == *b"DT" && whole_records(&bytes, holder, data) {
+            continue; // `mf4-rs` reads a list of whole-record blocks as it is
+        }
         let mut joined = Vec::new();
         pieces(&bytes, data, kind, limit.saturating_sub(total), &mut joined)?;
         total += joined.len();
@@ -101,6 +105,50 @@ pub fn flatten_data(mut bytes: Vec<u8>, limit: usize) -> Result<Vec<u8>, DataErr
         bytes[link..link + 8].copy_from_slice(&at.to_le_bytes());
     }
     Ok(bytes)
+}
+
+/// Whether the data of the data group at `group` is a plain list (`##DL`, no compression)
+/// of `##DT` blocks that each hold whole records of its one channel group: then no record
+/// straddles two blocks and the list needs no joining (nor a copy of its data).
+fn whole_records(bytes: &[u8], group: u64, data: u64) -> bool {
+    let Some(record) = record_length(bytes, group) else {
+        return false;
+    };
+    let mut list = data;
+    let mut lists = 0;
+    while list != 0 {
+        let Some((b"DL", _, links)) = block(bytes, list) else {
+            return false;
+        };
+        let whole = links.iter().skip(1).filter(|&&p| p != 0).all(|&piece| {
+            matches!(block(bytes, piece), Some((b"DT", length, links))
+                if links.is_empty() && (length - HEADER) % record == 0)
+        });
+        lists += 1;
+        if !whole || lists > 1 << 20 {
+            return false;
+        }
+        list = links.first().copied().unwrap_or(0);
+    }
+    true
+}
+
+/// The record length of a sorted data group's one channel group (no record id); `None`
+/// for any other data group.
+fn record_length(bytes: &[u8], group: u64) -> Option<usize> {
+    let (_, _, links) = block(bytes, group)?;
+    let record_id = *bytes.get(group as usize + HEADER + 8 * links.len())?;
+    let cg = *links.get(1)?;
+    let (_, _, cg_links) = block(bytes, cg)?;
+    if record_id != 0 || cg_links.first().copied().unwrap_or(0) != 0 {
+        return None;
+    }
+    let at = cg as usize + HEADER + 8 * cg_links.len();
+    let length = |o: usize| -> Option<usize> {
+        Some(u32::from_le_bytes(bytes.get(at + o..at + o + 4)?.try_into().ok()?) as usize)
+    };
+    let record = length(24)? + length(28)?;
+    (record > 0).then_some(record)
 }
 
 /// The kinds of block that are joined: lists and compressed blocks.
@@ -221,26 +269,38 @@ fn inflate(
     }
     match zip_type {
         0 => out.extend_from_slice(&plain),
-        1 => out.extend_from_slice(&untranspose(&plain, columns as usize)),
+        1 => untranspose_onto(&plain, columns as usize, out),
         _ => return Err("uses a compression other than deflate"),
     }
     Ok(())
 }
 
-/// Transposed data back in record order: the first `rows × columns` bytes were written
-/// column by column (`columns` bytes a record); the rest stays as it is.
-fn untranspose(data: &[u8], columns: usize) -> Vec<u8> {
+/// A transposed block's bytes (each byte column of the records in turn) written back
+/// in record order onto the end of `out`; the bytes past the last whole record as they are.
+fn untranspose_onto(data: &[u8], columns: usize, out: &mut Vec<u8>) {
+    let start = out.len();
+    out.resize(start + data.len(), 0);
+    let target = &mut out[start..];
     if columns == 0 {
-        return data.to_vec();
+        target.copy_from_slice(data);
+        return;
     }
     let rows = data.len() / columns;
-    let mut out = vec![0; data.len()];
-    for c in 0..columns {
-        for r in 0..rows {
-            out[r * columns + c] = data[c * rows + r];
+    // Row by row: the records are written in order, each gathered from its columns.
+    for (r, record) in target.chunks_exact_mut(columns).enumerate().take(rows) {
+        for (c, byte) in record.iter_mut().enumerate() {
+            *byte = data[c * rows + r];
         }
     }
-    out[rows * columns..].copy_from_slice(&data[rows * columns..]);
+    target[rows * columns..].copy_from_slice(&data[rows * columns..]);
+}
+
+/// Transposed data back in record order: the first `rows × columns` bytes were written
+/// column by column (`columns` bytes a record); the rest stays as it is.
+#[cfg(test)]
+fn untranspose(data: &[u8], columns: usize) -> Vec<u8> {
+    let mut out = Vec::new();
+    untranspose_onto(data, columns, &mut out);
     out
 }
 
