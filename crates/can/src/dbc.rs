@@ -184,49 +184,44 @@ impl<'a> Tokens<'a> {
         self.items.get(self.at).map(|t| &t.0)
     }
 
-    fn word(&mut self, what: &str) -> Result<&'a str, SyntaxError> {
-        match self.peek() {
-            Some(Token::Word(w)) => {
-                let w = *w;
+    /// The next token as `pick` reads it, or an error saying `what` was expected there.
+    fn take<T>(
+        &mut self,
+        what: &str,
+        pick: impl FnOnce(&Token<'a>) -> Option<T>,
+    ) -> Result<T, SyntaxError> {
+        match self.peek().and_then(pick) {
+            Some(v) => {
                 self.at += 1;
-                Ok(w)
+                Ok(v)
             }
-            _ => self.fail(what),
+            None => self.fail(what),
         }
+    }
+
+    fn word(&mut self, what: &str) -> Result<&'a str, SyntaxError> {
+        self.take(what, |t| match t {
+            Token::Word(w) => Some(*w),
+            _ => None,
+        })
     }
 
     fn number<T: std::str::FromStr>(&mut self, what: &str) -> Result<T, SyntaxError> {
-        match self.peek() {
-            Some(Token::Number(n)) => match n.parse() {
-                Ok(v) => {
-                    self.at += 1;
-                    Ok(v)
-                }
-                Err(_) => self.fail(what),
-            },
-            _ => self.fail(what),
-        }
+        self.take(what, |t| match t {
+            Token::Number(n) => n.parse().ok(),
+            _ => None,
+        })
     }
 
     fn punct(&mut self, c: char) -> Result<(), SyntaxError> {
-        match self.peek() {
-            Some(Token::Punct(p)) if *p == c => {
-                self.at += 1;
-                Ok(())
-            }
-            _ => self.fail(&format!("'{c}'")),
-        }
+        self.take(&format!("'{c}'"), |t| (*t == Token::Punct(c)).then_some(()))
     }
 
     fn text(&mut self, what: &str) -> Result<&'a str, SyntaxError> {
-        match self.peek() {
-            Some(Token::Text(t)) => {
-                let t = *t;
-                self.at += 1;
-                Ok(t)
-            }
-            _ => self.fail(what),
-        }
+        self.take(what, |t| match t {
+            Token::Text(x) => Some(*x),
+            _ => None,
+        })
     }
 }
 

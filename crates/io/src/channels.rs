@@ -64,8 +64,12 @@ pub fn list_channels(
     file: &str,
     databases: &[Database],
 ) -> Result<Vec<ChannelSummary>, LogError> {
-    if crate::mdf::is_mdf(&bytes) {
-        let groups = crate::mdf::read_groups(bytes, file, databases)?;
+    let trace = crate::can_trace::is_trace(&bytes);
+    if crate::mdf::is_mdf(&bytes) || trace.is_some() {
+        let groups = match trace {
+            Some(format) => crate::can_trace::read_groups(&bytes, format, file, databases)?,
+            None => crate::mdf::read_groups(bytes, file, databases)?,
+        };
         let mut out = Vec::new();
         for (g, group) in groups.into_iter().enumerate() {
             let bus = group.bus.is_some();

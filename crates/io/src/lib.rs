@@ -11,6 +11,7 @@
 
 pub mod bus;
 pub mod bus_write;
+pub mod can_trace;
 pub mod channels;
 pub mod config_json;
 pub mod csv_log;

@@ -677,9 +677,9 @@ pub struct ParsedLog {
     pub lines: Vec<u64>,
 }
 
-/// Parses a log's bytes, CSV or MDF (told apart by the MDF identification block); an
-/// MDF4 file's raw bus frames are decoded with `databases` (DBC files), which a CSV log
-/// does not use.
+/// Parses a log's bytes: MDF (told by its identification block), a text CAN trace
+/// (candump, `.asc`: [`crate::can_trace`]) or CSV. Raw bus frames (an MDF4 file's or a
+/// trace's) are decoded with `databases` (DBC files), which a CSV log does not use.
 pub fn parse_log(
     bytes: Vec<u8>,
     file: &str,
@@ -688,6 +688,12 @@ pub fn parse_log(
     if crate::mdf::is_mdf(&bytes) {
         Ok(ParsedLog {
             table: crate::mdf::read_mdf(bytes, file, databases)?,
+            lines: Vec::new(),
+        })
+    } else if let Some(format) = crate::can_trace::is_trace(&bytes) {
+        let groups = crate::can_trace::read_groups(&bytes, format, file, databases)?;
+        Ok(ParsedLog {
+            table: crate::mdf::groups_table(groups, file, databases, Vec::new())?,
             lines: Vec::new(),
         })
     } else {

@@ -355,7 +355,10 @@ fn read_file_groups(bytes: Vec<u8>, file: &str) -> Result<Vec<Group>, LogError> 
 /// The bus groups' data frames, in time order, decoded with `databases`: one group per
 /// message (and multiplex case), its master named `time`. An error when frames exist and
 /// not one has an identifier the databases define.
-fn decoded_groups(groups: &[Group], databases: &[Database]) -> Result<Vec<Group>, LogError> {
+pub(crate) fn decoded_groups(
+    groups: &[Group],
+    databases: &[Database],
+) -> Result<Vec<Group>, LogError> {
     let buses: Vec<&Frames> = groups.iter().filter_map(|g| g.frames.as_ref()).collect();
     let frames = match buses.as_slice() {
         [] => return Ok(Vec::new()),
@@ -426,12 +429,23 @@ fn as_version_4_10(mut bytes: Vec<u8>) -> Vec<u8> {
 /// Parses an MDF4 log into one table on one time base. `file` names the source in error
 /// messages.
 pub fn read_mdf(bytes: Vec<u8>, file: &str, databases: &[Database]) -> Result<Table, LogError> {
-    let mut notes = if crate::mdf_finalise::is_unfinalised(&bytes) {
+    let notes = if crate::mdf_finalise::is_unfinalised(&bytes) {
         vec![crate::mdf_finalise::NOTE.to_string()]
     } else {
         Vec::new()
     };
     let groups = read_groups(bytes, file, databases)?;
+    groups_table(groups, file, databases, notes)
+}
+
+/// Groups (an MDF file's, or a CAN trace's) as one table on one time base, as
+/// [`read_mdf`] describes; `notes` are carried into it.
+pub(crate) fn groups_table(
+    groups: Vec<Group>,
+    file: &str,
+    databases: &[Database],
+    mut notes: Vec<String>,
+) -> Result<Table, LogError> {
     let raw_buses = bus_structures(&groups, databases);
     // Bus groups hold frames, not signals: they give no channel (and no time base).
     let timed: Vec<(String, Vec<f64>, Vec<Channel>)> = groups

@@ -51,8 +51,8 @@ pub fn LogPanel() -> impl IntoView {
             <legend>"Log"</legend>
             <label for="scenario">"Simulator scenario"</label>
             <select id="scenario" on:change=pick_scenario>{scenarios.collect_view()}</select>
-            <label for="log-file">"Open a log (CSV or MDF4), with the DBC files of a raw CAN log, or drop them on the page"</label>
-            <input id="log-file" type="file" multiple accept=".csv,.mf4,.mdf,.MF4,.dbc,.DBC,text/csv" on:change=open_files />
+            <label for="log-file">"Open a log (CSV, MDF, or a candump or ASC CAN trace), with the DBC files of raw CAN frames, or drop them on the page"</label>
+            <input id="log-file" type="file" multiple accept=".csv,.mf4,.mdf,.MF4,.dat,.log,.asc,.dbc,.DBC,text/csv" on:change=open_files />
             {dbcs}
             <p class="source" id="log-source">{move || log.get().map(|l| l.describe())}</p>
             <ul class="warnings" id="log-warnings" aria-label="What the plausibility checks found in the log">
