@@ -456,7 +456,7 @@ fn channels_lists_every_channel_with_its_count_and_range() {
 fn inspect_shows_every_signal_when_some_are_missing() {
     let csv = scratch(
         "half.csv",
-        "time,vx [km/h],omega_fl,omega_fr\n0,36,30,30\n0.001,36,30,30\n",
+        "time,vx [km/h],omega_fl,omega_fr,Trq_Front\n0,36,30,30,5\n0.001,36,30,30,5\n",
     );
     let out = roadid(&["inspect", arg(&csv)]);
     assert_eq!(out.status.code(), Some(2));
@@ -471,6 +471,9 @@ fn inspect_shows_every_signal_when_some_are_missing() {
     assert!(row("omega_fl").contains("measured: omega_fl"), "{text}");
     assert!(row("omega_rl").contains("not found"), "{text}");
     assert!(row("torque_fl").contains("not found"), "{text}");
+    // The candidates for a missing signal, leaving out the channels other signals use.
+    assert!(row("torque_fl").contains("perhaps Trq_Front"), "{text}");
+    assert!(!row("omega_rl").contains("perhaps"), "{text}");
     assert!(row("vx").contains("measured: vx [km/h]"), "{text}");
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("\"omega_rl\" is missing"), "{err}");

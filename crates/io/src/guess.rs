@@ -167,10 +167,78 @@ pub fn guess(table: &Table, signal: &str) -> Option<usize> {
         .or_else(|| names.iter().position(|n| matches(n, signal)))
 }
 
+/// Fragments of the names loggers give a signal's channels, for suggesting candidates
+/// where no name matched (`Trq_Front` for a wheel torque, `Radgeschw_HR` for a wheel
+/// speed).
+fn fragments(signal: &str) -> &'static [&'static str] {
+    match signal.split('_').next() {
+        Some("time") => &["time", "zeit"],
+        Some("omega") => &["whl", "wheel", "rad", "omega", "wspd"],
+        Some("torque") => &["trq", "torque", "tq", "moment"],
+        Some("vx") => &["speed", "spd", "vel", "geschw"],
+        Some("ax") => &["acc", "beschl"],
+        _ => &[],
+    }
+}
+
+/// The signals the log mapping looks for by name.
+const SIGNALS: [&str; 15] = [
+    "time",
+    "vx",
+    "ax",
+    "omega_fl",
+    "omega_fr",
+    "omega_rl",
+    "omega_rr",
+    "torque_fl",
+    "torque_fr",
+    "torque_rl",
+    "torque_rr",
+    "engine_torque",
+    "engine_speed",
+    "gear",
+    "master_pressure",
+];
+
+/// Up to five channels whose names hold a fragment of `signal`'s usual names, in log
+/// order, leaving out those [`guess`] gives another signal: the candidates to map it to
+/// when [`guess`] found none.
+pub fn candidates(table: &Table, signal: &str) -> Vec<String> {
+    let fragments = fragments(signal);
+    let taken: Vec<usize> = (SIGNALS.iter())
+        .filter(|s| **s != signal)
+        .filter_map(|s| guess(table, s))
+        .collect();
+    (table.channels.iter().enumerate())
+        .filter(|(i, c)| {
+            let name = normalise(&c.name);
+            !taken.contains(i) && fragments.iter().any(|f| name.contains(f))
+        })
+        .take(5)
+        .map(|(_, c)| c.name.clone())
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::table::Channel;
+
+    #[test]
+    fn candidates_hold_a_fragment_of_the_usual_names() {
+        let t = table(&[
+            "time",
+            "Trq_Front",
+            "Radgeschw_HR",
+            "GearPos",
+            "TQ",
+            "WhlSpdFL",
+        ]);
+        assert_eq!(candidates(&t, "torque_fl"), ["Trq_Front", "TQ"]);
+        // WhlSpdFL is the front left's: not a candidate for the rear right.
+        assert_eq!(candidates(&t, "omega_rr"), ["Radgeschw_HR"]);
+        assert!(candidates(&t, "ax").is_empty());
+    }
 
     fn table(names: &[&str]) -> Table {
         Table {

@@ -273,11 +273,22 @@ impl Mapper<'_> {
         Ok(found.map(|i| (&self.table.channels[i], true)))
     }
 
+    /// The signal is missing: what it needs, the channels that might carry it, and all
+    /// the log has.
     fn missing(&self, signal: &str, hint: &str) -> LogError {
+        let candidates = crate::guess::candidates(self.table, signal);
+        let hint = if candidates.is_empty() {
+            hint.to_string()
+        } else {
+            format!(
+                "{hint}; perhaps {} (map one in input.channels)",
+                candidates.join(" or ")
+            )
+        };
         LogError::MissingChannel {
             file: self.file.to_string(),
             channel: signal.to_string(),
-            hint: hint.to_string(),
+            hint,
             available: self.table.names().join(", "),
         }
     }
