@@ -9,6 +9,8 @@
 //!   first channel that matches, in log order. [`guess`] never fails: an unmatched signal
 //!   is `None`, and the caller decides whether it is required.
 
+use roadid_core::input::SIGNALS;
+
 use crate::table::Table;
 
 /// Lower case, letters and digits only.
@@ -180,25 +182,6 @@ fn fragments(signal: &str) -> &'static [&'static str] {
         _ => &[],
     }
 }
-
-/// The signals the log mapping looks for by name.
-const SIGNALS: [&str; 15] = [
-    "time",
-    "vx",
-    "ax",
-    "omega_fl",
-    "omega_fr",
-    "omega_rl",
-    "omega_rr",
-    "torque_fl",
-    "torque_fr",
-    "torque_rl",
-    "torque_rr",
-    "engine_torque",
-    "engine_speed",
-    "gear",
-    "master_pressure",
-];
 
 /// Up to five channels whose names hold a fragment of `signal`'s usual names, in log
 /// order, leaving out those [`guess`] gives another signal: the candidates to map it to
