@@ -294,22 +294,16 @@ fn signal(tokens: &mut Tokens<'_>) -> Result<Signal, SyntaxError> {
     tokens.punct('|')?;
     let size = tokens.number("the size in bits")?;
     tokens.punct('@')?;
-    let big_endian = match tokens.next() {
-        Some(Token::Number("0")) => true,
-        Some(Token::Number("1")) => false,
-        _ => {
-            tokens.at -= 1;
-            return tokens.fail("the byte order (0 Motorola, 1 Intel)");
-        }
-    };
-    let signed = match tokens.next() {
-        Some(Token::Punct('-')) => true,
-        Some(Token::Punct('+')) => false,
-        _ => {
-            tokens.at -= 1;
-            return tokens.fail("the value type (+ or -)");
-        }
-    };
+    let big_endian = tokens.take("the byte order (0 Motorola, 1 Intel)", |t| match t {
+        Token::Number("0") => Some(true),
+        Token::Number("1") => Some(false),
+        _ => None,
+    })?;
+    let signed = tokens.take("the value type (+ or -)", |t| match t {
+        Token::Punct('-') => Some(true),
+        Token::Punct('+') => Some(false),
+        _ => None,
+    })?;
     tokens.punct('(')?;
     let factor = tokens.number("the factor")?;
     tokens.punct(',')?;
@@ -334,15 +328,22 @@ fn signal(tokens: &mut Tokens<'_>) -> Result<Signal, SyntaxError> {
     })
 }
 
-/// `VAL_ id signal (value "text")* ;`; `None` for an environment variable's.
-fn value_table(tokens: &mut Tokens<'_>) -> Option<ValueTable> {
+/// A statement's message id and signal name, as `VAL_`, `SG_MUL_VAL_` and
+/// `SIG_VALTYPE_` begin.
+fn message_and_signal<'a>(tokens: &mut Tokens<'a>) -> Option<(FrameId, &'a str)> {
     let Some(Token::Number(raw)) = tokens.next() else {
         return None;
     };
     let id = message_id(raw.parse().ok()?)?;
-    let Some(Token::Word(signal)) = tokens.next() else {
-        return None;
-    };
+    match tokens.next() {
+        Some(Token::Word(signal)) => Some((id, signal)),
+        _ => None,
+    }
+}
+
+/// `VAL_ id signal (value "text")* ;`; `None` for an environment variable's.
+fn value_table(tokens: &mut Tokens<'_>) -> Option<ValueTable> {
+    let (id, signal) = message_and_signal(tokens)?;
     let mut entries = Vec::new();
     while let Some(Token::Number(value)) = tokens.peek().cloned() {
         tokens.at += 1;
@@ -360,12 +361,8 @@ fn value_table(tokens: &mut Tokens<'_>) -> Option<ValueTable> {
 
 /// `SG_MUL_VAL_ id signal switch a-b, c-d ;`.
 fn extended_mux(tokens: &mut Tokens<'_>) -> Option<ExtendedMux> {
-    let Some(Token::Number(raw)) = tokens.next() else {
-        return None;
-    };
-    let message = message_id(raw.parse().ok()?)?;
-    let (Some(Token::Word(signal)), Some(Token::Word(switch))) = (tokens.next(), tokens.next())
-    else {
+    let (message, signal) = message_and_signal(tokens)?;
+    let Some(Token::Word(switch)) = tokens.next() else {
         return None;
     };
     let mut ranges = Vec::new();
@@ -390,13 +387,7 @@ fn extended_mux(tokens: &mut Tokens<'_>) -> Option<ExtendedMux> {
 
 /// `SIG_VALTYPE_ id signal : n ;`.
 fn float_signal(tokens: &mut Tokens<'_>) -> Option<(FrameId, String, u8)> {
-    let Some(Token::Number(raw)) = tokens.next() else {
-        return None;
-    };
-    let id = message_id(raw.parse().ok()?)?;
-    let Some(Token::Word(signal)) = tokens.next() else {
-        return None;
-    };
+    let (id, signal) = message_and_signal(tokens)?;
     if tokens.peek() == Some(&Token::Punct(':')) {
         tokens.at += 1;
     }

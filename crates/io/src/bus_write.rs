@@ -11,8 +11,9 @@
 
 use roadid_can::Frames;
 
-use crate::mdf_data::HEADER;
-use crate::mdf_write::{channel_data, field, Block, Field, File, BUS_EVENT};
+use crate::mdf_write::{
+    channel_data, channel_group_data, data_group, field, Block, Field, File, BUS_EVENT,
+};
 
 /// The record: 8 bytes of time, then the frame's 15.
 const RECORD: usize = 23;
@@ -89,32 +90,15 @@ pub fn write_can_mf4(frames: &Frames) -> Vec<u8> {
         links: vec![bus_name, 0, 0],
         data: vec![2, 2, 0, 0, 0, 0, 0, 0],
     });
-    let mut cg_data = Vec::new();
-    cg_data.extend_from_slice(&0u64.to_le_bytes()); // record id
-    cg_data.extend_from_slice(&(frames.len() as u64).to_le_bytes());
-    cg_data.extend_from_slice(&(0x0002u16 | 0x0004).to_le_bytes()); // bus event, plain bus
-    cg_data.extend_from_slice(&u16::from(b'.').to_le_bytes()); // path separator
-    cg_data.extend_from_slice(&[0; 4]);
-    cg_data.extend_from_slice(&((RECORD) as u32).to_le_bytes());
-    cg_data.extend_from_slice(&0u32.to_le_bytes());
     let cg_name = file.text("CAN_DataFrame");
+    // Flags: a bus event, on a plain bus.
     let cg = file.put(Block {
         id: b"##CG",
         links: vec![0, first, cg_name, source, 0, 0],
-        data: cg_data,
+        data: channel_group_data(frames.len(), 0x0002 | 0x0004, RECORD),
     });
-    let dt = file.put(Block {
-        id: b"##DT",
-        links: Vec::new(),
-        data: records(frames),
-    });
-    let dg = file.put(Block {
-        id: b"##DG",
-        links: vec![0, cg, dt, 0],
-        data: vec![0; 8],
-    });
-    let link = hd as usize + HEADER;
-    file.bytes[link..link + 8].copy_from_slice(&dg.to_le_bytes());
+    let dg = data_group(&mut file, cg, records(frames));
+    file.link(hd, 0, dg);
     file.bytes
 }
 

@@ -164,12 +164,7 @@ pub fn read_groups(
         bus: Some(format.name().to_string()),
         frames: Some(frames),
     };
-    let mut groups = vec![bus];
-    if !databases.is_empty() {
-        let decoded = crate::mdf::decoded_groups(&groups, databases)?;
-        groups.extend(decoded);
-    }
-    Ok(groups)
+    crate::mdf::with_decoded(vec![bus], databases)
 }
 
 #[cfg(test)]

@@ -32,7 +32,7 @@
 use mf4_rs::api::channel::Channel as MdfChannel;
 use mf4_rs::api::channel_group::ChannelGroup;
 use mf4_rs::api::mdf::MDF;
-use mf4_rs::blocks::conversion::ConversionType;
+use mf4_rs::blocks::conversion::{ConversionBlock, ConversionType};
 use mf4_rs::error::MdfError;
 use mf4_rs::parsing::decoder::DecodedValue;
 use mf4_rs::parsing::raw_channel::RawChannel;
@@ -112,13 +112,14 @@ fn read_group(group: &ChannelGroup<'_>, file: &str) -> Result<Group, LogError> {
             .unit()
             .map_err(|e| mdf_error(file, e))?
             .unwrap_or_default();
-        if let Some(texts) = texts(&channel, file)? {
+        let conversion = channel.conversion().map_err(|e| mdf_error(file, e))?;
+        if let Some(texts) = texts(&channel, conversion.as_ref(), file)? {
             if !name.is_empty() && texts.len() as u64 == records {
                 channels.push(Channel::text(name, texts));
             }
             continue;
         }
-        let values = match formula(&channel, &name, file)? {
+        let values = match formula(conversion, &name, file)? {
             Some(convert) => raw_values(group, &channel)
                 .map_err(|e| mdf_error(file, e))?
                 .into_iter()
@@ -151,8 +152,11 @@ fn read_group(group: &ChannelGroup<'_>, file: &str) -> Result<Group, LogError> {
 /// A channel whose value-to-text conversion gives every sample a text (a road, a gear
 /// state), as those texts (empty where a sample is invalid); `None` for any other channel,
 /// and for a value-to-text conversion that also gives numbers (text and scale).
-fn texts(channel: &MdfChannel<'_>, file: &str) -> Result<Option<Vec<String>>, LogError> {
-    let conversion = channel.conversion().map_err(|e| mdf_error(file, e))?;
+fn texts(
+    channel: &MdfChannel<'_>,
+    conversion: Option<&ConversionBlock>,
+    file: &str,
+) -> Result<Option<Vec<String>>, LogError> {
     if !conversion.is_some_and(|c| c.cc_type == ConversionType::ValueToText) {
         return Ok(None);
     }
@@ -175,11 +179,10 @@ type Conversion = Box<dyn Fn(f64) -> f64>;
 /// (`mf4-rs` parses it again for every sample and, where it does not parse, silently
 /// returns the raw value.)
 fn formula(
-    channel: &MdfChannel<'_>,
+    conversion: Option<ConversionBlock>,
     name: &str,
     file: &str,
 ) -> Result<Option<Conversion>, LogError> {
-    let conversion = channel.conversion().map_err(|e| mdf_error(file, e))?;
     let Some(text) = conversion
         .filter(|c| c.cc_type == ConversionType::Algebraic)
         .and_then(|c| c.formula)
@@ -318,7 +321,15 @@ pub fn read_groups(
     file: &str,
     databases: &[Database],
 ) -> Result<Vec<Group>, LogError> {
-    let mut groups = read_file_groups(bytes, file)?;
+    with_decoded(read_file_groups(bytes, file)?, databases)
+}
+
+/// `groups` followed by the messages `databases` decode from their bus frames (none
+/// without databases).
+pub(crate) fn with_decoded(
+    mut groups: Vec<Group>,
+    databases: &[Database],
+) -> Result<Vec<Group>, LogError> {
     if !databases.is_empty() {
         let decoded = decoded_groups(&groups, databases)?;
         groups.extend(decoded);
@@ -355,10 +366,7 @@ fn read_file_groups(bytes: Vec<u8>, file: &str) -> Result<Vec<Group>, LogError> 
 /// The bus groups' data frames, in time order, decoded with `databases`: one group per
 /// message (and multiplex case), its master named `time`. An error when frames exist and
 /// not one has an identifier the databases define.
-pub(crate) fn decoded_groups(
-    groups: &[Group],
-    databases: &[Database],
-) -> Result<Vec<Group>, LogError> {
+fn decoded_groups(groups: &[Group], databases: &[Database]) -> Result<Vec<Group>, LogError> {
     let buses: Vec<&Frames> = groups.iter().filter_map(|g| g.frames.as_ref()).collect();
     let frames = match buses.as_slice() {
         [] => return Ok(Vec::new()),

@@ -44,6 +44,55 @@ pub(crate) fn u64_at(bytes: &[u8], at: usize) -> Option<u64> {
     ))
 }
 
+pub(crate) fn u32_at(bytes: &[u8], at: usize) -> Option<u32> {
+    Some(u32::from_le_bytes(
+        bytes.get(at..at.checked_add(4)?)?.try_into().ok()?,
+    ))
+}
+
+/// Points link `index` of the block at `holder` to `to` (the block lies in the file).
+pub(crate) fn set_link(bytes: &mut [u8], holder: u64, index: usize, to: u64) {
+    let at = holder as usize + HEADER + 8 * index;
+    bytes[at..at + 8].copy_from_slice(&to.to_le_bytes());
+}
+
+/// One channel group's records, as its block describes them.
+pub(crate) struct RecordLayout {
+    /// The channel group block's address.
+    pub group: u64,
+    pub record_id: u64,
+    /// Where its record count lies in the file.
+    pub cycles_at: usize,
+    /// Data and invalidation bytes; `None` for a variable-length signal data group
+    /// (`cg_flags` bit 0), whose records have a 4-byte length prefix.
+    pub length: Option<usize>,
+}
+
+/// The channel groups chained from `first` (a data group's second link), in order, at
+/// most 65 536.
+pub(crate) fn record_layouts(bytes: &[u8], first: u64) -> Vec<RecordLayout> {
+    let mut out = Vec::new();
+    let mut group = first;
+    while group != 0 && out.len() < 1 << 16 {
+        let Some((_, _, links)) = block(bytes, group) else {
+            break;
+        };
+        let data = group as usize + HEADER + 8 * links.len();
+        let flags = bytes.get(data + 16).copied().unwrap_or(0);
+        let length = u32_at(bytes, data + 24).zip(u32_at(bytes, data + 28));
+        out.push(RecordLayout {
+            group,
+            record_id: u64_at(bytes, data).unwrap_or(0),
+            cycles_at: data + 8,
+            length: length
+                .map(|(d, i)| d as usize + i as usize)
+                .filter(|_| flags & 1 == 0),
+        });
+        group = links.first().copied().unwrap_or(0);
+    }
+    out
+}
+
 /// A block's id (`DT`, `DL`, …), length and links; `None` where no block is (a zero link).
 pub(crate) fn block(bytes: &[u8], addr: u64) -> Option<(&[u8], usize, Vec<u64>)> {
     let at = usize::try_from(addr).ok().filter(|&a| a != 0)?;
@@ -101,8 +150,7 @@ pub fn flatten_data(mut bytes: Vec<u8>, limit: usize) -> Result<Vec<u8>, DataErr
         pieces(&bytes, data, kind, limit.saturating_sub(total), &mut joined)?;
         total += joined.len();
         let at = append_block(&mut bytes, kind, &joined);
-        let link = holder as usize + HEADER + 8 * link;
-        bytes[link..link + 8].copy_from_slice(&at.to_le_bytes());
+        set_link(&mut bytes, holder, link, at);
     }
     Ok(bytes)
 }
@@ -138,17 +186,11 @@ fn whole_records(bytes: &[u8], group: u64, data: u64) -> bool {
 fn record_length(bytes: &[u8], group: u64) -> Option<usize> {
     let (_, _, links) = block(bytes, group)?;
     let record_id = *bytes.get(group as usize + HEADER + 8 * links.len())?;
-    let cg = *links.get(1)?;
-    let (_, _, cg_links) = block(bytes, cg)?;
-    if record_id != 0 || cg_links.first().copied().unwrap_or(0) != 0 {
-        return None;
+    let layouts = record_layouts(bytes, *links.get(1)?);
+    match layouts.as_slice() {
+        [only] if record_id == 0 => only.length.filter(|&n| n > 0),
+        _ => None,
     }
-    let at = cg as usize + HEADER + 8 * cg_links.len();
-    let length = |o: usize| -> Option<usize> {
-        Some(u32::from_le_bytes(bytes.get(at + o..at + o + 4)?.try_into().ok()?) as usize)
-    };
-    let record = length(24)? + length(28)?;
-    (record > 0).then_some(record)
 }
 
 /// The kinds of block that are joined: lists and compressed blocks.

@@ -15,7 +15,7 @@
 
 use std::collections::HashMap;
 
-use crate::mdf_data::{block, u64_at, HEADER};
+use crate::mdf_data::{block, record_layouts, u32_at, u64_at, RecordLayout, HEADER};
 
 /// The identification of an unfinalised file.
 pub const UNFINALISED: &[u8; 8] = b"UnFinMF ";
@@ -42,25 +42,12 @@ pub fn is_unfinalised(bytes: &[u8]) -> bool {
     bytes.starts_with(UNFINALISED)
 }
 
-fn u32_at(bytes: &[u8], at: usize) -> Option<u32> {
-    Some(u32::from_le_bytes(
-        bytes.get(at..at.checked_add(4)?)?.try_into().ok()?,
-    ))
-}
-
 /// A block's links and where its data section starts ([`crate::mdf_data`]'s reading of a
 /// block).
 fn links(bytes: &[u8], addr: u64) -> Option<(Vec<u64>, usize)> {
     let (_, _, links) = block(bytes, addr)?;
     let data = usize::try_from(addr).ok()? + HEADER + 8 * links.len();
     Some((links, data))
-}
-
-/// One channel group's record: its count's place in the file, and its length (`None`: a
-/// variable-length signal data record, with a 4-byte length prefix).
-struct Record {
-    cycles_at: usize,
-    length: Option<usize>,
 }
 
 /// The file finalised: counts taken from the data, the identification made `MDF     `.
@@ -93,28 +80,11 @@ pub fn finalise(mut bytes: Vec<u8>) -> Result<Vec<u8>, FinaliseError> {
 }
 
 /// The channel groups of a data group, by record id.
-fn records_of(bytes: &[u8], mut group: u64) -> HashMap<u64, Record> {
-    let mut out = HashMap::new();
-    while group != 0 && out.len() < 1 << 16 {
-        let Some((links, data)) = links(bytes, group) else {
-            break;
-        };
-        let record_id = u64_at(bytes, data).unwrap_or(0);
-        let flags = bytes.get(data + 16).copied().unwrap_or(0);
-        let length = u32_at(bytes, data + 24).zip(u32_at(bytes, data + 28));
-        let length = length.map(|(d, i)| d as usize + i as usize);
-        // Flag bit 0: a variable-length signal data group.
-        let length = if flags & 1 == 1 { None } else { length };
-        out.insert(
-            record_id,
-            Record {
-                cycles_at: data + 8,
-                length,
-            },
-        );
-        group = links.first().copied().unwrap_or(0);
-    }
-    out
+fn records_of(bytes: &[u8], first: u64) -> HashMap<u64, RecordLayout> {
+    record_layouts(bytes, first)
+        .into_iter()
+        .map(|r| (r.record_id, r))
+        .collect()
 }
 
 /// Sets the data block's length to what the file holds, and each channel group's record
@@ -123,7 +93,7 @@ fn count_records(
     bytes: &mut [u8],
     data: u64,
     id_len: usize,
-    records: &HashMap<u64, Record>,
+    records: &HashMap<u64, RecordLayout>,
 ) -> Result<(), FinaliseError> {
     let at = usize::try_from(data).map_err(|_| FinaliseError("a data link past the end".into()))?;
     if bytes.get(at..at + 4) != Some(b"##DT") {

@@ -19,7 +19,7 @@
 
 use std::collections::HashMap;
 
-use crate::mdf_data::{block, u64_at, HEADER};
+use crate::mdf_data::{block, record_layouts, set_link, u32_at, HEADER};
 
 /// Why an unsorted data group could not be sorted.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -36,15 +36,6 @@ struct Member {
     /// Fixed record length (data and invalidation bytes); `None` for variable length.
     length: Option<usize>,
     records: Vec<u8>,
-}
-
-fn u32_at(bytes: &[u8], at: usize) -> Option<u32> {
-    Some(u32::from_le_bytes(bytes.get(at..at + 4)?.try_into().ok()?))
-}
-
-fn set_link(bytes: &mut [u8], holder: u64, index: usize, to: u64) {
-    let at = holder as usize + HEADER + 8 * index;
-    bytes[at..at + 8].copy_from_slice(&to.to_le_bytes());
 }
 
 /// The data groups of the file, in order.
@@ -64,28 +55,18 @@ fn data_groups(bytes: &[u8]) -> Vec<u64> {
 
 /// The channel groups of the data group at `group`, with their record layout.
 fn members(bytes: &[u8], group: u64) -> Vec<Member> {
-    let mut out = Vec::new();
-    let mut cg = block(bytes, group)
+    let first = block(bytes, group)
         .and_then(|(_, _, l)| l.get(1).copied())
         .unwrap_or(0);
-    while cg != 0 && out.len() < 1 << 16 {
-        let Some((_, _, links)) = block(bytes, cg) else {
-            break;
-        };
-        let data = cg as usize + HEADER + 8 * links.len();
-        let record_id = u64_at(bytes, data).unwrap_or(0);
-        let flags = bytes.get(data + 16).copied().unwrap_or(0);
-        let length = u32_at(bytes, data + 24).zip(u32_at(bytes, data + 28));
-        let length = length.map(|(d, i)| d as usize + i as usize);
-        out.push(Member {
-            addr: cg,
-            record_id,
-            length: if flags & 1 == 1 { None } else { length },
+    record_layouts(bytes, first)
+        .into_iter()
+        .map(|r| Member {
+            addr: r.group,
+            record_id: r.record_id,
+            length: r.length,
             records: Vec::new(),
-        });
-        cg = links.first().copied().unwrap_or(0);
-    }
-    out
+        })
+        .collect()
 }
 
 /// The file with every unsorted data group split into sorted ones.

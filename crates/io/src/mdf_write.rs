@@ -139,8 +139,7 @@ impl File {
 
     /// Points the link `index` of the block at `holder` to `to`.
     pub fn link(&mut self, holder: u64, index: usize, to: u64) {
-        let at = holder as usize + HEADER + 8 * index;
-        self.bytes[at..at + 8].copy_from_slice(&to.to_le_bytes());
+        crate::mdf_data::set_link(&mut self.bytes, holder, index, to);
     }
 
     /// A value-to-text conversion (`cc_type` 7): each label's value and text, then the
@@ -208,19 +207,11 @@ fn write_group(file: &mut File, group: &ColumnGroup) -> u64 {
         next,
     );
     let record = 8 * (1 + group.columns.len());
-    let mut cg_data = Vec::with_capacity(32);
-    cg_data.extend_from_slice(&0u64.to_le_bytes()); // record id
-    cg_data.extend_from_slice(&(n as u64).to_le_bytes());
-    cg_data.extend_from_slice(&0u16.to_le_bytes()); // flags
-    cg_data.extend_from_slice(&u16::from(b'.').to_le_bytes());
-    cg_data.extend_from_slice(&[0; 4]);
-    cg_data.extend_from_slice(&(record as u32).to_le_bytes());
-    cg_data.extend_from_slice(&0u32.to_le_bytes());
     let name = file.text(&group.name);
     let cg = file.put(Block {
         id: b"##CG",
         links: vec![0, first, name, 0, 0, 0],
-        data: cg_data,
+        data: channel_group_data(n, 0, record),
     });
     let mut records = Vec::with_capacity(n * record);
     for (k, t) in group.time_s.iter().enumerate() {
@@ -230,6 +221,26 @@ fn write_group(file: &mut File, group: &ColumnGroup) -> u64 {
             records.extend_from_slice(&v.to_le_bytes());
         }
     }
+    data_group(file, cg, records)
+}
+
+/// A channel group's data section (MDF 4.1): `cycles` records of `record` bytes with no
+/// record id, and its `flags`.
+pub(crate) fn channel_group_data(cycles: usize, flags: u16, record: usize) -> Vec<u8> {
+    let mut data = Vec::with_capacity(32);
+    data.extend_from_slice(&0u64.to_le_bytes()); // record id
+    data.extend_from_slice(&(cycles as u64).to_le_bytes());
+    data.extend_from_slice(&flags.to_le_bytes());
+    data.extend_from_slice(&u16::from(b'.').to_le_bytes()); // path separator
+    data.extend_from_slice(&[0; 4]);
+    data.extend_from_slice(&(record as u32).to_le_bytes());
+    data.extend_from_slice(&0u32.to_le_bytes()); // invalidation bytes
+    data
+}
+
+/// `records` as a `##DT` block, and the data group of the channel group at `cg` that
+/// points at it; the data group's address.
+pub(crate) fn data_group(file: &mut File, cg: u64, records: Vec<u8>) -> u64 {
     let dt = file.put(Block {
         id: b"##DT",
         links: Vec::new(),

@@ -17,6 +17,7 @@
 use roadid_can::{FrameId, Frames};
 use roadid_core::Wheel;
 
+use crate::params::interpolate as at;
 use crate::run::SimLog;
 
 /// The DBC of the messages [`SimLog::to_raw_can`] writes.
@@ -52,19 +53,6 @@ CM_ BO_ 448 "Wheel torques, traction positive, braking negative";
 pub struct RawCan {
     pub mf4: Vec<u8>,
     pub dbc: &'static str,
-}
-
-/// `values` at `times` linearly interpolated at `t` (held at the ends).
-fn at(times: &[f64], values: &[f64], t: f64) -> f64 {
-    let k = times.partition_point(|&x| x <= t);
-    match (k.checked_sub(1), times.get(k)) {
-        (Some(i), Some(&t1)) if t1 > times[i] => {
-            let w = (t - times[i]) / (t1 - times[i]);
-            values[i] + w * (values[k] - values[i])
-        }
-        (Some(i), _) => values[i],
-        (None, _) => values.first().copied().unwrap_or(f64::NAN),
-    }
 }
 
 /// `value / factor` as an unsigned 16-bit raw value, saturating.
@@ -128,16 +116,6 @@ impl SimLog {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn interpolation_by_hand() {
-        let times = [0.0, 1.0, 3.0];
-        let values = [0.0, 10.0, 30.0];
-        assert_eq!(at(&times, &values, -1.0), 0.0);
-        assert_eq!(at(&times, &values, 0.5), 5.0);
-        assert_eq!(at(&times, &values, 2.0), 20.0);
-        assert_eq!(at(&times, &values, 9.0), 30.0);
-    }
 
     #[test]
     fn raw_values_saturate_at_their_range() {

@@ -95,13 +95,13 @@ pub fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> f64 {
     if x <= xs[0] {
         return ys[0];
     }
-    for i in 1..n {
-        if x <= xs[i] {
-            let f = (x - xs[i - 1]) / (xs[i] - xs[i - 1]);
-            return ys[i - 1] + f * (ys[i] - ys[i - 1]);
-        }
+    // The first knot at or past x (a binary search: logs call this per sample).
+    let i = xs[..n].partition_point(|&k| k < x);
+    if i == n {
+        return ys[n - 1];
     }
-    ys[n - 1]
+    let f = (x - xs[i - 1]) / (xs[i] - xs[i - 1]);
+    ys[i - 1] + f * (ys[i] - ys[i - 1])
 }
 
 /// A time profile (throttle 0–1, or brake pedal pressure in bar), linear between points.
@@ -130,6 +130,17 @@ impl Profile {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn interpolate_is_linear_and_held_at_the_ends() {
+        let times = [0.0, 1.0, 3.0];
+        let values = [0.0, 10.0, 30.0];
+        assert_eq!(interpolate(&times, &values, -1.0), 0.0);
+        assert_eq!(interpolate(&times, &values, 0.5), 5.0);
+        assert_eq!(interpolate(&times, &values, 1.0), 10.0);
+        assert_eq!(interpolate(&times, &values, 2.0), 20.0);
+        assert_eq!(interpolate(&times, &values, 9.0), 30.0);
+    }
 
     #[test]
     fn interpolation_by_hand() {
