@@ -4,8 +4,11 @@
 //!   configuration for a calibration tool; `roadid config import FILE` reads JSON, DCM or
 //!   CDFX and prints the configuration as JSON. Every `--config FILE` takes the three.
 //! - `roadid roads [--config FILE]` prints `name,c1,c2,c3,mu_max,s_op`;
-//! - `roadid identify LOG.csv [--config FILE] [--out FILE]` writes one row per sample
-//!   per wheel: `time,wheel,slip,mu,fx,fz,road,mu_max,s_op`, then extra columns;
+//! - `roadid identify LOG [--config FILE] [--out FILE]` writes one row per sample per
+//!   wheel: `time,wheel,slip,mu,fx,fz,road,mu_max,s_op`, then extra columns
+//!   (`roadid_results::Column`); `--precision N|full` (6 significant digits by default),
+//!   `--columns A,B,…`, `--every N` and `--changes` shape the CSV; `--out FILE.mf4`
+//!   writes MDF 4.10 instead;
 //! - `roadid inspect LOG [--config FILE]` prints how each signal is read (`signal,origin`),
 //!   the log's summary, and what the plausibility screen found in each signal
 //!   (`signal,plausible_range,non_finite,sentinels,out_of_range,first_bad_line,…`);
@@ -32,11 +35,12 @@ use std::process::ExitCode;
 
 use anyhow::{anyhow, bail};
 use clap::{Parser, Subcommand};
-use roadid_core::{identify_log, Config, Wheel, WheelEstimate};
+use roadid_core::{Config, Wheel};
 use roadid_exchange::Format;
 use roadid_io::Database;
 
-mod mf4_out;
+mod output;
+use output::CsvArgs;
 
 #[derive(Parser)]
 #[command(
@@ -69,8 +73,11 @@ enum Command {
         dbc: DbcArgs,
         #[arg(long)]
         config: Option<PathBuf>,
+        /// CSV, or MF4 by the extension (.mf4): the result file; stdout without one.
         #[arg(long)]
         out: Option<PathBuf>,
+        #[command(flatten)]
+        csv: CsvArgs,
     },
     /// Show how a log (CSV or MDF4) is read: each signal's channel or derivation, and the
     /// log's summary. Nothing is identified.
@@ -242,11 +249,13 @@ fn run(command: Command) -> CliResult {
             dbc,
             config,
             out,
+            csv,
         } => identify(
             &log,
             &dbc.read()?,
             &load_config(config.as_deref())?,
             out.as_deref(),
+            &csv,
         ),
         Command::Inspect { log, dbc, config } => {
             inspect(&log, &dbc.read()?, &load_config(config.as_deref())?)
@@ -620,54 +629,37 @@ fn csv_text(s: &str) -> String {
     roadid_io::csv_field(s).into_owned()
 }
 
-/// The identify columns; the first nine are the contract, the rest are extras. `flags`
-/// names the sample's quality flags, joined by `|` (empty: none).
-pub const IDENTIFY_COLUMNS: &str =
-    "time,wheel,slip,mu,fx,fz,road,mu_max,s_op,confidence,mu_max_table,scale,scale_std,target_slip,flags";
-
-/// Whether `out` names an MF4 file (by its extension).
-fn is_mf4(out: Option<&Path>) -> bool {
-    out.and_then(Path::extension)
-        .is_some_and(|e| e.eq_ignore_ascii_case("mf4"))
-}
-
-fn identify(path: &Path, dbcs: &[Database], config: &Config, out: Option<&Path>) -> CliResult {
+fn identify(
+    path: &Path,
+    dbcs: &[Database],
+    config: &Config,
+    out: Option<&Path>,
+    csv: &CsvArgs,
+) -> CliResult {
+    let options = csv.options()?;
+    if let Some(mf4) = out.filter(|p| output::is_mf4(p)) {
+        csv.refuse_for_mf4(mf4)?;
+    }
     let loaded = load_log(path, dbcs, config)?;
-    let counts = match out.filter(|_| is_mf4(out)) {
+    let counts = match out.filter(|p| output::is_mf4(p)) {
         Some(mf4) => {
-            let (bytes, estimator) = mf4_out::identification_mf4(&loaded.log, config)?;
+            let (bytes, estimator) = roadid_results::mf4::identification_mf4(&loaded.log, config)?;
             fs::write(mf4, bytes).map_err(|e| anyhow!("{}: {e}", mf4.display()))?;
             estimator.flag_counts()
         }
-        None => identify_csv(&loaded, config, out)?,
+        None => {
+            let mut counts = Default::default();
+            let mut result = Ok(());
+            write_out(out, |w| {
+                result = output::write_csv(&loaded.log, config, options, w).map(|c| counts = c);
+                Ok(())
+            })?;
+            result?;
+            counts
+        }
     };
     report_flags(path, counts);
     Ok(())
-}
-
-/// The identification as CSV, one row per sample and wheel; each wheel's flag counts.
-fn identify_csv(
-    loaded: &roadid_io::LoadedLog,
-    config: &Config,
-    out: Option<&Path>,
-) -> anyhow::Result<[roadid_core::FlagCounts; 4]> {
-    let names: Vec<String> = config.roads.iter().map(|r| csv_text(&r.name)).collect();
-    let mut result = Ok(());
-    let mut counts = [roadid_core::FlagCounts::default(); 4];
-    write_out(out, |w| {
-        writeln!(w, "{IDENTIFY_COLUMNS}")?;
-        let estimator = identify_log(&loaded.log, config, |i, estimates| {
-            for (wheel, e) in Wheel::ALL.iter().zip(estimates) {
-                if result.is_ok() {
-                    result = write_row(w, loaded.log.time_s[i], *wheel, e, &names);
-                }
-            }
-        })
-        .map_err(|e| io::Error::other(e.to_string()))?;
-        counts = estimator.flag_counts();
-        std::mem::replace(&mut result, Ok(()))
-    })?;
-    Ok(counts)
 }
 
 /// Each wheel's flagged samples, one line on stderr per wheel that has any.
@@ -697,35 +689,6 @@ fn cores() -> usize {
 
 fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), |x| format!("{x}"))
-}
-
-fn write_row(
-    w: &mut dyn Write,
-    time: f64,
-    wheel: Wheel,
-    e: &WheelEstimate,
-    names: &[String],
-) -> io::Result<()> {
-    let id = e.identification;
-    let flags: Vec<&str> = e.flags.names().collect();
-    writeln!(
-        w,
-        "{time},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-        wheel.code(),
-        opt(e.slip),
-        opt(e.mu),
-        opt(e.fx_n),
-        opt(e.fz_n),
-        id.map_or("", |d| names.get(d.road).map_or("", String::as_str)),
-        opt(id.map(|d| d.mu_max)),
-        opt(id.map(|d| d.optimal_slip)),
-        opt(id.map(|d| d.confidence)),
-        opt(id.map(|d| d.mu_max_table)),
-        opt(id.map(|d| d.scale)),
-        opt(id.map(|d| d.scale_std()).filter(|s| s.is_finite())),
-        e.target_slip,
-        flags.join("|"),
-    )
 }
 
 fn channels(path: &Path, dbcs: &[Database]) -> CliResult {

@@ -601,7 +601,7 @@ fn identify_writes_mf4_that_asammdf_reads_with_the_csv_values() {
     let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("result.mf4");
     let args = ["identify", arg(&log), "--dbc", arg(&dbc)];
     stdout(&roadid(&[&args[..], &["--out", arg(&out)]].concat()));
-    let csv = stdout(&roadid(&args));
+    let csv = stdout(&roadid(&[&args[..], &["--precision", "full"]].concat()));
     let bytes = std::fs::read(&out).unwrap();
     let groups = roadid_io::mdf::read_groups(bytes, "result.mf4", &[]).unwrap();
     let asammdf: serde_json::Value =
@@ -639,7 +639,7 @@ fn identify_writes_mf4_that_asammdf_reads_with_the_csv_values() {
     }));
     // Sample by sample, the MF4's columns are the CSV's: the roads as their texts (the
     // reader reads a value-to-text channel as texts), numbers exactly (both print the same
-    // f64; the CSV in shortest round-trip form).
+    // f64; the CSV at `--precision full`, in shortest round-trip form).
     let column = |name: &str| group.channels.iter().find(|c| c.name == name).unwrap();
     let road = match &column("road_fl").values {
         roadid_io::Values::Text(t) => t.clone(),
@@ -678,4 +678,117 @@ fn roadid_core_roads() -> Vec<String> {
         .filter_map(|l| l.split(',').next())
         .map(|n| n.trim_matches('"').to_string())
         .collect()
+}
+
+/// A simulated braking log, written by `roadid simulate` at 200 Hz.
+fn simulated_log(name: &str) -> PathBuf {
+    let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    stdout(&roadid(&[
+        "simulate",
+        "paper-braking",
+        "--rate",
+        "200",
+        "--out",
+        arg(&path),
+    ]));
+    path
+}
+
+fn csv_rows(text: &str) -> Vec<Vec<String>> {
+    text.lines()
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect()
+}
+
+#[test]
+fn identify_writes_six_significant_digits_of_the_full_values() {
+    let log = simulated_log("precision.csv");
+    let six = csv_rows(&stdout(&roadid(&["identify", arg(&log)])));
+    let full = csv_rows(&stdout(&roadid(&[
+        "identify",
+        arg(&log),
+        "--precision",
+        "full",
+    ])));
+    assert_eq!(six.len(), full.len());
+    assert_eq!(six[0], full[0], "the header");
+    let mut compared = 0;
+    for (a, b) in six[1..].iter().zip(&full[1..]) {
+        assert_eq!(a[0], b[0], "time is written in full");
+        for (x, y) in a.iter().zip(b).skip(2) {
+            match (x.parse::<f64>(), y.parse::<f64>()) {
+                (Ok(x), Ok(y)) => {
+                    // Six significant digits: within half a unit of the sixth.
+                    let unit = 10f64.powi(y.abs().log10().floor() as i32 - 5);
+                    assert!((x - y).abs() <= 0.5 * unit * (1.0 + 1e-9), "{x} for {y}");
+                    compared += 1;
+                }
+                _ => assert_eq!(x, y, "texts and empty fields are equal"),
+            }
+        }
+    }
+    assert!(compared > 10_000, "{compared}");
+}
+
+#[test]
+fn identify_chooses_columns_and_rows() {
+    let log = simulated_log("rows.csv");
+    let all = csv_rows(&stdout(&roadid(&["identify", arg(&log)])));
+    let picked = csv_rows(&stdout(&roadid(&[
+        "identify",
+        arg(&log),
+        "--columns",
+        "time,wheel,road",
+        "--every",
+        "10",
+    ])));
+    assert_eq!(picked[0], ["time", "wheel", "road"]);
+    let want: Vec<Vec<String>> = all[1..]
+        .chunks(4)
+        .step_by(10)
+        .flatten()
+        .map(|r| vec![r[0].clone(), r[1].clone(), r[6].clone()])
+        .collect();
+    assert_eq!(picked[1..], want[..]);
+    // At two digits, μmax's fitted scale stops moving the rows: a step function.
+    let two = ["identify", arg(&log), "--precision", "2"];
+    let all = csv_rows(&stdout(&roadid(&two)));
+    let changes = csv_rows(&stdout(&roadid(&[&two[..], &["--changes"]].concat())));
+    assert!(
+        changes.len() < all.len() / 4,
+        "{} of {}",
+        changes.len(),
+        all.len()
+    );
+    // Every row --changes keeps is one of the full output's.
+    assert!(changes[1..].iter().all(|r| all.contains(r)));
+}
+
+#[test]
+fn identify_refuses_bad_output_options() {
+    let log = simulated_log("bad-options.csv");
+    let mf4 = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("bad-options.mf4");
+    let cases: [(&[&str], &str); 5] = [
+        (&["--precision", "0"], "1 to 17"),
+        (&["--precision", "six"], "1 to 17"),
+        (&["--columns", "time,grip"], "no column named \"grip\""),
+        (&["--every", "0"], "--every 0"),
+        (
+            &["--out", arg(&mf4), "--precision", "3"],
+            "shape CSV output",
+        ),
+    ];
+    for (options, says) in cases {
+        let mut args = vec!["identify", arg(&log)];
+        args.extend_from_slice(options);
+        let err = stderr_of_failure(&roadid(&args));
+        assert!(err.contains(says), "{options:?}: {err}");
+    }
+    assert!(!mf4.exists(), "nothing written on a refused option");
+    let both = roadid(&["identify", arg(&log), "--every", "2", "--changes"]);
+    assert_eq!(
+        both.status.code(),
+        Some(2),
+        "--every and --changes exclude each other"
+    );
 }

@@ -1,0 +1,145 @@
+//! The columns of an identification result, by name.
+//!
+//! Contract:
+//! - [`Column::ALL`] is every column in the order the CSV output writes them by default;
+//!   its first nine are roadid's result contract, the rest are extras.
+//! - [`parse_columns`] reads a `--columns a,b,c` list: the named columns in that order,
+//!   each once. An unknown or repeated name, or an empty list, is an error that names it
+//!   and lists the known columns.
+
+use crate::error::ResultsError;
+
+/// One column of an identification result (one row per sample and wheel).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Column {
+    /// The sample's time \[s\].
+    Time,
+    /// `fl`, `fr`, `rl` or `rr`.
+    Wheel,
+    /// Longitudinal slip ratio.
+    Slip,
+    /// Utilised friction, Fx/Fz.
+    Mu,
+    /// Estimated longitudinal tyre force \[N\].
+    Fx,
+    /// Normal load \[N\].
+    Fz,
+    /// The recognised road's name.
+    Road,
+    /// The identified maximum friction coefficient.
+    MuMax,
+    /// The slip at μmax.
+    SOp,
+    /// The identification's confidence, 0 to 1.
+    Confidence,
+    /// μmax of the recognised road in the table.
+    MuMaxTable,
+    /// The fitted scale of the road's curve.
+    Scale,
+    /// The scale's standard error.
+    ScaleStd,
+    /// The slip a controller should aim at.
+    TargetSlip,
+    /// The sample's quality flags, joined by `|`.
+    Flags,
+}
+
+impl Column {
+    /// Every column, in the default order.
+    pub const ALL: [Column; 15] = [
+        Column::Time,
+        Column::Wheel,
+        Column::Slip,
+        Column::Mu,
+        Column::Fx,
+        Column::Fz,
+        Column::Road,
+        Column::MuMax,
+        Column::SOp,
+        Column::Confidence,
+        Column::MuMaxTable,
+        Column::Scale,
+        Column::ScaleStd,
+        Column::TargetSlip,
+        Column::Flags,
+    ];
+
+    /// The column's name in the CSV header.
+    pub fn name(self) -> &'static str {
+        match self {
+            Column::Time => "time",
+            Column::Wheel => "wheel",
+            Column::Slip => "slip",
+            Column::Mu => "mu",
+            Column::Fx => "fx",
+            Column::Fz => "fz",
+            Column::Road => "road",
+            Column::MuMax => "mu_max",
+            Column::SOp => "s_op",
+            Column::Confidence => "confidence",
+            Column::MuMaxTable => "mu_max_table",
+            Column::Scale => "scale",
+            Column::ScaleStd => "scale_std",
+            Column::TargetSlip => "target_slip",
+            Column::Flags => "flags",
+        }
+    }
+
+    /// The column named `name` (as in the header, any case).
+    pub fn from_name(name: &str) -> Option<Column> {
+        Column::ALL
+            .into_iter()
+            .find(|c| c.name().eq_ignore_ascii_case(name))
+    }
+}
+
+/// The header line's names of every column, joined by commas.
+pub fn all_names() -> String {
+    Column::ALL.map(Column::name).join(",")
+}
+
+/// The columns a `--columns` list names, in its order.
+pub fn parse_columns(list: &str) -> Result<Vec<Column>, ResultsError> {
+    let mut columns = Vec::new();
+    for name in list.split(',').map(str::trim) {
+        let column = Column::from_name(name).ok_or_else(|| ResultsError::UnknownColumn {
+            name: name.to_string(),
+            known: all_names(),
+        })?;
+        if columns.contains(&column) {
+            return Err(ResultsError::RepeatedColumn {
+                name: column.name(),
+            });
+        }
+        columns.push(column);
+    }
+    Ok(columns)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_read_back_and_lists_keep_their_order() {
+        for c in Column::ALL {
+            assert_eq!(Column::from_name(c.name()), Some(c));
+        }
+        assert_eq!(
+            parse_columns("road, TIME,wheel").unwrap(),
+            [Column::Road, Column::Time, Column::Wheel]
+        );
+    }
+
+    #[test]
+    fn unknown_repeated_and_empty_names_are_errors() {
+        let unknown = parse_columns("time,mux").unwrap_err().to_string();
+        assert!(
+            unknown.contains("mux") && unknown.contains("mu_max_table"),
+            "{unknown}"
+        );
+        let twice = parse_columns("road,road").unwrap_err().to_string();
+        assert!(twice.contains("road"), "{twice}");
+        assert!(parse_columns("").is_err());
+    }
+}

@@ -1,0 +1,22 @@
+//! roadid's identification results as files, for the CLI, `roadid batch` and the Python
+//! package alike.
+//!
+//! Contract:
+//! - [`csv`]: one row per sample and wheel, in the [`columns`] chosen, numbers at a
+//!   [`number::Precision`], every sample, every nth, or only where the identification
+//!   changes; nothing allocated per field.
+//! - [`mf4`]: the same results as an MDF 4.10 file, the road as a value-to-text
+//!   conversion.
+//! - What the caller chose wrongly (an unknown column, `--every 0`) is a
+//!   [`ResultsError`].
+
+pub mod columns;
+pub mod csv;
+mod error;
+pub mod mf4;
+pub mod number;
+
+pub use columns::{parse_columns, Column};
+pub use csv::{CsvOptions, CsvRows, Rows};
+pub use error::ResultsError;
+pub use number::{push_number, Precision};

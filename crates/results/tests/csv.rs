@@ -1,0 +1,139 @@
+//! CSV rows of a simulated identification: the chosen rows and columns are the full
+//! output's, selected as the options say, checked against the full output itself.
+
+use roadid_core::{identify_log, Config, WheelEstimate};
+use roadid_results::{parse_columns, CsvOptions, CsvRows, Precision, Rows};
+
+struct Run {
+    time: Vec<f64>,
+    estimates: Vec<[WheelEstimate; 4]>,
+    roads: Vec<String>,
+}
+
+fn run() -> Run {
+    let config = Config::default();
+    let scenario = roadid_sim::scenario("paper-joint-braking").expect("a scenario");
+    let options = roadid_sim::SimOptions {
+        seed: 3,
+        rate_hz: 500.0,
+    };
+    let sim = roadid_sim::simulate(&scenario, options);
+    let mut estimates = Vec::new();
+    identify_log(&sim.log, &config, |_, e| estimates.push(*e)).expect("a valid configuration");
+    Run {
+        time: sim.log.time_s.clone(),
+        estimates,
+        roads: config.roads.iter().map(|r| r.name.clone()).collect(),
+    }
+}
+
+fn write(run: &Run, options: CsvOptions) -> Vec<Vec<String>> {
+    let mut out = Vec::new();
+    let mut rows = CsvRows::new(options, &run.roads, run.estimates.len());
+    rows.header(&mut out);
+    for (i, e) in run.estimates.iter().enumerate() {
+        rows.sample(&mut out, i, run.time[i], e);
+    }
+    String::from_utf8(out)
+        .expect("ASCII")
+        .lines()
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect()
+}
+
+#[test]
+fn every_nth_sample_is_the_full_outputs_rows_at_multiples_of_n() {
+    let run = run();
+    let all = write(&run, CsvOptions::default());
+    let every = write(
+        &run,
+        CsvOptions {
+            rows: Rows::every(7).expect("7 ≥ 1"),
+            ..CsvOptions::default()
+        },
+    );
+    assert_eq!(every[0], all[0], "the header");
+    let want: Vec<&Vec<String>> = all[1..].chunks(4).step_by(7).flatten().collect();
+    assert_eq!(every[1..].iter().collect::<Vec<_>>(), want);
+    assert!(Rows::every(0).is_err());
+}
+
+#[test]
+fn changes_are_the_rows_whose_identification_differs_from_the_wheels_last() {
+    let run = run();
+    let options = CsvOptions {
+        precision: Precision::Significant(3),
+        ..CsvOptions::default()
+    };
+    let all = write(&run, options.clone());
+    let header = &all[0];
+    let at = |name: &str| header.iter().position(|h| h == name).expect("a column");
+    let key = [at("road"), at("mu_max"), at("s_op"), at("flags")];
+    let wheel = at("wheel");
+    // The full output's rows, kept where a wheel's key fields differ from its last kept
+    // row, or at the first or last sample.
+    let samples = run.estimates.len();
+    let mut last: std::collections::HashMap<String, Vec<String>> = Default::default();
+    let mut want = Vec::new();
+    for (n, row) in all[1..].iter().enumerate() {
+        let fields: Vec<String> = key.iter().map(|&k| row[k].clone()).collect();
+        let sample = n / 4;
+        let changed = last.get(&row[wheel]) != Some(&fields);
+        if changed || sample == 0 || sample + 1 == samples {
+            last.insert(row[wheel].clone(), fields);
+            want.push(row.clone());
+        }
+    }
+    let changes = write(
+        &run,
+        CsvOptions {
+            rows: Rows::Changes,
+            ..options
+        },
+    );
+    assert_eq!(changes[1..], want[..]);
+    // A step function: far fewer rows than samples (μmax's fitted scale still moves at
+    // three digits while the wheel brakes).
+    assert!(
+        want.len() < all.len() / 4,
+        "{} of {}",
+        want.len(),
+        all.len()
+    );
+    assert!(want.len() > 3 * 4, "{}", want.len());
+}
+
+#[test]
+fn chosen_columns_are_the_full_outputs_in_their_order() {
+    let run = run();
+    let all = write(&run, CsvOptions::default());
+    let columns = parse_columns("road,time,flags,mu_max").expect("known columns");
+    let some = write(
+        &run,
+        CsvOptions {
+            columns,
+            ..CsvOptions::default()
+        },
+    );
+    let at = |name: &str| all[0].iter().position(|h| h == name).expect("a column");
+    let picks = [at("road"), at("time"), at("flags"), at("mu_max")];
+    for (a, s) in all.iter().zip(&some) {
+        let want: Vec<&String> = picks.iter().map(|&k| &a[k]).collect();
+        assert_eq!(s.iter().collect::<Vec<_>>(), want);
+    }
+}
+
+#[test]
+fn time_is_written_in_full_whatever_the_precision() {
+    let run = run();
+    let rows = write(
+        &run,
+        CsvOptions {
+            precision: Precision::Significant(2),
+            ..CsvOptions::default()
+        },
+    );
+    for (row, t) in rows[1..].chunks(4).zip(&run.time) {
+        assert_eq!(row[0][0].parse::<f64>().expect("a time"), *t);
+    }
+}
