@@ -39,6 +39,7 @@ use roadid_core::{Config, Wheel};
 use roadid_exchange::Format;
 use roadid_io::Database;
 
+mod batch;
 mod output;
 use output::CsvArgs;
 
@@ -157,6 +158,30 @@ enum Command {
         #[arg(long)]
         no_header: bool,
     },
+    /// Identify many logs: one result file each in DIR, and DIR/summary.csv with a row
+    /// per log and wheel (time on each road, mu_max quantiles, flag counts, or the
+    /// error of a log that failed). Exit status 1 when some logs failed.
+    Batch {
+        /// Log files, or folders whose logs (.csv, .mf4, .mdf, .dat, .log, .asc) are all
+        /// taken.
+        #[arg(required = true)]
+        logs: Vec<PathBuf>,
+        /// The output directory (created if need be).
+        #[arg(long)]
+        out: PathBuf,
+        #[command(flatten)]
+        dbc: DbcArgs,
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// The result files' format.
+        #[arg(long, value_enum, default_value = "csv")]
+        format: batch::ResultFormat,
+        /// Logs identified at a time; all cores by default.
+        #[arg(long)]
+        jobs: Option<usize>,
+        #[command(flatten)]
+        csv: CsvArgs,
+    },
     /// Draw the identification plot of a log as SVG.
     Plot {
         log: PathBuf,
@@ -235,7 +260,9 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
             eprintln!("roadid: {message}");
-            ExitCode::from(2)
+            // A batch that ran with some logs failed is not a usage error.
+            let partial = message.downcast_ref::<batch::SomeFailed>().is_some();
+            ExitCode::from(if partial { 1 } else { 2 })
         }
     }
 }
@@ -291,6 +318,23 @@ fn run(command: Command) -> CliResult {
             &out,
         ),
         Command::Gallery { dir, app } => gallery(&dir, &app),
+        Command::Batch {
+            logs,
+            out,
+            dbc,
+            config,
+            format,
+            jobs,
+            csv,
+        } => batch::run(&batch::Batch {
+            logs: log_files(&logs)?,
+            out: &out,
+            dbcs: &dbc.read()?,
+            config: &load_config(config.as_deref())?,
+            format,
+            csv: &csv,
+            jobs: jobs.unwrap_or_else(cores),
+        }),
         Command::Sweep {
             logs,
             dbc,
@@ -377,11 +421,35 @@ fn map_log(
     dbcs: &[Database],
     config: &Config,
 ) -> anyhow::Result<roadid_io::LoadedLog> {
-    let name = path.display().to_string();
-    let parsed = roadid_io::parse_log(bytes, &name, dbcs)?;
-    let loaded = roadid_io::log_from_table(&parsed.table, &parsed.lines, &name, config)?;
+    let loaded = map_quietly(path, bytes, dbcs, config)?;
     warn_about(path, &loaded.summary);
     Ok(loaded)
+}
+
+/// [`load_log`] without the warnings on stderr (`roadid batch`: the summary's flag
+/// counts say where samples were implausible).
+fn load_log_quietly(
+    path: &Path,
+    dbcs: &[Database],
+    config: &Config,
+) -> anyhow::Result<roadid_io::LoadedLog> {
+    map_quietly(path, read_log_bytes(path)?, dbcs, config)
+}
+
+fn map_quietly(
+    path: &Path,
+    bytes: Vec<u8>,
+    dbcs: &[Database],
+    config: &Config,
+) -> anyhow::Result<roadid_io::LoadedLog> {
+    let name = path.display().to_string();
+    let parsed = roadid_io::parse_log(bytes, &name, dbcs)?;
+    Ok(roadid_io::log_from_table(
+        &parsed.table,
+        &parsed.lines,
+        &name,
+        config,
+    )?)
 }
 
 /// The plausibility screen's findings, one line each on stderr: the output is still
@@ -429,7 +497,8 @@ struct SweepOptions {
     header: bool,
 }
 
-/// The log files named: files as given, folders' .csv and .mf4 files in name order.
+/// The log files named: files as given, folders' logs (CSV, MDF, CAN traces) in name
+/// order.
 fn log_files(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
     let mut files = Vec::new();
     for path in paths {
@@ -444,12 +513,18 @@ fn log_files(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
                 let ext = p
                     .extension()
                     .map(|e| e.to_string_lossy().to_ascii_lowercase());
-                matches!(ext.as_deref(), Some("csv" | "mf4" | "mdf"))
+                matches!(
+                    ext.as_deref(),
+                    Some("csv" | "mf4" | "mdf" | "dat" | "log" | "asc")
+                )
             })
             .collect();
         inside.sort();
         if inside.is_empty() {
-            bail!("{}: no .csv or .mf4 logs in this folder", path.display());
+            bail!(
+                "{}: no logs (.csv, .mf4, .mdf, .dat, .log, .asc) in this folder",
+                path.display()
+            );
         }
         files.extend(inside);
     }
@@ -496,7 +571,7 @@ fn sweep(
 
 /// A progress line on stderr, redrawn at most twice a second, and only when stderr is a
 /// terminal (nothing in a pipe or a CI log).
-struct Progress {
+pub(crate) struct Progress {
     what: &'static str,
     units: &'static str,
     start: std::time::Instant,
@@ -505,7 +580,7 @@ struct Progress {
 }
 
 impl Progress {
-    fn new(what: &'static str, units: &'static str) -> Self {
+    pub(crate) fn new(what: &'static str, units: &'static str) -> Self {
         use std::io::IsTerminal;
         Self {
             what,
@@ -516,7 +591,7 @@ impl Progress {
         }
     }
 
-    fn update(&self, done: usize, total: usize) {
+    pub(crate) fn update(&self, done: usize, total: usize) {
         if !self.terminal {
             return;
         }
@@ -530,15 +605,16 @@ impl Progress {
         *shown = Some(now);
         let elapsed = now.duration_since(self.start).as_secs_f64();
         let left = elapsed / done.max(1) as f64 * total.saturating_sub(done) as f64;
+        let rate = done as f64 / elapsed.max(1e-3);
         eprint!(
-            "\r{}: {done}/{total} {} ({:.0} %), {elapsed:.0} s, about {left:.0} s left   ",
+            "\r{}: {done}/{total} {} ({:.0} %), {rate:.1}/s, {elapsed:.0} s, about {left:.0} s left   ",
             self.what,
             self.units,
             100.0 * done as f64 / total.max(1) as f64
         );
     }
 
-    fn finish(&self) {
+    pub(crate) fn finish(&self) {
         if self.terminal && self.shown.lock().is_ok_and(|s| s.is_some()) {
             eprintln!();
         }
@@ -643,7 +719,8 @@ fn identify(
     let loaded = load_log(path, dbcs, config)?;
     let counts = match out.filter(|p| output::is_mf4(p)) {
         Some(mf4) => {
-            let (bytes, estimator) = roadid_results::mf4::identification_mf4(&loaded.log, config)?;
+            let (bytes, estimator) =
+                roadid_results::mf4::identification_mf4(&loaded.log, config, &mut |_, _| {})?;
             fs::write(mf4, bytes).map_err(|e| anyhow!("{}: {e}", mf4.display()))?;
             estimator.flag_counts()
         }
@@ -651,7 +728,8 @@ fn identify(
             let mut counts = Default::default();
             let mut result = Ok(());
             write_out(out, |w| {
-                result = output::write_csv(&loaded.log, config, options, w).map(|c| counts = c);
+                result = output::write_csv(&loaded.log, config, options, w, &mut |_, _| {})
+                    .map(|c| counts = c);
                 Ok(())
             })?;
             result?;

@@ -89,12 +89,14 @@ const BLOCK: usize = 4096;
 /// Bytes the writer gathers before it writes them out.
 const FLUSH: usize = 1 << 20;
 
-/// `log`'s identification as CSV into `w`; each wheel's flag counts.
+/// `log`'s identification as CSV into `w`, each sample's estimates also shown to
+/// `observe`; each wheel's flag counts.
 pub fn write_csv(
     log: &Log,
     config: &Config,
     options: CsvOptions,
     w: &mut dyn Write,
+    observe: &mut dyn FnMut(usize, &[WheelEstimate; 4]),
 ) -> anyhow::Result<[FlagCounts; 4]> {
     config.validate()?;
     let roads: Vec<String> = config.roads.iter().map(|r| r.name.clone()).collect();
@@ -118,6 +120,7 @@ pub fn write_csv(
         let mut i = 0;
         let written = receive.iter().try_for_each(|block| {
             for e in &block {
+                observe(i, e);
                 rows.sample(&mut out, i, log.time_s[i], e);
                 i += 1;
             }

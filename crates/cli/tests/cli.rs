@@ -792,3 +792,74 @@ fn identify_refuses_bad_output_options() {
         "--every and --changes exclude each other"
     );
 }
+
+#[test]
+fn batch_writes_a_result_per_log_and_a_summary_and_survives_a_bad_log() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("batch-in");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("b")).unwrap();
+    let log = simulated_log("batch-one.csv");
+    std::fs::copy(&log, dir.join("braking.csv")).unwrap();
+    std::fs::copy(&log, dir.join("b").join("braking.csv")).unwrap();
+    std::fs::write(dir.join("broken.csv"), "time,vx\n").unwrap();
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("batch-out");
+    let _ = std::fs::remove_dir_all(&out);
+    let run = roadid(&[
+        "batch",
+        arg(&dir),
+        arg(&dir.join("b").join("braking.csv")),
+        "--out",
+        arg(&out),
+        "--jobs",
+        "2",
+    ]);
+    assert_eq!(run.status.code(), Some(1), "some logs failed");
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.contains("1 of 3 logs"), "{stderr}");
+    let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    let rows = csv_rows(&summary);
+    assert!(rows[0].starts_with(&["log", "wheel", "status", "result"].map(String::from)));
+    assert_eq!(rows.len(), 1 + 4 + 1 + 4, "two logs by wheel, one failed log");
+    // In the order given: the folder's logs by name, then the file.
+    assert!(rows[1][0].ends_with("braking.csv") && rows[5][0].ends_with("broken.csv"));
+    assert_eq!(rows[5][2], "failed");
+    assert!(rows[5].last().unwrap().contains("no data rows"), "{:?}", rows[5]);
+    // The same log twice gives the same result, under two names.
+    let (a, b) = (out.join("braking.csv"), out.join("braking-2.csv"));
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    assert!(!out.join("broken.csv").exists(), "no result for a failed log");
+    // Each result is what `roadid identify` writes for that log.
+    assert_eq!(
+        std::fs::read_to_string(&a).unwrap(),
+        stdout(&roadid(&["identify", arg(&log)]))
+    );
+    // The shares and times hold together: time on the roads within the duration.
+    let header = &rows[0];
+    let at = |name: &str| header.iter().position(|h| h == name).unwrap();
+    for row in &rows[1..5] {
+        let number = |name: &str| row[at(name)].parse::<f64>().unwrap();
+        let on_roads: f64 = header
+            .iter()
+            .enumerate()
+            .filter(|(_, h)| h.starts_with("time_on:"))
+            .map(|(k, _)| row[k].parse::<f64>().unwrap())
+            .sum();
+        assert!(on_roads <= number("duration_s") * (1.0 + 1e-5));
+        assert!((0.0..=1.0).contains(&number("identified_share")));
+        assert!(number("mu_max_p5") <= number("mu_max_median"));
+    }
+}
+
+#[test]
+fn batch_refuses_an_output_it_cannot_write_before_any_work() {
+    let log = simulated_log("batch-unwritable.csv");
+    let file = scratch("not-a-directory", "");
+    let err = stderr_of_failure(&roadid(&["batch", arg(&log), "--out", arg(&file)]));
+    assert!(err.contains("cannot create the output directory"), "{err}");
+    let mf4 = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("batch-mf4");
+    let _ = std::fs::remove_dir_all(&mf4);
+    let run = roadid(&["batch", arg(&log), "--out", arg(&mf4), "--format", "mf4"]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let bytes = std::fs::read(mf4.join("batch-unwritable.mf4")).unwrap();
+    assert!(bytes.starts_with(b"MDF     4.10"));
+}

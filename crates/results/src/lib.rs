@@ -7,6 +7,8 @@
 //!   changes; nothing allocated per field.
 //! - [`mf4`]: the same results as an MDF 4.10 file, the road as a value-to-text
 //!   conversion.
+//! - [`summary`]: a log's identification summed up per wheel (time on each road, μmax
+//!   quantiles, flag counts), a row of `roadid batch`'s summary.
 //! - What the caller chose wrongly (an unknown column, `--every 0`) is a
 //!   [`ResultsError`].
 
@@ -15,6 +17,7 @@ pub mod csv;
 mod error;
 pub mod mf4;
 pub mod number;
+pub mod summary;
 
 pub use columns::{parse_columns, Column};
 pub use csv::{CsvOptions, CsvRows, Rows};

@@ -1,5 +1,5 @@
-//! `roadid identify LOG --out result.mf4`: the identification as an MDF 4.10 file, to open
-//! beside the measurement in asammdf or CANape.
+//! The identification as an MDF 4.10 file (`roadid identify LOG --out result.mf4`, and
+//! `roadid batch --format mf4`), to open beside the measurement in asammdf or CANape.
 //!
 //! Contract: one channel group on the log's time, with per wheel (`_fl`, `_fr`, `_rl`,
 //! `_rr`) the columns of the CSV output that are numbers: `slip`, `mu`, `fx` \[N\], `fz`
@@ -65,14 +65,16 @@ impl WheelColumns {
     }
 }
 
-/// The identification of `log` as an MF4 file's bytes, and the estimator (its flag
-/// counts).
+/// The identification of `log` as an MF4 file's bytes, each sample's estimates also
+/// shown to `observe`, and the estimator (its flag counts).
 pub fn identification_mf4(
     log: &Log,
     config: &Config,
+    observe: &mut dyn FnMut(usize, &[WheelEstimate; 4]),
 ) -> Result<(Vec<u8>, roadid_core::Estimator), roadid_core::ConfigError> {
     let mut wheels: [WheelColumns; 4] = Default::default();
-    let estimator = roadid_core::identify_log(log, config, |_, estimates| {
+    let estimator = roadid_core::identify_log(log, config, |i, estimates| {
+        observe(i, estimates);
         for (columns, e) in wheels.iter_mut().zip(estimates) {
             columns.push(e);
         }

@@ -1,0 +1,219 @@
+//! A log's identification summed up per wheel: one row of `roadid batch`'s
+//! `summary.csv`.
+//!
+//! Contract:
+//! - [`WheelTally::add`] takes a wheel's estimates in time order; [`WheelTally::summary`]
+//!   gives its [`WheelSummary`].
+//! - `duration_s` is the last sample's time less the first's. Each sample after the first
+//!   stands for the interval since the one before: `time_on_road_s[r]` sums the
+//!   intervals whose sample carries road `r`'s identification (fresh or held).
+//! - `identified_share` is the share of samples that carry an identification (fresh or
+//!   held); `updated_share` the share where it was computed at that sample.
+//! - The μmax quantiles are over the samples that carry an identification, linearly
+//!   interpolated between order statistics (numpy's default, "linear"); `None` without
+//!   any.
+//! - `flags` counts the samples that carry each flag.
+//! - [`summary_header`] and [`push_summary_row`] write it as CSV, with a log's name, its
+//!   result file and, for a log that could not be identified, its error instead.
+
+use roadid_core::{FlagCounts, Wheel, WheelEstimate};
+use roadid_io::csv_field;
+
+use crate::number::{push_number, Precision};
+
+/// A wheel's identification, summed up.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WheelSummary {
+    pub samples: u64,
+    pub duration_s: f64,
+    pub identified_share: f64,
+    pub updated_share: f64,
+    /// Seconds spent on each road of the table, in table order.
+    pub time_on_road_s: Vec<f64>,
+    pub mu_max_p5: Option<f64>,
+    pub mu_max_median: Option<f64>,
+    pub mu_max_p95: Option<f64>,
+    pub flags: FlagCounts,
+}
+
+/// A wheel's estimates as they arrive, summed up.
+#[derive(Debug, Clone, Default)]
+pub struct WheelTally {
+    first_s: Option<f64>,
+    last_s: f64,
+    samples: u64,
+    identified: u64,
+    updated: u64,
+    time_on_road_s: Vec<f64>,
+    mu_max: Vec<f64>,
+    flags: FlagCounts,
+}
+
+impl WheelTally {
+    /// A tally against a table of `roads` roads.
+    pub fn new(roads: usize) -> WheelTally {
+        WheelTally {
+            time_on_road_s: vec![0.0; roads],
+            ..WheelTally::default()
+        }
+    }
+
+    /// The estimate at `time_s`.
+    pub fn add(&mut self, time_s: f64, e: &WheelEstimate) {
+        let interval = match self.first_s {
+            None => {
+                self.first_s = Some(time_s);
+                0.0
+            }
+            Some(_) => time_s - self.last_s,
+        };
+        self.last_s = time_s;
+        self.samples += 1;
+        self.updated += u64::from(e.updated);
+        self.flags.add(e.flags);
+        if let Some(id) = e.identification {
+            self.identified += 1;
+            self.mu_max.push(id.mu_max);
+            if let Some(t) = self.time_on_road_s.get_mut(id.road) {
+                *t += interval;
+            }
+        }
+    }
+
+    /// The summary of what was added.
+    pub fn summary(mut self) -> WheelSummary {
+        let share = |n: u64| n as f64 / self.samples.max(1) as f64;
+        self.mu_max.sort_by(f64::total_cmp);
+        WheelSummary {
+            samples: self.samples,
+            duration_s: self.first_s.map_or(0.0, |t0| self.last_s - t0),
+            identified_share: share(self.identified),
+            updated_share: share(self.updated),
+            mu_max_p5: quantile(&self.mu_max, 0.05),
+            mu_max_median: quantile(&self.mu_max, 0.5),
+            mu_max_p95: quantile(&self.mu_max, 0.95),
+            time_on_road_s: self.time_on_road_s,
+            flags: self.flags,
+        }
+    }
+}
+
+/// The `q` quantile of `sorted` values, linear between order statistics.
+pub fn quantile(sorted: &[f64], q: f64) -> Option<f64> {
+    let last = sorted.len().checked_sub(1)?;
+    let at = q.clamp(0.0, 1.0) * last as f64;
+    let (below, w) = (at.floor() as usize, at.fract());
+    let above = (below + 1).min(last);
+    Some(sorted[below] + w * (sorted[above] - sorted[below]))
+}
+
+/// The summary's header: `log,wheel,status,result,samples,duration_s,identified_share,
+/// updated_share,mu_max_p5,mu_max_median,mu_max_p95`, then `time_on:ROAD` for each road,
+/// `flags:NAME` for each flag, and `error`.
+pub fn summary_header(roads: &[String]) -> String {
+    let mut names: Vec<String> = [
+        "log",
+        "wheel",
+        "status",
+        "result",
+        "samples",
+        "duration_s",
+        "identified_share",
+        "updated_share",
+        "mu_max_p5",
+        "mu_max_median",
+        "mu_max_p95",
+    ]
+    .map(String::from)
+    .to_vec();
+    names.extend(
+        roads
+            .iter()
+            .map(|r| csv_field(&format!("time_on:{r}")).into_owned()),
+    );
+    names.extend(
+        FlagCounts::default()
+            .named()
+            .map(|(name, _)| format!("flags:{name}")),
+    );
+    names.push("error".into());
+    names.join(",") + "\n"
+}
+
+/// What became of one log.
+pub enum LogOutcome<'a> {
+    /// Identified: each wheel's summary, and the result file written.
+    Identified {
+        result: &'a str,
+        wheels: &'a [WheelSummary; 4],
+    },
+    /// Not identified, and why.
+    Failed { error: &'a str },
+}
+
+/// The summary's rows for one log: a row per wheel, or one row with its error.
+pub fn push_summary_rows(out: &mut Vec<u8>, log: &str, roads: usize, outcome: &LogOutcome<'_>) {
+    let text = |out: &mut Vec<u8>, s: &str| {
+        out.extend_from_slice(csv_field(s).as_bytes());
+        out.push(b',');
+    };
+    let p = Precision::DEFAULT;
+    match outcome {
+        LogOutcome::Failed { error } => {
+            text(out, log);
+            out.extend_from_slice(b",failed,,");
+            // Empty figures: 7 fixed, one per road, one per flag.
+            let empty = 7 + roads + FlagCounts::default().named().len();
+            out.extend(std::iter::repeat_n(b',', empty));
+            out.extend_from_slice(csv_field(&error.replace(['\n', '\r'], " ")).as_bytes());
+            out.push(b'\n');
+        }
+        LogOutcome::Identified { result, wheels } => {
+            for (wheel, s) in Wheel::ALL.iter().zip(wheels.iter()) {
+                text(out, log);
+                text(out, wheel.code());
+                text(out, "ok");
+                text(out, result);
+                out.extend_from_slice(s.samples.to_string().as_bytes());
+                for v in [
+                    Some(s.duration_s),
+                    Some(s.identified_share),
+                    Some(s.updated_share),
+                    s.mu_max_p5,
+                    s.mu_max_median,
+                    s.mu_max_p95,
+                ]
+                .into_iter()
+                .chain(s.time_on_road_s.iter().map(|&t| Some(t)))
+                {
+                    out.push(b',');
+                    if let Some(v) = v {
+                        push_number(out, v, p);
+                    }
+                }
+                for (_, n) in s.flags.named() {
+                    out.push(b',');
+                    out.extend_from_slice(n.to_string().as_bytes());
+                }
+                out.extend_from_slice(b",\n");
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// numpy.quantile([1, 2, 3, 4, 10], [0.05, 0.5, 0.95]) = [1.2, 3.0, 8.8].
+    #[test]
+    fn quantiles_as_numpy_computes_them() {
+        let v = [1.0, 2.0, 3.0, 4.0, 10.0];
+        let got = [0.05, 0.5, 0.95].map(|q| quantile(&v, q).unwrap());
+        for (g, want) in got.iter().zip([1.2, 3.0, 8.8]) {
+            assert!((g - want).abs() < 1e-12, "{g} for {want}");
+        }
+        assert_eq!(quantile(&[], 0.5), None);
+        assert_eq!(quantile(&[7.0], 0.95), Some(7.0));
+    }
+}
