@@ -26,26 +26,10 @@ use roadid_io::Database;
 use roadid_results::summary::{
     push_summary_rows, summary_header, LogOutcome, WheelSummary, WheelTally,
 };
-use roadid_results::CsvOptions;
+use roadid_results::OutputOptions;
 
-use crate::output::{self, CsvArgs};
+use crate::output::{self, CsvArgs, ResultFormat};
 use crate::Progress;
-
-/// The result files' format.
-#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum ResultFormat {
-    Csv,
-    Mf4,
-}
-
-impl ResultFormat {
-    fn extension(self) -> &'static str {
-        match self {
-            ResultFormat::Csv => "csv",
-            ResultFormat::Mf4 => "mf4",
-        }
-    }
-}
 
 /// What a batch is asked to do.
 pub struct Batch<'a> {
@@ -189,7 +173,7 @@ fn identify_one(
     log: &Path,
     result: &Path,
     batch: &Batch<'_>,
-    options: &CsvOptions,
+    options: &OutputOptions,
 ) -> anyhow::Result<[WheelSummary; 4]> {
     let loaded = crate::load_log_quietly(log, batch.dbcs, batch.config)?;
     let time = &loaded.log.time_s;
@@ -214,6 +198,17 @@ fn identify_one(
             )
             .map_err(|e| anyhow!("{name}: {e}"))?;
             w.flush().map_err(|e| anyhow!("{name}: {e}"))?;
+        }
+        ResultFormat::Parquet => {
+            let file = fs::File::create(result).map_err(|e| anyhow!("{name}: {e}"))?;
+            output::write_parquet(
+                &loaded.log,
+                batch.config,
+                options,
+                BufWriter::new(file),
+                &mut observe,
+            )
+            .map_err(|e| anyhow!("{name}: {e}"))?;
         }
         ResultFormat::Mf4 => {
             let (bytes, _) =

@@ -41,7 +41,7 @@ use roadid_io::Database;
 
 mod batch;
 mod output;
-use output::CsvArgs;
+use output::{CsvArgs, ResultFormat};
 
 #[derive(Parser)]
 #[command(
@@ -66,15 +66,17 @@ enum Command {
         #[arg(long)]
         config: Option<PathBuf>,
     },
-    /// Identify mu_max and s_op over a log: CSV, one row per sample per wheel; or with
-    /// `--out result.mf4` an MDF 4.10 file of the same results, per wheel a channel.
+    /// Identify mu_max and s_op over a log: CSV, one row per sample per wheel; with
+    /// `--out result.parquet` the same rows as Parquet; with `--out result.mf4` an MDF
+    /// 4.10 file of the same results, per wheel a channel.
     Identify {
         log: PathBuf,
         #[command(flatten)]
         dbc: DbcArgs,
         #[arg(long)]
         config: Option<PathBuf>,
-        /// CSV, or MF4 by the extension (.mf4): the result file; stdout without one.
+        /// The result file: CSV, or by its extension Parquet (.parquet) or MF4 (.mf4);
+        /// CSV on stdout without one.
         #[arg(long)]
         out: Option<PathBuf>,
         #[command(flatten)]
@@ -175,7 +177,7 @@ enum Command {
         config: Option<PathBuf>,
         /// The result files' format.
         #[arg(long, value_enum, default_value = "csv")]
-        format: batch::ResultFormat,
+        format: ResultFormat,
         /// Logs identified at a time; all cores by default.
         #[arg(long)]
         jobs: Option<usize>,
@@ -713,23 +715,31 @@ fn identify(
     csv: &CsvArgs,
 ) -> CliResult {
     let options = csv.options()?;
-    if let Some(mf4) = out.filter(|p| output::is_mf4(p)) {
-        csv.refuse_for_mf4(mf4)?;
+    let format = out.map_or(ResultFormat::Csv, ResultFormat::of);
+    if let (Some(out), ResultFormat::Mf4) = (out, format) {
+        csv.refuse_for_mf4(out)?;
     }
     let loaded = load_log(path, dbcs, config)?;
-    let counts = match out.filter(|p| output::is_mf4(p)) {
-        Some(mf4) => {
-            let (bytes, estimator) =
-                roadid_results::mf4::identification_mf4(&loaded.log, config, &mut |_, _| {})?;
+    let log = &loaded.log;
+    let ignore = &mut |_: usize, _: &[roadid_core::WheelEstimate; 4]| {};
+    let counts = match (out, format) {
+        (Some(mf4), ResultFormat::Mf4) => {
+            let (bytes, estimator) = roadid_results::mf4::identification_mf4(log, config, ignore)?;
             fs::write(mf4, bytes).map_err(|e| anyhow!("{}: {e}", mf4.display()))?;
             estimator.flag_counts()
         }
-        None => {
+        (Some(file), ResultFormat::Parquet) => {
+            let name = file.display();
+            let sink = fs::File::create(file).map_err(|e| anyhow!("{name}: {e}"))?;
+            let sink = BufWriter::new(sink);
+            output::write_parquet(log, config, &options, sink, ignore)
+                .map_err(|e| anyhow!("{name}: {e}"))?
+        }
+        _ => {
             let mut counts = Default::default();
             let mut result = Ok(());
             write_out(out, |w| {
-                result = output::write_csv(&loaded.log, config, options, w, &mut |_, _| {})
-                    .map(|c| counts = c);
+                result = output::write_csv(log, config, options, w, ignore).map(|c| counts = c);
                 Ok(())
             })?;
             result?;

@@ -819,15 +819,26 @@ fn batch_writes_a_result_per_log_and_a_summary_and_survives_a_bad_log() {
     let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
     let rows = csv_rows(&summary);
     assert!(rows[0].starts_with(&["log", "wheel", "status", "result"].map(String::from)));
-    assert_eq!(rows.len(), 1 + 4 + 1 + 4, "two logs by wheel, one failed log");
+    assert_eq!(
+        rows.len(),
+        1 + 4 + 1 + 4,
+        "two logs by wheel, one failed log"
+    );
     // In the order given: the folder's logs by name, then the file.
     assert!(rows[1][0].ends_with("braking.csv") && rows[5][0].ends_with("broken.csv"));
     assert_eq!(rows[5][2], "failed");
-    assert!(rows[5].last().unwrap().contains("no data rows"), "{:?}", rows[5]);
+    assert!(
+        rows[5].last().unwrap().contains("no data rows"),
+        "{:?}",
+        rows[5]
+    );
     // The same log twice gives the same result, under two names.
     let (a, b) = (out.join("braking.csv"), out.join("braking-2.csv"));
     assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
-    assert!(!out.join("broken.csv").exists(), "no result for a failed log");
+    assert!(
+        !out.join("broken.csv").exists(),
+        "no result for a failed log"
+    );
     // Each result is what `roadid identify` writes for that log.
     assert_eq!(
         std::fs::read_to_string(&a).unwrap(),
@@ -859,7 +870,38 @@ fn batch_refuses_an_output_it_cannot_write_before_any_work() {
     let mf4 = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("batch-mf4");
     let _ = std::fs::remove_dir_all(&mf4);
     let run = roadid(&["batch", arg(&log), "--out", arg(&mf4), "--format", "mf4"]);
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     let bytes = std::fs::read(mf4.join("batch-unwritable.mf4")).unwrap();
     assert!(bytes.starts_with(b"MDF     4.10"));
+}
+
+#[test]
+fn identify_and_batch_write_parquet_by_extension_and_format() {
+    let log = simulated_log("parquet-in.csv");
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("result.parquet");
+    stdout(&roadid(&[
+        "identify",
+        arg(&log),
+        "--out",
+        arg(&out),
+        "--changes",
+    ]));
+    let bytes = std::fs::read(&out).unwrap();
+    assert!(bytes.starts_with(b"PAR1") && bytes.ends_with(b"PAR1"));
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("batch-parquet");
+    let _ = std::fs::remove_dir_all(&dir);
+    stdout(&roadid(&[
+        "batch",
+        arg(&log),
+        "--out",
+        arg(&dir),
+        "--format",
+        "parquet",
+    ]));
+    let batch = std::fs::read(dir.join("parquet-in.parquet")).unwrap();
+    assert!(batch.starts_with(b"PAR1"));
 }

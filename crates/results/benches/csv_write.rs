@@ -12,7 +12,7 @@ use std::io::Write;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use roadid_core::{identify_log, Config, Wheel, WheelEstimate};
-use roadid_results::{CsvOptions, CsvRows, Precision};
+use roadid_results::{CsvRows, OutputOptions, Precision};
 
 fn estimates() -> (Vec<f64>, Vec<[WheelEstimate; 4]>, Vec<String>) {
     let config = Config::default();
@@ -37,7 +37,7 @@ fn estimates() -> (Vec<f64>, Vec<[WheelEstimate; 4]>, Vec<String>) {
 }
 
 fn write_rows(
-    options: &CsvOptions,
+    options: &OutputOptions,
     time: &[f64],
     rows: &[[WheelEstimate; 4]],
     roads: &[String],
@@ -84,10 +84,10 @@ fn format_per_field(time: &[f64], rows: &[[WheelEstimate; 4]], roads: &[String])
 
 fn csv_write(c: &mut Criterion) {
     let (time, rows, roads) = estimates();
-    let default = CsvOptions::default();
-    let full = CsvOptions {
+    let default = OutputOptions::default();
+    let full = OutputOptions {
         precision: Precision::Full,
-        ..CsvOptions::default()
+        ..OutputOptions::default()
     };
     for (name, bytes) in [
         ("default", write_rows(&default, &time, &rows, &roads).len()),

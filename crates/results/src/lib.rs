@@ -7,6 +7,7 @@
 //!   changes; nothing allocated per field.
 //! - [`mf4`]: the same results as an MDF 4.10 file, the road as a value-to-text
 //!   conversion.
+//! - `parquet` (feature `parquet`): the same rows as an Apache Parquet file.
 //! - [`summary`]: a log's identification summed up per wheel (time on each road, μmax
 //!   quantiles, flag counts), a row of `roadid batch`'s summary.
 //! - What the caller chose wrongly (an unknown column, `--every 0`) is a
@@ -17,9 +18,13 @@ pub mod csv;
 mod error;
 pub mod mf4;
 pub mod number;
+#[cfg(feature = "parquet")]
+pub mod parquet;
+pub mod rows;
 pub mod summary;
 
 pub use columns::{parse_columns, Column};
-pub use csv::{CsvOptions, CsvRows, Rows};
+pub use csv::CsvRows;
 pub use error::ResultsError;
 pub use number::{push_number, Precision};
+pub use rows::{OutputOptions, RowFilter, Rows};

@@ -2,7 +2,7 @@
 //! output's, selected as the options say, checked against the full output itself.
 
 use roadid_core::{identify_log, Config, WheelEstimate};
-use roadid_results::{parse_columns, CsvOptions, CsvRows, Precision, Rows};
+use roadid_results::{parse_columns, CsvRows, OutputOptions, Precision, Rows};
 
 struct Run {
     time: Vec<f64>,
@@ -27,7 +27,7 @@ fn run() -> Run {
     }
 }
 
-fn write(run: &Run, options: CsvOptions) -> Vec<Vec<String>> {
+fn write(run: &Run, options: OutputOptions) -> Vec<Vec<String>> {
     let mut out = Vec::new();
     let mut rows = CsvRows::new(options, &run.roads, run.estimates.len());
     rows.header(&mut out);
@@ -44,12 +44,12 @@ fn write(run: &Run, options: CsvOptions) -> Vec<Vec<String>> {
 #[test]
 fn every_nth_sample_is_the_full_outputs_rows_at_multiples_of_n() {
     let run = run();
-    let all = write(&run, CsvOptions::default());
+    let all = write(&run, OutputOptions::default());
     let every = write(
         &run,
-        CsvOptions {
+        OutputOptions {
             rows: Rows::every(7).expect("7 ≥ 1"),
-            ..CsvOptions::default()
+            ..OutputOptions::default()
         },
     );
     assert_eq!(every[0], all[0], "the header");
@@ -61,9 +61,9 @@ fn every_nth_sample_is_the_full_outputs_rows_at_multiples_of_n() {
 #[test]
 fn changes_are_the_rows_whose_identification_differs_from_the_wheels_last() {
     let run = run();
-    let options = CsvOptions {
+    let options = OutputOptions {
         precision: Precision::Significant(3),
-        ..CsvOptions::default()
+        ..OutputOptions::default()
     };
     let all = write(&run, options.clone());
     let header = &all[0];
@@ -86,7 +86,7 @@ fn changes_are_the_rows_whose_identification_differs_from_the_wheels_last() {
     }
     let changes = write(
         &run,
-        CsvOptions {
+        OutputOptions {
             rows: Rows::Changes,
             ..options
         },
@@ -106,13 +106,13 @@ fn changes_are_the_rows_whose_identification_differs_from_the_wheels_last() {
 #[test]
 fn chosen_columns_are_the_full_outputs_in_their_order() {
     let run = run();
-    let all = write(&run, CsvOptions::default());
+    let all = write(&run, OutputOptions::default());
     let columns = parse_columns("road,time,flags,mu_max").expect("known columns");
     let some = write(
         &run,
-        CsvOptions {
+        OutputOptions {
             columns,
-            ..CsvOptions::default()
+            ..OutputOptions::default()
         },
     );
     let at = |name: &str| all[0].iter().position(|h| h == name).expect("a column");
@@ -128,9 +128,9 @@ fn time_is_written_in_full_whatever_the_precision() {
     let run = run();
     let rows = write(
         &run,
-        CsvOptions {
+        OutputOptions {
             precision: Precision::Significant(2),
-            ..CsvOptions::default()
+            ..OutputOptions::default()
         },
     );
     for (row, t) in rows[1..].chunks(4).zip(&run.time) {

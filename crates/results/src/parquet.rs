@@ -1,0 +1,262 @@
+//! The identification as an Apache Parquet file (`--out result.parquet`), for pandas,
+//! polars, DuckDB and Spark as they are.
+//!
+//! Contract:
+//! - One row per kept sample and wheel ([`crate::rows`]), the chosen columns in order.
+//!   `time` is `DOUBLE`; `wheel` is `INT32` as an 8-bit integer, 0 to 3 for `fl`, `fr`,
+//!   `rl`, `rr`; `road` is a `STRING`, dictionary-encoded; `flags` is `INT32` as an
+//!   unsigned 16-bit integer holding `roadid_core::SampleFlags`' bits; every other column
+//!   is a number, `FLOAT` (32-bit, seven significant digits) at a precision of 7 digits
+//!   or fewer and `DOUBLE` above or at `full`. A value not available at a sample is null.
+//! - Snappy-compressed; numbers that change every sample are byte-stream-split, the rest
+//!   (held identification, wheel, flags, road) dictionary-encoded. Row groups hold at
+//!   most [`ROW_GROUP_ROWS`] rows, so memory stays at one row group whatever the log's
+//!   length.
+
+use std::io::Write;
+use std::sync::Arc;
+
+use parquet::basic::{Compression, Encoding};
+use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, FloatType, Int32Type};
+use parquet::errors::ParquetError;
+use parquet::file::properties::WriterProperties;
+use parquet::file::writer::SerializedFileWriter;
+use parquet::schema::parser::parse_message_type;
+use parquet::schema::types::ColumnPath;
+use roadid_core::WheelEstimate;
+
+use crate::columns::Column;
+use crate::number::Precision;
+use crate::rows::{OutputOptions, RowFilter};
+
+/// Rows per row group: about 30 MB of buffered columns at most.
+pub const ROW_GROUP_ROWS: usize = 1 << 18;
+
+/// A column's buffered values and, for a nullable one, its definition levels.
+enum Values {
+    Double(Vec<f64>),
+    Float(Vec<f32>),
+    Int(Vec<i32>),
+    Text(Vec<ByteArray>),
+}
+
+struct Buffer {
+    column: Column,
+    values: Values,
+    /// 1 where a value is present, 0 for null; `None` for a required column.
+    defined: Option<Vec<i16>>,
+}
+
+impl Buffer {
+    fn number(&mut self, v: Option<f64>) {
+        let v = v.filter(|v| v.is_finite());
+        if let Some(defined) = &mut self.defined {
+            defined.push(i16::from(v.is_some()));
+        }
+        match (&mut self.values, v) {
+            (Values::Double(values), Some(v)) => values.push(v),
+            (Values::Float(values), Some(v)) => values.push(v as f32),
+            _ => {}
+        }
+    }
+
+    fn clear(&mut self) {
+        match &mut self.values {
+            Values::Double(v) => v.clear(),
+            Values::Float(v) => v.clear(),
+            Values::Int(v) => v.clear(),
+            Values::Text(v) => v.clear(),
+        }
+        if let Some(d) = &mut self.defined {
+            d.clear();
+        }
+    }
+}
+
+/// Whether a column is one of the numbers that change from sample to sample.
+fn varies(column: Column) -> bool {
+    matches!(
+        column,
+        Column::Time
+            | Column::Slip
+            | Column::Mu
+            | Column::Fx
+            | Column::Fz
+            | Column::Confidence
+            | Column::Scale
+            | Column::ScaleStd
+    )
+}
+
+/// A column's line in the Parquet schema.
+fn schema_line(column: Column, precision: Precision) -> String {
+    let number = match precision {
+        Precision::Significant(p) if p <= 7 => "FLOAT",
+        _ => "DOUBLE",
+    };
+    let name = column.name();
+    match column {
+        Column::Time => format!("REQUIRED DOUBLE {name};"),
+        Column::Wheel => format!("REQUIRED INT32 {name} (INTEGER(8,true));"),
+        Column::Road => format!("OPTIONAL BYTE_ARRAY {name} (STRING);"),
+        Column::Flags => format!("REQUIRED INT32 {name} (INTEGER(16,false));"),
+        Column::TargetSlip => format!("REQUIRED {number} {name};"),
+        _ => format!("OPTIONAL {number} {name};"),
+    }
+}
+
+/// Writes an identification's rows as its samples arrive, a row group at a time.
+pub struct ParquetRows<W: Write + Send> {
+    filter: RowFilter,
+    roads: Vec<ByteArray>,
+    buffers: Vec<Buffer>,
+    rows: usize,
+    writer: SerializedFileWriter<W>,
+}
+
+impl<W: Write + Send> ParquetRows<W> {
+    /// Rows for a log of `samples` samples identified against `roads`, into `sink`.
+    pub fn new(
+        options: &OutputOptions,
+        roads: &[String],
+        samples: usize,
+        sink: W,
+    ) -> Result<Self, ParquetError> {
+        let lines: Vec<String> = options
+            .columns
+            .iter()
+            .map(|&c| schema_line(c, options.precision))
+            .collect();
+        let message = format!("message roadid_identification {{ {} }}", lines.join(" "));
+        let schema = Arc::new(parse_message_type(&message)?);
+        let mut properties = WriterProperties::builder()
+            .set_compression(Compression::SNAPPY)
+            .set_max_row_group_row_count(Some(ROW_GROUP_ROWS));
+        for &column in options.columns.iter().filter(|&&c| varies(c)) {
+            let path = ColumnPath::from(column.name());
+            properties = properties
+                .set_column_dictionary_enabled(path.clone(), false)
+                .set_column_encoding(path, Encoding::BYTE_STREAM_SPLIT);
+        }
+        let writer = SerializedFileWriter::new(sink, schema, Arc::new(properties.build()))?;
+        let double = matches!(options.precision, Precision::Significant(p) if p > 7)
+            || options.precision == Precision::Full;
+        let buffers = options
+            .columns
+            .iter()
+            .map(|&column| Buffer {
+                column,
+                values: match column {
+                    Column::Time => Values::Double(Vec::new()),
+                    Column::Wheel | Column::Flags => Values::Int(Vec::new()),
+                    Column::Road => Values::Text(Vec::new()),
+                    _ if double => Values::Double(Vec::new()),
+                    _ => Values::Float(Vec::new()),
+                },
+                defined: match column {
+                    Column::Time | Column::Wheel | Column::Flags | Column::TargetSlip => None,
+                    _ => Some(Vec::new()),
+                },
+            })
+            .collect();
+        Ok(ParquetRows {
+            filter: RowFilter::new(options, roads, samples),
+            roads: roads.iter().map(|r| ByteArray::from(r.as_str())).collect(),
+            buffers,
+            rows: 0,
+            writer,
+        })
+    }
+
+    /// Sample `i`'s rows (those the options keep), at `time` \[s\].
+    pub fn sample(
+        &mut self,
+        i: usize,
+        time: f64,
+        estimates: &[WheelEstimate; 4],
+    ) -> Result<(), ParquetError> {
+        let keep = self.filter.keep(i, estimates);
+        for (k, (e, keep)) in estimates.iter().zip(keep).enumerate() {
+            if keep {
+                self.row(k, time, e);
+            }
+        }
+        if self.rows >= ROW_GROUP_ROWS {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    fn row(&mut self, wheel: usize, time: f64, e: &WheelEstimate) {
+        let id = e.identification;
+        for buffer in &mut self.buffers {
+            match buffer.column {
+                Column::Time => buffer.number(Some(time)),
+                Column::Wheel | Column::Flags => {
+                    let v = if buffer.column == Column::Wheel {
+                        wheel as i32
+                    } else {
+                        i32::from(e.flags.bits())
+                    };
+                    if let Values::Int(values) = &mut buffer.values {
+                        values.push(v);
+                    }
+                }
+                Column::Road => {
+                    let road = id.and_then(|d| self.roads.get(d.road));
+                    if let Some(defined) = &mut buffer.defined {
+                        defined.push(i16::from(road.is_some()));
+                    }
+                    if let (Values::Text(values), Some(road)) = (&mut buffer.values, road) {
+                        values.push(road.clone());
+                    }
+                }
+                Column::Slip => buffer.number(e.slip),
+                Column::Mu => buffer.number(e.mu),
+                Column::Fx => buffer.number(e.fx_n),
+                Column::Fz => buffer.number(e.fz_n),
+                Column::MuMax => buffer.number(id.map(|d| d.mu_max)),
+                Column::SOp => buffer.number(id.map(|d| d.optimal_slip)),
+                Column::Confidence => buffer.number(id.map(|d| d.confidence)),
+                Column::MuMaxTable => buffer.number(id.map(|d| d.mu_max_table)),
+                Column::Scale => buffer.number(id.map(|d| d.scale)),
+                Column::ScaleStd => buffer.number(id.map(|d| d.scale_std())),
+                Column::TargetSlip => buffer.number(Some(e.target_slip)),
+            }
+        }
+        self.rows += 1;
+    }
+
+    /// The buffered rows as one row group.
+    fn flush(&mut self) -> Result<(), ParquetError> {
+        if self.rows == 0 {
+            return Ok(());
+        }
+        let mut group = self.writer.next_row_group()?;
+        for buffer in &mut self.buffers {
+            let Some(mut column) = group.next_column()? else {
+                break;
+            };
+            let defined = buffer.defined.as_deref();
+            match &buffer.values {
+                Values::Double(v) => column.typed::<DoubleType>().write_batch(v, defined, None)?,
+                Values::Float(v) => column.typed::<FloatType>().write_batch(v, defined, None)?,
+                Values::Int(v) => column.typed::<Int32Type>().write_batch(v, defined, None)?,
+                Values::Text(v) => column
+                    .typed::<ByteArrayType>()
+                    .write_batch(v, defined, None)?,
+            };
+            column.close()?;
+            buffer.clear();
+        }
+        group.close()?;
+        self.rows = 0;
+        Ok(())
+    }
+
+    /// The last row group and the file's footer written; the sink back.
+    pub fn finish(mut self) -> Result<W, ParquetError> {
+        self.flush()?;
+        self.writer.into_inner()
+    }
+}
