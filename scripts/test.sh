@@ -2,7 +2,8 @@
 # Runs every test, and fails if any fails:
 #   formatting and the code's layout (imports grouped, no import loop, no long function in
 #   web/), clippy (host and wasm32) and rustdoc, native cargo test, wasm-bindgen-test in
-#   headless Chromium (core and web app), scripts/serve.sh answering with the release build,
+#   headless Chromium (core and web app), the Python package (its wheel and pytest),
+#   scripts/serve.sh answering with the release build,
 #   and the end-to-end tests in tests/e2e (a real Chromium against that build on loopback).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -59,6 +60,14 @@ if [ ! -d ../shared/mdf-corpus ]; then
   export ROADID_SKIP_CORPUS=1
 fi
 run "cargo test (native)" cargo test --workspace --locked
+# The Python package: its abi3 wheel built by maturin from the same crates, then pytest
+# against the CLI (the debug build cargo test made), pandas, polars, DuckDB, asammdf and a
+# Dask LocalCluster.
+python_package() {
+  bash scripts/setup-python.sh
+  ROADID_BIN="$PWD/target/debug/roadid" .tools/venv/bin/python -m pytest -q -p no:cacheprovider tests/python
+}
+run "Python package (maturin wheel, pytest)" python_package
 run "trunk and wasm-bindgen-cli built" wait_tools
 run "wasm-bindgen-test (headless Chromium)" cargo test -p roadid-core -p roadid-web --target wasm32-unknown-unknown --locked
 run "scripts/serve.sh answers (release build)" serve_answers

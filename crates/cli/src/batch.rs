@@ -15,20 +15,17 @@
 //! - Progress (logs done, rate, time left) goes to stderr on a terminal only.
 
 use std::fs;
-use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 use anyhow::anyhow;
-use roadid_core::{Config, Wheel, WheelEstimate};
+use roadid_core::Config;
 use roadid_io::Database;
-use roadid_results::summary::{
-    push_summary_rows, summary_header, LogOutcome, WheelSummary, WheelTally,
-};
-use roadid_results::OutputOptions;
+use roadid_results::summary::{push_summary_rows, summary_header, LogOutcome, WheelSummary};
+use roadid_results::{identify_to_file, OutputOptions, ResultFormat};
 
-use crate::output::{self, CsvArgs, ResultFormat};
+use crate::output::CsvArgs;
 use crate::Progress;
 
 /// What a batch is asked to do.
@@ -95,7 +92,7 @@ pub fn run(batch: &Batch<'_>) -> anyhow::Result<()> {
                             result: &result,
                             wheels: &wheels,
                         };
-                        push_summary_rows(&mut out, &name, roads.len(), &outcome);
+                        push_summary_rows(&mut out, &name, &roads, &outcome);
                     }
                     Err(e) => {
                         failed.fetch_add(1, Ordering::Relaxed);
@@ -104,7 +101,7 @@ pub fn run(batch: &Batch<'_>) -> anyhow::Result<()> {
                         push_summary_rows(
                             &mut out,
                             &name,
-                            roads.len(),
+                            &roads,
                             &LogOutcome::Failed { error: &error },
                         );
                     }
@@ -176,45 +173,11 @@ fn identify_one(
     options: &OutputOptions,
 ) -> anyhow::Result<[WheelSummary; 4]> {
     let loaded = crate::load_log_quietly(log, batch.dbcs, batch.config)?;
-    let time = &loaded.log.time_s;
-    let roads = batch.config.roads.len();
-    let mut tallies = Wheel::ALL.map(|_| WheelTally::new(roads));
-    let mut observe = |i: usize, estimates: &[WheelEstimate; 4]| {
-        for (tally, e) in tallies.iter_mut().zip(estimates) {
-            tally.add(time[i], e);
-        }
-    };
-    let name = result.display();
-    match batch.format {
-        ResultFormat::Csv => {
-            let file = fs::File::create(result).map_err(|e| anyhow!("{name}: {e}"))?;
-            let mut w = BufWriter::new(file);
-            output::write_csv(
-                &loaded.log,
-                batch.config,
-                options.clone(),
-                &mut w,
-                &mut observe,
-            )
-            .map_err(|e| anyhow!("{name}: {e}"))?;
-            w.flush().map_err(|e| anyhow!("{name}: {e}"))?;
-        }
-        ResultFormat::Parquet => {
-            let file = fs::File::create(result).map_err(|e| anyhow!("{name}: {e}"))?;
-            output::write_parquet(
-                &loaded.log,
-                batch.config,
-                options,
-                BufWriter::new(file),
-                &mut observe,
-            )
-            .map_err(|e| anyhow!("{name}: {e}"))?;
-        }
-        ResultFormat::Mf4 => {
-            let (bytes, _) =
-                roadid_results::mf4::identification_mf4(&loaded.log, batch.config, &mut observe)?;
-            fs::write(result, bytes).map_err(|e| anyhow!("{name}: {e}"))?;
-        }
-    }
-    Ok(tallies.map(WheelTally::summary))
+    Ok(identify_to_file(
+        &loaded.log,
+        batch.config,
+        batch.format,
+        options,
+        result,
+    )?)
 }

@@ -41,7 +41,8 @@ use roadid_io::Database;
 
 mod batch;
 mod output;
-use output::{CsvArgs, ResultFormat};
+use output::CsvArgs;
+use roadid_results::ResultFormat;
 
 #[derive(Parser)]
 #[command(
@@ -175,8 +176,8 @@ enum Command {
         dbc: DbcArgs,
         #[arg(long)]
         config: Option<PathBuf>,
-        /// The result files' format.
-        #[arg(long, value_enum, default_value = "csv")]
+        /// The result files' format: csv, parquet or mf4.
+        #[arg(long, default_value = "csv", value_parser = clap::value_parser!(ResultFormat))]
         format: ResultFormat,
         /// Logs identified at a time; all cores by default.
         #[arg(long)]
@@ -720,26 +721,17 @@ fn identify(
         csv.refuse_for_mf4(out)?;
     }
     let loaded = load_log(path, dbcs, config)?;
-    let log = &loaded.log;
     let ignore = &mut |_: usize, _: &[roadid_core::WheelEstimate; 4]| {};
-    let counts = match (out, format) {
-        (Some(mf4), ResultFormat::Mf4) => {
-            let (bytes, estimator) = roadid_results::mf4::identification_mf4(log, config, ignore)?;
-            fs::write(mf4, bytes).map_err(|e| anyhow!("{}: {e}", mf4.display()))?;
-            estimator.flag_counts()
+    let counts = match out {
+        Some(file) => {
+            roadid_results::write_file(&loaded.log, config, format, &options, file, ignore)?
         }
-        (Some(file), ResultFormat::Parquet) => {
-            let name = file.display();
-            let sink = fs::File::create(file).map_err(|e| anyhow!("{name}: {e}"))?;
-            let sink = BufWriter::new(sink);
-            output::write_parquet(log, config, &options, sink, ignore)
-                .map_err(|e| anyhow!("{name}: {e}"))?
-        }
-        _ => {
+        None => {
             let mut counts = Default::default();
             let mut result = Ok(());
-            write_out(out, |w| {
-                result = output::write_csv(log, config, options, w, ignore).map(|c| counts = c);
+            write_out(None, |w| {
+                result = roadid_results::write::write_csv(&loaded.log, config, options, w, ignore)
+                    .map(|c| counts = c);
                 Ok(())
             })?;
             result?;

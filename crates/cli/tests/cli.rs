@@ -775,7 +775,7 @@ fn identify_refuses_bad_output_options() {
         (&["--every", "0"], "--every 0"),
         (
             &["--out", arg(&mf4), "--precision", "3"],
-            "shape CSV output",
+            "shape CSV and Parquet output",
         ),
     ];
     for (options, says) in cases {

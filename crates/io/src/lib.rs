@@ -39,6 +39,7 @@ pub use log::{
     load_log, log_from_table, parse_log, signal_sources, summarise, Labels, LoadedLog, LogSummary,
     Origin, ParsedLog, SignalOrigin, Truth,
 };
+pub use mdf::{signals_table, Signal};
 pub use roadid_can::{Database, DbcError};
 pub use screen::SignalCheck;
 pub use table::{Channel, Table, Values};

@@ -229,7 +229,9 @@ fn resample(from: &[f64], values: &[f64], to: &[f64]) -> Vec<f64> {
             if from.is_empty() || t < from[0] || t > from[from.len() - 1] {
                 return f64::NAN;
             }
-            while k + 1 < from.len() && from[k + 1] < t {
+            // At a sample time, that sample itself (w = 0), not its neighbour's
+            // interpolation to w = 1, which may round differently.
+            while k + 1 < from.len() && from[k + 1] <= t {
                 k += 1;
             }
             match (from.get(k), from.get(k + 1)) {
@@ -511,6 +513,43 @@ pub(crate) fn groups_table(
     })
 }
 
+/// A channel sampled on its own time axis, as a measurement library holds it (asammdf's
+/// `Signal`): its name, unit, times \[s\] and values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Signal {
+    pub name: String,
+    pub unit: String,
+    pub time_s: Vec<f64>,
+    pub values: Vec<f64>,
+}
+
+/// Signals each on its own time axis as one table, as an MDF file's groups are
+/// ([`read_mdf`]): on the time axis of the signal with the most samples, the others
+/// interpolated onto it. A signal whose times and values differ in length is an error.
+pub fn signals_table(signals: Vec<Signal>, file: &str) -> Result<Table, LogError> {
+    let mut groups = Vec::with_capacity(signals.len());
+    for s in signals {
+        if s.time_s.len() != s.values.len() {
+            return Err(LogError::Mdf {
+                file: file.to_string(),
+                message: format!(
+                    "signal {:?} has {} times and {} values",
+                    s.name,
+                    s.time_s.len(),
+                    s.values.len()
+                ),
+            });
+        }
+        groups.push(Group {
+            master: Some(("time".to_string(), s.time_s)),
+            channels: vec![Channel::number(s.name, s.unit, s.values)],
+            bus: None,
+            frames: None,
+        });
+    }
+    groups_table(groups, file, &[], Vec::new())
+}
+
 /// The names of the bus structures with data frames that no database decodes, listed
 /// for a person (`CAN_DataFrame in group 0`); `None` when there are none.
 fn bus_structures(groups: &[Group], databases: &[Database]) -> Option<String> {
@@ -537,6 +576,10 @@ mod tests {
         let got = resample(&from, &values, &[-0.5, 0.0, 0.25, 1.5, 2.0, 2.5]);
         assert!(got[0].is_nan() && got[5].is_nan());
         assert_eq!(&got[1..5], &[0.0, 2.5, 20.0, 30.0]);
+        // At its own sample times a signal is its samples, bit for bit (0.2 + (0.9 - 0.2)
+        // is not 0.9 in f64).
+        let (times, values) = ([0.1, 0.2, 0.3], [0.2, 0.9, 0.3]);
+        assert_eq!(resample(&times, &values, &times), values);
     }
 
     #[test]

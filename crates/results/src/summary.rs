@@ -140,6 +140,36 @@ pub fn summary_header(roads: &[String]) -> String {
     names.join(",") + "\n"
 }
 
+/// One figure of a wheel's summary.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Figure {
+    Count(u64),
+    /// `None` where the figure has no value (no μmax without an identification).
+    Value(Option<f64>),
+}
+
+/// A wheel's summary as its named figures, from `samples` to the flag counts, in
+/// [`summary_header`]'s order.
+pub fn summary_fields(s: &WheelSummary, roads: &[String]) -> Vec<(String, Figure)> {
+    let value = |v: f64| Figure::Value(Some(v));
+    let mut fields: Vec<(String, Figure)> = vec![
+        ("samples".into(), Figure::Count(s.samples)),
+        ("duration_s".into(), value(s.duration_s)),
+        ("identified_share".into(), value(s.identified_share)),
+        ("updated_share".into(), value(s.updated_share)),
+        ("mu_max_p5".into(), Figure::Value(s.mu_max_p5)),
+        ("mu_max_median".into(), Figure::Value(s.mu_max_median)),
+        ("mu_max_p95".into(), Figure::Value(s.mu_max_p95)),
+    ];
+    for (road, t) in roads.iter().zip(&s.time_on_road_s) {
+        fields.push((format!("time_on:{road}"), value(*t)));
+    }
+    for (name, n) in s.flags.named() {
+        fields.push((format!("flags:{name}"), Figure::Count(n)));
+    }
+    fields
+}
+
 /// What became of one log.
 pub enum LogOutcome<'a> {
     /// Identified: each wheel's summary, and the result file written.
@@ -152,7 +182,7 @@ pub enum LogOutcome<'a> {
 }
 
 /// The summary's rows for one log: a row per wheel, or one row with its error.
-pub fn push_summary_rows(out: &mut Vec<u8>, log: &str, roads: usize, outcome: &LogOutcome<'_>) {
+pub fn push_summary_rows(out: &mut Vec<u8>, log: &str, roads: &[String], outcome: &LogOutcome<'_>) {
     let text = |out: &mut Vec<u8>, s: &str| {
         out.extend_from_slice(csv_field(s).as_bytes());
         out.push(b',');
@@ -163,7 +193,7 @@ pub fn push_summary_rows(out: &mut Vec<u8>, log: &str, roads: usize, outcome: &L
             text(out, log);
             out.extend_from_slice(b",failed,,");
             // Empty figures: 7 fixed, one per road, one per flag.
-            let empty = 7 + roads + FlagCounts::default().named().len();
+            let empty = 7 + roads.len() + FlagCounts::default().named().len();
             out.extend(std::iter::repeat_n(b',', empty));
             out.extend_from_slice(csv_field(&error.replace(['\n', '\r'], " ")).as_bytes());
             out.push(b'\n');
@@ -174,28 +204,15 @@ pub fn push_summary_rows(out: &mut Vec<u8>, log: &str, roads: usize, outcome: &L
                 text(out, wheel.code());
                 text(out, "ok");
                 text(out, result);
-                out.extend_from_slice(s.samples.to_string().as_bytes());
-                for v in [
-                    Some(s.duration_s),
-                    Some(s.identified_share),
-                    Some(s.updated_share),
-                    s.mu_max_p5,
-                    s.mu_max_median,
-                    s.mu_max_p95,
-                ]
-                .into_iter()
-                .chain(s.time_on_road_s.iter().map(|&t| Some(t)))
-                {
-                    out.push(b',');
-                    if let Some(v) = v {
-                        push_number(out, v, p);
+                for (_, figure) in summary_fields(s, roads) {
+                    match figure {
+                        Figure::Count(n) => out.extend_from_slice(n.to_string().as_bytes()),
+                        Figure::Value(Some(v)) => push_number(out, v, p),
+                        Figure::Value(None) => {}
                     }
-                }
-                for (_, n) in s.flags.named() {
                     out.push(b',');
-                    out.extend_from_slice(n.to_string().as_bytes());
                 }
-                out.extend_from_slice(b",\n");
+                out.push(b'\n');
             }
         }
     }

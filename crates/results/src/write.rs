@@ -1,0 +1,229 @@
+//! A log's identification written to a result file as it is computed: CSV, Parquet or
+//! MF4, for `roadid identify`, `roadid batch` and the Python package's fleet runs alike.
+//!
+//! Contract:
+//! - [`ResultFormat::of`] tells the format by a file's extension (`.parquet`, `.mf4`,
+//!   else CSV).
+//! - [`write_csv`] and [`write_parquet`] run the estimator on a thread of its own, which
+//!   hands the writer blocks of samples through a bounded channel: identification and
+//!   formatting overlap on two cores, and memory stays at a few blocks whatever the log's
+//!   length. Each sample's estimates are also shown to `observe`.
+//! - [`identify_to_file`] writes one log's result file and gives each wheel's
+//!   [`WheelSummary`]: one job of a batch, a pure function of (log, configuration).
+//! - Errors are [`WriteError`]s: the configuration, the file, the writer.
+
+use std::io::{BufWriter, Write};
+use std::path::Path;
+use std::sync::mpsc;
+
+use roadid_core::{identify_log, Config, ConfigError, FlagCounts, Log, Wheel, WheelEstimate};
+use thiserror::Error;
+
+use crate::csv::CsvRows;
+use crate::rows::OutputOptions;
+use crate::summary::{WheelSummary, WheelTally};
+
+/// A result file's format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ResultFormat {
+    Csv,
+    Mf4,
+    #[cfg(feature = "parquet")]
+    Parquet,
+}
+
+impl ResultFormat {
+    /// The format a file's extension names: `.mf4`, `.parquet`, or CSV.
+    pub fn of(path: &Path) -> ResultFormat {
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        ext.as_deref()
+            .and_then(|e| e.parse().ok())
+            .unwrap_or(ResultFormat::Csv)
+    }
+
+    /// The format's file extension.
+    pub fn extension(self) -> &'static str {
+        match self {
+            ResultFormat::Csv => "csv",
+            ResultFormat::Mf4 => "mf4",
+            #[cfg(feature = "parquet")]
+            ResultFormat::Parquet => "parquet",
+        }
+    }
+}
+
+impl std::str::FromStr for ResultFormat {
+    type Err = WriteError;
+
+    /// `csv`, `mf4` or `parquet`, in any case.
+    fn from_str(s: &str) -> Result<Self, WriteError> {
+        match s.to_ascii_lowercase().as_str() {
+            "csv" => Ok(ResultFormat::Csv),
+            "mf4" => Ok(ResultFormat::Mf4),
+            #[cfg(feature = "parquet")]
+            "parquet" => Ok(ResultFormat::Parquet),
+            _ => Err(WriteError::UnknownFormat(s.to_string())),
+        }
+    }
+}
+
+#[derive(Debug, Error)]
+pub enum WriteError {
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    #[error("{file}: {source}")]
+    File {
+        file: String,
+        source: std::io::Error,
+    },
+    #[error(transparent)]
+    Io(#[from] std::io::Error),
+    #[cfg(feature = "parquet")]
+    #[error("Parquet: {0}")]
+    Parquet(#[from] parquet::errors::ParquetError),
+    #[error("the estimator stopped unexpectedly")]
+    EstimatorStopped,
+    #[error("no result format {0:?}; the formats are csv, mf4 and parquet")]
+    UnknownFormat(String),
+}
+
+/// Where each sample's estimates go: a writer, which may fail.
+type Take<'a> = dyn FnMut(usize, &[WheelEstimate; 4]) -> Result<(), WriteError> + 'a;
+
+/// Samples per block handed from the estimator to the writer.
+const BLOCK: usize = 4096;
+/// Bytes the CSV writer gathers before it writes them out.
+const FLUSH: usize = 1 << 20;
+
+/// `log`'s identification as CSV into `w`; each wheel's flag counts.
+pub fn write_csv(
+    log: &Log,
+    config: &Config,
+    options: OutputOptions,
+    w: &mut dyn Write,
+    observe: &mut dyn FnMut(usize, &[WheelEstimate; 4]),
+) -> Result<[FlagCounts; 4], WriteError> {
+    let roads: Vec<String> = config.roads.iter().map(|r| r.name.clone()).collect();
+    let mut rows = CsvRows::new(options, &roads, log.len());
+    let mut out = Vec::with_capacity(2 * FLUSH);
+    rows.header(&mut out);
+    let counts = identify_in_blocks(log, config, &mut |i, e| {
+        observe(i, e);
+        rows.sample(&mut out, i, log.time_s[i], e);
+        if out.len() >= FLUSH {
+            w.write_all(&out)?;
+            out.clear();
+        }
+        Ok(())
+    })?;
+    w.write_all(&out)?;
+    Ok(counts)
+}
+
+/// `log`'s identification as Parquet into `w`; each wheel's flag counts.
+#[cfg(feature = "parquet")]
+pub fn write_parquet<W: Write + Send>(
+    log: &Log,
+    config: &Config,
+    options: &OutputOptions,
+    w: W,
+    observe: &mut dyn FnMut(usize, &[WheelEstimate; 4]),
+) -> Result<[FlagCounts; 4], WriteError> {
+    let roads: Vec<String> = config.roads.iter().map(|r| r.name.clone()).collect();
+    let mut rows = crate::parquet::ParquetRows::new(options, &roads, log.len(), w)?;
+    let counts = identify_in_blocks(log, config, &mut |i, e| {
+        observe(i, e);
+        Ok(rows.sample(i, log.time_s[i], e)?)
+    })?;
+    rows.finish()?;
+    Ok(counts)
+}
+
+/// `log`'s identification as `format` into the file at `path` (options shape CSV and
+/// Parquet); each wheel's flag counts.
+pub fn write_file(
+    log: &Log,
+    config: &Config,
+    format: ResultFormat,
+    options: &OutputOptions,
+    path: &Path,
+    observe: &mut dyn FnMut(usize, &[WheelEstimate; 4]),
+) -> Result<[FlagCounts; 4], WriteError> {
+    let in_file = |source| WriteError::File {
+        file: path.display().to_string(),
+        source,
+    };
+    if format == ResultFormat::Mf4 {
+        let (bytes, estimator) = crate::mf4::identification_mf4(log, config, observe)?;
+        std::fs::write(path, bytes).map_err(in_file)?;
+        return Ok(estimator.flag_counts());
+    }
+    let mut w = BufWriter::new(std::fs::File::create(path).map_err(in_file)?);
+    let counts = match format {
+        #[cfg(feature = "parquet")]
+        ResultFormat::Parquet => write_parquet(log, config, options, &mut w, observe)?,
+        _ => write_csv(log, config, options.clone(), &mut w, observe)?,
+    };
+    w.flush().map_err(in_file)?;
+    Ok(counts)
+}
+
+/// One log's result file written at `path`, and each wheel's summary.
+pub fn identify_to_file(
+    log: &Log,
+    config: &Config,
+    format: ResultFormat,
+    options: &OutputOptions,
+    path: &Path,
+) -> Result<[WheelSummary; 4], WriteError> {
+    let roads = config.roads.len();
+    let mut tallies = Wheel::ALL.map(|_| WheelTally::new(roads));
+    write_file(log, config, format, options, path, &mut |i, estimates| {
+        for (tally, e) in tallies.iter_mut().zip(estimates) {
+            tally.add(log.time_s[i], e);
+        }
+    })?;
+    Ok(tallies.map(WheelTally::summary))
+}
+
+/// Runs the estimator over `log` on its own thread, handing each sample's estimates to
+/// `take` on this one in blocks; each wheel's flag counts. The first error `take`
+/// returns stops the writing and is returned.
+fn identify_in_blocks(
+    log: &Log,
+    config: &Config,
+    take: &mut Take<'_>,
+) -> Result<[FlagCounts; 4], WriteError> {
+    config.validate()?;
+    let (send, receive) = mpsc::sync_channel::<Vec<[WheelEstimate; 4]>>(4);
+    std::thread::scope(|scope| {
+        let estimator = scope.spawn(move || {
+            let mut block = Vec::with_capacity(BLOCK);
+            let estimator = identify_log(log, config, |_, e| {
+                block.push(*e);
+                if block.len() == BLOCK {
+                    // A closed channel means the writer failed; its error is reported.
+                    let _ = send.send(std::mem::replace(&mut block, Vec::with_capacity(BLOCK)));
+                }
+            });
+            let _ = send.send(block);
+            estimator
+        });
+        let mut i = 0;
+        let written = receive.iter().try_for_each(|block| {
+            block.iter().try_for_each(|e| {
+                take(i, e)?;
+                i += 1;
+                Ok::<(), WriteError>(())
+            })
+        });
+        drop(receive);
+        let estimator = estimator
+            .join()
+            .map_err(|_| WriteError::EstimatorStopped)??;
+        written?;
+        Ok(estimator.flag_counts())
+    })
+}
