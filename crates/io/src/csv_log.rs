@@ -150,28 +150,31 @@ fn check_text(bytes: &[u8], file: &str) -> Result<(), LogError> {
 }
 
 fn read_text(bytes: &[u8], file: &str) -> Result<CsvTable, LogError> {
+    read_rows_above(bytes, file, PARALLEL_BYTES)
+}
+
+/// [`read_text`], parsing the rows in chunks on all cores above `parallel_above` bytes.
+fn read_rows_above(bytes: &[u8], file: &str, parallel_above: usize) -> Result<CsvTable, LogError> {
     let file_name = || file.to_string();
     if bytes.iter().all(u8::is_ascii_whitespace) {
         return Err(LogError::Empty { file: file_name() });
     }
     check_text(bytes, file)?;
-    let delimiter = detect_delimiter(bytes);
-    let decimal_comma = delimiter == b';';
-    let mut reader = csv::ReaderBuilder::new()
-        .delimiter(delimiter)
-        .has_headers(false)
-        .flexible(true)
-        .comment(Some(b'#'))
-        .from_reader(bytes);
+    let format = Format {
+        delimiter: detect_delimiter(bytes),
+        file,
+        parallel_above,
+    };
+    let mut reader = format.reader(bytes);
     let mut records = reader.byte_records();
-    let mut header: Option<(Vec<(String, String)>, u64)> = None;
-    let mut columns: Vec<Values> = Vec::new();
-    let mut lines = Vec::new();
+    let mut header: Option<Vec<(String, String)>> = None;
     let mut counter = LineCounter {
         bytes,
         offset: 0,
         line: 1,
     };
+    // The header and the first data row, which sets each column's kind; the rest after.
+    let mut first = None;
     for record in records.by_ref() {
         let record = record.map_err(|e| malformed(file, &e, &mut counter))?;
         let line = counter.line_at(record.position().map_or(0, |p| p.byte()));
@@ -180,39 +183,36 @@ fn read_text(bytes: &[u8], file: &str) -> Result<CsvTable, LogError> {
         }
         check_fields(&record, file, line)?;
         let fields = text_fields(&record);
-        let Some((names, _)) = &header else {
-            header = Some((parse_header(&fields, file, line)?, line));
+        let Some(names) = &header else {
+            header = Some(parse_header(&fields, file, line)?);
             continue;
         };
-        if fields.len() != names.len() {
-            return Err(LogError::Ragged {
-                file: file_name(),
-                line,
-                expected: names.len(),
-                found: fields.len(),
-            });
-        }
-        let row = Row {
-            fields: &fields,
-            file,
-            line,
-            decimal_comma,
-        };
-        if columns.is_empty() {
-            columns = fields
-                .iter()
-                .map(|f| first_cell(f, decimal_comma))
-                .collect();
-        } else {
-            row.push_into(&mut columns, names)?;
-        }
-        lines.push(line);
+        format.check_width(&fields, names, line)?;
+        let columns: Vec<Values> = fields
+            .iter()
+            .map(|f| first_cell(f, format.decimal_comma()))
+            .collect();
+        first = Some((columns, line));
+        break;
     }
-    let Some((names, _)) = header else {
+    let Some(names) = header else {
         return Err(LogError::Empty { file: file_name() });
     };
-    if lines.is_empty() {
+    let Some((mut columns, line)) = first else {
         return Err(LogError::HeaderOnly { file: file_name() });
+    };
+    // The rest starts at its first record's first byte, and is numbered from its line.
+    let rest_at = record_start(
+        bytes,
+        (records.reader().position().byte() as usize).min(bytes.len()),
+    );
+    let mut lines = vec![line];
+    let rest_line = counter.line_at(rest_at as u64);
+    for (chunk, chunk_lines) in format.rest(&bytes[rest_at..], rest_line, &names, &columns)? {
+        for (column, more) in columns.iter_mut().zip(chunk) {
+            column.append(more);
+        }
+        lines.extend(chunk_lines);
     }
     let channels = names
         .into_iter()
@@ -229,6 +229,143 @@ fn read_text(bytes: &[u8], file: &str) -> Result<CsvTable, LogError> {
     })
 }
 
+/// A run of rows: its columns, and each row's line.
+type Parsed = (Vec<Values>, Vec<u64>);
+
+/// Bytes above which the rows are parsed in chunks, on several threads natively.
+const PARALLEL_BYTES: usize = 8 << 20;
+
+/// How a file's rows are read: its delimiter, its name for errors, and the size above
+/// which they are parsed in parallel.
+struct Format<'a> {
+    delimiter: u8,
+    file: &'a str,
+    parallel_above: usize,
+}
+
+impl Format<'_> {
+    fn decimal_comma(&self) -> bool {
+        self.delimiter == b';'
+    }
+
+    fn reader<'b>(&self, bytes: &'b [u8]) -> csv::Reader<&'b [u8]> {
+        csv::ReaderBuilder::new()
+            .delimiter(self.delimiter)
+            .has_headers(false)
+            .flexible(true)
+            .comment(Some(b'#'))
+            .from_reader(bytes)
+    }
+
+    fn check_width(
+        &self,
+        fields: &[std::borrow::Cow<'_, str>],
+        names: &[(String, String)],
+        line: u64,
+    ) -> Result<(), LogError> {
+        if fields.len() != names.len() {
+            return Err(LogError::Ragged {
+                file: self.file.to_string(),
+                line,
+                expected: names.len(),
+                found: fields.len(),
+            });
+        }
+        Ok(())
+    }
+
+    /// The rows of `bytes`, whose first line is line `first_line` of the file: parsed
+    /// whole, or natively, for a large file without quotes, in chunks of whole lines on
+    /// all cores. The chunks in file order; the first error in file order.
+    fn rest(
+        &self,
+        bytes: &[u8],
+        first_line: u64,
+        names: &[(String, String)],
+        kinds: &[Values],
+    ) -> Result<Vec<Parsed>, LogError> {
+        if bytes.len() > self.parallel_above && !bytes.contains(&b'"') {
+            return self.rest_in_parallel(bytes, first_line, names, kinds);
+        }
+        Ok(vec![self.rows(bytes, first_line, names, kinds)?])
+    }
+
+    /// [`Format::rest`] in one chunk of whole lines per core (one in wasm).
+    fn rest_in_parallel(
+        &self,
+        bytes: &[u8],
+        first_line: u64,
+        names: &[(String, String)],
+        kinds: &[Values],
+    ) -> Result<Vec<Parsed>, LogError> {
+        let threads = std::thread::available_parallelism().map_or(1, usize::from);
+        let mut chunks = Vec::with_capacity(threads);
+        let (mut start, mut line) = (0, first_line);
+        for k in 1..=threads {
+            let aim = (bytes.len() * k / threads).max(start);
+            let end = match bytes[aim..].iter().position(|&b| b == b'\n') {
+                Some(n) if k < threads => aim + n + 1,
+                _ => bytes.len(),
+            };
+            chunks.push((&bytes[start..end], line));
+            line += line_ends(&bytes[start..end]);
+            start = end;
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        return std::thread::scope(|scope| {
+            let jobs: Vec<_> = chunks
+                .into_iter()
+                .map(|(chunk, line)| scope.spawn(move || self.rows(chunk, line, names, kinds)))
+                .collect();
+            jobs.into_iter()
+                .map(|job| job.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+                .collect()
+        });
+        #[cfg(target_arch = "wasm32")]
+        chunks
+            .into_iter()
+            .map(|(chunk, line)| self.rows(chunk, line, names, kinds))
+            .collect()
+    }
+
+    /// Every data row of `bytes` (lines from `first_line`), into empty columns of the
+    /// kinds `kinds` has.
+    fn rows(
+        &self,
+        bytes: &[u8],
+        first_line: u64,
+        names: &[(String, String)],
+        kinds: &[Values],
+    ) -> Result<Parsed, LogError> {
+        let mut columns: Vec<Values> = kinds.iter().map(Values::empty_like).collect();
+        let mut lines = Vec::new();
+        let mut counter = LineCounter {
+            bytes,
+            offset: 0,
+            line: first_line,
+        };
+        for record in self.reader(bytes).byte_records() {
+            let record = record.map_err(|e| malformed(self.file, &e, &mut counter))?;
+            let line = counter.line_at(record.position().map_or(0, |p| p.byte()));
+            if record.iter().all(|f| f.iter().all(u8::is_ascii_whitespace)) {
+                continue;
+            }
+            check_fields(&record, self.file, line)?;
+            let fields = text_fields(&record);
+            self.check_width(&fields, names, line)?;
+            let row = Row {
+                fields: &fields,
+                file: self.file,
+                line,
+                decimal_comma: self.decimal_comma(),
+            };
+            row.push_into(&mut columns, names)?;
+            lines.push(line);
+        }
+        Ok((columns, lines))
+    }
+}
+
 /// Line numbers from byte offsets, counted once over the file as the reader advances.
 struct LineCounter<'a> {
     bytes: &'a [u8],
@@ -237,22 +374,34 @@ struct LineCounter<'a> {
 }
 
 impl LineCounter<'_> {
-    /// The line of the first non-newline byte at or after `offset` (the reader's record
-    /// positions can point at the blank line before a record).
+    /// The line of the first byte at or after `offset` that is neither a line end nor in
+    /// a `#` comment (the reader's record positions can point at the blank lines and
+    /// comments before a record).
     fn line_at(&mut self, offset: u64) -> u64 {
-        let mut start = (offset as usize).min(self.bytes.len());
-        while self
-            .bytes
-            .get(start)
-            .is_some_and(|b| *b == b'\n' || *b == b'\r')
-        {
-            start += 1;
-        }
+        let start = record_start(self.bytes, (offset as usize).min(self.bytes.len()));
         if start >= self.offset {
             self.line += line_ends(&self.bytes[self.offset..start]);
             self.offset = start;
         }
         self.line
+    }
+}
+
+/// The first byte at or after `at` that is neither a line end nor in a `#` comment (no
+/// record starts with `#`).
+fn record_start(bytes: &[u8], mut at: usize) -> usize {
+    loop {
+        match bytes.get(at) {
+            Some(b'\n' | b'\r') => at += 1,
+            Some(b'#') => {
+                let rest = &bytes[at..];
+                at += rest
+                    .iter()
+                    .position(|&b| b == b'\n' || b == b'\r')
+                    .unwrap_or(rest.len());
+            }
+            _ => return at,
+        }
     }
 }
 
@@ -461,6 +610,14 @@ mod tests {
     }
 
     #[test]
+    fn an_error_after_a_comment_names_its_own_line() {
+        match read_csv(b"time,vx\n0,1\n# a note\nx,2\n", "c.csv") {
+            Err(LogError::NotANumber { line: 4, .. }) => {}
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
     fn detects_semicolon_and_tab() {
         for d in [";", "\t"] {
             let text = format!("time{d}vx\n0{d}1\n1{d}2\n");
@@ -574,6 +731,16 @@ mod tests {
         #[test]
         fn no_input_panics(bytes in proptest::collection::vec(proptest::num::u8::ANY, 0..400)) {
             let _ = read_csv(&bytes, "fuzz.csv");
+        }
+
+        /// Rows parsed in chunks (on threads, natively) give the same table, or the same
+        /// first error at the same line, as rows parsed whole.
+        #[test]
+        fn rows_parse_alike_in_chunks_and_whole(text in "[a-z_ ,;\t#\\[\\]0-9.eE+-]{0,40}(\r?\n[0-9 ,;.eEnaif#+-]{0,60}){0,12}") {
+            let whole = read_rows_above(text.as_bytes(), "p.csv", usize::MAX);
+            let chunks = read_rows_above(text.as_bytes(), "p.csv", 0);
+            // Compared as text: NaN cells are equal there.
+            proptest::prop_assert_eq!(format!("{whole:?}"), format!("{chunks:?}"));
         }
 
         /// Text shaped like a log (delimiters, digits, quotes, newlines), through the

@@ -10,6 +10,25 @@ pub enum Values {
     Text(Vec<String>),
 }
 
+impl Values {
+    /// No values, of the same kind.
+    pub(crate) fn empty_like(&self) -> Values {
+        match self {
+            Values::Number(_) => Values::Number(Vec::new()),
+            Values::Text(_) => Values::Text(Vec::new()),
+        }
+    }
+
+    /// `more` appended, where it is of the same kind.
+    pub(crate) fn append(&mut self, more: Values) {
+        match (self, more) {
+            (Values::Number(v), Values::Number(m)) => v.extend(m),
+            (Values::Text(v), Values::Text(m)) => v.extend(m),
+            _ => {}
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Channel {
     pub name: String,

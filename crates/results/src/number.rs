@@ -79,7 +79,14 @@ fn push_significant(out: &mut Vec<u8>, x: f64, p: u32) {
         mantissa /= 10; // trailing zeros are dropped
     }
     let mut digits = itoa::Buffer::new();
-    let mut text = Placed::default();
+    // Written in place in `out`, in room made for the longest text, then cut to length:
+    // no copy through the stack.
+    let start = out.len();
+    out.resize(start + Placed::ROOM, 0);
+    let mut text = Placed {
+        bytes: &mut out[start..],
+        len: 0,
+    };
     if x < 0.0 {
         text.push(b'-');
     }
@@ -89,7 +96,8 @@ fn push_significant(out: &mut Vec<u8>, x: f64, p: u32) {
         exponent,
         p as i32,
     );
-    out.extend_from_slice(text.as_bytes());
+    let len = text.len;
+    out.truncate(start + len);
 }
 
 /// `a` as `m · 10^(e - p + 1)` with `m` a `p`-digit integer, by one scaled product; `None`
@@ -165,31 +173,26 @@ impl std::fmt::Write for StackText {
     }
 }
 
-/// A number's text as it is placed, on the stack: one copy into the output.
-struct Placed {
-    bytes: [u8; 40],
+/// A number's text as it is placed, in the room made for it.
+struct Placed<'a> {
+    bytes: &'a mut [u8],
     len: usize,
 }
 
-impl Default for Placed {
-    fn default() -> Self {
-        Placed {
-            bytes: [0; 40],
-            len: 0,
-        }
-    }
-}
+impl Placed<'_> {
+    /// At most 17 digits, a sign, a point, four leading zeros and `e-308`: 29 bytes.
+    const ROOM: usize = 32;
 
-impl Placed {
     fn push(&mut self, b: u8) {
-        self.extend(&[b]);
+        if let Some(slot) = self.bytes.get_mut(self.len) {
+            *slot = b;
+            self.len += 1;
+        }
     }
 
     fn extend(&mut self, bytes: &[u8]) {
-        // At most 17 digits, a sign, a point, four leading zeros and `e-308`: 29 bytes.
-        if let Some(slot) = self.bytes.get_mut(self.len..self.len + bytes.len()) {
-            slot.copy_from_slice(bytes);
-            self.len += bytes.len();
+        for &b in bytes {
+            self.push(b);
         }
     }
 
@@ -198,14 +201,10 @@ impl Placed {
             self.push(b'0');
         }
     }
-
-    fn as_bytes(&self) -> &[u8] {
-        &self.bytes[..self.len]
-    }
 }
 
 /// `0.ddd`, `ddd.dd`, `ddd00` or `d.dde±XX`, as `%g` places digits `d` of exponent `e`.
-fn place(out: &mut Placed, digits: &[u8], e: i32, p: i32) {
+fn place(out: &mut Placed<'_>, digits: &[u8], e: i32, p: i32) {
     let n = digits.len() as i32;
     if e < -4 || e >= p {
         out.push(digits[0]);
