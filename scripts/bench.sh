@@ -8,7 +8,10 @@
 #   Web Worker answers it and the page's decoding of the reply, in wasm; and the
 #   workbench's longest main-thread task in Chromium (tests/e2e/measure-main-thread.mjs);
 #   sweep throughput natively (1 and 2 threads) and in 1 and 2 Web Workers
-#   (tests/e2e/measure-sweep.mjs).
+#   (tests/e2e/measure-sweep.mjs); the CSV result writer beside the former one; and
+#   roadid identify end to end on a 10-minute log (scripts/bench/long_log.py) to CSV and
+#   Parquet, beside the paper's plain method in numpy (scripts/bench/paper_numpy.py),
+#   with the result files' sizes.
 # Not part of scripts/test.sh: timings are reported, never asserted.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -73,3 +76,34 @@ echo
 echo "sweep throughput, natively and in Chromium's Web Workers:"
 cargo build --release --locked -p roadid-cli
 (cd tests/e2e && node measure-sweep.mjs)
+echo
+echo "end to end on a 10-minute, 1 kHz, four-wheel log, each a cold process, side by side:"
+long=$(mktemp -d)
+cargo bench -p roadid-results --bench csv_write --locked -- --warm-up-time 1 --measurement-time 3 | tee "$long/csv_write"
+echo "CSV writer, 240k wheel-rows: default $(median_ms "$long/csv_write" 'csv/write/default') ms, full $(median_ms "$long/csv_write" 'csv/write/full') ms, a String per field (the former writer) $(median_ms "$long/csv_write" 'csv/write/format_per_field') ms"
+trap 'rm -f "$native" "$wasm" "$sim_native" "$sim_wasm" "$csv_native" "$csv_wasm" "$mdf_native" "$mdf_wasm" "$can" "$redraw" "$worker"; rm -rf "$long"' EXIT
+target/release/roadid simulate paper-joint-braking --out "$long/jb.csv"
+python3 scripts/bench/long_log.py "$long/jb.csv" "$long/long.csv"
+target/release/roadid config default >"$long/config.json"
+seconds() {
+  local start end
+  start=$(date +%s.%N)
+  "$@" >/dev/null 2>&1
+  end=$(date +%s.%N)
+  awk -v a="$start" -v b="$end" 'BEGIN { printf "%.2f", b - a }'
+}
+size_mb() { awk -v b="$(stat -c %s "$1")" 'BEGIN { printf "%.1f", b / 1e6 }'; }
+identification=time,wheel,road,mu_max,s_op,confidence,flags
+echo "input: $(size_mb "$long/long.csv") MB of CSV, 2.4 M wheel-samples"
+for run in 1 2 3; do
+  csv=$(seconds target/release/roadid identify "$long/long.csv" --out "$long/out.csv")
+  parquet=$(seconds target/release/roadid identify "$long/long.csv" --out "$long/out.parquet")
+  some=$(seconds target/release/roadid identify "$long/long.csv" --out "$long/some.csv" --columns "$identification")
+  numpy=$(seconds python3 scripts/bench/paper_numpy.py "$long/long.csv" "$long/config.json" "$long/numpy.csv")
+  echo "  run $run: CSV $csv s, Parquet $parquet s ($(awk -v t="$parquet" 'BEGIN { printf "%.2f", 2.4 / t }') M wheel-samples/s), CSV of the identification columns $some s, numpy reference $numpy s; numpy/CSV $(awk -v a="$numpy" -v b="$csv" 'BEGIN { printf "%.1f", a / b }')"
+done
+target/release/roadid identify "$long/long.csv" --out "$long/some.parquet" --columns "$identification" 2>/dev/null
+target/release/roadid identify "$long/long.csv" --out "$long/changes.csv" --changes --precision 3 2>/dev/null
+for f in out.csv out.parquet some.csv some.parquet changes.csv; do
+  echo "  $f: $(size_mb "$long/$f") MB, $(awk -v a="$(stat -c %s "$long/$f")" -v b="$(stat -c %s "$long/long.csv")" 'BEGIN { printf "%.2f", a / b }') of the input"
+done

@@ -89,19 +89,13 @@ fn csv_write(c: &mut Criterion) {
         precision: Precision::Full,
         ..OutputOptions::default()
     };
-    for (name, bytes) in [
-        ("default", write_rows(&default, &time, &rows, &roads).len()),
-        ("full", write_rows(&full, &time, &rows, &roads).len()),
-        (
-            "format_per_field",
-            format_per_field(&time, &rows, &roads).len(),
-        ),
-    ] {
-        println!(
-            "csv/write/{name}: {bytes} bytes for {} wheel-rows",
-            4 * rows.len()
-        );
-    }
+    println!(
+        "CSV sizes for {} wheel-rows: default {} bytes, full {} bytes, a String per field {} bytes",
+        4 * rows.len(),
+        write_rows(&default, &time, &rows, &roads).len(),
+        write_rows(&full, &time, &rows, &roads).len(),
+        format_per_field(&time, &rows, &roads).len(),
+    );
     let mut group = c.benchmark_group("csv/write");
     group.sample_size(10);
     group.throughput(Throughput::Elements(4 * rows.len() as u64));
