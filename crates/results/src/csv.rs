@@ -51,7 +51,7 @@ impl CsvRows {
         out.push(b'\n');
     }
 
-    /// Sample `i`'s rows (those [`Rows`] keeps), at `time` \[s\].
+    /// Sample `i`'s rows (those [`crate::Rows`] keeps), at `time` \[s\].
     pub fn sample(
         &mut self,
         out: &mut Vec<u8>,

@@ -11,7 +11,7 @@
 //! - `parquet` (feature `parquet`): the same rows as an Apache Parquet file.
 //! - [`summary`]: a log's identification summed up per wheel (time on each road, μmax
 //!   quantiles, flag counts), a row of `roadid batch`'s summary.
-//! - [`write`]: a log's identification written to a file in any of the formats, and
+//! - [`mod@write`]: a log's identification written to a file in any of the formats, and
 //!   summed up, as one job of a batch.
 //! - What the caller chose wrongly (an unknown column, `--every 0`) is a
 //!   [`ResultsError`].

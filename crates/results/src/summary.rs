@@ -13,7 +13,7 @@
 //!   interpolated between order statistics (numpy's default, "linear"); `None` without
 //!   any.
 //! - `flags` counts the samples that carry each flag.
-//! - [`summary_header`] and [`push_summary_row`] write it as CSV, with a log's name, its
+//! - [`summary_header`] and [`push_summary_rows`] write it as CSV, with a log's name, its
 //!   result file and, for a log that could not be identified, its error instead.
 
 use roadid_core::{FlagCounts, Wheel, WheelEstimate};
