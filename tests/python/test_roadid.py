@@ -193,3 +193,17 @@ def test_a_dask_fleet_run_is_roadid_batch(log, tmp_path):
                                       pd.read_parquet(batch / f"{name}.parquet"))
     assert not (tmp_path / "fleet" / "c.parquet").exists()
     assert pd.read_parquet(tmp_path / "fleet" / "summary.parquet").shape == summary.shape
+    # roadid batch's own summary.parquet: the fleet's figures exactly (both unrounded).
+    parquet = pd.read_parquet(batch / "summary.parquet")
+    assert list(parquet.columns) == list(want.columns)
+    for column in want.columns:
+        if column in ("log", "result"):
+            continue
+        mine = parquet.loc[ok.to_numpy(), column]
+        theirs = summary.loc[ok, column]
+        if column in ("status", "wheel", "error"):
+            assert list(mine.fillna("")) == list(theirs.fillna("")), column
+        else:
+            np.testing.assert_array_equal(mine.to_numpy(dtype=float),
+                                          theirs.to_numpy(dtype=float), err_msg=column)
+    assert parquet["error"].iloc[-1] == want["error"].iloc[-1]

@@ -12,6 +12,8 @@
 //! - `--jobs N` logs are identified at a time (all cores by default); each job holds one
 //!   log and its result stream, so memory is bounded by the logs in flight. The summary
 //!   lists the logs in the order given, whatever order the jobs finish in.
+//! - `DIR/summary.csv` is written at the end, and with `--format parquet`
+//!   `DIR/summary.parquet` too, the same rows.
 //! - Progress (logs done, rate, time left) goes to stderr on a terminal only.
 
 use std::fs;
@@ -22,7 +24,7 @@ use std::sync::Mutex;
 use anyhow::anyhow;
 use roadid_core::Config;
 use roadid_io::Database;
-use roadid_results::summary::{push_summary_rows, summary_header, LogOutcome, WheelSummary};
+use roadid_results::summary::{push_summary_rows, summary_header, Outcome, WheelSummary};
 use roadid_results::{identify_to_file, OutputOptions, ResultFormat};
 
 use crate::output::CsvArgs;
@@ -73,54 +75,57 @@ pub fn run(batch: &Batch<'_>) -> anyhow::Result<()> {
     prepare_directory(batch.out)?;
     let results = result_paths(&batch.logs, batch.out, batch.format);
     let roads: Vec<String> = batch.config.roads.iter().map(|r| r.name.clone()).collect();
-    let rows: Vec<Mutex<Vec<u8>>> = batch.logs.iter().map(|_| Mutex::default()).collect();
+    let outcomes: Vec<Mutex<Option<Outcome>>> =
+        batch.logs.iter().map(|_| Mutex::default()).collect();
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
-    let failed = AtomicUsize::new(0);
     let progress = Progress::new("batch", "logs");
     std::thread::scope(|scope| {
         for _ in 0..batch.jobs.clamp(1, batch.logs.len().max(1)) {
             scope.spawn(|| loop {
                 let k = next.fetch_add(1, Ordering::Relaxed);
                 let Some(log) = batch.logs.get(k) else { break };
-                let name = log.display().to_string();
-                let mut out = Vec::new();
-                match identify_one(log, &results[k], batch, &options) {
-                    Ok(wheels) => {
-                        let result = results[k].display().to_string();
-                        let outcome = LogOutcome::Identified {
-                            result: &result,
-                            wheels: &wheels,
-                        };
-                        push_summary_rows(&mut out, &name, &roads, &outcome);
-                    }
+                let outcome = match identify_one(log, &results[k], batch, &options) {
+                    Ok(wheels) => Outcome::Identified {
+                        result: results[k].display().to_string(),
+                        wheels,
+                    },
                     Err(e) => {
-                        failed.fetch_add(1, Ordering::Relaxed);
                         let _ = fs::remove_file(&results[k]);
-                        let error = format!("{e:#}");
-                        push_summary_rows(
-                            &mut out,
-                            &name,
-                            &roads,
-                            &LogOutcome::Failed { error: &error },
-                        );
+                        Outcome::Failed {
+                            error: format!("{e:#}"),
+                        }
                     }
-                }
-                if let Ok(mut slot) = rows[k].lock() {
-                    *slot = out;
+                };
+                if let Ok(mut slot) = outcomes[k].lock() {
+                    *slot = Some(outcome);
                 }
                 progress.update(done.fetch_add(1, Ordering::Relaxed) + 1, batch.logs.len());
             });
         }
     });
     progress.finish();
-    let summary = batch.out.join("summary.csv");
-    let mut text = summary_header(&roads).into_bytes();
-    for row in rows {
-        text.extend(row.into_inner().unwrap_or_default());
-    }
-    fs::write(&summary, text).map_err(|e| anyhow!("{}: {e}", summary.display()))?;
-    match failed.into_inner() {
+    let logs: Vec<(String, Outcome)> = batch
+        .logs
+        .iter()
+        .zip(outcomes)
+        .map(|(log, outcome)| {
+            let outcome = outcome
+                .into_inner()
+                .ok()
+                .flatten()
+                .unwrap_or(Outcome::Failed {
+                    error: "the job stopped unexpectedly".into(),
+                });
+            (log.display().to_string(), outcome)
+        })
+        .collect();
+    let summary = write_summary(batch.out, &logs, &roads, batch.format)?;
+    let failed = logs
+        .iter()
+        .filter(|(_, o)| matches!(o, Outcome::Failed { .. }))
+        .count();
+    match failed {
         0 => Ok(()),
         failed => Err(SomeFailed {
             failed,
@@ -129,6 +134,28 @@ pub fn run(batch: &Batch<'_>) -> anyhow::Result<()> {
         }
         .into()),
     }
+}
+
+/// `DIR/summary.csv`, and with Parquet results `DIR/summary.parquet` too; the CSV's path.
+fn write_summary(
+    dir: &Path,
+    logs: &[(String, Outcome)],
+    roads: &[String],
+    format: ResultFormat,
+) -> anyhow::Result<PathBuf> {
+    let csv = dir.join("summary.csv");
+    let mut text = summary_header(roads).into_bytes();
+    for (log, outcome) in logs {
+        push_summary_rows(&mut text, log, roads, outcome);
+    }
+    fs::write(&csv, text).map_err(|e| anyhow!("{}: {e}", csv.display()))?;
+    if format == ResultFormat::Parquet {
+        let path = dir.join("summary.parquet");
+        let bytes = roadid_results::parquet::write_summary(Vec::new(), logs, roads)
+            .map_err(|e| anyhow!("{}: {e}", path.display()))?;
+        fs::write(&path, bytes).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+    }
+    Ok(csv)
 }
 
 /// Creates `dir` if need be and proves it writable, before any work.

@@ -572,55 +572,31 @@ fn sweep(
     })
 }
 
-/// A progress line on stderr, redrawn at most twice a second, and only when stderr is a
-/// terminal (nothing in a pipe or a CI log).
+/// A progress bar on stderr (`indicatif`): done and total, the rate and the time left,
+/// drawn only when stderr is a terminal (nothing in a pipe or a CI log).
 pub(crate) struct Progress {
-    what: &'static str,
-    units: &'static str,
-    start: std::time::Instant,
-    shown: std::sync::Mutex<Option<std::time::Instant>>,
-    terminal: bool,
+    bar: indicatif::ProgressBar,
 }
 
 impl Progress {
     pub(crate) fn new(what: &'static str, units: &'static str) -> Self {
-        use std::io::IsTerminal;
-        Self {
-            what,
-            units,
-            start: std::time::Instant::now(),
-            shown: std::sync::Mutex::new(None),
-            terminal: io::stderr().is_terminal(),
+        let bar = indicatif::ProgressBar::new(0);
+        let template = format!(
+            "{what}: {{pos}}/{{len}} {units} ({{percent}} %), {{per_sec}}, {{elapsed}}, about {{eta}} left"
+        );
+        if let Ok(style) = indicatif::ProgressStyle::with_template(&template) {
+            bar.set_style(style);
         }
+        Self { bar }
     }
 
     pub(crate) fn update(&self, done: usize, total: usize) {
-        if !self.terminal {
-            return;
-        }
-        let Ok(mut shown) = self.shown.lock() else {
-            return;
-        };
-        let now = std::time::Instant::now();
-        if shown.is_some_and(|t| now.duration_since(t).as_secs_f64() < 0.5) && done < total {
-            return;
-        }
-        *shown = Some(now);
-        let elapsed = now.duration_since(self.start).as_secs_f64();
-        let left = elapsed / done.max(1) as f64 * total.saturating_sub(done) as f64;
-        let rate = done as f64 / elapsed.max(1e-3);
-        eprint!(
-            "\r{}: {done}/{total} {} ({:.0} %), {rate:.1}/s, {elapsed:.0} s, about {left:.0} s left   ",
-            self.what,
-            self.units,
-            100.0 * done as f64 / total.max(1) as f64
-        );
+        self.bar.set_length(total as u64);
+        self.bar.set_position(done as u64);
     }
 
     pub(crate) fn finish(&self) {
-        if self.terminal && self.shown.lock().is_ok_and(|s| s.is_some()) {
-            eprintln!();
-        }
+        self.bar.finish();
     }
 }
 

@@ -16,18 +16,19 @@
 use std::io::Write;
 use std::sync::Arc;
 
-use parquet::basic::{Compression, Encoding};
-use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, FloatType, Int32Type};
+use parquet::basic::{Compression, Encoding, LogicalType, Repetition, Type as PhysicalType};
+use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, FloatType, Int32Type, Int64Type};
 use parquet::errors::ParquetError;
 use parquet::file::properties::WriterProperties;
 use parquet::file::writer::SerializedFileWriter;
 use parquet::schema::parser::parse_message_type;
-use parquet::schema::types::ColumnPath;
-use roadid_core::WheelEstimate;
+use parquet::schema::types::{ColumnPath, Type};
+use roadid_core::{Wheel, WheelEstimate};
 
 use crate::columns::Column;
 use crate::number::Precision;
 use crate::rows::{OutputOptions, RowFilter};
+use crate::summary::{summary_fields, Figure, Outcome, WheelSummary};
 
 /// Rows per row group: about 30 MB of buffered columns at most.
 pub const ROW_GROUP_ROWS: usize = 1 << 18;
@@ -259,4 +260,163 @@ impl<W: Write + Send> ParquetRows<W> {
         self.flush()?;
         self.writer.into_inner()
     }
+}
+
+/// The same rows as `summary.csv` (`crate::summary`) as Parquet, into `sink`: the texts
+/// as `STRING`, the counts as `INT64`, the figures as `DOUBLE`; null where the CSV's
+/// field is empty.
+pub fn write_summary<W: Write + Send>(
+    sink: W,
+    logs: &[(String, Outcome)],
+    roads: &[String],
+) -> Result<W, ParquetError> {
+    let rows = summary_rows(logs, roads);
+    let figures: Vec<(String, Figure)> = summary_fields(&WheelSummary::empty(roads.len()), roads);
+    let text = |name: &str| {
+        Type::primitive_type_builder(name, PhysicalType::BYTE_ARRAY)
+            .with_repetition(Repetition::OPTIONAL)
+            .with_logical_type(Some(LogicalType::String))
+            .build()
+    };
+    let mut fields = Vec::new();
+    for name in ["log", "wheel", "status", "result"] {
+        fields.push(Arc::new(text(name)?));
+    }
+    for (name, figure) in &figures {
+        let physical = match figure {
+            Figure::Count(_) => PhysicalType::INT64,
+            Figure::Value(_) => PhysicalType::DOUBLE,
+        };
+        fields.push(Arc::new(
+            Type::primitive_type_builder(name, physical)
+                .with_repetition(Repetition::OPTIONAL)
+                .build()?,
+        ));
+    }
+    fields.push(Arc::new(text("error")?));
+    let schema = Type::group_type_builder("roadid_summary")
+        .with_fields(fields)
+        .build()?;
+    let properties = WriterProperties::builder()
+        .set_compression(Compression::SNAPPY)
+        .build();
+    let mut writer = SerializedFileWriter::new(sink, Arc::new(schema), Arc::new(properties))?;
+    let mut group = writer.next_row_group()?;
+    let leading: [Vec<Option<String>>; 4] = [
+        rows.iter().map(|r| Some(r.log.clone())).collect(),
+        rows.iter().map(|r| r.wheel.map(str::to_string)).collect(),
+        rows.iter().map(|r| Some(r.status.to_string())).collect(),
+        rows.iter().map(|r| r.result.clone()).collect(),
+    ];
+    for column in &leading {
+        write_texts(&mut group, column)?;
+    }
+    for k in 0..figures.len() {
+        let Some(mut column) = group.next_column()? else {
+            break;
+        };
+        let cells: Vec<Option<Figure>> = rows
+            .iter()
+            .map(|r| r.figures.as_ref().map(|f| f[k].1))
+            .collect();
+        let defined: Vec<i16> = cells
+            .iter()
+            .map(|c| {
+                i16::from(matches!(
+                    c,
+                    Some(Figure::Count(_)) | Some(Figure::Value(Some(_)))
+                ))
+            })
+            .collect();
+        match figures[k].1 {
+            Figure::Count(_) => {
+                let values: Vec<i64> = cells
+                    .iter()
+                    .filter_map(|c| match c {
+                        Some(Figure::Count(n)) => Some(i64::try_from(*n).unwrap_or(i64::MAX)),
+                        _ => None,
+                    })
+                    .collect();
+                column
+                    .typed::<Int64Type>()
+                    .write_batch(&values, Some(&defined), None)?;
+            }
+            Figure::Value(_) => {
+                let values: Vec<f64> = cells
+                    .iter()
+                    .filter_map(|c| match c {
+                        Some(Figure::Value(v)) => *v,
+                        _ => None,
+                    })
+                    .collect();
+                column
+                    .typed::<DoubleType>()
+                    .write_batch(&values, Some(&defined), None)?;
+            }
+        }
+        column.close()?;
+    }
+    let errors: Vec<Option<String>> = rows.iter().map(|r| r.error.clone()).collect();
+    write_texts(&mut group, &errors)?;
+    group.close()?;
+    writer.into_inner()
+}
+
+/// One row of the summary, as its columns hold it.
+struct SummaryRow {
+    log: String,
+    wheel: Option<&'static str>,
+    status: &'static str,
+    result: Option<String>,
+    figures: Option<Vec<(String, Figure)>>,
+    error: Option<String>,
+}
+
+fn summary_rows(logs: &[(String, Outcome)], roads: &[String]) -> Vec<SummaryRow> {
+    let mut rows = Vec::new();
+    for (log, outcome) in logs {
+        match outcome {
+            Outcome::Failed { error } => rows.push(SummaryRow {
+                log: log.clone(),
+                wheel: None,
+                status: "failed",
+                result: None,
+                figures: None,
+                error: Some(error.clone()),
+            }),
+            Outcome::Identified { result, wheels } => {
+                for (wheel, s) in Wheel::ALL.iter().zip(wheels) {
+                    rows.push(SummaryRow {
+                        log: log.clone(),
+                        wheel: Some(wheel.code()),
+                        status: "ok",
+                        result: Some(result.clone()),
+                        figures: Some(summary_fields(s, roads)),
+                        error: None,
+                    });
+                }
+            }
+        }
+    }
+    rows
+}
+
+/// The next column of `group`, written from nullable texts.
+fn write_texts<W: Write + Send>(
+    group: &mut parquet::file::writer::SerializedRowGroupWriter<'_, W>,
+    cells: &[Option<String>],
+) -> Result<(), ParquetError> {
+    let Some(mut column) = group.next_column()? else {
+        return Ok(());
+    };
+    let defined: Vec<i16> = cells.iter().map(|c| i16::from(c.is_some())).collect();
+    let values: Vec<ByteArray> = cells
+        .iter()
+        .flatten()
+        .map(|c| ByteArray::from(c.as_str()))
+        .collect();
+    column
+        .typed::<ByteArrayType>()
+        .write_batch(&values, Some(&defined), None)?;
+    column.close()
 }

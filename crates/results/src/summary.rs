@@ -14,7 +14,8 @@
 //!   any.
 //! - `flags` counts the samples that carry each flag.
 //! - [`summary_header`] and [`push_summary_rows`] write it as CSV, with a log's name, its
-//!   result file and, for a log that could not be identified, its error instead.
+//!   result file and, for a log that could not be identified, its error instead
+//!   ([`Outcome`]); `crate::parquet::write_summary` writes the same rows as Parquet.
 
 use roadid_core::{FlagCounts, Wheel, WheelEstimate};
 use roadid_io::csv_field;
@@ -34,6 +35,13 @@ pub struct WheelSummary {
     pub mu_max_median: Option<f64>,
     pub mu_max_p95: Option<f64>,
     pub flags: FlagCounts,
+}
+
+impl WheelSummary {
+    /// The summary of no samples, against `roads` roads.
+    pub fn empty(roads: usize) -> WheelSummary {
+        WheelTally::new(roads).summary()
+    }
 }
 
 /// A wheel's estimates as they arrive, summed up.
@@ -171,25 +179,26 @@ pub fn summary_fields(s: &WheelSummary, roads: &[String]) -> Vec<(String, Figure
 }
 
 /// What became of one log.
-pub enum LogOutcome<'a> {
-    /// Identified: each wheel's summary, and the result file written.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// Identified: the result file written, and each wheel's summary.
     Identified {
-        result: &'a str,
-        wheels: &'a [WheelSummary; 4],
+        result: String,
+        wheels: [WheelSummary; 4],
     },
     /// Not identified, and why.
-    Failed { error: &'a str },
+    Failed { error: String },
 }
 
 /// The summary's rows for one log: a row per wheel, or one row with its error.
-pub fn push_summary_rows(out: &mut Vec<u8>, log: &str, roads: &[String], outcome: &LogOutcome<'_>) {
+pub fn push_summary_rows(out: &mut Vec<u8>, log: &str, roads: &[String], outcome: &Outcome) {
     let text = |out: &mut Vec<u8>, s: &str| {
         out.extend_from_slice(csv_field(s).as_bytes());
         out.push(b',');
     };
     let p = Precision::DEFAULT;
     match outcome {
-        LogOutcome::Failed { error } => {
+        Outcome::Failed { error } => {
             text(out, log);
             out.extend_from_slice(b",failed,,");
             // Empty figures: 7 fixed, one per road, one per flag.
@@ -198,7 +207,7 @@ pub fn push_summary_rows(out: &mut Vec<u8>, log: &str, roads: &[String], outcome
             out.extend_from_slice(csv_field(&error.replace(['\n', '\r'], " ")).as_bytes());
             out.push(b'\n');
         }
-        LogOutcome::Identified { result, wheels } => {
+        Outcome::Identified { result, wheels } => {
             for (wheel, s) in Wheel::ALL.iter().zip(wheels.iter()) {
                 text(out, log);
                 text(out, wheel.code());
