@@ -88,7 +88,7 @@ pub fn run(batch: &Batch<'_>) -> anyhow::Result<()> {
                 let outcome = match identify_one(log, &results[k], batch, &options) {
                     Ok(wheels) => Outcome::Identified {
                         result: results[k].display().to_string(),
-                        wheels,
+                        wheels: Box::new(wheels),
                     },
                     Err(e) => {
                         let _ = fs::remove_file(&results[k]);

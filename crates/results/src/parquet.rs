@@ -385,7 +385,7 @@ fn summary_rows(logs: &[(String, Outcome)], roads: &[String]) -> Vec<SummaryRow>
                 error: Some(error.clone()),
             }),
             Outcome::Identified { result, wheels } => {
-                for (wheel, s) in Wheel::ALL.iter().zip(wheels) {
+                for (wheel, s) in Wheel::ALL.iter().zip(wheels.iter()) {
                     rows.push(SummaryRow {
                         log: log.clone(),
                         wheel: Some(wheel.code()),

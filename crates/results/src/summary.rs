@@ -184,7 +184,7 @@ pub enum Outcome {
     /// Identified: the result file written, and each wheel's summary.
     Identified {
         result: String,
-        wheels: [WheelSummary; 4],
+        wheels: Box<[WheelSummary; 4]>,
     },
     /// Not identified, and why.
     Failed { error: String },
