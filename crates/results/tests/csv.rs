@@ -1,30 +1,13 @@
 //! CSV rows of a simulated identification: the chosen rows and columns are the full
 //! output's, selected as the options say, checked against the full output itself.
 
-use roadid_core::{identify_log, Config, WheelEstimate};
 use roadid_results::{parse_columns, CsvRows, OutputOptions, Precision, Rows};
 
-struct Run {
-    time: Vec<f64>,
-    estimates: Vec<[WheelEstimate; 4]>,
-    roads: Vec<String>,
-}
+mod common;
+use common::Run;
 
 fn run() -> Run {
-    let config = Config::default();
-    let scenario = roadid_sim::scenario("paper-joint-braking").expect("a scenario");
-    let options = roadid_sim::SimOptions {
-        seed: 3,
-        rate_hz: 500.0,
-    };
-    let sim = roadid_sim::simulate(&scenario, options);
-    let mut estimates = Vec::new();
-    identify_log(&sim.log, &config, |_, e| estimates.push(*e)).expect("a valid configuration");
-    Run {
-        time: sim.log.time_s.clone(),
-        estimates,
-        roads: config.roads.iter().map(|r| r.name.clone()).collect(),
-    }
+    common::identified("paper-joint-braking", 3, 500.0)
 }
 
 fn write(run: &Run, options: OutputOptions) -> Vec<Vec<String>> {

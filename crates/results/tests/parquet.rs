@@ -5,22 +5,15 @@
 
 use parquet::file::reader::{FileReader, SerializedFileReader};
 use parquet::record::Field;
-use roadid_core::{identify_log, Config, WheelEstimate};
+use roadid_core::WheelEstimate;
 use roadid_results::parquet::ParquetRows;
 use roadid_results::{CsvRows, OutputOptions, Precision, Rows};
 
+mod common;
+
 fn run() -> (Vec<f64>, Vec<[WheelEstimate; 4]>, Vec<String>) {
-    let config = Config::default();
-    let scenario = roadid_sim::scenario("split-mu-braking").expect("a scenario");
-    let options = roadid_sim::SimOptions {
-        seed: 4,
-        rate_hz: 500.0,
-    };
-    let sim = roadid_sim::simulate(&scenario, options);
-    let mut estimates = Vec::new();
-    identify_log(&sim.log, &config, |_, e| estimates.push(*e)).expect("a valid configuration");
-    let roads = config.roads.iter().map(|r| r.name.clone()).collect();
-    (sim.log.time_s.clone(), estimates, roads)
+    let run = common::identified("split-mu-braking", 4, 500.0);
+    (run.time, run.estimates, run.roads)
 }
 
 fn parquet(options: &OutputOptions) -> Vec<u8> {

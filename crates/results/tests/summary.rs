@@ -1,21 +1,20 @@
 //! A wheel's summary of a simulated joint braking, against the simulator's truth: the
 //! time on each road is the truth's, less the identification's latency.
 
-use roadid_core::{identify_log, Config};
+use roadid_core::Config;
 use roadid_results::summary::WheelTally;
+
+mod common;
 
 #[test]
 fn time_on_each_road_is_the_truths_within_the_latency() {
     let config = Config::default();
-    let scenario = roadid_sim::scenario("paper-joint-braking").expect("a scenario");
-    let options = roadid_sim::SimOptions {
-        seed: 2,
-        rate_hz: 1000.0,
-    };
-    let sim = roadid_sim::simulate(&scenario, options);
-    let t = &sim.log.time_s;
+    let run = common::identified("paper-joint-braking", 2, 1000.0);
+    let (sim, t) = (&run.sim, &run.time);
     let mut tally = WheelTally::new(config.roads.len());
-    identify_log(&sim.log, &config, |i, e| tally.add(t[i], &e[0])).expect("a valid configuration");
+    for (i, e) in run.estimates.iter().enumerate() {
+        tally.add(t[i], &e[0]);
+    }
     let summary = tally.summary();
     assert_eq!(summary.samples as usize, t.len());
     assert_eq!(summary.duration_s, t[t.len() - 1] - t[0]);
