@@ -107,3 +107,8 @@ target/release/roadid identify "$long/long.csv" --out "$long/changes.csv" --chan
 for f in out.csv out.parquet some.csv some.parquet changes.csv; do
   echo "  $f: $(size_mb "$long/$f") MB, $(awk -v a="$(stat -c %s "$long/$f")" -v b="$(stat -c %s "$long/long.csv")" 'BEGIN { printf "%.2f", a / b }') of the input"
 done
+echo
+echo "fleet runs on Dask (roadid.fleet on a LocalCluster; the wheel from scripts/setup-python.sh):"
+bash scripts/setup-python.sh >/dev/null
+target/release/roadid simulate paper-braking --rate 1000 --out "$long/short.csv"
+.tools/venv/bin/python scripts/bench/fleet_scaling.py "$long/long.csv" "$long/short.csv" "$long/fleet"

@@ -9,6 +9,10 @@
 //!   says `failed` and why, and no result file is left for it. The exit status is 0 when
 //!   every log was identified, 1 when some failed (the summary is still written), 2 for a
 //!   usage error before any work.
+//! - Ctrl-C stops the batch: no new log is started, those in flight finish, and the
+//!   summary is written with the logs not done as `interrupted` (exit status 130); a
+//!   second Ctrl-C stops at once. A result is written under a temporary name and renamed
+//!   once whole, so no half-written result is left under a final name.
 //! - `--jobs N` logs are identified at a time (all cores by default); each job holds one
 //!   log and its result stream, so memory is bounded by the logs in flight. The summary
 //!   lists the logs in the order given, whatever order the jobs finish in.
@@ -18,8 +22,8 @@
 
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 
 use anyhow::anyhow;
 use roadid_core::Config;
@@ -79,10 +83,14 @@ pub fn run(batch: &Batch<'_>) -> anyhow::Result<()> {
         batch.logs.iter().map(|_| Mutex::default()).collect();
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
+    let stop = stop_on_interrupt();
     let progress = Progress::new("batch", "logs");
     std::thread::scope(|scope| {
         for _ in 0..batch.jobs.clamp(1, batch.logs.len().max(1)) {
             scope.spawn(|| loop {
+                if stop.load(Ordering::Relaxed) {
+                    break;
+                }
                 let k = next.fetch_add(1, Ordering::Relaxed);
                 let Some(log) = batch.logs.get(k) else { break };
                 let outcome = match identify_one(log, &results[k], batch, &options) {
@@ -110,31 +118,75 @@ pub fn run(batch: &Batch<'_>) -> anyhow::Result<()> {
         .iter()
         .zip(outcomes)
         .map(|(log, outcome)| {
-            let outcome = outcome
-                .into_inner()
-                .ok()
-                .flatten()
-                .unwrap_or(Outcome::Failed {
-                    error: "the job stopped unexpectedly".into(),
-                });
+            // A log no job took: the batch was interrupted before it.
+            let outcome = outcome.into_inner().ok().flatten();
+            let outcome = outcome.unwrap_or(Outcome::Interrupted);
             (log.display().to_string(), outcome)
         })
         .collect();
     let summary = write_summary(batch.out, &logs, &roads, batch.format)?;
-    let failed = logs
-        .iter()
-        .filter(|(_, o)| matches!(o, Outcome::Failed { .. }))
-        .count();
-    match failed {
+    let count = |status: &str| logs.iter().filter(|(_, o)| o.status() == status).count();
+    let of = batch.logs.len();
+    if stop.load(Ordering::Relaxed) {
+        let missing = count("interrupted");
+        return Err(Interrupted {
+            missing,
+            of,
+            summary,
+        }
+        .into());
+    }
+    match count("failed") {
         0 => Ok(()),
         failed => Err(SomeFailed {
             failed,
-            of: batch.logs.len(),
+            of,
             summary,
         }
         .into()),
     }
 }
+
+/// A flag raised by the first Ctrl-C (the jobs then start no new log; those in flight
+/// finish); a second Ctrl-C stops at once, with status 130.
+fn stop_on_interrupt() -> Arc<AtomicBool> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let raised = Arc::clone(&stop);
+    let handler = ctrlc::set_handler(move || {
+        if raised.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+        eprintln!(
+            "\nroadid: batch: interrupted; finishing the logs in flight (Ctrl-C again stops now)"
+        );
+    });
+    if let Err(e) = handler {
+        eprintln!("roadid: batch: Ctrl-C will stop at once ({e})");
+    }
+    stop
+}
+
+/// A batch stopped by Ctrl-C (exit status 130): the summary lists the logs not done.
+#[derive(Debug)]
+pub struct Interrupted {
+    pub missing: usize,
+    pub of: usize,
+    pub summary: PathBuf,
+}
+
+impl std::fmt::Display for Interrupted {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "interrupted: {} of {} logs not identified; {} lists them",
+            self.missing,
+            self.of,
+            self.summary.display()
+        )
+    }
+}
+
+impl std::error::Error for Interrupted {}
 
 /// `DIR/summary.csv`, and with Parquet results `DIR/summary.parquet` too; the CSV's path.
 fn write_summary(

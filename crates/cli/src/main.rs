@@ -9,6 +9,9 @@
 //!   (`roadid_results::Column`); `--precision N|full` (6 significant digits by default),
 //!   `--columns A,B,…`, `--every N` and `--changes` shape the CSV; `--out FILE.mf4`
 //!   writes MDF 4.10 instead;
+//! - `roadid batch LOGS... --out DIR [--format csv|parquet|mf4] [--jobs N]` writes a result
+//!   per log and `DIR/summary.csv` (`log,wheel,status,result,samples,duration_s,…`);
+//!   exit status 1 when some logs failed, 130 when interrupted;
 //! - `roadid inspect LOG [--config FILE]` prints how each signal is read (`signal,origin`),
 //!   the log's summary, and what the plausibility screen found in each signal
 //!   (`signal,plausible_range,non_finite,sentinels,out_of_range,first_bad_line,…`);
@@ -25,7 +28,7 @@
 //!   false_switches_per_min`.
 //!
 //! Errors go to stderr, naming the file (and line and column where there is one),
-//! with exit status 2. Warnings (a log's implausible samples, flagged results) go to
+//! with exit status 2 (1 and 130 only for `batch`, as above). Warnings (a log's implausible samples, flagged results) go to
 //! stderr too; the exit status stays 0 and the output's `flags` column says where.
 
 use std::fs;
@@ -264,8 +267,13 @@ fn main() -> ExitCode {
         Err(message) => {
             eprintln!("roadid: {message}");
             // A batch that ran with some logs failed is not a usage error.
-            let partial = message.downcast_ref::<batch::SomeFailed>().is_some();
-            ExitCode::from(if partial { 1 } else { 2 })
+            if message.downcast_ref::<batch::SomeFailed>().is_some() {
+                ExitCode::from(1)
+            } else if message.downcast_ref::<batch::Interrupted>().is_some() {
+                ExitCode::from(130)
+            } else {
+                ExitCode::from(2)
+            }
         }
     }
 }

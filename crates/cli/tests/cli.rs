@@ -905,3 +905,60 @@ fn identify_and_batch_write_parquet_by_extension_and_format() {
     let batch = std::fs::read(dir.join("parquet-in.parquet")).unwrap();
     assert!(batch.starts_with(b"PAR1"));
 }
+
+#[test]
+fn batch_interrupted_keeps_what_is_done_and_lists_the_rest() {
+    let log = simulated_log("interrupted.csv");
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("batch-many");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let logs = 300;
+    for k in 0..logs {
+        std::fs::copy(&log, dir.join(format!("log{k:03}.csv"))).unwrap();
+    }
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("batch-many-out");
+    let _ = std::fs::remove_dir_all(&out);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_roadid"))
+        .args(["batch", arg(&dir), "--out", arg(&out), "--jobs", "1"])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Interrupted once the first result is whole.
+    while !out.join("log000.csv").exists() {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130));
+    let rows = csv_rows(&std::fs::read_to_string(out.join("summary.csv")).unwrap());
+    let status_of = |s: &str| rows[1..].iter().filter(|r| r[2] == s).count();
+    let (ok, interrupted) = (status_of("ok") / 4, status_of("interrupted"));
+    assert_eq!(ok + interrupted, logs, "every log in the summary");
+    assert!(ok >= 1 && interrupted >= 1, "{ok} done, {interrupted} not");
+    for row in &rows[1..] {
+        let result = out.join(format!(
+            "{}.csv",
+            PathBuf::from(&row[0])
+                .file_stem()
+                .unwrap()
+                .to_str()
+                .unwrap()
+        ));
+        assert_eq!(result.exists(), row[2] == "ok", "{}", row[0]);
+    }
+    let partial = std::fs::read_dir(&out)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .ends_with(".partial")
+        })
+        .count();
+    assert_eq!(partial, 0, "no half-written result");
+}

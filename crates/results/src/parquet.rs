@@ -376,13 +376,13 @@ fn summary_rows(logs: &[(String, Outcome)], roads: &[String]) -> Vec<SummaryRow>
     let mut rows = Vec::new();
     for (log, outcome) in logs {
         match outcome {
-            Outcome::Failed { error } => rows.push(SummaryRow {
+            Outcome::Failed { .. } | Outcome::Interrupted => rows.push(SummaryRow {
                 log: log.clone(),
                 wheel: None,
-                status: "failed",
+                status: outcome.status(),
                 result: None,
                 figures: None,
-                error: Some(error.clone()),
+                error: outcome.error(),
             }),
             Outcome::Identified { result, wheels } => {
                 for (wheel, s) in Wheel::ALL.iter().zip(wheels.iter()) {

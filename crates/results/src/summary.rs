@@ -188,6 +188,28 @@ pub enum Outcome {
     },
     /// Not identified, and why.
     Failed { error: String },
+    /// Not started: the batch was interrupted first.
+    Interrupted,
+}
+
+impl Outcome {
+    /// The summary's `status`.
+    pub fn status(&self) -> &'static str {
+        match self {
+            Outcome::Identified { .. } => "ok",
+            Outcome::Failed { .. } => "failed",
+            Outcome::Interrupted => "interrupted",
+        }
+    }
+
+    /// The summary's `error`: why a log has no result.
+    pub fn error(&self) -> Option<String> {
+        match self {
+            Outcome::Identified { .. } => None,
+            Outcome::Failed { error } => Some(error.replace(['\n', '\r'], " ")),
+            Outcome::Interrupted => Some("not identified: the batch was interrupted".into()),
+        }
+    }
 }
 
 /// The summary's rows for one log: a row per wheel, or one row with its error.
@@ -198,13 +220,15 @@ pub fn push_summary_rows(out: &mut Vec<u8>, log: &str, roads: &[String], outcome
     };
     let p = Precision::DEFAULT;
     match outcome {
-        Outcome::Failed { error } => {
+        Outcome::Failed { .. } | Outcome::Interrupted => {
             text(out, log);
-            out.extend_from_slice(b",failed,,");
+            out.push(b',');
+            text(out, outcome.status());
+            out.push(b',');
             // Empty figures: 7 fixed, one per road, one per flag.
             let empty = 7 + roads.len() + FlagCounts::default().named().len();
             out.extend(std::iter::repeat_n(b',', empty));
-            out.extend_from_slice(csv_field(&error.replace(['\n', '\r'], " ")).as_bytes());
+            out.extend_from_slice(csv_field(&outcome.error().unwrap_or_default()).as_bytes());
             out.push(b'\n');
         }
         Outcome::Identified { result, wheels } => {

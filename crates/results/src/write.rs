@@ -8,6 +8,7 @@
 //!   hands the writer blocks of samples through a bounded channel: identification and
 //!   formatting overlap on two cores, and memory stays at a few blocks whatever the log's
 //!   length. Each sample's estimates are also shown to `observe`.
+//! - [`write_file`] writes under a temporary name and renames the file once whole.
 //! - [`identify_to_file`] writes one log's result file and gives each wheel's
 //!   [`WheelSummary`]: one job of a batch, a pure function of (log, configuration).
 //! - Errors are [`WriteError`]s: the configuration, the file, the writer.
@@ -142,8 +143,41 @@ pub fn write_parquet<W: Write + Send>(
 }
 
 /// `log`'s identification as `format` into the file at `path` (options shape CSV and
-/// Parquet); each wheel's flag counts.
+/// Parquet); each wheel's flag counts. The file is written under a temporary name
+/// ([`partial_path`]) and renamed to `path` once whole: a write that fails leaves
+/// nothing under the final name, and no temporary file.
 pub fn write_file(
+    log: &Log,
+    config: &Config,
+    format: ResultFormat,
+    options: &OutputOptions,
+    path: &Path,
+    observe: &mut dyn FnMut(usize, &[WheelEstimate; 4]),
+) -> Result<[FlagCounts; 4], WriteError> {
+    let partial = partial_path(path);
+    let written = write_to(log, config, format, options, &partial, observe).and_then(|counts| {
+        std::fs::rename(&partial, path).map_err(|source| WriteError::File {
+            file: path.display().to_string(),
+            source,
+        })?;
+        Ok(counts)
+    });
+    if written.is_err() {
+        let _ = std::fs::remove_file(&partial);
+    }
+    written
+}
+
+/// Where a result is written before it is renamed to `path`: `.NAME.partial` beside it.
+pub fn partial_path(path: &Path) -> std::path::PathBuf {
+    let name = path
+        .file_name()
+        .map_or("result".into(), |n| n.to_string_lossy());
+    path.with_file_name(format!(".{name}.partial"))
+}
+
+/// [`write_file`]'s writing, straight into `path`.
+fn write_to(
     log: &Log,
     config: &Config,
     format: ResultFormat,
