@@ -962,3 +962,25 @@ fn batch_interrupted_keeps_what_is_done_and_lists_the_rest() {
         .count();
     assert_eq!(partial, 0, "no half-written result");
 }
+
+/// A result that cannot be written (a full device) is an error naming where, with
+/// status 2, and the writer's threads stop: no hang.
+#[test]
+fn identify_to_a_full_device_fails_cleanly() {
+    let full = std::path::Path::new("/dev/full");
+    if !full.exists() {
+        eprintln!("no /dev/full here: skipped");
+        return;
+    }
+    let log = simulated_log("full-device.csv");
+    let out = Command::new(env!("CARGO_BIN_EXE_roadid"))
+        .args(["identify", arg(&log)])
+        .stdout(std::fs::File::create(full).unwrap())
+        .output()
+        .unwrap();
+    let err = stderr_of_failure(&out);
+    assert!(
+        err.contains("stdout") && err.contains("No space left"),
+        "{err}"
+    );
+}

@@ -19,11 +19,16 @@ use crate::rows::{OutputOptions, RowFilter};
 
 /// Writes an identification's rows as its samples arrive.
 pub struct CsvRows {
+    pub(crate) format: CsvFormat,
+    pub(crate) filter: RowFilter,
+}
+
+/// How the kept rows are written: immutable, so that blocks of samples can be formatted
+/// on several threads.
+pub struct CsvFormat {
     options: OutputOptions,
     /// Each road's name as a CSV field.
     roads: Vec<Vec<u8>>,
-    filter: RowFilter,
-    time: Vec<u8>,
 }
 
 impl CsvRows {
@@ -31,24 +36,19 @@ impl CsvRows {
     pub fn new(options: OutputOptions, roads: &[String], samples: usize) -> CsvRows {
         CsvRows {
             filter: RowFilter::new(&options, roads, samples),
-            options,
-            roads: roads
-                .iter()
-                .map(|r| csv_field(r).as_bytes().to_vec())
-                .collect(),
-            time: Vec::with_capacity(32),
+            format: CsvFormat {
+                options,
+                roads: roads
+                    .iter()
+                    .map(|r| csv_field(r).as_bytes().to_vec())
+                    .collect(),
+            },
         }
     }
 
     /// The header line.
     pub fn header(&self, out: &mut Vec<u8>) {
-        for (k, column) in self.options.columns.iter().enumerate() {
-            if k > 0 {
-                out.push(b',');
-            }
-            out.extend_from_slice(column.name().as_bytes());
-        }
-        out.push(b'\n');
+        self.format.header(out);
     }
 
     /// Sample `i`'s rows (those [`crate::Rows`] keeps), at `time` \[s\].
@@ -60,18 +60,47 @@ impl CsvRows {
         estimates: &[WheelEstimate; 4],
     ) {
         let keep = self.filter.keep(i, estimates);
-        if keep.iter().any(|&k| k) {
-            self.time.clear();
-            push_number(&mut self.time, time, Precision::Full);
+        self.format.sample(out, time, estimates, keep);
+    }
+}
+
+impl CsvFormat {
+    /// The header line.
+    pub fn header(&self, out: &mut Vec<u8>) {
+        for (k, column) in self.options.columns.iter().enumerate() {
+            if k > 0 {
+                out.push(b',');
+            }
+            out.extend_from_slice(column.name().as_bytes());
         }
+        out.push(b'\n');
+    }
+
+    /// A sample's rows for the wheels `keep` names, at `time` \[s\].
+    pub fn sample(
+        &self,
+        out: &mut Vec<u8>,
+        time: f64,
+        estimates: &[WheelEstimate; 4],
+        keep: [bool; 4],
+    ) {
+        // The time's text, written once and copied for the sample's other rows.
+        let mut time_text: Option<std::ops::Range<usize>> = None;
         for ((wheel, e), keep) in Wheel::ALL.iter().zip(estimates).zip(keep) {
             if keep {
-                self.row(out, *wheel, e);
+                self.row(out, *wheel, e, time, &mut time_text);
             }
         }
     }
 
-    fn row(&self, out: &mut Vec<u8>, wheel: Wheel, e: &WheelEstimate) {
+    fn row(
+        &self,
+        out: &mut Vec<u8>,
+        wheel: Wheel,
+        e: &WheelEstimate,
+        time: f64,
+        time_text: &mut Option<std::ops::Range<usize>>,
+    ) {
         let p = self.options.precision;
         let id = e.identification;
         let number = |out: &mut Vec<u8>, v: Option<f64>| {
@@ -84,7 +113,14 @@ impl CsvRows {
                 out.push(b',');
             }
             match column {
-                Column::Time => out.extend_from_slice(&self.time),
+                Column::Time => match time_text.clone() {
+                    Some(range) => out.extend_from_within(range),
+                    None => {
+                        let start = out.len();
+                        push_number(out, time, Precision::Full);
+                        *time_text = Some(start..out.len());
+                    }
+                },
                 Column::Wheel => out.extend_from_slice(wheel.code().as_bytes()),
                 Column::Slip => number(out, e.slip),
                 Column::Mu => number(out, e.mu),

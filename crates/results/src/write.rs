@@ -20,7 +20,7 @@ use std::sync::mpsc;
 use roadid_core::{identify_log, Config, ConfigError, FlagCounts, Log, Wheel, WheelEstimate};
 use thiserror::Error;
 
-use crate::csv::CsvRows;
+use crate::csv::{CsvFormat, CsvRows};
 use crate::rows::OutputOptions;
 use crate::summary::{WheelSummary, WheelTally};
 
@@ -90,15 +90,16 @@ pub enum WriteError {
     UnknownFormat(String),
 }
 
-/// Where each sample's estimates go: a writer, which may fail.
-type Take<'a> = dyn FnMut(usize, &[WheelEstimate; 4]) -> Result<(), WriteError> + 'a;
+/// Where each block of samples' estimates goes (its first sample, its estimates): a
+/// writer, which may fail.
+type Take<'a> = dyn FnMut(usize, Vec<[WheelEstimate; 4]>) -> Result<(), WriteError> + 'a;
 
 /// Samples per block handed from the estimator to the writer.
 const BLOCK: usize = 4096;
-/// Bytes the CSV writer gathers before it writes them out.
-const FLUSH: usize = 1 << 20;
 
-/// `log`'s identification as CSV into `w`; each wheel's flag counts.
+/// `log`'s identification as CSV into `w`; each wheel's flag counts. The rows kept are
+/// chosen sample by sample on this thread; blocks of them are formatted on one thread
+/// per core and written in order.
 pub fn write_csv(
     log: &Log,
     config: &Config,
@@ -107,20 +108,104 @@ pub fn write_csv(
     observe: &mut dyn FnMut(usize, &[WheelEstimate; 4]),
 ) -> Result<[FlagCounts; 4], WriteError> {
     let roads: Vec<String> = config.roads.iter().map(|r| r.name.clone()).collect();
-    let mut rows = CsvRows::new(options, &roads, log.len());
-    let mut out = Vec::with_capacity(2 * FLUSH);
-    rows.header(&mut out);
-    let counts = identify_in_blocks(log, config, &mut |i, e| {
-        observe(i, e);
-        rows.sample(&mut out, i, log.time_s[i], e);
-        if out.len() >= FLUSH {
-            w.write_all(&out)?;
-            out.clear();
+    let CsvRows { format, mut filter } = CsvRows::new(options, &roads, log.len());
+    let mut header = Vec::new();
+    format.header(&mut header);
+    w.write_all(&header)?;
+    let formatters = std::thread::available_parallelism()
+        .map_or(1, usize::from)
+        .clamp(1, 4);
+    let (jobs, queue) = mpsc::sync_channel::<Job>(2 * formatters);
+    let queue = std::sync::Mutex::new(queue);
+    let (formatted, done) = mpsc::channel::<(usize, Vec<u8>)>();
+    std::thread::scope(|scope| {
+        for _ in 0..formatters {
+            let (queue, formatted, format) = (&queue, formatted.clone(), &format);
+            scope.spawn(move || format_jobs(queue, &formatted, format, &log.time_s));
+        }
+        drop(formatted);
+        let mut order = InOrder::default();
+        let mut seq = 0;
+        let counts = identify_in_blocks(log, config, &mut |start, block| {
+            let keep = block
+                .iter()
+                .enumerate()
+                .map(|(k, e)| {
+                    observe(start + k, e);
+                    filter.keep(start + k, e)
+                })
+                .collect();
+            let job = Job {
+                seq,
+                start,
+                block,
+                keep,
+            };
+            jobs.send(job).map_err(|_| WriteError::EstimatorStopped)?;
+            seq += 1;
+            order.take(done.try_iter(), w)
+        });
+        drop(jobs);
+        let counts = counts?;
+        order.take(done.iter(), w)?;
+        Ok(counts)
+    })
+}
+
+/// A block of samples to format: its place in the output, its first sample, the
+/// estimates and which wheels' rows are kept.
+struct Job {
+    seq: usize,
+    start: usize,
+    block: Vec<[WheelEstimate; 4]>,
+    keep: Vec<[bool; 4]>,
+}
+
+/// A formatter thread: jobs from the queue until it closes, each block's text sent back.
+fn format_jobs(
+    queue: &std::sync::Mutex<mpsc::Receiver<Job>>,
+    formatted: &mpsc::Sender<(usize, Vec<u8>)>,
+    format: &CsvFormat,
+    time_s: &[f64],
+) {
+    loop {
+        let job = match queue.lock() {
+            Ok(queue) => queue.recv(),
+            Err(_) => return,
+        };
+        let Ok(job) = job else { return };
+        let mut out = Vec::with_capacity(job.block.len() * 4 * 128);
+        for (k, (e, keep)) in job.block.iter().zip(&job.keep).enumerate() {
+            format.sample(&mut out, time_s[job.start + k], e, *keep);
+        }
+        if formatted.send((job.seq, out)).is_err() {
+            return;
+        }
+    }
+}
+
+/// Formatted blocks as they come, written in their order.
+#[derive(Default)]
+struct InOrder {
+    next: usize,
+    waiting: std::collections::BTreeMap<usize, Vec<u8>>,
+}
+
+impl InOrder {
+    fn take(
+        &mut self,
+        blocks: impl Iterator<Item = (usize, Vec<u8>)>,
+        w: &mut dyn Write,
+    ) -> Result<(), WriteError> {
+        for (seq, bytes) in blocks {
+            self.waiting.insert(seq, bytes);
+            while let Some(bytes) = self.waiting.remove(&self.next) {
+                w.write_all(&bytes)?;
+                self.next += 1;
+            }
         }
         Ok(())
-    })?;
-    w.write_all(&out)?;
-    Ok(counts)
+    }
 }
 
 /// `log`'s identification as Parquet into `w`; each wheel's flag counts.
@@ -134,9 +219,12 @@ pub fn write_parquet<W: Write + Send>(
 ) -> Result<[FlagCounts; 4], WriteError> {
     let roads: Vec<String> = config.roads.iter().map(|r| r.name.clone()).collect();
     let mut rows = crate::parquet::ParquetRows::new(options, &roads, log.len(), w)?;
-    let counts = identify_in_blocks(log, config, &mut |i, e| {
-        observe(i, e);
-        Ok(rows.sample(i, log.time_s[i], e)?)
+    let counts = identify_in_blocks(log, config, &mut |start, block| {
+        for (k, e) in block.iter().enumerate() {
+            observe(start + k, e);
+            rows.sample(start + k, log.time_s[start + k], e)?;
+        }
+        Ok(())
     })?;
     rows.finish()?;
     Ok(counts)
@@ -222,9 +310,9 @@ pub fn identify_to_file(
     Ok(tallies.map(WheelTally::summary))
 }
 
-/// Runs the estimator over `log` on its own thread, handing each sample's estimates to
-/// `take` on this one in blocks; each wheel's flag counts. The first error `take`
-/// returns stops the writing and is returned.
+/// Runs the estimator over `log` on its own thread, handing its estimates to `take` on
+/// this one in blocks of [`BLOCK`] samples; each wheel's flag counts. The first error
+/// `take` returns stops the writing and is returned.
 fn identify_in_blocks(
     log: &Log,
     config: &Config,
@@ -245,13 +333,12 @@ fn identify_in_blocks(
             let _ = send.send(block);
             estimator
         });
-        let mut i = 0;
+        let mut start = 0;
         let written = receive.iter().try_for_each(|block| {
-            block.iter().try_for_each(|e| {
-                take(i, e)?;
-                i += 1;
-                Ok::<(), WriteError>(())
-            })
+            let len = block.len();
+            take(start, block)?;
+            start += len;
+            Ok::<(), WriteError>(())
         });
         drop(receive);
         let estimator = estimator
