@@ -15,7 +15,8 @@
   or None for the default.
 - ``read_log(log, dbc=())`` gives a log's channels on its one time base as roadid reads
   them: ``{name: (unit, array)}``.
-- Errors are ``ValueError`` with the CLI's message.
+- A log or configuration roadid cannot read is a ``ValueError`` with the CLI's message;
+  a file that cannot be opened is Python's own ``OSError``.
 """
 
 from __future__ import annotations
