@@ -29,7 +29,7 @@ use anyhow::anyhow;
 use roadid_core::Config;
 use roadid_io::Database;
 use roadid_results::summary::{push_summary_rows, summary_header, Outcome, WheelSummary};
-use roadid_results::{identify_to_file, OutputOptions, ResultFormat};
+use roadid_results::{identify_to_file, result_paths, OutputOptions, ResultFormat};
 
 use crate::output::CsvArgs;
 use crate::Progress;
@@ -223,25 +223,6 @@ fn prepare_directory(dir: &Path) -> anyhow::Result<()> {
     })?;
     fs::remove_file(&probe).map_err(|e| anyhow!("{}: {e}", probe.display()))?;
     Ok(())
-}
-
-/// Each log's result file: its stem in `dir`, numbered where stems repeat.
-fn result_paths(logs: &[PathBuf], dir: &Path, format: ResultFormat) -> Vec<PathBuf> {
-    let mut taken = std::collections::HashSet::new();
-    logs.iter()
-        .map(|log| {
-            let stem = log
-                .file_stem()
-                .map_or("log".into(), |s| s.to_string_lossy().into_owned());
-            let mut name = stem.clone();
-            let mut n = 1;
-            while !taken.insert(name.to_ascii_lowercase()) || name.eq_ignore_ascii_case("summary") {
-                n += 1;
-                name = format!("{stem}-{n}");
-            }
-            dir.join(format!("{name}.{}", format.extension()))
-        })
-        .collect()
 }
 
 /// One log read, identified and written to `result`; its wheels' summaries.

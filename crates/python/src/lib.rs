@@ -12,6 +12,8 @@
 //! - Every error is a Python `ValueError` with the CLI's message; nothing panics across
 //!   the boundary. The computation runs with the GIL released.
 
+use std::path::PathBuf;
+
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
@@ -206,7 +208,7 @@ fn identify_to_file<'py>(
     py: Python<'py>,
     data: Vec<u8>,
     name: &str,
-    result: std::path::PathBuf,
+    result: PathBuf,
     format: &str,
     config: Option<&str>,
     dbcs: Vec<(String, Vec<u8>)>,
@@ -239,6 +241,13 @@ fn identify_to_file<'py>(
         .collect()
 }
 
+/// Each log's result file in `dir` for `format`, named as `roadid batch` names them.
+#[pyfunction]
+fn result_paths(logs: Vec<PathBuf>, dir: PathBuf, format: &str) -> PyResult<Vec<PathBuf>> {
+    let format: ResultFormat = format.parse().map_err(value_error)?;
+    Ok(roadid_results::result_paths(&logs, &dir, format))
+}
+
 #[pymodule]
 fn _roadid(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(default_config, m)?)?;
@@ -247,5 +256,6 @@ fn _roadid(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(identify_columns, m)?)?;
     m.add_function(wrap_pyfunction!(read_log, m)?)?;
     m.add_function(wrap_pyfunction!(identify_to_file, m)?)?;
+    m.add_function(wrap_pyfunction!(result_paths, m)?)?;
     Ok(())
 }

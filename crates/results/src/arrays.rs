@@ -9,6 +9,8 @@
 
 use roadid_core::{identify_log, Config, ConfigError, Estimator, Log, WheelEstimate};
 
+use crate::columns::Column;
+
 /// The identification's columns.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ResultArrays {
@@ -42,22 +44,23 @@ impl ResultArrays {
     }
 
     fn push(&mut self, time: f64, wheel: u8, e: &WheelEstimate) {
-        let nan = |v: Option<f64>| v.filter(|v| v.is_finite()).unwrap_or(f64::NAN);
-        let id = e.identification;
+        let nan = |column: Column| column.number(e).unwrap_or(f64::NAN);
         self.time.push(time);
         self.wheel.push(wheel);
-        self.slip.push(nan(e.slip));
-        self.mu.push(nan(e.mu));
-        self.fx.push(nan(e.fx_n));
-        self.fz.push(nan(e.fz_n));
-        self.road
-            .push(id.map_or(-1, |d| i32::try_from(d.road).unwrap_or(-1)));
-        self.mu_max.push(nan(id.map(|d| d.mu_max)));
-        self.s_op.push(nan(id.map(|d| d.optimal_slip)));
-        self.confidence.push(nan(id.map(|d| d.confidence)));
-        self.mu_max_table.push(nan(id.map(|d| d.mu_max_table)));
-        self.scale.push(nan(id.map(|d| d.scale)));
-        self.scale_std.push(nan(id.map(|d| d.scale_std())));
+        self.slip.push(nan(Column::Slip));
+        self.mu.push(nan(Column::Mu));
+        self.fx.push(nan(Column::Fx));
+        self.fz.push(nan(Column::Fz));
+        let road = e
+            .identification
+            .map(|d| i32::try_from(d.road).unwrap_or(-1));
+        self.road.push(road.unwrap_or(-1));
+        self.mu_max.push(nan(Column::MuMax));
+        self.s_op.push(nan(Column::SOp));
+        self.confidence.push(nan(Column::Confidence));
+        self.mu_max_table.push(nan(Column::MuMaxTable));
+        self.scale.push(nan(Column::Scale));
+        self.scale_std.push(nan(Column::ScaleStd));
         self.target_slip.push(e.target_slip);
         self.flags.push(e.flags.bits());
     }

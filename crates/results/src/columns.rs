@@ -7,6 +7,8 @@
 //!   each once. An unknown or repeated name, or an empty list, is an error that names it
 //!   and lists the known columns.
 
+use roadid_core::WheelEstimate;
+
 use crate::error::ResultsError;
 
 /// One column of an identification result (one row per sample and wheel).
@@ -83,6 +85,28 @@ impl Column {
             Column::TargetSlip => "target_slip",
             Column::Flags => "flags",
         }
+    }
+
+    /// The column's number in an estimate: `None` where the estimate has none (no
+    /// identification yet, not finite) and for the columns that are not an estimate's
+    /// number (`time`, `wheel`, `road`, `flags`). Every writer reads its numbers here.
+    pub fn number(self, e: &WheelEstimate) -> Option<f64> {
+        let id = e.identification;
+        let v = match self {
+            Column::Slip => e.slip,
+            Column::Mu => e.mu,
+            Column::Fx => e.fx_n,
+            Column::Fz => e.fz_n,
+            Column::MuMax => id.map(|d| d.mu_max),
+            Column::SOp => id.map(|d| d.optimal_slip),
+            Column::Confidence => id.map(|d| d.confidence),
+            Column::MuMaxTable => id.map(|d| d.mu_max_table),
+            Column::Scale => id.map(|d| d.scale),
+            Column::ScaleStd => id.map(|d| d.scale_std()),
+            Column::TargetSlip => Some(e.target_slip),
+            Column::Time | Column::Wheel | Column::Road | Column::Flags => None,
+        };
+        v.filter(|v| v.is_finite())
     }
 
     /// The column named `name` (as in the header, any case).

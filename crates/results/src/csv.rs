@@ -103,11 +103,6 @@ impl CsvFormat {
     ) {
         let p = self.options.precision;
         let id = e.identification;
-        let number = |out: &mut Vec<u8>, v: Option<f64>| {
-            if let Some(v) = v.filter(|v| v.is_finite()) {
-                push_number(out, v, p);
-            }
-        };
         for (k, column) in self.options.columns.iter().enumerate() {
             if k > 0 {
                 out.push(b',');
@@ -122,27 +117,21 @@ impl CsvFormat {
                     }
                 },
                 Column::Wheel => out.extend_from_slice(wheel.code().as_bytes()),
-                Column::Slip => number(out, e.slip),
-                Column::Mu => number(out, e.mu),
-                Column::Fx => number(out, e.fx_n),
-                Column::Fz => number(out, e.fz_n),
                 Column::Road => {
                     let name = id.and_then(|d| self.roads.get(d.road));
                     out.extend_from_slice(name.map_or(&b""[..], Vec::as_slice));
                 }
-                Column::MuMax => number(out, id.map(|d| d.mu_max)),
-                Column::SOp => number(out, id.map(|d| d.optimal_slip)),
-                Column::Confidence => number(out, id.map(|d| d.confidence)),
-                Column::MuMaxTable => number(out, id.map(|d| d.mu_max_table)),
-                Column::Scale => number(out, id.map(|d| d.scale)),
-                Column::ScaleStd => number(out, id.map(|d| d.scale_std())),
-                Column::TargetSlip => number(out, Some(e.target_slip)),
                 Column::Flags => {
                     for (n, name) in e.flags.names().enumerate() {
                         if n > 0 {
                             out.push(b'|');
                         }
                         out.extend_from_slice(name.as_bytes());
+                    }
+                }
+                numeric => {
+                    if let Some(v) = numeric.number(e) {
+                        push_number(out, v, p);
                     }
                 }
             }

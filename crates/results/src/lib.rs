@@ -33,4 +33,4 @@ pub use csv::CsvRows;
 pub use error::ResultsError;
 pub use number::{push_number, Precision};
 pub use rows::{OutputOptions, RowFilter, Rows};
-pub use write::{identify_to_file, write_file, ResultFormat, WriteError};
+pub use write::{identify_to_file, result_paths, write_file, ResultFormat, WriteError};

@@ -10,6 +10,8 @@
 use roadid_core::{Config, Log, Wheel, WheelEstimate};
 use roadid_io::mdf_write::{write_mf4, Column, ColumnGroup};
 
+use crate::columns::Column as ResultColumn;
+
 /// The numeric columns of one wheel, filled sample by sample.
 #[derive(Default)]
 struct WheelColumns {
@@ -26,16 +28,16 @@ struct WheelColumns {
 
 impl WheelColumns {
     fn push(&mut self, e: &WheelEstimate) {
-        let nan = |v: Option<f64>| v.unwrap_or(f64::NAN);
-        let id = e.identification;
-        self.slip.push(nan(e.slip));
-        self.mu.push(nan(e.mu));
-        self.fx.push(nan(e.fx_n));
-        self.fz.push(nan(e.fz_n));
-        self.road.push(nan(id.map(|d| d.road as f64)));
-        self.mu_max.push(nan(id.map(|d| d.mu_max)));
-        self.s_op.push(nan(id.map(|d| d.optimal_slip)));
-        self.confidence.push(nan(id.map(|d| d.confidence)));
+        let nan = |column: ResultColumn| column.number(e).unwrap_or(f64::NAN);
+        self.slip.push(nan(ResultColumn::Slip));
+        self.mu.push(nan(ResultColumn::Mu));
+        self.fx.push(nan(ResultColumn::Fx));
+        self.fz.push(nan(ResultColumn::Fz));
+        let road = e.identification.map(|d| d.road as f64);
+        self.road.push(road.unwrap_or(f64::NAN));
+        self.mu_max.push(nan(ResultColumn::MuMax));
+        self.s_op.push(nan(ResultColumn::SOp));
+        self.confidence.push(nan(ResultColumn::Confidence));
         self.flags.push(f64::from(e.flags.bits()));
     }
 

@@ -212,17 +212,7 @@ impl<W: Write + Send> ParquetRows<W> {
                         values.push(road.clone());
                     }
                 }
-                Column::Slip => buffer.number(e.slip),
-                Column::Mu => buffer.number(e.mu),
-                Column::Fx => buffer.number(e.fx_n),
-                Column::Fz => buffer.number(e.fz_n),
-                Column::MuMax => buffer.number(id.map(|d| d.mu_max)),
-                Column::SOp => buffer.number(id.map(|d| d.optimal_slip)),
-                Column::Confidence => buffer.number(id.map(|d| d.confidence)),
-                Column::MuMaxTable => buffer.number(id.map(|d| d.mu_max_table)),
-                Column::Scale => buffer.number(id.map(|d| d.scale)),
-                Column::ScaleStd => buffer.number(id.map(|d| d.scale_std())),
-                Column::TargetSlip => buffer.number(Some(e.target_slip)),
+                numeric => buffer.number(numeric.number(e)),
             }
         }
         self.rows += 1;

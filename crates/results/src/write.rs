@@ -14,7 +14,7 @@
 //! - Errors are [`WriteError`]s: the configuration, the file, the writer.
 
 use std::io::{BufWriter, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 
 use roadid_core::{identify_log, Config, ConfigError, FlagCounts, Log, Wheel, WheelEstimate};
@@ -290,6 +290,26 @@ fn write_to(
     };
     w.flush().map_err(in_file)?;
     Ok(counts)
+}
+
+/// Each log's result file in a batch: its stem in `dir` (`-2`, `-3`, … where stems
+/// repeat, in the order given, any case; never `summary`), with `format`'s extension.
+pub fn result_paths(logs: &[PathBuf], dir: &Path, format: ResultFormat) -> Vec<PathBuf> {
+    let mut taken = std::collections::HashSet::new();
+    logs.iter()
+        .map(|log| {
+            let stem = log
+                .file_stem()
+                .map_or("log".into(), |s| s.to_string_lossy().into_owned());
+            let mut name = stem.clone();
+            let mut n = 1;
+            while !taken.insert(name.to_ascii_lowercase()) || name.eq_ignore_ascii_case("summary") {
+                n += 1;
+                name = format!("{stem}-{n}");
+            }
+            dir.join(format!("{name}.{}", format.extension()))
+        })
+        .collect()
 }
 
 /// One log's result file written at `path`, and each wheel's summary.

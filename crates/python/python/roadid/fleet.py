@@ -21,17 +21,8 @@ from . import _config_json, _dbcs, _roadid
 
 
 def result_names(logs: Iterable[Any], out_dir: Any, format: str) -> list[Path]:
-    """Each log's result file in ``out_dir``: ``roadid batch``'s naming."""
-    taken, out = set(), []
-    for log in logs:
-        stem = Path(os.fspath(log)).stem
-        name, n = stem, 1
-        while name.lower() in taken or name.lower() == "summary":
-            n += 1
-            name = f"{stem}-{n}"
-        taken.add(name.lower())
-        out.append(Path(out_dir) / f"{name}.{format}")
-    return out
+    """Each log's result file in ``out_dir``: ``roadid batch``'s naming (the same code)."""
+    return [Path(p) for p in _roadid.result_paths([os.fspath(l) for l in logs], os.fspath(out_dir), format)]
 
 
 def summarise_log(log: Any, result: Any, config_json: str | None, dbcs: list, format: str) -> list[dict]:
