@@ -23,7 +23,8 @@ import roadid
 ROOT = Path(__file__).resolve().parents[2]
 BIN = os.environ.get("ROADID_BIN", str(ROOT / "target" / "debug" / "roadid"))
 NUMBERS = ["time", "slip", "mu", "fx", "fz", "mu_max", "s_op", "confidence",
-           "mu_max_table", "scale", "scale_std", "target_slip"]
+           "mu_max_lo", "mu_max_hi", "mu_seen", "mu_max_table", "scale", "scale_std",
+           "target_slip"]
 
 
 def cli(*args):

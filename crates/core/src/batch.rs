@@ -22,6 +22,7 @@
 //!   the same bits.
 //! - The only error is an invalid configuration, found before any sample is read.
 
+use crate::checks::checked;
 use crate::config::Config;
 use crate::error::ConfigError;
 use crate::estimator::{WheelEstimate, WheelEstimator, WheelSample};
@@ -44,7 +45,8 @@ pub fn identify_log(
 ) -> Result<Estimator, ConfigError> {
     config.validate()?;
     let mut wheels = Wheel::ALL.map(|w| WheelEstimator::new(w, config));
-    let mut samples = Wheel::ALL.map(|w| log.wheel_samples(w));
+    let (flags, checks) = checked(log, config);
+    let mut samples = Wheel::ALL.map(|w| log.wheel_samples(w, &flags));
     let mut block: [Vec<WheelEstimate>; 4] = std::array::from_fn(|_| Vec::with_capacity(BLOCK));
     let mut start = 0;
     while start < log.len() {
@@ -67,7 +69,7 @@ pub fn identify_log(
         }
         start += len;
     }
-    Ok(Estimator::from_wheels(wheels))
+    Ok(Estimator::from_parts(checks, wheels))
 }
 
 /// Runs wheel `wheel`'s estimator alone over a whole log, calling `sink(i, estimate)` for
@@ -80,7 +82,8 @@ pub fn identify_wheel(
 ) -> Result<WheelEstimator, ConfigError> {
     config.validate()?;
     let mut estimator = WheelEstimator::new(wheel, config);
-    run_wheel(&mut estimator, log.wheel_samples(wheel), &mut sink);
+    let (flags, _) = checked(log, config);
+    run_wheel(&mut estimator, log.wheel_samples(wheel, &flags), &mut sink);
     Ok(estimator)
 }
 
@@ -141,6 +144,7 @@ where
     S: FnMut(usize, &WheelEstimate) + Send,
 {
     config.validate()?;
+    let (flags, checks) = checked(log, config);
     let groups = threads.clamp(1, 4);
     let mut grouped: Vec<Vec<(Wheel, S)>> = (0..groups).map(|_| Vec::new()).collect();
     for (w, job) in Wheel::ALL.into_iter().zip(sinks).enumerate() {
@@ -149,7 +153,7 @@ where
     let run = |group: Vec<(Wheel, S)>| -> Vec<WheelEstimator> {
         let run_one = |(wheel, mut sink): (Wheel, S)| {
             let mut estimator = WheelEstimator::new(wheel, config);
-            run_wheel(&mut estimator, log.wheel_samples(wheel), &mut sink);
+            run_wheel(&mut estimator, log.wheel_samples(wheel, &flags), &mut sink);
             estimator
         };
         group.into_iter().map(run_one).collect()
@@ -158,9 +162,10 @@ where
     estimators.sort_by_key(|e| e.wheel() as usize);
     let mut estimators = estimators.into_iter();
     // Every group returned each of its wheels: four in, four out.
-    Ok(Estimator::from_wheels(std::array::from_fn(|_| {
-        estimators.next().expect("four wheels in, four out")
-    })))
+    Ok(Estimator::from_parts(
+        checks,
+        std::array::from_fn(|_| estimators.next().expect("four wheels in, four out")),
+    ))
 }
 
 /// `run` over each group, group 0 on the caller's thread and the others on scoped threads

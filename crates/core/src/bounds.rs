@@ -132,7 +132,7 @@ const fn p(section: &'static str, field: &'static str, bounds: Bounds) -> Parame
 /// Every number of the configuration and its physical range. Wide enough for anything
 /// from a light quadricycle to a loaded truck, and for every estimator setting that can
 /// give a meaningful result; narrow enough that no product of them overflows.
-pub const PARAMETERS: [ParameterBounds; 30] = [
+pub const PARAMETERS: [ParameterBounds; 34] = [
     p("vehicle", "mass_kg", Bounds::closed(50.0, 100_000.0, "kg")),
     p("vehicle", "wheelbase_m", Bounds::closed(0.5, 20.0, "m")),
     p(
@@ -157,10 +157,16 @@ pub const PARAMETERS: [ParameterBounds; 30] = [
         "rolling_resistance_coeff",
         Bounds::below(0.0, 0.5, ""),
     ),
+    p("vehicle", "drag_area_m2", Bounds::closed(0.0, 20.0, "m²")),
     p(
         "estimator",
         "forgetting_factor",
         Bounds::above(0.0, 1.0, ""),
+    ),
+    p(
+        "estimator",
+        "forgetting_time_s",
+        Bounds::closed(0.0, 60.0, "s"),
     ),
     p("estimator", "window_s", Bounds::above(0.0, 60.0, "s")),
     p("estimator", "min_slip", Bounds::below(0.0, 1.0, "")),
@@ -182,6 +188,12 @@ pub const PARAMETERS: [ParameterBounds; 30] = [
         "continuous_min_excitation",
         Bounds::closed(0.0, 10.0, ""),
     ),
+    p(
+        "estimator",
+        "force_balance_tolerance",
+        Bounds::closed(0.0, 10.0, ""),
+    ),
+    p("estimator", "max_band_width", Bounds::closed(0.0, 10.0, "")),
     p("road", "c1", Bounds::above(0.0, 5.0, "")),
     p("road", "c2", Bounds::above(0.0, 10_000.0, "")),
     p("road", "c3", Bounds::closed(0.0, 10.0, "")),

@@ -35,6 +35,15 @@ pub struct VehicleParams {
     pub wheel_inertia_kg_m2: f64,
     /// f_r: rolling-resistance torque is T_f = f_r · F_z · R.
     pub rolling_resistance_coeff: f64,
+    /// C_d·A: the aerodynamic drag is ½·ρ·C_d·A·v², with ρ = 1.2 kg/m³. Only the
+    /// force-balance check reads it.
+    #[serde(default = "default_drag_area")]
+    pub drag_area_m2: f64,
+}
+
+/// A B-class hatchback's C_d·A: 0.32 × 2.05 m².
+fn default_drag_area() -> f64 {
+    0.656
 }
 
 impl Default for VehicleParams {
@@ -49,6 +58,7 @@ impl Default for VehicleParams {
             wheel_radius_m: 0.298,
             wheel_inertia_kg_m2: 0.9,
             rolling_resistance_coeff: 0.012,
+            drag_area_m2: default_drag_area(),
         }
     }
 }
@@ -57,8 +67,13 @@ impl Default for VehicleParams {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EstimatorParams {
-    /// λ in (0, 1] of the RLS force estimate, per sample.
+    /// λ in (0, 1] of the RLS force estimate, per sample; used where
+    /// `forgetting_time_s` is 0 (configurations from before it read as they did).
     pub forgetting_factor: f64,
+    /// τ: the RLS forgets with `λ = exp(−Δt/τ)` for each interval Δt, so a
+    /// configuration means the same at 100 Hz and at 1 kHz. 0 uses `forgetting_factor`.
+    #[serde(default)]
+    pub forgetting_time_s: f64,
     /// T: the recognition window [t − T, t], in seconds.
     pub window_s: f64,
     /// Below this slip the last identification is held (paper: 0.01).
@@ -84,7 +99,22 @@ pub struct EstimatorParams {
     /// Identify only from a full window: samples without a break for at least T.
     /// Keeps the first few samples after start-up (RLS not yet converged) from deciding.
     pub require_full_window: bool,
+    /// Flag `force_balance` where the four tyre forces differ from M·a_x + drag by more
+    /// than this share of it (plus 2 % of the weight); 0 turns the check off.
+    pub force_balance_tolerance: f64,
+    /// Identify only where the window's μmax band ([`crate::window::MuMaxBand`]) is at
+    /// most this wide; wider is `low_excitation`. 0 turns the rule off.
+    pub max_band_width: f64,
 }
+
+/// The default minimum speed: below 3 m/s a wheel-speed sensor's noise (0.05 rad/s on a
+/// 0.3 m wheel) is 0.5 % of slip on its own, and its quantisation as much again, so the
+/// slips of a parking-lot creep are mostly noise (`docs/method.md`).
+pub const DEFAULT_MIN_SPEED_M_S: f64 = 3.0;
+
+/// The default τ: λ = 0.95 at 1 kHz, the paper-method's measured λ, as a time:
+/// −1 ms / ln 0.95.
+pub const DEFAULT_FORGETTING_TIME_S: f64 = 0.019496;
 
 impl Default for EstimatorParams {
     /// roadid's best measured configuration (`docs/method.md`, "Defaults"): the paper's
@@ -95,6 +125,10 @@ impl Default for EstimatorParams {
             min_confidence: 0.3,
             continuous_mu_max: true,
             require_full_window: true,
+            force_balance_tolerance: 0.1,
+            max_band_width: 0.2,
+            min_speed_m_s: DEFAULT_MIN_SPEED_M_S,
+            forgetting_time_s: DEFAULT_FORGETTING_TIME_S,
             ..Self::paper()
         }
     }
@@ -106,6 +140,7 @@ impl EstimatorParams {
     pub fn paper() -> Self {
         Self {
             forgetting_factor: 0.95,
+            forgetting_time_s: 0.0,
             window_s: 0.2,
             min_slip: 0.01,
             min_speed_m_s: 1.0,
@@ -116,6 +151,8 @@ impl EstimatorParams {
             continuous_mu_max: false,
             continuous_min_excitation: 0.5,
             require_full_window: false,
+            force_balance_tolerance: 0.0,
+            max_band_width: 0.0,
         }
     }
 }
@@ -173,6 +210,7 @@ impl VehicleParams {
         v("wheel_radius_m", self.wheel_radius_m)?;
         v("wheel_inertia_kg_m2", self.wheel_inertia_kg_m2)?;
         v("rolling_resistance_coeff", self.rolling_resistance_coeff)?;
+        v("drag_area_m2", self.drag_area_m2)?;
         let sum = self.cg_to_front_axle_m + self.cg_to_rear_axle_m;
         if (sum - self.wheelbase_m).abs() > 1e-3 {
             return Err(ConfigError::Wheelbase {
@@ -188,6 +226,7 @@ impl EstimatorParams {
     pub fn validate(&self) -> Result<(), ConfigError> {
         let e = |field, value| ConfigError::check("estimator", field, value);
         e("forgetting_factor", self.forgetting_factor)?;
+        e("forgetting_time_s", self.forgetting_time_s)?;
         e("window_s", self.window_s)?;
         e("min_slip", self.min_slip)?;
         e("min_speed_m_s", self.min_speed_m_s)?;
@@ -206,7 +245,9 @@ impl EstimatorParams {
             });
         }
         e("min_confidence", self.min_confidence)?;
-        e("continuous_min_excitation", self.continuous_min_excitation)
+        e("continuous_min_excitation", self.continuous_min_excitation)?;
+        e("force_balance_tolerance", self.force_balance_tolerance)?;
+        e("max_band_width", self.max_band_width)
     }
 }
 

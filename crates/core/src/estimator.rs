@@ -13,16 +13,33 @@
 //!   changes no state, is counted in [`WheelEstimator::skipped`] and
 //!   [`WheelEstimator::flag_counts`], and its estimate carries only the held
 //!   identification and the flag that says why ([`SampleFlags`]).
-//! - A μ beyond the physical ([`SignalLimits::max_abs_mu`]) is reported, flagged
-//!   `mu_implausible` and kept out of the recognition window.
-//! - Below `min_speed_m_s` there is no slip, hence no window sample and no new
-//!   identification (the RLS keeps tracking). A normal load below
+//! - A μ that does not measure the road is reported, flagged and kept out of the
+//!   recognition window ([`SampleFlags::NO_MU`]): beyond the physical
+//!   ([`SignalLimits::max_abs_mu`]), a wheel braked at a slip ≥ [`LOCK_SLIP`] (locked:
+//!   the torque is the brake's), or a broken force balance (the sample's
+//!   `vehicle_flags`, from [`crate::checks`]).
+//! - Below `min_speed_m_s` there is no slip (`low_speed`), hence no window sample and no
+//!   new identification (the RLS keeps tracking). A normal load below
 //!   [`MIN_LOAD_FRACTION`] of the static load gives no μ (lifted wheel).
-//! - The identification is updated only when the sample's slip is ≥ `min_slip`,
-//!   the window's confidence is ≥ `min_confidence` and, with `require_full_window`, the
-//!   window is full (samples without a break for T); otherwise the last one is held.
-//!   Before the first, `identification` is `None` and `target_slip` is the
-//!   grippiest road's s_op (dry asphalt in the paper's table), as the paper says.
+//! - The identification is updated only when the sample carries no flag of
+//!   [`SampleFlags::NO_IDENTIFICATION`], its slip is ≥ `min_slip`, the window's
+//!   confidence is ≥ `min_confidence`, with `require_full_window` the window is full
+//!   (samples without a break for T), and with `max_band_width` > 0 the window's μmax
+//!   band ([`crate::window::RecognitionWindow::band`]) is at most that wide (else
+//!   `low_excitation`); otherwise the last one is held. Before the first,
+//!   `identification` is `None` and `target_slip` is the grippiest road's s_op (dry
+//!   asphalt in the paper's table), as the paper says.
+//! - A broken force balance also drops the held identification: it was identified
+//!   from the same torque, mass and radius the balance has found wrong. So does a |μ|,
+//!   entering the window after the identification was made, above its band's top by
+//!   [`CONTRADICTION_MARGIN`]: the road gives more friction than it allows.
+//! - A band is at least ±[`BAND_MIN_HALF_WIDTH`] about its μmax.
+//! - With `max_band_width` > 0, the window must also reach
+//!   `continuous_min_excitation` × the largest s_op among the band's roads: below,
+//!   some road the samples fit has not shown its peak, so its μmax is a guess.
+//! - Every identification carries its band, [`Identification::mu_max_lo`] to
+//!   [`Identification::mu_max_hi`], which holds its μmax; every estimate carries the
+//!   window's largest |μ| ([`WheelEstimate::mu_seen`]), the certain lower bound.
 
 use crate::config::{Config, EstimatorParams};
 use crate::flags::{FlagCounts, SampleFlags};
@@ -31,12 +48,27 @@ use crate::load::WheelLoad;
 use crate::numeric::non_negative;
 use crate::rls::{ForceRls, WheelInterval, WheelModel};
 use crate::road::{grippiest_road, Road, RoadPeak};
-use crate::slip::slip_ratio;
+use crate::slip::{slip_ratio, SlipMode};
 use crate::wheel::Wheel;
-use crate::window::{RecognitionWindow, ScaleSpread};
+use crate::window::{MuMaxBand, RecognitionWindow, ScaleSpread};
 
 /// A load below this share of the wheel's static load gives no μ.
 pub const MIN_LOAD_FRACTION: f64 = 0.05;
+
+/// A braked wheel at this slip or more is locked or near lock: past every road's s_op
+/// (the table's largest is dry cobblestone's 0.4), where ABS would have released it.
+pub const LOCK_SLIP: f64 = 0.6;
+
+/// The band's half-width in standard errors, and the least noise it assumes in μ: this
+/// share of the window's largest |μ|, taken as at least [`BAND_NOISE_FLOOR_MU`].
+pub const BAND_SIGMAS: f64 = 2.0;
+pub const BAND_NOISE_FLOOR: f64 = 0.01;
+pub const BAND_NOISE_FLOOR_MU: f64 = 0.1;
+/// The least half-width of a band: no μmax is claimed finer than this.
+pub const BAND_MIN_HALF_WIDTH: f64 = 0.02;
+/// A held identification is dropped once the window's largest |μ| exceeds its band's
+/// top by this: the road gives more friction than the identification allows.
+pub const CONTRADICTION_MARGIN: f64 = 0.05;
 
 /// What one wheel's estimator needs of one log sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,6 +78,10 @@ pub struct WheelSample {
     pub longitudinal_accel_m_s2: f64,
     pub wheel_speed_rad_s: f64,
     pub torque_nm: f64,
+    /// The vehicle-level flags at this sample ([`crate::checks::VehicleChecks`]).
+    pub vehicle_flags: SampleFlags,
+    /// The factor the torque is scaled by: the force balance's fitted gain, or 1.
+    pub torque_gain: f64,
 }
 
 /// The identified road and its characteristics.
@@ -61,6 +97,9 @@ pub struct Identification {
     pub scale: f64,
     /// The window's spread about the scaled curve: [`Identification::scale_std`].
     pub scale_spread: ScaleSpread,
+    /// The μmax range the window could not tell apart, holding `mu_max`.
+    pub mu_max_lo: f64,
+    pub mu_max_hi: f64,
 }
 
 impl Identification {
@@ -77,6 +116,9 @@ pub struct WheelEstimate {
     pub fx_n: Option<f64>,
     pub fz_n: Option<f64>,
     pub mu: Option<f64>,
+    /// The largest |μ| in the recognition window: μmax is at least this (within the
+    /// noise), whatever the road. `None` while the window is empty.
+    pub mu_seen: Option<f64>,
     /// The held identification; `None` before the first.
     pub identification: Option<Identification>,
     /// The slip a controller should aim at: the identified s_op, or the default.
@@ -102,6 +144,9 @@ impl WheelEstimate {
             return Some("an unphysical μ without its flag");
         }
         let id = self.identification?;
+        if !(id.mu_max_lo <= id.mu_max && id.mu_max <= id.mu_max_hi) {
+            return Some("an identification outside its band");
+        }
         let figures = [id.mu_max, id.optimal_slip, id.confidence, id.scale];
         if figures.iter().any(|v| !v.is_finite()) {
             return Some("an identification that is not finite");
@@ -125,6 +170,8 @@ pub struct WheelEstimator {
     wheel_radius_m: f64,
     params: EstimatorParams,
     peaks: Vec<RoadPeak>,
+    /// The samples over which μ's noise is correlated: the RLS memory, 1/(1 − λ) or τ/Δt.
+    correlation_samples: f64,
     default_target_slip: f64,
     /// Fz as a line in a_x, and the floor below which there is no μ [N].
     load: WheelLoad,
@@ -137,6 +184,8 @@ pub struct WheelEstimator {
     limits: SignalLimits,
     previous: Option<Previous>,
     identification: Option<Identification>,
+    /// The largest |μ| entering the window since the identification was last updated.
+    seen_since_update: f64,
     flag_counts: FlagCounts,
 }
 
@@ -154,6 +203,7 @@ impl WheelEstimator {
             wheel_radius_m: v.wheel_radius_m,
             params: p.clone(),
             peaks,
+            correlation_samples: 1.0 / (1.0 - p.forgetting_factor).max(1e-9),
             default_target_slip,
             load,
             min_load_n: MIN_LOAD_FRACTION * load.static_n,
@@ -169,6 +219,7 @@ impl WheelEstimator {
             limits: SignalLimits::new(config),
             previous: None,
             identification: None,
+            seen_since_update: 0.0,
             flag_counts: FlagCounts::default(),
         }
     }
@@ -198,6 +249,7 @@ impl WheelEstimator {
             fx_n: None,
             fz_n: None,
             mu: None,
+            mu_seen: self.window.max_mu(),
             identification: self.identification,
             target_slip: self.target_slip(),
             updated: false,
@@ -273,7 +325,7 @@ impl WheelEstimator {
         self.previous = Some(Previous {
             time_s: sample.time_s,
             wheel_speed_rad_s: sample.wheel_speed_rad_s,
-            torque_nm: sample.torque_nm,
+            torque_nm: sample.torque_nm * sample.torque_gain,
             rolling_torque_nm,
         });
         let slip = slip_ratio(
@@ -281,21 +333,35 @@ impl WheelEstimator {
             sample.vehicle_speed_m_s,
             self.wheel_radius_m,
             self.params.min_speed_m_s,
-        )
-        .map(|s| s.ratio);
-        let mu = fx_n.filter(|_| fz_n > self.min_load_n).map(|fx| fx / fz_n);
-        let physical = mu.filter(|m| m.abs() <= self.limits.max_abs_mu);
-        let mut flags = SampleFlags::empty();
-        if mu.is_some() && physical.is_none() {
-            flags |= SampleFlags::MU_IMPLAUSIBLE;
-            self.flag_counts.add(flags);
+        );
+        let mut flags = sample.vehicle_flags & SampleFlags::VEHICLE;
+        match slip {
+            None => flags |= SampleFlags::LOW_SPEED,
+            Some(s) if s.mode == SlipMode::Braking && s.ratio >= LOCK_SLIP => {
+                flags |= SampleFlags::WHEEL_LOCKED
+            }
+            Some(_) => {}
         }
-        let updated = self.recognise(sample.time_s, slip, physical);
+        let slip = slip.map(|s| s.ratio);
+        let mu = fx_n.filter(|_| fz_n > self.min_load_n).map(|fx| fx / fz_n);
+        if mu.is_some_and(|m| m.abs() > self.limits.max_abs_mu) {
+            flags |= SampleFlags::MU_IMPLAUSIBLE;
+        }
+        if flags.contains(SampleFlags::FORCE_BALANCE) {
+            // The torque, the mass or the radius is wrong: what was identified from them
+            // is as suspect as what would be.
+            self.identification = None;
+        }
+        let road_mu = mu.filter(|_| !flags.intersects(SampleFlags::NO_MU));
+        let (updated, excitation) = self.recognise(sample.time_s, slip, road_mu, flags);
+        flags |= excitation;
+        self.flag_counts.add(flags);
         WheelEstimate {
             slip,
             fx_n,
             fz_n: Some(fz_n),
             mu,
+            mu_seen: self.window.max_mu(),
             identification: self.identification,
             target_slip: self.target_slip(),
             updated,
@@ -313,26 +379,54 @@ impl WheelEstimator {
             rolling_torque_nm: prev.rolling_torque_nm,
         };
         let (phi, y) = self.model.regression(&interval);
-        self.rls.update(phi, y)
+        let tau = self.params.forgetting_time_s;
+        if tau > 0.0 {
+            self.correlation_samples = (tau / interval.dt_s).max(1.0);
+            self.rls
+                .update_forgetting(phi, y, (-interval.dt_s / tau).exp())
+        } else {
+            self.rls.update(phi, y)
+        }
     }
 
-    /// Window bookkeeping and the identification update; true when it was updated.
+    /// Window bookkeeping and the identification update: whether it was updated, and
+    /// `low_excitation` where the band was too wide to.
     #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
-    fn recognise(&mut self, time_s: f64, slip: Option<f64>, mu: Option<f64>) -> bool {
+    fn recognise(
+        &mut self,
+        time_s: f64,
+        slip: Option<f64>,
+        mu: Option<f64>,
+        flags: SampleFlags,
+    ) -> (bool, SampleFlags) {
+        const NOT: (bool, SampleFlags) = (false, SampleFlags::empty());
         match (slip, mu) {
             (Some(s), Some(m)) => self.window.push(time_s, s, m.abs()),
             _ => self.window.evict_before(time_s),
         }
-        if slip.is_none_or(|s| s < self.params.min_slip) || mu.is_none() {
-            return false;
+        if let (Some(m), Some(_)) = (mu, slip) {
+            self.seen_since_update = self.seen_since_update.max(m.abs());
+        }
+        if self
+            .identification
+            .is_some_and(|id| self.seen_since_update > id.mu_max_hi + CONTRADICTION_MARGIN)
+        {
+            // Since it was made, the road has given more friction than it allows.
+            self.identification = None;
+        }
+        if flags.intersects(SampleFlags::NO_IDENTIFICATION)
+            || slip.is_none_or(|s| s < self.params.min_slip)
+            || mu.is_none()
+        {
+            return NOT;
         }
         let Some(fit) = self.window.fit() else {
-            return false;
+            return NOT;
         };
         if fit.confidence < self.params.min_confidence
             || (self.params.require_full_window && !fit.full)
         {
-            return false;
+            return NOT;
         }
         let peak = self.peaks[fit.best_road];
         let excited = fit.max_slip >= self.params.continuous_min_excitation * peak.optimal_slip;
@@ -341,6 +435,29 @@ impl WheelEstimator {
         } else {
             peak.mu_max
         };
+        let fit_seen = self.window.max_mu().unwrap_or(0.0);
+        let band = self
+            .window
+            .band(
+                &self.peaks,
+                self.correlation_samples,
+                BAND_SIGMAS,
+                BAND_NOISE_FLOOR * fit_seen.max(BAND_NOISE_FLOOR_MU),
+            )
+            .unwrap_or(MuMaxBand {
+                lo: mu_max,
+                hi: mu_max,
+                widest_optimal_slip: peak.optimal_slip,
+            })
+            .holding(mu_max)
+            .at_least(BAND_MIN_HALF_WIDTH);
+        let limit = self.params.max_band_width;
+        let every_peak_shown =
+            fit.max_slip >= self.params.continuous_min_excitation * band.widest_optimal_slip;
+        if limit > 0.0 && !(band.width() <= limit && every_peak_shown) {
+            return (false, SampleFlags::LOW_EXCITATION);
+        }
+        self.seen_since_update = 0.0;
         self.identification = Some(Identification {
             road: fit.best_road,
             mu_max,
@@ -349,7 +466,9 @@ impl WheelEstimator {
             confidence: fit.confidence,
             scale: fit.scale,
             scale_spread: fit.scale_spread,
+            mu_max_lo: band.lo,
+            mu_max_hi: band.hi,
         });
-        true
+        (true, SampleFlags::empty())
     }
 }

@@ -3,13 +3,27 @@
 //!
 //! Contract:
 //! - [`SampleFlags`] is a set of flags; an estimate without any is an ordinary one.
-//! - The input flags (`missing_input`, `out_of_range`, `time_not_increasing`) mean the
-//!   sample was skipped: it changed no state, and its estimate carries only the held
-//!   identification. `mu_implausible` means μ was computed but is not physical
-//!   ([`crate::limits::SignalLimits::max_abs_mu`]), so it stayed out of the recognition
-//!   window. `held` means the identification shown was not updated at this sample.
+//! - The input flags ([`SampleFlags::SKIPPED`]: `missing_input`, `out_of_range`,
+//!   `time_not_increasing`) mean the sample was skipped: it changed no state, and its
+//!   estimate carries only the held identification.
+//! - The flags in [`SampleFlags::NO_MU`] mean μ was computed but does not measure the
+//!   road's friction: it stays out of the recognition window, and the sample does not
+//!   identify. `mu_implausible`: |μ| is not physical
+//!   ([`crate::limits::SignalLimits::max_abs_mu`]); `wheel_locked`: the wheel is locked
+//!   or near lock, so the logged torque is the brake's, not the tyre's; `force_balance`:
+//!   the four tyre forces do not add up to M·a_x + drag ([`crate::checks`]), so a torque
+//!   gain, the mass or the wheel radius is wrong.
+//! - The flags in [`SampleFlags::NO_IDENTIFICATION`] keep the sample from identifying
+//!   but leave its μ in the window: `low_speed` (below `min_speed_m_s`: no slip),
+//!   `stale_input` (the vehicle speed has not changed for longer than a sensor that
+//!   works would hold it), `low_rate` (too few samples per window), `low_excitation`
+//!   (the window cannot tell roads of different μmax apart: [`crate::window`]'s band).
+//! - `torque_scaled` says the wheels' torques were scaled by the force balance's fitted
+//!   gain ([`crate::checks`]); it informs and blocks nothing.
+//! - `held` means the identification shown was not updated at this sample.
 //! - [`SampleFlags::names`] gives the flags' names in a fixed order (the CLI's `flags`
-//!   column joins them with `|`); [`SampleFlags::from_names`] reads them back.
+//!   column joins them with `|`); [`SampleFlags::from_names`] reads them back. The bits
+//!   are a file format (Parquet's `flags` column): a flag keeps its bit.
 
 use bitflags::bitflags;
 
@@ -27,16 +41,53 @@ bitflags! {
         const MU_IMPLAUSIBLE = 1 << 3;
         /// The identification is held from an earlier sample.
         const HELD = 1 << 4;
+        /// The wheel is locked or near lock: μ is the brake's torque, not the tyre's force.
+        const WHEEL_LOCKED = 1 << 5;
+        /// The tyre forces do not add up to M·a_x + drag.
+        const FORCE_BALANCE = 1 << 6;
+        /// Below the minimum speed: no slip ratio.
+        const LOW_SPEED = 1 << 7;
+        /// The vehicle speed is held (a slow or stale sensor).
+        const STALE_INPUT = 1 << 8;
+        /// Too few samples per recognition window.
+        const LOW_RATE = 1 << 9;
+        /// The window cannot tell roads of different μmax apart.
+        const LOW_EXCITATION = 1 << 10;
+        /// The torques were scaled by the force balance's fitted gain, more than the
+        /// tolerance from 1.
+        const TORQUE_SCALED = 1 << 11;
     }
 }
 
 /// Each flag and its name, in the order [`SampleFlags::names`] gives them.
-pub const FLAG_NAMES: [(SampleFlags, &str); 5] = [
+pub const FLAG_NAMES: [(SampleFlags, &str); 12] = [
     (SampleFlags::MISSING_INPUT, "missing_input"),
     (SampleFlags::OUT_OF_RANGE, "out_of_range"),
     (SampleFlags::TIME_NOT_INCREASING, "time_not_increasing"),
     (SampleFlags::MU_IMPLAUSIBLE, "mu_implausible"),
     (SampleFlags::HELD, "held"),
+    (SampleFlags::WHEEL_LOCKED, "wheel_locked"),
+    (SampleFlags::FORCE_BALANCE, "force_balance"),
+    (SampleFlags::LOW_SPEED, "low_speed"),
+    (SampleFlags::STALE_INPUT, "stale_input"),
+    (SampleFlags::LOW_RATE, "low_rate"),
+    (SampleFlags::LOW_EXCITATION, "low_excitation"),
+    (SampleFlags::TORQUE_SCALED, "torque_scaled"),
+];
+
+/// The flags that are counted ([`FlagCounts`]): all but `held`, in [`FLAG_NAMES`] order.
+pub const COUNTED: [(SampleFlags, &str); 11] = [
+    FLAG_NAMES[0],
+    FLAG_NAMES[1],
+    FLAG_NAMES[2],
+    FLAG_NAMES[3],
+    FLAG_NAMES[5],
+    FLAG_NAMES[6],
+    FLAG_NAMES[7],
+    FLAG_NAMES[8],
+    FLAG_NAMES[9],
+    FLAG_NAMES[10],
+    FLAG_NAMES[11],
 ];
 
 impl SampleFlags {
@@ -44,6 +95,25 @@ impl SampleFlags {
     pub const SKIPPED: SampleFlags = SampleFlags::MISSING_INPUT
         .union(SampleFlags::OUT_OF_RANGE)
         .union(SampleFlags::TIME_NOT_INCREASING);
+
+    /// The flags that mean μ does not measure the road: kept out of the window.
+    pub const NO_MU: SampleFlags = SampleFlags::MU_IMPLAUSIBLE
+        .union(SampleFlags::WHEEL_LOCKED)
+        .union(SampleFlags::FORCE_BALANCE);
+
+    /// The flags that keep a sample from identifying.
+    pub const NO_IDENTIFICATION: SampleFlags = SampleFlags::SKIPPED
+        .union(SampleFlags::NO_MU)
+        .union(SampleFlags::LOW_SPEED)
+        .union(SampleFlags::STALE_INPUT)
+        .union(SampleFlags::LOW_RATE)
+        .union(SampleFlags::LOW_EXCITATION);
+
+    /// The flags [`crate::checks::VehicleChecks`] raises for all four wheels.
+    pub const VEHICLE: SampleFlags = SampleFlags::FORCE_BALANCE
+        .union(SampleFlags::STALE_INPUT)
+        .union(SampleFlags::LOW_RATE)
+        .union(SampleFlags::TORQUE_SCALED);
 
     /// The names of the flags that are set, in [`FLAG_NAMES`] order.
     pub fn names(self) -> impl Iterator<Item = &'static str> {
@@ -65,39 +135,42 @@ impl SampleFlags {
     }
 }
 
-/// How many of a wheel's samples carried each flag but `held`.
+/// How many of a wheel's samples carried each flag but `held`, in [`COUNTED`] order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct FlagCounts {
-    pub missing_input: u64,
-    pub out_of_range: u64,
-    pub time_not_increasing: u64,
-    pub mu_implausible: u64,
+    counts: [u64; COUNTED.len()],
 }
 
 impl FlagCounts {
     /// Counts one sample's flags.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
     pub fn add(&mut self, flags: SampleFlags) {
-        let one = |flag| u64::from(flags.contains(flag));
-        self.missing_input += one(SampleFlags::MISSING_INPUT);
-        self.out_of_range += one(SampleFlags::OUT_OF_RANGE);
-        self.time_not_increasing += one(SampleFlags::TIME_NOT_INCREASING);
-        self.mu_implausible += one(SampleFlags::MU_IMPLAUSIBLE);
+        if flags.difference(SampleFlags::HELD).is_empty() {
+            return;
+        }
+        for (count, (flag, _)) in self.counts.iter_mut().zip(COUNTED) {
+            *count += u64::from(flags.contains(flag));
+        }
     }
 
-    /// The counts as (flag name, count), in [`FLAG_NAMES`] order.
-    pub fn named(&self) -> [(&'static str, u64); 4] {
-        let counts = [
-            self.missing_input,
-            self.out_of_range,
-            self.time_not_increasing,
-            self.mu_implausible,
-        ];
-        std::array::from_fn(|i| (FLAG_NAMES[i].1, counts[i]))
+    /// How many samples carried `flag` (0 for `held`, which is not counted).
+    pub fn of(&self, flag: SampleFlags) -> u64 {
+        COUNTED
+            .iter()
+            .position(|(f, _)| *f == flag)
+            .map_or(0, |i| self.counts[i])
+    }
+
+    /// The counts as (flag name, count), in [`COUNTED`] order.
+    pub fn named(&self) -> [(&'static str, u64); COUNTED.len()] {
+        std::array::from_fn(|i| (COUNTED[i].1, self.counts[i]))
     }
 
     /// Samples skipped: those with an input flag.
     pub fn skipped(&self) -> u64 {
-        self.missing_input + self.out_of_range + self.time_not_increasing
+        self.of(SampleFlags::MISSING_INPUT)
+            + self.of(SampleFlags::OUT_OF_RANGE)
+            + self.of(SampleFlags::TIME_NOT_INCREASING)
     }
 }
 
@@ -108,9 +181,9 @@ mod tests {
 
     #[wasm_bindgen_test(unsupported = test)]
     fn names_round_trip_and_unknown_names_are_refused() {
-        let flags = SampleFlags::HELD | SampleFlags::OUT_OF_RANGE;
+        let flags = SampleFlags::HELD | SampleFlags::OUT_OF_RANGE | SampleFlags::WHEEL_LOCKED;
         let text: Vec<&str> = flags.names().collect();
-        assert_eq!(text, ["out_of_range", "held"]);
+        assert_eq!(text, ["out_of_range", "held", "wheel_locked"]);
         assert_eq!(SampleFlags::from_names(&text.join("|")), Some(flags));
         assert_eq!(SampleFlags::from_names(""), Some(SampleFlags::empty()));
         assert_eq!(SampleFlags::from_names("held|lockd"), None);
@@ -120,6 +193,14 @@ mod tests {
             .fold(SampleFlags::empty(), |all, (flag, _)| all | *flag);
         assert_eq!(all, SampleFlags::all());
         assert_eq!(all.names().count(), FLAG_NAMES.len());
+        // Every flag but `held` is counted, once.
+        let counted: Vec<_> = COUNTED.iter().map(|(f, _)| *f).collect();
+        let expected: Vec<_> = FLAG_NAMES
+            .iter()
+            .map(|(f, _)| *f)
+            .filter(|f| *f != SampleFlags::HELD)
+            .collect();
+        assert_eq!(counted, expected);
     }
 
     #[wasm_bindgen_test(unsupported = test)]
@@ -128,15 +209,16 @@ mod tests {
         counts.add(SampleFlags::MISSING_INPUT | SampleFlags::OUT_OF_RANGE);
         counts.add(SampleFlags::MU_IMPLAUSIBLE | SampleFlags::HELD);
         counts.add(SampleFlags::TIME_NOT_INCREASING);
+        counts.add(SampleFlags::HELD);
+        counts.add(SampleFlags::WHEEL_LOCKED | SampleFlags::LOW_EXCITATION);
         assert_eq!(counts.skipped(), 3);
-        assert_eq!(
-            counts.named(),
-            [
-                ("missing_input", 1),
-                ("out_of_range", 1),
-                ("time_not_increasing", 1),
-                ("mu_implausible", 1)
-            ]
-        );
+        assert_eq!(counts.of(SampleFlags::HELD), 0);
+        assert_eq!(counts.of(SampleFlags::WHEEL_LOCKED), 1);
+        let named = counts.named();
+        assert_eq!(named[0], ("missing_input", 1));
+        assert_eq!(named[3], ("mu_implausible", 1));
+        assert_eq!(named[4], ("wheel_locked", 1));
+        assert_eq!(named[9], ("low_excitation", 1));
+        assert_eq!(named.iter().map(|(_, n)| n).sum::<u64>(), 6);
     }
 }

@@ -16,6 +16,7 @@
 
 pub mod batch;
 pub mod bounds;
+pub mod checks;
 pub mod config;
 pub mod curves;
 pub mod error;

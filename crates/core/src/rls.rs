@@ -50,10 +50,17 @@ impl ForceRls {
 
     /// One RLS step with regressor `phi` and output `y`; returns the new F̂x.
     pub fn update(&mut self, phi: f64, y: f64) -> f64 {
+        self.update_forgetting(phi, y, self.forgetting_factor)
+    }
+
+    /// [`ForceRls::update`] with this step's forgetting factor `lambda` in (0, 1]: a
+    /// forgetting time constant τ gives `λ = exp(−Δt/τ)` for each interval's own Δt.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    pub fn update_forgetting(&mut self, phi: f64, y: f64, lambda: f64) -> f64 {
         if !(phi.is_finite() && y.is_finite()) {
             return self.force_n;
         }
-        let (gain, lambda, phi2) = (self.gain, self.forgetting_factor, phi * phi);
+        let (gain, phi2) = (self.gain, phi * phi);
         // Ψ·Γ·φ, with Ψ = 1/(1 + φ²Γ): it depends on Γ alone, so the force's own
         // recursion is a multiply and two adds.
         let force_gain = gain * phi / (1.0 + phi2 * gain);

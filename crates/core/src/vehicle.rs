@@ -5,6 +5,7 @@
 //! - [`Estimator::push`] feeds one log sample to the four wheel estimators.
 //! - The batch API over a whole log is [`crate::batch`].
 
+use crate::checks::{VehicleChecks, VehicleVerdict};
 use crate::config::Config;
 use crate::error::ConfigError;
 use crate::estimator::{WheelEstimate, WheelEstimator, WheelSample};
@@ -35,13 +36,17 @@ impl VehicleSample {
         .all(|v| v.is_finite())
     }
 
-    pub fn wheel(&self, index: usize) -> WheelSample {
+    /// What wheel `index`'s estimator reads of this sample, with the vehicle-level
+    /// verdict ([`crate::checks`]).
+    pub fn wheel(&self, index: usize, verdict: VehicleVerdict) -> WheelSample {
         WheelSample {
             time_s: self.time_s,
             vehicle_speed_m_s: self.vehicle_speed_m_s,
             longitudinal_accel_m_s2: self.longitudinal_accel_m_s2,
             wheel_speed_rad_s: self.wheel_speed_rad_s[index],
             torque_nm: self.wheel_torque_nm[index],
+            vehicle_flags: verdict.flags,
+            torque_gain: verdict.torque_gain,
         }
     }
 }
@@ -79,10 +84,20 @@ impl Log {
         self.len() == 0
     }
 
-    /// What wheel `wheel`'s estimator reads of each sample, in order, [`Log::len`] of
-    /// them: the batch loops' inner iterator, with no bounds check per sample.
-    pub fn wheel_samples(&self, wheel: Wheel) -> impl Iterator<Item = WheelSample> + '_ {
+    /// What wheel `wheel`'s estimator reads of each sample, in order, with each sample's
+    /// vehicle verdict from `verdicts` ([`crate::checks::vehicle_verdicts`];
+    /// [`VehicleVerdict::NONE`] past its end): the batch loops' inner iterator, with no
+    /// bounds check per sample.
+    pub fn wheel_samples<'a>(
+        &'a self,
+        wheel: Wheel,
+        verdicts: &'a [VehicleVerdict],
+    ) -> impl Iterator<Item = WheelSample> + 'a {
         let w = wheel as usize;
+        let verdicts = verdicts
+            .iter()
+            .copied()
+            .chain(std::iter::repeat(VehicleVerdict::NONE));
         self.time_s
             .iter()
             .copied()
@@ -90,10 +105,14 @@ impl Log {
             .zip(self.longitudinal_accel_m_s2.iter().copied())
             .zip(self.wheel_speed_rad_s[w].iter().copied())
             .zip(self.wheel_torque_nm[w].iter().copied())
+            .zip(verdicts)
             .map(
                 |(
-                    (((time_s, vehicle_speed_m_s), longitudinal_accel_m_s2), wheel_speed_rad_s),
-                    torque_nm,
+                    (
+                        (((time_s, vehicle_speed_m_s), longitudinal_accel_m_s2), wheel_speed_rad_s),
+                        torque_nm,
+                    ),
+                    verdict,
                 )| {
                     WheelSample {
                         time_s,
@@ -101,6 +120,8 @@ impl Log {
                         longitudinal_accel_m_s2,
                         wheel_speed_rad_s,
                         torque_nm,
+                        vehicle_flags: verdict.flags,
+                        torque_gain: verdict.torque_gain,
                     }
                 },
             )
@@ -134,6 +155,7 @@ impl Log {
 /// The four wheels' streaming estimators.
 #[derive(Debug, Clone)]
 pub struct Estimator {
+    checks: VehicleChecks,
     wheels: [WheelEstimator; 4],
 }
 
@@ -141,16 +163,18 @@ impl Estimator {
     pub fn new(config: &Config) -> Result<Self, ConfigError> {
         config.validate()?;
         Ok(Self {
+            checks: VehicleChecks::new(config),
             wheels: Wheel::ALL.map(|w| WheelEstimator::new(w, config)),
         })
     }
 
     pub fn push(&mut self, sample: &VehicleSample) -> [WheelEstimate; 4] {
-        std::array::from_fn(|w| self.wheels[w].push(&sample.wheel(w)))
+        let verdict = self.checks.push(sample);
+        std::array::from_fn(|w| self.wheels[w].push(&sample.wheel(w, verdict)))
     }
 
-    pub(crate) fn from_wheels(wheels: [WheelEstimator; 4]) -> Self {
-        Self { wheels }
+    pub(crate) fn from_parts(checks: VehicleChecks, wheels: [WheelEstimator; 4]) -> Self {
+        Self { checks, wheels }
     }
 
     pub fn wheel(&self, wheel: Wheel) -> &WheelEstimator {

@@ -8,8 +8,11 @@
 //! - Every [`RESYNC_INTERVAL`] pushes the sums are recomputed exactly from the stored
 //!   samples, so floating-point drift stays bounded however long the log.
 //! - [`brute_force_mse`] is the O(window × roads) reference the sums must equal.
-//! - The window's largest slip is kept by a monotonic queue (amortised O(1)): how far
-//!   up the curves the samples reach, which says how far a fitted scale can be trusted.
+//! - The window's largest slip and largest |μ| are kept by monotonic queues (amortised
+//!   O(1)): how far up the curves the samples reach, which says how far a fitted scale
+//!   can be trusted, and the certain lower bound on μmax.
+//! - [`RecognitionWindow::band`] is the μmax range of the roads and scales the window
+//!   cannot tell apart within its noise ([`MuMaxBand`]), from the same sums.
 //! - The samples live in contiguous buffers, compacted when their evicted front
 //!   outgrows the live part. Memory is O(window × roads); nothing is allocated per
 //!   sample once the window is full.
@@ -21,7 +24,7 @@
 
 use crate::curves::{Lanes, RoadCurves, LANES};
 use crate::numeric::non_negative;
-use crate::road::Road;
+use crate::road::{Road, RoadPeak};
 
 /// How many pushes between exact recomputations of the running sums.
 pub const RESYNC_INTERVAL: usize = 4096;
@@ -123,10 +126,9 @@ pub struct RecognitionWindow {
     sum_mu2: f64,
     sums: Vec<VectorSums>,
     pushes_since_resync: usize,
-    /// (time, slip) with decreasing slip from `maxima_start`: the first is the window's
-    /// largest. Compacted with the samples.
-    slip_maxima: Vec<(f64, f64)>,
-    maxima_start: usize,
+    /// The window's largest slip and largest |μ|.
+    slip_max: WindowMax,
+    mu_max: WindowMax,
     /// Time of the first sample since the window was last empty.
     filling_since_s: Option<f64>,
     newest_s: f64,
@@ -145,8 +147,8 @@ impl RecognitionWindow {
             sum_mu2: 0.0,
             sums: vec![VectorSums::ZERO; vectors],
             pushes_since_resync: 0,
-            slip_maxima: Vec::new(),
-            maxima_start: 0,
+            slip_max: WindowMax::default(),
+            mu_max: WindowMax::default(),
             filling_since_s: None,
             newest_s: f64::NEG_INFINITY,
         }
@@ -180,13 +182,8 @@ impl RecognitionWindow {
             }
             self.start += 1;
         }
-        while self
-            .slip_maxima
-            .get(self.maxima_start)
-            .is_some_and(|&(t, _)| t < oldest_kept)
-        {
-            self.maxima_start += 1;
-        }
+        self.slip_max.evict_before(oldest_kept);
+        self.mu_max.evict_before(oldest_kept);
         if self.is_empty() {
             self.filling_since_s = None;
         }
@@ -201,9 +198,9 @@ impl RecognitionWindow {
     fn compact(&mut self) {
         self.samples.drain(..self.start);
         self.values.drain(..self.start * self.sums.len());
-        self.slip_maxima.drain(..self.maxima_start);
+        self.slip_max.compact();
+        self.mu_max.compact();
         self.start = 0;
-        self.maxima_start = 0;
     }
 
     /// Adds a sample (slip ≥ 0, friction magnitude) at `time_s` and evicts what fell out.
@@ -221,23 +218,13 @@ impl RecognitionWindow {
             }
             values.push(curve);
         });
-        self.push_slip_maximum(time_s, slip);
+        self.slip_max.push(time_s, slip);
+        self.mu_max.push(time_s, mu_abs);
         self.evict_before(time_s);
         self.pushes_since_resync += 1;
         if self.pushes_since_resync >= RESYNC_INTERVAL {
             self.resync();
         }
-    }
-
-    /// The monotonic queue: a new slip retires every earlier one it is not below.
-    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
-    fn push_slip_maximum(&mut self, time_s: f64, slip: f64) {
-        while self.slip_maxima.len() > self.maxima_start
-            && self.slip_maxima.last().is_some_and(|&(_, s)| s <= slip)
-        {
-            self.slip_maxima.pop();
-        }
-        self.slip_maxima.push((time_s, slip));
     }
 
     /// Recomputes the running sums exactly from the stored samples.
@@ -352,9 +339,146 @@ impl RecognitionWindow {
     /// The largest slip in the window; 0 when it is empty.
     #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
     pub fn max_slip(&self) -> f64 {
-        self.slip_maxima
-            .get(self.maxima_start)
-            .map_or(0.0, |&(_, s)| s)
+        self.slip_max.max().unwrap_or(0.0)
+    }
+
+    /// The largest |μ| in the window; `None` when it is empty. The road's μmax is at
+    /// least this (up to the noise in μ).
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    pub fn max_mu(&self) -> Option<f64> {
+        self.mu_max.max()
+    }
+
+    /// The μmax range of the roads and scales the window cannot tell apart.
+    ///
+    /// Each road j, scaled by its least-squares k_j, leaves the residual
+    /// `r_j = Σμ² − (Σμμʲ)²/Σμʲ²`. With σ² = r_best/(N − 1) (at least
+    /// `noise_floor²`) the noise variance per sample and `m = correlation_samples` the
+    /// samples over which the noise is correlated (the RLS memory), the roads with
+    /// `r_j − r_best ≤ sigmas²·m·σ²` fit as well within the noise. Each adds
+    /// `μmax_j·(k_j ± sigmas·sd_j)`, where `sd_j = √(m·σ²/Σμʲ²)` is k_j's standard error.
+    /// The band is the hull of those, floored at the largest |μ| less `sigmas·σ`, and
+    /// carries the largest s_op among those roads. `peaks[j]` is road j's peak; `None`
+    /// for an empty window or no road.
+    pub fn band(
+        &self,
+        peaks: &[RoadPeak],
+        correlation_samples: f64,
+        sigmas: f64,
+        noise_floor: f64,
+    ) -> Option<MuMaxBand> {
+        let n = self.len();
+        if n == 0 {
+            return None;
+        }
+        // Road j's (k_j, r_j, Σμʲ²), where its curve is not zero over the window.
+        let fit = |j: usize| {
+            let (smb, sbb) = self.road_sums(j)?;
+            (sbb > f64::MIN_POSITIVE)
+                .then(|| (smb / sbb, non_negative(self.sum_mu2 - smb * smb / sbb), sbb))
+        };
+        let roads = self.curves.len().min(peaks.len());
+        let best = (0..roads)
+            .filter_map(fit)
+            .map(|(_, r, _)| r)
+            .fold(f64::INFINITY, f64::min);
+        if !best.is_finite() {
+            return None;
+        }
+        let variance = (best / n.saturating_sub(1).max(1) as f64).max(noise_floor * noise_floor);
+        let m = correlation_samples.max(1.0);
+        let threshold = sigmas * sigmas * m * variance;
+        let (mut lo, mut hi, mut widest) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+        for (j, peak) in peaks.iter().enumerate().take(roads) {
+            let Some((k, r, sbb)) = fit(j) else { continue };
+            if r - best <= threshold {
+                let sd = (m * variance / sbb).sqrt();
+                lo = lo.min(peak.mu_max * (k - sigmas * sd));
+                hi = hi.max(peak.mu_max * (k + sigmas * sd));
+                widest = widest.max(peak.optimal_slip);
+            }
+        }
+        let seen = self.max_mu().unwrap_or(0.0) - sigmas * variance.sqrt();
+        let lo = lo.max(seen).max(0.0);
+        Some(MuMaxBand {
+            lo,
+            hi: hi.max(lo),
+            widest_optimal_slip: widest,
+        })
+    }
+}
+
+/// A μmax range: what the window's samples allow.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MuMaxBand {
+    pub lo: f64,
+    pub hi: f64,
+    /// The largest s_op of the roads in the band: the slip the window must reach
+    /// (a share of it) before every one of them has shown its peak.
+    pub widest_optimal_slip: f64,
+}
+
+impl MuMaxBand {
+    pub fn width(&self) -> f64 {
+        self.hi - self.lo
+    }
+
+    /// The band widened to at least `half_width` either side of its middle.
+    pub fn at_least(self, half_width: f64) -> Self {
+        let mid = 0.5 * (self.lo + self.hi);
+        Self {
+            lo: self.lo.min(mid - half_width).max(0.0),
+            hi: self.hi.max(mid + half_width),
+            ..self
+        }
+    }
+
+    /// The band stretched to hold `mu_max`.
+    pub fn holding(self, mu_max: f64) -> Self {
+        Self {
+            lo: self.lo.min(mu_max),
+            hi: self.hi.max(mu_max),
+            ..self
+        }
+    }
+}
+
+/// A sliding window's maximum: (time, value) with decreasing values from `start`, so
+/// the first is the largest. A new value retires every earlier one it is not below.
+#[derive(Debug, Clone, Default)]
+struct WindowMax {
+    items: Vec<(f64, f64)>,
+    start: usize,
+}
+
+impl WindowMax {
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    fn push(&mut self, time_s: f64, value: f64) {
+        while self.items.len() > self.start && self.items.last().is_some_and(|&(_, v)| v <= value) {
+            self.items.pop();
+        }
+        self.items.push((time_s, value));
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    fn evict_before(&mut self, oldest_kept: f64) {
+        while self
+            .items
+            .get(self.start)
+            .is_some_and(|&(t, _)| t < oldest_kept)
+        {
+            self.start += 1;
+        }
+    }
+
+    fn compact(&mut self) {
+        self.items.drain(..self.start);
+        self.start = 0;
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    fn max(&self) -> Option<f64> {
+        self.items.get(self.start).map(|&(_, v)| v)
     }
 }
 
@@ -572,6 +696,8 @@ mod tests {
                 proptest::prop_assert_eq!(window.len(), kept.len());
                 let max_slip = kept.iter().map(|&(_, s, _)| s).fold(0.0, f64::max);
                 proptest::prop_assert_eq!(window.max_slip(), max_slip);
+                let max_mu = kept.iter().map(|&(_, _, mu)| mu).fold(f64::NEG_INFINITY, f64::max);
+                proptest::prop_assert_eq!(window.max_mu(), Some(max_mu));
                 for (j, w) in want.iter().enumerate() {
                     proptest::prop_assert!((window.mse(j) - w).abs() < 1e-9, "road {}: {} vs {}", j, window.mse(j), w);
                 }

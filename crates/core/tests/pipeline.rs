@@ -10,8 +10,8 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use roadid_core::load::normal_load;
 use roadid_core::{
-    identify_log, identify_wheel, paper_road_table, Config, Estimator, Log, VehicleSample, Wheel,
-    WheelEstimate,
+    identify_log, identify_wheel, paper_road_table, Config, Estimator, Log, SampleFlags,
+    VehicleSample, Wheel, WheelEstimate,
 };
 
 /// A braking log on one table road with slip ramping from `s0` to `s1`.
@@ -23,17 +23,31 @@ fn braking_log(
     n: usize,
     dt: impl Fn(usize) -> f64,
 ) -> Log {
+    let slip_at = |k: usize| s0 + (s1 - s0) * k as f64 / n as f64;
+    braking_log_with(config, road, slip_at, n, dt)
+}
+
+/// A braking log on one table road with slip `slip_at(k)` at sample k.
+fn braking_log_with(
+    config: &Config,
+    road: usize,
+    slip_at: impl Fn(usize) -> f64,
+    n: usize,
+    dt: impl Fn(usize) -> f64,
+) -> Log {
     let v = &config.vehicle;
     let curve = &config.roads[road];
     let (r, j) = (v.wheel_radius_m, v.wheel_inertia_kg_m2);
     let mut log = Log::default();
-    let (mut t, mut speed) = (0.0, 30.0);
-    let ax = -0.6 * 9.80665;
-    let loads = normal_load(v, ax);
-    let slip_at = |k: usize| s0 + (s1 - s0) * k as f64 / n as f64;
+    let (mut t, mut speed) = (0.0, 45.0);
     let omega_at = |k: usize, speed: f64| (1.0 - slip_at(k)) * speed / r;
     for k in 0..n {
         let step = dt(k);
+        // The deceleration the four tyres' forces give: Σ μ·Fz = μ·M·g, less the drag,
+        // so that the log passes the force-balance check.
+        let drag = 0.5 * 1.2 * v.drag_area_m2 * speed * speed;
+        let ax = -curve.mu(slip_at(k)) * 9.80665 - drag / v.mass_kg;
+        let loads = normal_load(v, ax);
         let next_speed = speed + ax * step;
         let omega = omega_at(k, speed);
         let omega_next = omega_at(k + 1, next_speed);
@@ -117,7 +131,7 @@ fn streaming_and_batch_agree_exactly() {
 #[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn the_wheels_on_any_number_of_threads_are_the_batch() {
     let config = Config::default();
-    // 4500 samples (5 s): the synthetic car, braking at 0.6 g from 30 m/s, still rolls.
+    // 4500 samples (5 s): the synthetic car, braking at up to 0.8 g from 45 m/s, still rolls.
     let n = 4500;
     let mut log = braking_log(&config, 3, 0.01, 0.2, n, |k| 1e-3 + 1e-4 * (k % 3) as f64);
     log.wheel_speed_rad_s[1][2500] = f64::NAN;
@@ -203,8 +217,10 @@ fn continuous_mu_max_finds_a_road_between_the_curves() {
 
 #[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn continuous_mu_max_needs_slip_near_the_peak() {
-    let config = Config::default();
-    // Slip only up to 0.4 × s_op: below the 0.5 × s_op excitation, so the table's μmax.
+    // Slip only up to 0.4 × s_op: below the 0.5 × s_op excitation, so the table's μmax
+    // (with the band rule off: the default does not identify at all, see below).
+    let mut config = Config::default();
+    config.estimator.max_band_width = 0.0;
     let last = run(&scaled_wet_asphalt_log(&config, 0.9, 0.4), &config)
         .last()
         .unwrap()[0];
@@ -218,6 +234,39 @@ fn continuous_mu_max_needs_slip_near_the_peak() {
     );
 }
 
+/// Issue 21: slip only on the curves' linear part cannot tell μmax; the default says
+/// "not identified, μmax ≥ what was seen" instead of the table's guess.
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
+fn below_the_peak_the_default_answers_only_a_lower_bound() {
+    let config = Config::default();
+    let truth = 0.9 * config.roads[3].peak().mu_max;
+    let out = run(&scaled_wet_asphalt_log(&config, 0.9, 0.4), &config);
+    let last = out.last().unwrap()[0];
+    assert_eq!(last.identification, None);
+    assert!(
+        last.flags.contains(SampleFlags::LOW_EXCITATION),
+        "{:?}",
+        last.flags
+    );
+    // The lower bound is the window's largest |μ|: the RLS's μ at the ramp's end, within
+    // the 2 % its lag costs (see above) of 0.9·μ_wet(0.4·s_op), and below the truth.
+    let s_top = 0.4 * config.roads[3].peak().optimal_slip;
+    let at_top = 0.9 * config.roads[3].mu(s_top);
+    let seen = last.mu_seen.unwrap();
+    assert!(
+        (seen - at_top).abs() < 0.02 * at_top,
+        "{seen} against {at_top}"
+    );
+    assert!(seen < truth);
+    // Up to 1.5 × s_op the same road identifies, its band narrow and holding the truth.
+    let last = run(&scaled_wet_asphalt_log(&config, 0.9, 1.5), &config)
+        .last()
+        .unwrap()[0];
+    let id = last.identification.unwrap();
+    assert!(id.mu_max_lo <= truth && truth <= id.mu_max_hi, "{id:?}");
+    assert!(id.mu_max_hi - id.mu_max_lo <= config.estimator.max_band_width);
+}
+
 #[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn the_default_waits_for_a_full_window_and_the_paper_does_not() {
     let default = Config::default();
@@ -229,12 +278,22 @@ fn the_default_waits_for_a_full_window_and_the_paper_does_not() {
             .map(|i| log.time_s[i])
     };
     // The first window sample is at 1 ms (sample 0 has no force yet), so the window is
-    // full at 1 ms + T.
-    let t = first(&default).unwrap();
+    // full at 1 ms + T: with the band rule off, that is when the default identifies.
+    let full = Config {
+        estimator: roadid_core::EstimatorParams {
+            max_band_width: 0.0,
+            ..default.estimator.clone()
+        },
+        ..default.clone()
+    };
+    let t = first(&full).unwrap();
     assert!(
-        (t - (0.001 + default.estimator.window_s)).abs() < 1.5e-3,
+        (t - (0.001 + full.estimator.window_s)).abs() < 1.5e-3,
         "{t}"
     );
+    // The band rule waits, besides, for the window to reach half the band's roads'
+    // largest s_op: never earlier.
+    assert!(first(&default).unwrap() >= t);
     assert!(first(&Config::paper()).unwrap() < 0.005);
 }
 
@@ -254,28 +313,54 @@ fn irregular_sampling_uses_each_interval() {
 #[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn below_min_slip_the_identification_is_held() {
     let config = Config::default();
+    // Slip up to 0.15 on wet asphalt, back down to 0.02 over 0.3 s, then 0.02 for 0.5 s:
+    // below the 0.03 threshold, no new identification.
+    let slip_at = |k: usize| match k {
+        0..1000 => 0.05 + 0.1 * k as f64 / 1000.0,
+        1000..1300 => 0.15 - 0.13 * (k - 1000) as f64 / 300.0,
+        _ => 0.02,
+    };
+    let log = braking_log_with(&config, 3, slip_at, 1800, |_| 1e-3);
+    let out = run(&log, &config);
+    let first_below = (1000..1300)
+        .find(|&k| slip_at(k) < config.estimator.min_slip)
+        .unwrap();
+    let held = out[first_below - 1][0].identification.unwrap();
+    assert_eq!(held.road, 3);
+    for e in &out[first_below + 20..] {
+        assert!(e[0].slip.unwrap() < config.estimator.min_slip);
+        assert!(!e[0].updated);
+        assert!(e[0].flags.contains(SampleFlags::HELD));
+        assert_eq!(e[0].identification, Some(held));
+    }
+}
+
+/// A log that steps from 15 % slip to free rolling in one sample, which no wheel does:
+/// the force balance flags the step and drops the identification.
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
+fn an_unphysical_step_drops_the_identification() {
+    let config = Config::default();
     let mut log = braking_log(&config, 3, 0.05, 0.15, 1000, |_| 1e-3);
-    // Then the wheel rolls freely on the same vehicle: slip 0, no new identification.
     let end = log.sample(log.len() - 1).unwrap();
+    let v = &config.vehicle;
+    let speed = end.vehicle_speed_m_s;
+    // Coasting: drag and rolling resistance are all that slow the car.
+    let coasting = -(0.5 * 1.2 * v.drag_area_m2 * speed * speed
+        + v.rolling_resistance_coeff * v.mass_kg * 9.80665)
+        / v.mass_kg;
     for k in 1..=500 {
-        let t = end.time_s + k as f64 * 1e-3;
-        let omega = end.vehicle_speed_m_s / config.vehicle.wheel_radius_m;
         log.push(&VehicleSample {
-            time_s: t,
-            longitudinal_accel_m_s2: 0.0,
-            wheel_speed_rad_s: [omega; 4],
+            time_s: end.time_s + k as f64 * 1e-3,
+            longitudinal_accel_m_s2: coasting,
+            wheel_speed_rad_s: [speed / v.wheel_radius_m; 4],
             wheel_torque_nm: [0.0; 4],
             ..end
         });
     }
     let out = run(&log, &config);
-    let held = out[999][0].identification.unwrap();
-    assert_eq!(held.road, 3);
-    for e in &out[1000..] {
-        assert!(e[0].slip.unwrap() < config.estimator.min_slip);
-        assert!(!e[0].updated);
-        assert_eq!(e[0].identification, Some(held));
-    }
+    assert!(out[999][0].identification.is_some());
+    assert!(out[1000][0].flags.contains(SampleFlags::FORCE_BALANCE));
+    assert_eq!(out[1000][0].identification, None);
 }
 
 #[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
@@ -506,7 +591,10 @@ fn an_unphysical_mu_is_flagged_and_counted() {
         implausible > 0,
         "the test's torque must give an unphysical μ"
     );
-    assert_eq!(estimator.flag_counts()[0].mu_implausible, implausible);
+    assert_eq!(
+        estimator.flag_counts()[0].of(SampleFlags::MU_IMPLAUSIBLE),
+        implausible
+    );
 }
 
 /// What an exit 0 promises of the estimates, for the fuzz properties below: one estimate

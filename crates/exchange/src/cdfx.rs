@@ -143,7 +143,8 @@ impl Instance {
 
 /// Reads the parameters of a CDF 2.0 document; `source` names it in errors.
 pub fn read(xml: &str, source: &str) -> Result<Vec<Parameter>, ExchangeError> {
-    let mut reader = Reader::from_str(xml.trim_start_matches('\u{feff}'));
+    let text = xml.trim_start_matches('\u{feff}');
+    let mut reader = Reader::from_str(text);
     let error = |reader: &Reader<&[u8]>, message: String| ExchangeError::Syntax {
         source_name: source.into(),
         line: 0,
@@ -157,9 +158,16 @@ pub fn read(xml: &str, source: &str) -> Result<Vec<Parameter>, ExchangeError> {
     let mut out = Vec::new();
     let mut root_seen = false;
     loop {
-        let event = reader
-            .read_event()
-            .map_err(|e| error(&reader, e.to_string()))?;
+        let event = reader.read_event().map_err(|e| {
+            // A syntax error at the very end is a file cut off inside a tag.
+            match path.last() {
+                Some(open) if reader.buffer_position() >= text.len() as u64 => error(
+                    &reader,
+                    format!("the file ends inside <{open}>: it is cut off"),
+                ),
+                _ => error(&reader, e.to_string()),
+            }
+        })?;
         match event {
             Event::Start(e) => {
                 let tag = String::from_utf8_lossy(e.name().as_ref()).into_owned();

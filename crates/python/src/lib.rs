@@ -248,9 +248,19 @@ fn result_paths(logs: Vec<PathBuf>, dir: PathBuf, format: &str) -> PyResult<Vec<
     Ok(roadid_results::result_paths(&logs, &dir, format))
 }
 
+/// Each quality flag's name and bit, as `roadid_core::SampleFlags` defines them.
+#[pyfunction]
+fn flag_names() -> Vec<(&'static str, u16)> {
+    roadid_core::flags::FLAG_NAMES
+        .iter()
+        .map(|(flag, name)| (*name, flag.bits()))
+        .collect()
+}
+
 #[pymodule]
 fn _roadid(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(default_config, m)?)?;
+    m.add_function(wrap_pyfunction!(flag_names, m)?)?;
     m.add_function(wrap_pyfunction!(identify_bytes, m)?)?;
     m.add_function(wrap_pyfunction!(identify_signals, m)?)?;
     m.add_function(wrap_pyfunction!(identify_columns, m)?)?;

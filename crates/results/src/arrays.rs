@@ -16,25 +16,30 @@ use crate::columns::Column;
 pub struct ResultArrays {
     pub time: Vec<f64>,
     pub wheel: Vec<u8>,
-    pub slip: Vec<f64>,
-    pub mu: Vec<f64>,
-    pub fx: Vec<f64>,
-    pub fz: Vec<f64>,
     pub road: Vec<i32>,
-    pub mu_max: Vec<f64>,
-    pub s_op: Vec<f64>,
-    pub confidence: Vec<f64>,
-    pub mu_max_table: Vec<f64>,
-    pub scale: Vec<f64>,
-    pub scale_std: Vec<f64>,
-    pub target_slip: Vec<f64>,
     pub flags: Vec<u16>,
+    /// Every number column but `time`, in [`Column::ALL`] order ([`numeric_columns`]).
+    numbers: Vec<(Column, Vec<f64>)>,
+}
+
+/// The columns that are an estimate's numbers ([`Column::number`]), in
+/// [`Column::ALL`] order.
+pub fn numeric_columns() -> impl Iterator<Item = Column> {
+    Column::ALL.into_iter().filter(|c| {
+        !matches!(
+            c,
+            Column::Time | Column::Wheel | Column::Road | Column::Flags
+        )
+    })
 }
 
 impl ResultArrays {
     /// `log` identified with `config`: its columns, and the estimator (its flag counts).
     pub fn identify(log: &Log, config: &Config) -> Result<(ResultArrays, Estimator), ConfigError> {
-        let mut arrays = ResultArrays::default();
+        let mut arrays = ResultArrays {
+            numbers: numeric_columns().map(|c| (c, Vec::new())).collect(),
+            ..ResultArrays::default()
+        };
         let estimator = identify_log(log, config, |i, estimates| {
             for (k, e) in estimates.iter().enumerate() {
                 arrays.push(log.time_s[i], k as u8, e);
@@ -44,42 +49,32 @@ impl ResultArrays {
     }
 
     fn push(&mut self, time: f64, wheel: u8, e: &WheelEstimate) {
-        let nan = |column: Column| column.number(e).unwrap_or(f64::NAN);
         self.time.push(time);
         self.wheel.push(wheel);
-        self.slip.push(nan(Column::Slip));
-        self.mu.push(nan(Column::Mu));
-        self.fx.push(nan(Column::Fx));
-        self.fz.push(nan(Column::Fz));
         let road = e
             .identification
             .map(|d| i32::try_from(d.road).unwrap_or(-1));
         self.road.push(road.unwrap_or(-1));
-        self.mu_max.push(nan(Column::MuMax));
-        self.s_op.push(nan(Column::SOp));
-        self.confidence.push(nan(Column::Confidence));
-        self.mu_max_table.push(nan(Column::MuMaxTable));
-        self.scale.push(nan(Column::Scale));
-        self.scale_std.push(nan(Column::ScaleStd));
-        self.target_slip.push(e.target_slip);
         self.flags.push(e.flags.bits());
+        for (column, values) in &mut self.numbers {
+            values.push(column.number(e).unwrap_or(f64::NAN));
+        }
     }
 
-    /// The `f64` columns by name, in [`crate::Column::ALL`] order.
-    pub fn numbers(&self) -> [(&'static str, &[f64]); 12] {
-        [
-            ("time", &self.time),
-            ("slip", &self.slip),
-            ("mu", &self.mu),
-            ("fx", &self.fx),
-            ("fz", &self.fz),
-            ("mu_max", &self.mu_max),
-            ("s_op", &self.s_op),
-            ("confidence", &self.confidence),
-            ("mu_max_table", &self.mu_max_table),
-            ("scale", &self.scale),
-            ("scale_std", &self.scale_std),
-            ("target_slip", &self.target_slip),
-        ]
+    /// The `f64` columns by name, `time` first, then in [`crate::Column::ALL`] order.
+    pub fn numbers(&self) -> impl Iterator<Item = (&'static str, &[f64])> {
+        let time = std::iter::once(("time", self.time.as_slice()));
+        time.chain(self.numbers.iter().map(|(c, v)| (c.name(), v.as_slice())))
+    }
+
+    /// The column `column`'s values, if it is a number column.
+    pub fn column(&self, column: Column) -> Option<&[f64]> {
+        if column == Column::Time {
+            return Some(&self.time);
+        }
+        self.numbers
+            .iter()
+            .find(|(c, _)| *c == column)
+            .map(|(_, v)| v.as_slice())
     }
 }

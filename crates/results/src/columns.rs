@@ -34,6 +34,13 @@ pub enum Column {
     SOp,
     /// The identification's confidence, 0 to 1.
     Confidence,
+    /// The lowest μmax the window's samples allow: the identification's band, or the
+    /// largest |μ| seen where nothing is identified.
+    MuMaxLo,
+    /// The highest μmax the window's samples allow (identified only).
+    MuMaxHi,
+    /// The largest |μ| in the recognition window: the certain lower bound on μmax.
+    MuSeen,
     /// μmax of the recognised road in the table.
     MuMaxTable,
     /// The fitted scale of the road's curve.
@@ -48,7 +55,7 @@ pub enum Column {
 
 impl Column {
     /// Every column, in the default order.
-    pub const ALL: [Column; 15] = [
+    pub const ALL: [Column; 18] = [
         Column::Time,
         Column::Wheel,
         Column::Slip,
@@ -59,6 +66,9 @@ impl Column {
         Column::MuMax,
         Column::SOp,
         Column::Confidence,
+        Column::MuMaxLo,
+        Column::MuMaxHi,
+        Column::MuSeen,
         Column::MuMaxTable,
         Column::Scale,
         Column::ScaleStd,
@@ -79,6 +89,9 @@ impl Column {
             Column::MuMax => "mu_max",
             Column::SOp => "s_op",
             Column::Confidence => "confidence",
+            Column::MuMaxLo => "mu_max_lo",
+            Column::MuMaxHi => "mu_max_hi",
+            Column::MuSeen => "mu_seen",
             Column::MuMaxTable => "mu_max_table",
             Column::Scale => "scale",
             Column::ScaleStd => "scale_std",
@@ -100,6 +113,9 @@ impl Column {
             Column::MuMax => id.map(|d| d.mu_max),
             Column::SOp => id.map(|d| d.optimal_slip),
             Column::Confidence => id.map(|d| d.confidence),
+            Column::MuMaxLo => id.map(|d| d.mu_max_lo).or(e.mu_seen),
+            Column::MuMaxHi => id.map(|d| d.mu_max_hi),
+            Column::MuSeen => e.mu_seen,
             Column::MuMaxTable => id.map(|d| d.mu_max_table),
             Column::Scale => id.map(|d| d.scale),
             Column::ScaleStd => id.map(|d| d.scale_std()),

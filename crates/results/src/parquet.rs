@@ -84,6 +84,7 @@ fn varies(column: Column) -> bool {
             | Column::Fx
             | Column::Fz
             | Column::Confidence
+            | Column::MuSeen
             | Column::Scale
             | Column::ScaleStd
     )

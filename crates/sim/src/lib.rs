@@ -7,7 +7,7 @@
 //!
 //! Modules: [`tyre`] (truth μ-s and the track), [`params`] (vehicle), [`control`]
 //! (ABS and PID), [`model`] (equations and integration), [`run`] (sensors, recording),
-//! [`mod@scenario`] (presets).
+//! [`sensors`] (faults and buses), [`mod@scenario`] (presets).
 
 pub mod can;
 pub mod control;
@@ -16,7 +16,9 @@ pub mod output;
 pub mod params;
 pub mod run;
 pub mod scenario;
+pub mod sensors;
 pub mod tyre;
 
 pub use run::{simulate, Scenario, SensorNoise, SimLog, SimOptions};
-pub use scenario::{scenario, scenarios};
+pub use scenario::{all_scenarios, realistic_scenarios, scenario, scenarios};
+pub use sensors::SensorModel;

@@ -4,13 +4,16 @@
 //! - Deterministic: the same scenario, seed and rate give the same log, bit for bit.
 //! - Sensors are sampled every `round(1/(rate·step))` integration steps (default 1 kHz):
 //!   wheel speed with white noise then quantised like an ABS sensor, torque, speed
-//!   and acceleration with white noise. The sensor model is [`SensorNoise`].
+//!   and acceleration with white noise ([`SensorNoise`]); then the scenario's
+//!   [`SensorModel`]: a torque gain, an a_x bias, dropouts and, with a CAN rate, every
+//!   signal measured at each integration step and sent as its interval mean, and a
+//!   late, slow GNSS speed.
 //! - When the scenario asks for it, a roadid [`Estimator`] runs on the measured
 //!   samples and its identified s_op is the slip controller's target (Section 4.2).
 //! - The run ends at `duration_s`, or when the vehicle has slowed below `stop_speed_m_s`.
 
 use rand::rngs::SmallRng;
-use rand::SeedableRng;
+use rand::{RngExt, SeedableRng};
 use rand_distr::{Distribution, Normal};
 use roadid_core::road::grippiest_road;
 use roadid_core::slip::slip_ratio;
@@ -18,6 +21,7 @@ use roadid_core::{Config, Estimator, Log, VehicleSample};
 
 use crate::model::{DrivelineTruth, Inputs, Model, WheelTruth, INTEGRATION_STEP_S};
 use crate::params::SimVehicle;
+use crate::sensors::{BusSignal, LaggedSpeed, SensorModel};
 use crate::tyre::Track;
 
 /// Standard deviations of the sensors' white noise, and the wheel-speed quantum.
@@ -60,6 +64,8 @@ pub struct Scenario {
     pub duration_s: f64,
     pub stop_speed_m_s: f64,
     pub noise: SensorNoise,
+    /// Faults and buses beyond white noise.
+    pub sensors: SensorModel,
     /// Feed the estimator's live target slip to the brake controller.
     pub estimator_in_the_loop: bool,
 }
@@ -116,6 +122,12 @@ pub struct SimLog {
 struct Sensors {
     rng: SmallRng,
     noise: SensorNoise,
+    model: SensorModel,
+    /// With a CAN rate: the eleven signals on the bus, in [`VehicleSample`] order, and
+    /// the next frame's time.
+    bus: [BusSignal; 11],
+    next_frame_s: f64,
+    gnss: LaggedSpeed,
 }
 
 impl Sensors {
@@ -139,17 +151,88 @@ impl Sensors {
 
     fn measure(&mut self, state: &crate::model::State, truth: &[WheelTruth; 4]) -> VehicleSample {
         let n = self.noise;
+        let m = self.model;
         VehicleSample {
             time_s: state.time_s,
             vehicle_speed_m_s: state.speed_m_s + self.gaussian(n.vehicle_speed_m_s),
-            longitudinal_accel_m_s2: state.specific_force_m_s2 + self.gaussian(n.accel_m_s2),
+            longitudinal_accel_m_s2: state.specific_force_m_s2
+                + m.accel_bias_m_s2
+                + self.gaussian(n.accel_m_s2),
             wheel_speed_rad_s: std::array::from_fn(|w| {
                 self.wheel_speed(state.wheel_speed_rad_s[w])
             }),
             wheel_torque_nm: std::array::from_fn(|w| {
-                truth[w].torque_nm + self.gaussian(n.torque_nm)
+                m.torque_gain * truth[w].torque_nm + self.gaussian(n.torque_nm)
             }),
         }
+    }
+
+    /// With a CAN rate, measures at every integration step: the bus's frames take the
+    /// interval's mean. Without one, nothing (the log samples are measured as they fall).
+    fn step(&mut self, state: &crate::model::State, truth: &[WheelTruth; 4]) {
+        let Some(rate) = self.model.can_rate_hz else {
+            return;
+        };
+        let frame = state.time_s >= self.next_frame_s;
+        if frame {
+            self.next_frame_s = state.time_s + 1.0 / rate;
+        }
+        let measured = self.measure(state, truth);
+        let values = sample_values(&measured);
+        for (signal, value) in self.bus.iter_mut().zip(values) {
+            signal.measure(value, frame);
+        }
+    }
+
+    /// What the log records at a sample: the measurement, or the bus's held frames;
+    /// then the GNSS speed and the dropouts.
+    fn record(&mut self, state: &crate::model::State, truth: &[WheelTruth; 4]) -> VehicleSample {
+        let mut sample = match self.model.can_rate_hz {
+            None => self.measure(state, truth),
+            Some(_) => {
+                let mut values = [0.0; 11];
+                for (v, signal) in values.iter_mut().zip(&mut self.bus) {
+                    *v = signal.held().unwrap_or(f64::NAN);
+                }
+                from_values(state.time_s, values)
+            }
+        };
+        if let Some(rate) = self.model.speed_rate_hz {
+            let v = state.speed_m_s + self.gaussian(self.noise.vehicle_speed_m_s);
+            sample.vehicle_speed_m_s =
+                self.gnss
+                    .measure(state.time_s, v, rate, self.model.speed_lag_s);
+        }
+        if self.model.dropout_probability > 0.0
+            && self.rng.random::<f64>() < self.model.dropout_probability
+        {
+            let mut values = sample_values(&sample);
+            let lost = self.rng.random_range(0..values.len());
+            values[lost] = f64::NAN;
+            sample = from_values(sample.time_s, values);
+        }
+        sample
+    }
+}
+
+/// A sample's eleven signals: vx, a_x, the wheel speeds, the torques.
+fn sample_values(s: &VehicleSample) -> [f64; 11] {
+    let mut v = [0.0; 11];
+    v[0] = s.vehicle_speed_m_s;
+    v[1] = s.longitudinal_accel_m_s2;
+    v[2..6].copy_from_slice(&s.wheel_speed_rad_s);
+    v[6..10].copy_from_slice(&s.wheel_torque_nm);
+    v
+}
+
+/// [`sample_values`]' inverse; the eleventh value is unused.
+fn from_values(time_s: f64, v: [f64; 11]) -> VehicleSample {
+    VehicleSample {
+        time_s,
+        vehicle_speed_m_s: v[0],
+        longitudinal_accel_m_s2: v[1],
+        wheel_speed_rad_s: [v[2], v[3], v[4], v[5]],
+        wheel_torque_nm: [v[6], v[7], v[8], v[9]],
     }
 }
 
@@ -183,6 +266,10 @@ pub fn simulate(scenario: &Scenario, options: SimOptions) -> SimLog {
     let mut sensors = Sensors {
         rng: SmallRng::seed_from_u64(options.seed),
         noise: scenario.noise,
+        model: scenario.sensors,
+        bus: [BusSignal::default(); 11],
+        next_frame_s: f64::NEG_INFINITY,
+        gnss: LaggedSpeed::default(),
     };
     let config = Config {
         vehicle: scenario.vehicle.body.clone(),
@@ -207,9 +294,12 @@ pub fn simulate(scenario: &Scenario, options: SimOptions) -> SimLog {
     let mut last: Option<([WheelTruth; 4], DrivelineTruth)> = None;
     let max_steps = (scenario.duration_s / INTEGRATION_STEP_S).round() as usize;
     for step in 0..=max_steps {
+        if let Some((truth, _)) = &last {
+            sensors.step(&model.state, truth);
+        }
         if step % steps_per_sample == 0 {
             if let Some((truth, driveline)) = last {
-                let measured = sensors.measure(&model.state, &truth);
+                let measured = sensors.record(&model.state, &truth);
                 if let Some(est) = estimator.as_mut() {
                     targets = est.push(&measured).map(|e| e.target_slip);
                 }

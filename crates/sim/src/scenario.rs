@@ -1,6 +1,9 @@
 //! The scenario presets: the paper's CarSim experiments (Section 4) and low-friction cases.
 //!
-//! Contract: [`scenarios`] lists every preset; [`scenario`] finds one by name. The
+//! Contract: [`scenarios`] lists the paper's presets (the tuning panel's checks),
+//! [`realistic_scenarios`] the imperfect-data ones of issue 21 (tyres unlike the table,
+//! production sensors, a locked wheel, mild braking, a wrong torque signal), and
+//! [`all_scenarios`] both; [`scenario`] finds one of all by name. The
 //! paper's road of μmax = 1.074 is dry cement's curve scaled to that peak, so that truth
 //! is *not* one of the table's six curves (see `docs/simulator.md`).
 
@@ -8,8 +11,9 @@ use roadid_core::{paper_road_table, Road};
 
 use crate::control::BrakeControl;
 use crate::model::Inputs;
-use crate::params::{Profile, SimVehicle};
+use crate::params::{DrivenAxle, Profile, SimVehicle};
 use crate::run::{Scenario, SensorNoise};
+use crate::sensors::SensorModel;
 use crate::tyre::{Surface, Track, TyreModel};
 
 const KMH: f64 = 1.0 / 3.6;
@@ -78,6 +82,7 @@ fn preset(
         duration_s: 10.0,
         stop_speed_m_s: -1.0,
         noise: SensorNoise::TYPICAL,
+        sensors: SensorModel::IDEAL,
         estimator_in_the_loop: false,
     }
 }
@@ -174,6 +179,109 @@ pub fn scenarios() -> Vec<Scenario> {
     ]
 }
 
+/// A Magic Formula surface, named by its figures.
+fn magic_formula(mu_max: f64, optimal_slip: f64, shape: f64) -> Surface {
+    Surface::new(
+        format!("Magic Formula {mu_max} at s {optimal_slip}, C {shape}"),
+        TyreModel::magic_formula_shaped(mu_max, optimal_slip, shape),
+    )
+}
+
+/// A brush-model surface, named by its figures.
+fn brush(mu_max: f64, slip_stiffness: f64) -> Surface {
+    Surface::new(
+        format!("brush {mu_max}, C_s {slip_stiffness}"),
+        TyreModel::Brush {
+            mu_max,
+            slip_stiffness,
+        },
+    )
+}
+
+/// The imperfect-data scenarios: what real logs bring (issue 21).
+pub fn realistic_scenarios() -> Vec<Scenario> {
+    let mut rear_driven = SimVehicle::default();
+    rear_driven.driveline.ratios.driven_axle = DrivenAxle::Rear;
+    let pulses = |level: f64, period_s: f64, until_s: f64| {
+        let mut points = vec![(0.0, 0.0)];
+        let mut t = 0.5;
+        while t < until_s {
+            points.extend([
+                (t, 0.0),
+                (t + 0.2, level),
+                (t + period_s / 2.0, level),
+                (t + period_s / 2.0 + 0.2, 0.0),
+            ]);
+            t += period_s;
+        }
+        Profile::new(&points)
+    };
+    vec![
+        Scenario {
+            sensors: SensorModel::PRODUCTION,
+            ..braking(
+                "production-abs",
+                "ABS stop from 100 km/h on a Magic Formula road of 1.15 at s 0.15, through production sensors: 100 Hz CAN, a 10 Hz GNSS speed 0.1 s late, a_x 0.05 m/s² off, brake torque 15 % high.",
+                Track::uniform(magic_formula(1.15, 0.15, 1.65)),
+                100.0,
+                abs(emergency_pedal(0.2)),
+            )
+        },
+        braking(
+            "mild-wet-braking",
+            "Mild braking (about 0.33 g) from 80 km/h on a wet road of 0.78 at s 0.11: the slip stays far below the peak.",
+            Track::uniform(magic_formula(0.78, 0.11, 1.5)),
+            80.0,
+            BrakeControl::Pedal(Profile::new(&[(0.0, 0.0), (0.2, 0.0), (0.6, 21.0)])),
+        ),
+        braking(
+            "locked-wheel-stop",
+            "Full pedal without ABS from 60 km/h on a road of 0.5: the wheels lock.",
+            Track::uniform(magic_formula(0.5, 0.1, 1.65)),
+            60.0,
+            BrakeControl::Pedal(emergency_pedal(0.2)),
+        ),
+        traction(
+            "slope-traction",
+            "Throttle with a dip on a brush-model tyre of 1.0 whose low-slip slope (C_s 14) is half the table's.",
+            Track::uniform(brush(1.0, 14.0)),
+            Profile::new(&[(0.0, 0.0), (0.5, 0.9), (5.0, 0.9), (5.5, 0.3), (8.0, 0.3), (8.5, 0.9), (12.0, 0.9)]),
+            12.0,
+        ),
+        Scenario {
+            vehicle: rear_driven,
+            ..traction(
+                "rwd-wet-traction",
+                "Rear-wheel drive, full throttle from 10 km/h on a wet Magic Formula road of 0.6 at s 0.09 (C 1.4).",
+                Track::uniform(magic_formula(0.6, 0.09, 1.4)),
+                Profile::new(&[(0.0, 0.0), (0.3, 1.0)]),
+                8.0,
+            )
+        },
+        Scenario {
+            sensors: SensorModel {
+                torque_gain: 4.0,
+                ..SensorModel::IDEAL
+            },
+            initial_speed_m_s: 1.0,
+            ..traction(
+                "creep-wrong-torque",
+                "A parking-lot creep on dry asphalt in throttle pulses, whose torque signal reads four times too high (a wrong engine-torque map).",
+                Track::uniform(table("dry asphalt")),
+                pulses(0.08, 3.0, 20.0),
+                20.0,
+            )
+        },
+    ]
+}
+
+/// The paper's presets and the imperfect-data ones.
+pub fn all_scenarios() -> Vec<Scenario> {
+    let mut all = scenarios();
+    all.extend(realistic_scenarios());
+    all
+}
+
 pub fn scenario(name: &str) -> Option<Scenario> {
-    scenarios().into_iter().find(|s| s.name == name)
+    all_scenarios().into_iter().find(|s| s.name == name)
 }

@@ -6,6 +6,11 @@
 //! - The Magic Formula variant (`D·sin(C·atan(B·s))`, E = 0) has its peak at exactly
 //!   `mu_max` and `optimal_slip`: `B = tan(π/(2C))/optimal_slip`. So truth need not be
 //!   one of the table's six curves (the paper's CarSim road was μmax = 1.074).
+//! - The brush model (parabolic contact pressure, one friction coefficient, Pacejka's
+//!   *Tyre and Vehicle Dynamics* §3.2) with normalised slip stiffness C_s:
+//!   `μ(s) = μmax·(3θs − 3(θs)² + (θs)³)` with θ = C_s/(3·μmax), up to full sliding at
+//!   `s = 1/θ`, then μmax. Its slope at zero slip, C_s, is free: a tyre whose low-slip
+//!   slope is unlike the table's.
 
 use roadid_core::{Road, RoadPeak};
 
@@ -17,6 +22,10 @@ pub enum TyreModel {
         optimal_slip: f64,
         shape: f64,
     },
+    Brush {
+        mu_max: f64,
+        slip_stiffness: f64,
+    },
 }
 
 impl TyreModel {
@@ -26,6 +35,15 @@ impl TyreModel {
             mu_max,
             optimal_slip,
             shape: 1.65,
+        }
+    }
+
+    /// A Magic Formula tyre of shape factor `shape` (1 < C < 2; 1.65 is usual).
+    pub fn magic_formula_shaped(mu_max: f64, optimal_slip: f64, shape: f64) -> Self {
+        TyreModel::MagicFormula {
+            mu_max,
+            optimal_slip,
+            shape,
         }
     }
 
@@ -40,6 +58,13 @@ impl TyreModel {
                 let b = (std::f64::consts::FRAC_PI_2 / shape).tan() / optimal_slip;
                 mu_max * (shape * (b * slip).atan()).sin()
             }
+            TyreModel::Brush {
+                mu_max,
+                slip_stiffness,
+            } => {
+                let x = (slip_stiffness * slip / (3.0 * mu_max)).min(1.0);
+                mu_max * (3.0 * x - 3.0 * x * x + x * x * x)
+            }
         }
     }
 
@@ -53,6 +78,14 @@ impl TyreModel {
             } => RoadPeak {
                 mu_max: *mu_max,
                 optimal_slip: *optimal_slip,
+                interior: true,
+            },
+            TyreModel::Brush {
+                mu_max,
+                slip_stiffness,
+            } => RoadPeak {
+                mu_max: *mu_max,
+                optimal_slip: 3.0 * mu_max / slip_stiffness,
                 interior: true,
             },
         }
@@ -131,6 +164,22 @@ mod tests {
             assert!(tyre.mu(s) < 1.074, "s={s}");
         }
         assert_eq!(tyre.mu(0.0), 0.0);
+    }
+
+    #[test]
+    fn the_brush_model_has_its_slope_and_slides_at_its_peak() {
+        let tyre = TyreModel::Brush {
+            mu_max: 0.9,
+            slip_stiffness: 20.0,
+        };
+        // Slope C_s at zero slip: μ(1e-6)/1e-6 within the curvature's 2·C_s²/(3μ)·1e-6.
+        assert!((tyre.mu(1e-6) / 1e-6 - 20.0).abs() < 1e-3);
+        let peak = tyre.peak();
+        assert!((peak.optimal_slip - 0.135).abs() < 1e-12);
+        assert!((tyre.mu(peak.optimal_slip) - 0.9).abs() < 1e-12);
+        assert_eq!(tyre.mu(0.5), 0.9);
+        // Half way to sliding, θs = 1/2: μmax·(3/2 − 3/4 + 1/8) = 0.875·μmax.
+        assert!((tyre.mu(0.0675) - 0.875 * 0.9).abs() < 1e-12);
     }
 
     #[test]

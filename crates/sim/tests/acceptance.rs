@@ -3,7 +3,7 @@
 //! Each test states the figure it reproduces and its tolerance. Seeds 1–3 (sensor noise)
 //! are all checked, so no result rests on one lucky noise draw.
 
-use roadid_core::{identify_log, Config, Wheel, WheelEstimate};
+use roadid_core::{identify_log, Config, SampleFlags, Wheel, WheelEstimate};
 use roadid_sim::{scenario, simulate, SimLog, SimOptions};
 
 const SEEDS: [u64; 3] = [1, 2, 3];
@@ -80,10 +80,13 @@ fn paper_braking_continuous_mu_max_is_within_0_01_of_the_preset() {
 }
 
 /// Section 4.1, Figs. 11–16: traction with a dip to 15 % throttle in a high gear. The
-/// paper finds 1.08 where slip allows, and no identification in the dip.
+/// paper finds 1.08 where slip allows, and no identification in the dip. Its slip stays
+/// below 0.04 (a quarter of the road's s_op), where only the table's slopes tell the
+/// roads apart: the paper's result holds with the band rule off, which trusts them.
 #[test]
 fn paper_traction_identifies_where_slip_allows_and_not_in_the_dip() {
-    let config = Config::default();
+    let mut config = Config::default();
+    config.estimator.max_band_width = 0.0;
     let threshold = config.estimator.min_slip;
     for seed in SEEDS {
         let (sim, out) = run("paper-traction", seed, &config);
@@ -116,6 +119,36 @@ fn paper_traction_identifies_where_slip_allows_and_not_in_the_dip() {
         // The undriven rear wheels barely slip at all: never identified.
         let rear = Wheel::RearLeft as usize;
         assert!(out.iter().all(|e| e[rear].identification.is_none()));
+    }
+}
+
+/// Issue 21: the same run with the default. A tyre of another slope would give the same
+/// samples on another road, so the default does not identify; it reports the lower
+/// bound, the window's largest |μ|, which never exceeds the road's 1.074 and reaches 0.6.
+#[test]
+fn paper_traction_by_default_reports_only_the_lower_bound() {
+    let config = Config::default();
+    for seed in SEEDS {
+        let (_, out) = run("paper-traction", seed, &config);
+        let fl = Wheel::FrontLeft as usize;
+        assert!(
+            out.iter().all(|e| e[fl].identification.is_none()),
+            "seed {seed}"
+        );
+        let excited = out
+            .iter()
+            .filter(|e| e[fl].slip.is_some_and(|s| s >= config.estimator.min_slip))
+            .count();
+        let flagged = out
+            .iter()
+            .filter(|e| e[fl].flags.contains(SampleFlags::LOW_EXCITATION))
+            .count();
+        assert!(
+            flagged >= 1000 && flagged <= excited,
+            "seed {seed}: {flagged} of {excited}"
+        );
+        let seen = out.iter().filter_map(|e| e[fl].mu_seen).fold(0.0, f64::max);
+        assert!((0.6..=1.074).contains(&seen), "seed {seed}: {seen}");
     }
 }
 

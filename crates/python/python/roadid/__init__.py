@@ -34,13 +34,7 @@ __all__ = ["identify", "read_log", "default_config", "FLAG_NAMES", "WHEELS"]
 #: The wheels, in the order of the ``wheel`` codes.
 WHEELS = ("fl", "fr", "rl", "rr")
 #: Each quality flag's bit, as ``roadid_core::SampleFlags`` defines them.
-FLAG_NAMES = {
-    "missing_input": 1 << 0,
-    "out_of_range": 1 << 1,
-    "time_not_increasing": 1 << 2,
-    "mu_implausible": 1 << 3,
-    "held": 1 << 4,
-}
+FLAG_NAMES = dict(_roadid.flag_names())
 
 
 def default_config() -> dict:

@@ -1,0 +1,243 @@
+//! Whether an identification can be trusted: the measurement behind issue 21's figures
+//! in `docs/method.md` ("Knowing when it does not know").
+//!
+//! `cargo run --release -p roadid-report --example trust [held-out]`
+//!
+//! Runs every simulator scenario (the paper's and the imperfect-data ones) at 1 kHz and
+//! at 100 Hz, over seeds 1–3, or with `held-out` the held-out set: scenarios on tyres and
+//! sensors no default was tuned on, seeds 1001–1003. For the default configuration and
+//! the paper's plain method, side by side on the same logs, it prints per scenario and
+//! over all four wheels:
+//! - `shown`: the share of samples that carry an identification (held or new);
+//! - `wrong`: of those, the share more than 0.1 off the true μmax (confident-wrong);
+//! - `band`: of those, the share whose [mu_max_lo, mu_max_hi] holds the true μmax;
+//! - `hit`: where the true slip over the last T reached half the true s_op, the share
+//!   identified within 0.1 of the truth (`-` where it never did);
+//! - `lock`, `fbal`: the shares of samples flagged `wheel_locked` and `force_balance`;
+//! - `lat`: the worst latency after a road change [s], from the change under a wheel to
+//!   its first identification within 0.1 of the new road (`-` without a change; `never`
+//!   counts the changes after which the wheel was excited but never right).
+
+use roadid_core::{identify_log, Config, SampleFlags, WheelEstimate};
+use roadid_sim::tyre::{Surface, Track, TyreModel};
+use roadid_sim::{all_scenarios, scenario, simulate, Scenario, SensorModel, SimLog, SimOptions};
+
+const TOLERANCE: f64 = 0.1;
+
+#[derive(Default)]
+struct Tally {
+    samples: usize,
+    shown: usize,
+    wrong: usize,
+    in_band: usize,
+    excited: usize,
+    hits: usize,
+    locked: usize,
+    balance: usize,
+    latency: Option<f64>,
+    changes: usize,
+    missed: usize,
+}
+
+impl Tally {
+    fn add(&mut self, sim: &SimLog, out: &[[WheelEstimate; 4]], window_s: f64) {
+        for w in 0..4 {
+            let truth = &sim.truth[w];
+            let mut change: Option<f64> = None;
+            let mut excited_since = false;
+            let mut recent: std::collections::VecDeque<(f64, f64)> = Default::default();
+            for (i, e) in out.iter().map(|e| &e[w]).enumerate() {
+                let t = sim.log.time_s[i];
+                let (mu_true, s_op) = (truth.mu_max[i], truth.optimal_slip[i]);
+                recent.push_back((t, truth.slip[i].abs()));
+                while recent.front().is_some_and(|&(t0, _)| t0 < t - window_s) {
+                    recent.pop_front();
+                }
+                if i > 0 && truth.surface[i] != truth.surface[i - 1] {
+                    self.missed += usize::from(change.is_some() && excited_since);
+                    change = Some(t);
+                    excited_since = false;
+                    self.changes += 1;
+                }
+                self.samples += 1;
+                self.locked += usize::from(e.flags.contains(SampleFlags::WHEEL_LOCKED));
+                self.balance += usize::from(e.flags.contains(SampleFlags::FORCE_BALANCE));
+                let right = e
+                    .identification
+                    .is_some_and(|id| (id.mu_max - mu_true).abs() <= TOLERANCE);
+                if let Some(id) = e.identification {
+                    self.shown += 1;
+                    self.wrong += usize::from(!right);
+                    self.in_band += usize::from(id.mu_max_lo <= mu_true && mu_true <= id.mu_max_hi);
+                }
+                let max_slip = recent.iter().map(|&(_, s)| s).fold(0.0, f64::max);
+                if max_slip >= 0.5 * s_op {
+                    excited_since = true;
+                    self.excited += 1;
+                    self.hits += usize::from(right);
+                }
+                if let Some(since) = change.filter(|_| right && e.updated) {
+                    let lat = t - since;
+                    self.latency = Some(self.latency.map_or(lat, |l: f64| l.max(lat)));
+                    change = None;
+                }
+            }
+            self.missed += usize::from(change.is_some() && excited_since);
+        }
+    }
+
+    fn line(&self) -> String {
+        let share = |n: usize, of: usize| {
+            if of == 0 {
+                "   -".to_string()
+            } else {
+                format!("{:3.0}%", 100.0 * n as f64 / of as f64)
+            }
+        };
+        let latency = match (self.changes, self.missed, self.latency) {
+            (0, _, _) => "-".to_string(),
+            (_, m, _) if m > 0 => format!("never ({m} of {})", self.changes),
+            (_, _, Some(l)) => format!("{l:.2}"),
+            _ => "never".to_string(),
+        };
+        format!(
+            "shown {} wrong {} band {} hit {} lock {} fbal {} lat {latency}",
+            share(self.shown, self.samples),
+            share(self.wrong, self.shown),
+            share(self.in_band, self.shown),
+            share(self.hits, self.excited),
+            share(self.locked, self.samples),
+            share(self.balance, self.samples),
+        )
+    }
+}
+
+fn mf(mu_max: f64, optimal_slip: f64, shape: f64) -> Surface {
+    Surface::new(
+        format!("MF {mu_max}"),
+        TyreModel::magic_formula_shaped(mu_max, optimal_slip, shape),
+    )
+}
+
+/// The held-out scenarios: tyres and sensors the defaults were never measured on.
+fn held_out() -> Vec<Scenario> {
+    let base = |name: &str| scenario(name).expect("a preset");
+    let with = |name: &'static str, from: &str, track: Track, sensors: SensorModel| Scenario {
+        name,
+        track,
+        sensors,
+        ..base(from)
+    };
+    let brush = Surface::new(
+        "brush 0.7",
+        TyreModel::Brush {
+            mu_max: 0.7,
+            slip_stiffness: 25.0,
+        },
+    );
+    let gain = |g: f64| SensorModel {
+        torque_gain: g,
+        ..SensorModel::IDEAL
+    };
+    vec![
+        with(
+            "held-abs-mf-c1.9",
+            "production-abs",
+            Track::uniform(mf(0.9, 0.12, 1.9)),
+            SensorModel::PRODUCTION,
+        ),
+        with(
+            "held-abs-brush",
+            "snow-braking",
+            Track::uniform(brush),
+            gain(0.9),
+        ),
+        with(
+            "held-abs-snowy-c1.3",
+            "ice-braking",
+            Track::uniform(mf(0.35, 0.08, 1.3)),
+            SensorModel::IDEAL,
+        ),
+        with(
+            "held-dry-to-wet",
+            "paper-braking",
+            Track::joint(vec![
+                (f64::NEG_INFINITY, mf(1.0, 0.14, 1.6)),
+                (60.0, mf(0.5, 0.1, 1.5)),
+            ]),
+            SensorModel::IDEAL,
+        ),
+        with(
+            "held-locked-c1.5",
+            "locked-wheel-stop",
+            Track::uniform(mf(0.3, 0.09, 1.5)),
+            SensorModel::IDEAL,
+        ),
+        with(
+            "held-mild-braking",
+            "mild-wet-braking",
+            Track::uniform(mf(0.95, 0.13, 1.8)),
+            gain(1.1),
+        ),
+        with(
+            "held-traction-brush",
+            "slope-traction",
+            Track::uniform(Surface::new(
+                "brush 0.9",
+                TyreModel::Brush {
+                    mu_max: 0.9,
+                    slip_stiffness: 40.0,
+                },
+            )),
+            SensorModel::IDEAL,
+        ),
+    ]
+}
+
+fn main() {
+    let held = std::env::args().nth(1).is_some_and(|a| a == "held-out");
+    let (set, seeds): (Vec<Scenario>, [u64; 3]) = if held {
+        (held_out(), [1001, 1002, 1003])
+    } else {
+        (all_scenarios(), [1, 2, 3])
+    };
+    let configs = [("default", Config::default()), ("paper", Config::paper())];
+    for rate_hz in [1000.0, 100.0] {
+        println!("## {rate_hz} Hz, seeds {seeds:?}");
+        let mut totals: Vec<Tally> = configs.iter().map(|_| Tally::default()).collect();
+        for s in &set {
+            let mut tallies: Vec<Tally> = configs.iter().map(|_| Tally::default()).collect();
+            for seed in seeds {
+                let sim = simulate(s, SimOptions { seed, rate_hz });
+                for ((_, base), tally) in configs.iter().zip(&mut tallies) {
+                    let config = Config {
+                        vehicle: sim.vehicle.clone(),
+                        ..base.clone()
+                    };
+                    let mut out = Vec::new();
+                    if identify_log(&sim.log, &config, |_, e| out.push(*e)).is_ok() {
+                        tally.add(&sim, &out, config.estimator.window_s);
+                    }
+                }
+            }
+            for ((name, _), (tally, total)) in configs.iter().zip(tallies.iter().zip(&mut totals)) {
+                println!("{:22} {name:8} {}", s.name, tally.line());
+                for (a, b) in [
+                    (&mut total.samples, tally.samples),
+                    (&mut total.shown, tally.shown),
+                    (&mut total.wrong, tally.wrong),
+                    (&mut total.in_band, tally.in_band),
+                    (&mut total.excited, tally.excited),
+                    (&mut total.hits, tally.hits),
+                    (&mut total.locked, tally.locked),
+                    (&mut total.balance, tally.balance),
+                ] {
+                    *a += b;
+                }
+            }
+        }
+        for ((name, _), total) in configs.iter().zip(&totals) {
+            println!("{:22} {name:8} {}", "all", total.line());
+        }
+    }
+}
