@@ -105,6 +105,11 @@ pub struct EstimatorParams {
     /// Identify only where the window's μmax band ([`crate::window::MuMaxBand`]) is at
     /// most this wide; wider is `low_excitation`. 0 turns the rule off.
     pub max_band_width: f64,
+    /// Act on the plausibility flags (`crate::flags`): keep what they find out of the
+    /// window and the identification, drop a held identification the force balance or
+    /// a larger |μ| contradicts, scale the torques by the balance's gain. Off, the flags
+    /// are only reported (the paper's method).
+    pub plausibility_rules: bool,
 }
 
 /// The default minimum speed: below 3 m/s a wheel-speed sensor's noise (0.05 rad/s on a
@@ -127,6 +132,7 @@ impl Default for EstimatorParams {
             require_full_window: true,
             force_balance_tolerance: 0.1,
             max_band_width: 0.2,
+            plausibility_rules: true,
             min_speed_m_s: DEFAULT_MIN_SPEED_M_S,
             forgetting_time_s: DEFAULT_FORGETTING_TIME_S,
             ..Self::paper()
@@ -153,6 +159,7 @@ impl EstimatorParams {
             require_full_window: false,
             force_balance_tolerance: 0.0,
             max_band_width: 0.0,
+            plausibility_rules: false,
         }
     }
 }

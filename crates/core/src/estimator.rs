@@ -13,6 +13,10 @@
 //!   changes no state, is counted in [`WheelEstimator::skipped`] and
 //!   [`WheelEstimator::flag_counts`], and its estimate carries only the held
 //!   identification and the flag that says why ([`SampleFlags`]).
+//! - With `plausibility_rules` off (the paper's method), every flag is still raised, but
+//!   only `mu_implausible` keeps μ out of the window, only the input flags,
+//!   `mu_implausible` and `low_speed` keep a sample from identifying, and nothing drops
+//!   a held identification or scales a torque. What follows is with them on.
 //! - A μ that does not measure the road is reported, flagged and kept out of the
 //!   recognition window ([`SampleFlags::NO_MU`]): beyond the physical
 //!   ([`SignalLimits::max_abs_mu`]), a wheel braked at a slip ≥ [`LOCK_SLIP`] (locked:
@@ -35,8 +39,9 @@
 //!   [`CONTRADICTION_MARGIN`]: the road gives more friction than it allows.
 //! - A band is at least ±[`BAND_MIN_HALF_WIDTH`] about its μmax.
 //! - With `max_band_width` > 0, the window must also reach
-//!   `continuous_min_excitation` × the largest s_op among the band's roads: below,
-//!   some road the samples fit has not shown its peak, so its μmax is a guess.
+//!   `continuous_min_excitation` × the largest s_op among the band's roads and the
+//!   recognised one: below, some road the samples fit has not shown its peak, so its
+//!   μmax is a guess.
 //! - Every identification carries its band, [`Identification::mu_max_lo`] to
 //!   [`Identification::mu_max_hi`], which holds its μmax; every estimate carries the
 //!   window's largest |μ| ([`WheelEstimate::mu_seen`]), the certain lower bound.
@@ -325,7 +330,7 @@ impl WheelEstimator {
         self.previous = Some(Previous {
             time_s: sample.time_s,
             wheel_speed_rad_s: sample.wheel_speed_rad_s,
-            torque_nm: sample.torque_nm * sample.torque_gain,
+            torque_nm: sample.torque_nm * self.torque_gain(sample),
             rolling_torque_nm,
         });
         let slip = slip_ratio(
@@ -347,12 +352,18 @@ impl WheelEstimator {
         if mu.is_some_and(|m| m.abs() > self.limits.max_abs_mu) {
             flags |= SampleFlags::MU_IMPLAUSIBLE;
         }
-        if flags.contains(SampleFlags::FORCE_BALANCE) {
+        let rules = self.params.plausibility_rules;
+        if rules && flags.contains(SampleFlags::FORCE_BALANCE) {
             // The torque, the mass or the radius is wrong: what was identified from them
             // is as suspect as what would be.
             self.identification = None;
         }
-        let road_mu = mu.filter(|_| !flags.intersects(SampleFlags::NO_MU));
+        let no_mu = if rules {
+            SampleFlags::NO_MU
+        } else {
+            SampleFlags::MU_IMPLAUSIBLE
+        };
+        let road_mu = mu.filter(|_| !flags.intersects(no_mu));
         let (updated, excitation) = self.recognise(sample.time_s, slip, road_mu, flags);
         flags |= excitation;
         self.flag_counts.add(flags);
@@ -366,6 +377,17 @@ impl WheelEstimator {
             target_slip: self.target_slip(),
             updated,
             flags: flags | self.held_flag(updated),
+        }
+    }
+
+    /// The factor the sample's torque is scaled by: the force balance's gain, with the
+    /// plausibility rules on.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    fn torque_gain(&self, sample: &WheelSample) -> f64 {
+        if self.params.plausibility_rules {
+            sample.torque_gain
+        } else {
+            1.0
         }
     }
 
@@ -407,14 +429,21 @@ impl WheelEstimator {
         if let (Some(m), Some(_)) = (mu, slip) {
             self.seen_since_update = self.seen_since_update.max(m.abs());
         }
-        if self
-            .identification
-            .is_some_and(|id| self.seen_since_update > id.mu_max_hi + CONTRADICTION_MARGIN)
+        let rules = self.params.plausibility_rules;
+        if rules
+            && self
+                .identification
+                .is_some_and(|id| self.seen_since_update > id.mu_max_hi + CONTRADICTION_MARGIN)
         {
             // Since it was made, the road has given more friction than it allows.
             self.identification = None;
         }
-        if flags.intersects(SampleFlags::NO_IDENTIFICATION)
+        let blocking = if rules {
+            SampleFlags::NO_IDENTIFICATION
+        } else {
+            SampleFlags::SKIPPED | SampleFlags::MU_IMPLAUSIBLE | SampleFlags::LOW_SPEED
+        };
+        if flags.intersects(blocking)
             || slip.is_none_or(|s| s < self.params.min_slip)
             || mu.is_none()
         {
@@ -452,8 +481,8 @@ impl WheelEstimator {
             .holding(mu_max)
             .at_least(BAND_MIN_HALF_WIDTH);
         let limit = self.params.max_band_width;
-        let every_peak_shown =
-            fit.max_slip >= self.params.continuous_min_excitation * band.widest_optimal_slip;
+        let widest = band.widest_optimal_slip.max(peak.optimal_slip);
+        let every_peak_shown = fit.max_slip >= self.params.continuous_min_excitation * widest;
         if limit > 0.0 && !(band.width() <= limit && every_peak_shown) {
             return (false, SampleFlags::LOW_EXCITATION);
         }

@@ -9,6 +9,9 @@
 //! - `ok`: the share with |μmax − true μmax| ≤ 0.05;
 //! - `sw`: road switches per wheel;
 //! - `id`: the share of all samples that carry an identification.
+//!
+//! The means over scenarios of `err` and `ok` leave out the scenarios without an
+//! identification.
 
 use roadid_core::{Config, Road, Wheel};
 use roadid_report::analyse;
@@ -32,9 +35,14 @@ impl Score {
             .get(self.errors.len() / 2)
             .copied()
             .unwrap_or(f64::NAN);
+        let within = self.errors.iter().filter(|e| **e <= 0.05).count() as f64;
         [
             median,
-            self.errors.iter().filter(|e| **e <= 0.05).count() as f64 / n,
+            if self.errors.is_empty() {
+                f64::NAN
+            } else {
+                within / n
+            },
             self.switches as f64 / self.wheels.max(1) as f64,
             self.errors.len() as f64 / self.samples.max(1) as f64,
         ]
@@ -185,7 +193,7 @@ fn main() {
         .collect();
     for (name, base) in variants() {
         println!("== {name}");
-        let mut total = [0.0; 4];
+        let (mut total, mut counted) = ([0.0; 4], [0usize; 4]);
         for (scenario, sims) in &runs {
             let mut score = Score {
                 errors: vec![],
@@ -219,10 +227,17 @@ fn main() {
                 }
             }
             let figures = score.figures();
-            total.iter_mut().zip(figures).for_each(|(t, f)| *t += f);
+            // A scenario with no identification has no error: the error's mean is over
+            // the scenarios that identify.
+            for ((t, n), f) in total.iter_mut().zip(&mut counted).zip(figures) {
+                if f.is_finite() {
+                    *t += f;
+                    *n += 1;
+                }
+            }
             println!("  {scenario:36} {}", line(figures));
         }
-        let mean = total.map(|t| t / runs.len().max(1) as f64);
+        let mean: [f64; 4] = std::array::from_fn(|k| total[k] / counted[k].max(1) as f64);
         println!("  {:36} {}", "mean over scenarios", line(mean));
     }
 }

@@ -1,11 +1,13 @@
 //! Whether an identification can be trusted: the measurement behind issue 21's figures
 //! in `docs/method.md` ("Knowing when it does not know").
 //!
-//! `cargo run --release -p roadid-report --example trust [held-out]`
+//! `cargo run --release -p roadid-report --example trust [held-out | held-out-v1]`
 //!
 //! Runs every simulator scenario (the paper's and the imperfect-data ones) at 1 kHz and
 //! at 100 Hz, over seeds 1–3, or with `held-out` the held-out set: scenarios on tyres and
-//! sensors no default was tuned on, seeds 1001–1003. For the default configuration and
+//! sensors no default was tuned on, seeds 2001–2003. (`held-out-v1`, seeds 1001–1003, was
+//! looked at once while the rules were made, and so is no longer held out: see
+//! `docs/method.md`.) For the default configuration and
 //! the paper's plain method, side by side on the same logs, it prints per scenario and
 //! over all four wheels:
 //! - `shown`: the share of samples that carry an identification (held or new);
@@ -14,6 +16,8 @@
 //! - `hit`: where the true slip over the last T reached half the true s_op, the share
 //!   identified within 0.1 of the truth (`-` where it never did);
 //! - `lock`, `fbal`: the shares of samples flagged `wheel_locked` and `force_balance`;
+//! - `cal`: the calibration curve, over the whole set: for confidence in [0.3, 0.5),
+//!   [0.5, 0.7), [0.7, 0.9) and [0.9, 1], the share of shown identifications within 0.1;
 //! - `lat`: the worst latency after a road change [s], from the change under a wheel to
 //!   its first identification within 0.1 of the new road (`-` without a change; `never`
 //!   counts the changes after which the wheel was excited but never right).
@@ -37,7 +41,12 @@ struct Tally {
     latency: Option<f64>,
     changes: usize,
     missed: usize,
+    /// Per confidence bin of [`CONFIDENCE_BINS`]: (shown, right).
+    calibration: [(usize, usize); 4],
 }
+
+/// The calibration curve's confidence bins' lower edges.
+const CONFIDENCE_BINS: [f64; 4] = [0.3, 0.5, 0.7, 0.9];
 
 impl Tally {
     fn add(&mut self, sim: &SimLog, out: &[[WheelEstimate; 4]], window_s: f64) {
@@ -66,6 +75,10 @@ impl Tally {
                     .identification
                     .is_some_and(|id| (id.mu_max - mu_true).abs() <= TOLERANCE);
                 if let Some(id) = e.identification {
+                    if let Some(bin) = CONFIDENCE_BINS.iter().rposition(|&b| id.confidence >= b) {
+                        self.calibration[bin].0 += 1;
+                        self.calibration[bin].1 += usize::from(right);
+                    }
                     self.shown += 1;
                     self.wrong += usize::from(!right);
                     self.in_band += usize::from(id.mu_max_lo <= mu_true && mu_true <= id.mu_max_hi);
@@ -84,6 +97,22 @@ impl Tally {
             }
             self.missed += usize::from(change.is_some() && excited_since);
         }
+    }
+
+    /// The calibration curve: each bin's share right, and its count.
+    fn calibration_line(&self) -> String {
+        let bins: Vec<String> = CONFIDENCE_BINS
+            .iter()
+            .zip(&self.calibration)
+            .map(|(b, &(n, right))| {
+                if n == 0 {
+                    format!("≥{b}: -")
+                } else {
+                    format!("≥{b}: {:.0}% of {n}", 100.0 * right as f64 / n as f64)
+                }
+            })
+            .collect();
+        format!("cal {}", bins.join(", "))
     }
 
     fn line(&self) -> String {
@@ -119,8 +148,81 @@ fn mf(mu_max: f64, optimal_slip: f64, shape: f64) -> Surface {
     )
 }
 
-/// The held-out scenarios: tyres and sensors the defaults were never measured on.
+/// The held-out set: tyres and sensors no rule or default was made on, defined before
+/// its first run.
 fn held_out() -> Vec<Scenario> {
+    let base = |name: &str| scenario(name).expect("a preset");
+    let with = |name: &'static str, from: &str, track: Track, sensors: SensorModel| Scenario {
+        name,
+        track,
+        sensors,
+        ..base(from)
+    };
+    let brush = |mu_max: f64, slip_stiffness: f64| {
+        Surface::new(
+            format!("brush {mu_max}"),
+            TyreModel::Brush {
+                mu_max,
+                slip_stiffness,
+            },
+        )
+    };
+    let can = SensorModel {
+        can_rate_hz: Some(100.0),
+        torque_gain: 0.92,
+        ..SensorModel::IDEAL
+    };
+    vec![
+        with(
+            "held2-abs-mf-c1.45",
+            "paper-braking",
+            Track::uniform(mf(0.85, 0.11, 1.45)),
+            can,
+        ),
+        with(
+            "held2-abs-brush",
+            "snow-braking",
+            Track::uniform(brush(0.45, 12.0)),
+            SensorModel::IDEAL,
+        ),
+        with(
+            "held2-wet-to-dry",
+            "paper-joint-braking",
+            Track::joint(vec![
+                (f64::NEG_INFINITY, mf(0.6, 0.1, 1.6)),
+                (30.0, mf(1.05, 0.15, 1.7)),
+            ]),
+            SensorModel::IDEAL,
+        ),
+        with(
+            "held2-rwd-brush",
+            "rwd-wet-traction",
+            Track::uniform(brush(0.8, 30.0)),
+            SensorModel::IDEAL,
+        ),
+        with(
+            "held2-locked-dry",
+            "locked-wheel-stop",
+            Track::uniform(mf(0.95, 0.14, 1.7)),
+            SensorModel::IDEAL,
+        ),
+        with(
+            "held2-gnss",
+            "production-abs",
+            Track::uniform(mf(0.7, 0.1, 1.5)),
+            SensorModel::PRODUCTION,
+        ),
+        with(
+            "held2-mild-low",
+            "mild-wet-braking",
+            Track::uniform(mf(0.3, 0.07, 1.4)),
+            SensorModel::IDEAL,
+        ),
+    ]
+}
+
+/// The first held-out set, looked at once while the rules were made.
+fn held_out_v1() -> Vec<Scenario> {
     let base = |name: &str| scenario(name).expect("a preset");
     let with = |name: &'static str, from: &str, track: Track, sensors: SensorModel| Scenario {
         name,
@@ -195,11 +297,10 @@ fn held_out() -> Vec<Scenario> {
 }
 
 fn main() {
-    let held = std::env::args().nth(1).is_some_and(|a| a == "held-out");
-    let (set, seeds): (Vec<Scenario>, [u64; 3]) = if held {
-        (held_out(), [1001, 1002, 1003])
-    } else {
-        (all_scenarios(), [1, 2, 3])
+    let (set, seeds): (Vec<Scenario>, [u64; 3]) = match std::env::args().nth(1).as_deref() {
+        Some("held-out") => (held_out(), [2001, 2002, 2003]),
+        Some("held-out-v1") => (held_out_v1(), [1001, 1002, 1003]),
+        _ => (all_scenarios(), [1, 2, 3]),
     };
     let configs = [("default", Config::default()), ("paper", Config::paper())];
     for rate_hz in [1000.0, 100.0] {
@@ -234,10 +335,15 @@ fn main() {
                 ] {
                     *a += b;
                 }
+                for (t, c) in total.calibration.iter_mut().zip(tally.calibration) {
+                    t.0 += c.0;
+                    t.1 += c.1;
+                }
             }
         }
         for ((name, _), total) in configs.iter().zip(&totals) {
             println!("{:22} {name:8} {}", "all", total.line());
+            println!("{:22} {name:8} {}", "all", total.calibration_line());
         }
     }
 }

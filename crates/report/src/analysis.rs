@@ -14,7 +14,7 @@ use roadid_io::Truth;
 
 use crate::downsample::BlockIndex;
 use crate::metrics::{wheel_metrics, WheelMetrics, WheelParts};
-use crate::series::{series_sink, LogAxes, WheelSeries, NONE};
+use crate::series::{series_sink, LogAxes, Trust, WheelSeries, NONE};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Analysis {
@@ -153,7 +153,7 @@ impl AnalysisBuilder {
 /// compares equal always.
 #[derive(Debug, Clone, Default)]
 pub struct Derived {
-    blocks: [OnceLock<[BlockIndex; 8]>; 4],
+    blocks: [OnceLock<[BlockIndex; 11]>; 4],
     metrics: [OnceLock<WheelMetrics>; 4],
 }
 
@@ -215,7 +215,7 @@ impl Analysis {
     }
 
     /// The block indexes of `wheel`'s plotted series, built once.
-    pub fn block_indexes(&self, wheel: Wheel) -> &[BlockIndex; 8] {
+    pub fn block_indexes(&self, wheel: Wheel) -> &[BlockIndex; 11] {
         let w = wheel.index();
         self.derived.blocks[w].get_or_init(|| {
             let s = &self.wheels[w];
@@ -230,6 +230,9 @@ impl Analysis {
                 index(truth),
                 index(&s.rim_speed_m_s),
                 index(&self.vehicle_speed_m_s),
+                index(&s.mu_max_lo),
+                index(&s.mu_max_hi),
+                BlockIndex::one_pass(s.flags.len(), |i| Trust::of(s.flags[i]) as u8 as f64),
             ]
         })
     }
@@ -293,8 +296,8 @@ mod tests {
                 .map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>())
         };
         assert_eq!(bits(&back), bits(wheel));
-        // Seven columns of one f64 per sample.
-        assert_eq!(wheel.bytes(), 7 * 8 * sim.log.len());
+        // Ten columns of one f64 per sample.
+        assert_eq!(wheel.bytes(), 10 * 8 * sim.log.len());
     }
 
     /// The split-μ scenario: every wheel on its own road, so a wheel's columns landing in

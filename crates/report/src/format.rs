@@ -15,9 +15,31 @@ pub fn percent(v: Option<f64>, digits: usize) -> String {
         .map_or("–".into(), |x| format!("{:.digits$} %", 100.0 * x))
 }
 
+/// Flag counts as `name n, name n`, or "none".
+pub fn flagged(counts: &[(String, usize)]) -> String {
+    if counts.is_empty() {
+        return "none".into();
+    }
+    counts
+        .iter()
+        .map(|(name, n)| format!("{name} {n}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn flag_counts_read_as_a_list() {
+        assert_eq!(flagged(&[]), "none");
+        let counts = [
+            ("wheel_locked".to_string(), 12),
+            ("low_speed".to_string(), 3),
+        ];
+        assert_eq!(flagged(&counts), "wheel_locked 12, low_speed 3");
+    }
 
     #[test]
     fn absent_and_not_finite_are_a_dash() {

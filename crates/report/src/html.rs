@@ -26,7 +26,7 @@ use roadid_io::{LogSummary, SignalOrigin};
 use serde_json::{json, Value};
 
 use crate::analysis::Analysis;
-use crate::format::{fixed as fmt, percent};
+use crate::format::{fixed as fmt, flagged, percent};
 use crate::plot::{identification_svg, Plotted};
 
 /// Appends formatted text to a `String` (which cannot fail, unlike `write!`).
@@ -331,6 +331,22 @@ fn results_section(out: &mut String, analysis: &Analysis) {
         "Time recognised on each road",
         &["wheel", "roads"],
         &time_rows,
+    );
+    let flag_rows: Vec<Vec<String>> = Wheel::ALL
+        .iter()
+        .map(|&w| {
+            vec![
+                w.code().to_uppercase(),
+                flagged(&analysis.metrics(w).flagged),
+            ]
+        })
+        .collect();
+    table(
+        out,
+        "flagged",
+        "Samples flagged as not to be trusted, by flag (docs/method.md, \"Knowing when it does not know\")",
+        &["wheel", "flagged samples"],
+        &flag_rows,
     );
     out.push_str("</section>\n");
 }

@@ -14,7 +14,7 @@
 //!     recognising the new road before the next change (`None`: not recognised);
 //!   - false switches: switches to a road that is not the true one at that sample.
 
-use roadid_core::{Road, Wheel};
+use roadid_core::{FlagCounts, Road, SampleFlags, Wheel};
 use roadid_io::{Labels, Truth};
 use serde::{Deserialize, Serialize};
 
@@ -45,6 +45,24 @@ pub struct WheelMetrics {
     pub time_per_road_s: Vec<(String, f64)>,
     /// `None` when the log has no truth for this wheel.
     pub truth: Option<TruthMetrics>,
+    /// (flag name, samples) for each quality flag but `held` that some sample carries,
+    /// in `roadid_core::flags::COUNTED` order.
+    #[serde(default)]
+    pub flagged: Vec<(String, usize)>,
+}
+
+/// How many of `flags`' samples (bits as f64) carry each counted flag, those that some do.
+fn flag_counts(flags: &[f64]) -> Vec<(String, usize)> {
+    let mut counts = FlagCounts::default();
+    for &bits in flags {
+        counts.add(SampleFlags::from_bits_truncate(bits as u16));
+    }
+    counts
+        .named()
+        .into_iter()
+        .filter(|&(_, n)| n > 0)
+        .map(|(name, n)| (name.to_string(), n as usize))
+        .collect()
 }
 
 /// The quantiles `qs` (ascending, nearest rank) of `values`, which it reorders: the
@@ -172,6 +190,7 @@ pub fn wheel_metrics(parts: &WheelParts) -> WheelMetrics {
         switches: switch_at.len(),
         time_per_road_s,
         truth,
+        flagged: flag_counts(&s.flags),
     }
 }
 
@@ -266,6 +285,40 @@ mod tests {
         assert_eq!(m.truth, None);
         assert_eq!(m.switches, 3);
         assert_eq!(quantiles(&mut [], [0.5]), [None]);
+    }
+
+    #[test]
+    fn flagged_samples_are_counted_by_flag_and_held_is_not() {
+        let mut a = analysis();
+        let (locked, held, low) = (
+            SampleFlags::WHEEL_LOCKED.bits(),
+            SampleFlags::HELD.bits(),
+            SampleFlags::LOW_EXCITATION.bits(),
+        );
+        let fl = std::sync::Arc::make_mut(&mut a.wheels[0]);
+        // By hand: wheel_locked on 3 samples, low_excitation on 2, held alone on 2.
+        let bits = [
+            0,
+            locked,
+            locked | held,
+            held,
+            low,
+            low | held,
+            locked,
+            0,
+            held,
+            0,
+        ];
+        fl.flags = bits.iter().map(|&b| f64::from(b)).collect();
+        let m = metrics(&a, Wheel::FrontLeft);
+        assert_eq!(
+            m.flagged,
+            [
+                ("wheel_locked".to_string(), 3),
+                ("low_excitation".to_string(), 2)
+            ]
+        );
+        assert!(metrics(&a, Wheel::FrontRight).flagged.is_empty());
     }
 
     #[test]

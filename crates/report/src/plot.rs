@@ -5,7 +5,11 @@
 //! Contract: [`draw_identification`] fills the given area. Left, five panels share one
 //! time axis over `view` (seconds): vehicle speed with the wheel's rim speed; slip with
 //! the identified s_op; the instantaneous |μ|; the recognised road as a step plot with
-//! road names on the axis; μmax identified (and true, when the log has it). Right, the μ-s plane: the (slip, |μ|) samples in `view`
+//! road names on the axis; μmax identified with its band [mu_max_lo, mu_max_hi] as thin
+//! lines (and true, when the log has it), over spans shaded where the flags say the
+//! samples are not to be trusted (red: μ does not measure the road or the sample was
+//! skipped; grey: the sample does not identify, [`crate::series::Trust`]). Right, the
+//! μ-s plane: the (slip, |μ|) samples in `view`
 //! against the table's Burckhardt curves, as in Fig. 7. Time series are min/max-decimated
 //! to the pixel width through the analysis's block indexes (so a redraw costs the pixel
 //! columns, not the samples), the scatter thinned to [`MAX_SCATTER_POINTS`]. Road colours are the
@@ -21,6 +25,7 @@ use roadid_core::Wheel;
 
 use crate::analysis::Analysis;
 use crate::downsample::{min_max_columns, BlockIndex, Columns};
+use crate::series::Trust;
 
 /// Okabe–Ito: colour-blind-safe categorical colours.
 pub const ROAD_COLOURS: [RGBColor; 8] = [
@@ -49,6 +54,9 @@ const TIME_PANELS_SHARE: (u32, u32) = (2, 3);
 const MARGIN: u32 = 6;
 const Y_LABEL_WIDTH: u32 = 110;
 const CURSOR: RGBColor = RGBColor(200, 0, 0);
+/// The shading of spans whose samples cannot be trusted, and of those that do not identify.
+const UNTRUSTED: RGBAColor = RGBAColor(213, 94, 0, 0.18);
+const NOT_IDENTIFYING: RGBAColor = RGBAColor(120, 120, 120, 0.15);
 
 /// Which wheels a figure shows: one, or all four overlaid (a colour each).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -232,6 +240,42 @@ fn cursor_line<DB: DrawingBackend>(
     Ok(())
 }
 
+/// The spans of a decimated trust series ([`Trust`] levels over time) where it is not
+/// ordinary: (from, to, level), each from a point to the next one with another level.
+fn trust_spans(points: &[(f64, f64)]) -> Vec<(f64, f64, u8)> {
+    let mut spans: Vec<(f64, f64, u8)> = Vec::new();
+    for pair in points.windows(2) {
+        let ((t0, level), (t1, _)) = (pair[0], pair[1]);
+        let level = level as u8;
+        if level == Trust::Ordinary as u8 {
+            continue;
+        }
+        match spans.last_mut() {
+            Some(last) if last.2 == level && last.1 >= t0 => last.1 = t1,
+            _ => spans.push((t0, t1, level)),
+        }
+    }
+    spans
+}
+
+/// Shades `spans` across a time panel of height `y`.
+fn shade<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    spans: &[(f64, f64, u8)],
+    y: Range<f64>,
+) -> Result<(), PlotError> {
+    let rectangles = spans.iter().map(|&(t0, t1, level)| {
+        let colour = if level >= Trust::Untrusted as u8 {
+            UNTRUSTED
+        } else {
+            NOT_IDENTIFYING
+        };
+        Rectangle::new([(t0, y.start), (t1, y.end)], colour.filled())
+    });
+    chart.draw_series(rectangles).map_err(err)?;
+    Ok(())
+}
+
 fn number(y: &f64) -> String {
     format!("{y:.2}")
 }
@@ -305,9 +349,19 @@ pub fn draw_identification<DB: DrawingBackend>(
     cursor_line(&mut mu, cursor, 0.0..mu_top)?;
     let axes = Axes {
         x_desc: "time [s]",
-        ..Axes::over_time("identified μmax (grey: true)", x.clone(), 0.0..mu_top)
+        ..Axes::over_time(
+            "identified μmax and its band (grey: true; shaded: red untrusted, grey not identifying)",
+            x.clone(),
+            0.0..mu_top,
+        )
     };
     let mut mu_max = panel(&panels[4], axes)?;
+    for &w in &shown {
+        let (s, ix) = series(w);
+        let level = |i: usize| Trust::of(s.flags[i]) as u8 as f64;
+        let points = min_max_columns(t, level, s.flags.len(), &ix[10], &bins);
+        shade(&mut mu_max, &trust_spans(&points), 0.0..mu_top)?;
+    }
     cursor_line(&mut mu_max, cursor, 0.0..mu_top)?;
     let mut roads = Vec::new();
     for (k, &w) in shown.iter().enumerate() {
@@ -337,6 +391,13 @@ pub fn draw_identification<DB: DrawingBackend>(
         lines(&mut mu, abs_mu, colour(w, ROAD_COLOURS[0]).stroke_width(1))?;
         if let Some(truth) = truth(w) {
             lines(&mut mu_max, decimate(truth, &ix[5]), TRUTH.stroke_width(1))?;
+        }
+        for (band, index) in [(&s.mu_max_lo, &ix[8]), (&s.mu_max_hi, &ix[9])] {
+            lines(
+                &mut mu_max,
+                decimate(band, index),
+                colour(w, ROAD_COLOURS[0]).stroke_width(1),
+            )?;
         }
         lines(
             &mut mu_max,
@@ -685,6 +746,24 @@ mod tests {
         );
         assert!(all.contains("fl blue, fr orange"));
         assert!(!one.contains("fl blue"));
+    }
+
+    #[test]
+    fn trust_spans_join_equal_levels_and_skip_ordinary_ones() {
+        let points = [
+            (0.0, 0.0),
+            (1.0, 1.0),
+            (2.0, 1.0),
+            (3.0, 2.0),
+            (4.0, 0.0),
+            (5.0, 1.0),
+            (6.0, 0.0),
+        ];
+        assert_eq!(
+            trust_spans(&points),
+            [(1.0, 3.0, 1), (3.0, 4.0, 2), (5.0, 6.0, 1)]
+        );
+        assert!(trust_spans(&[(0.0, 0.0), (1.0, 0.0)]).is_empty());
     }
 
     #[test]

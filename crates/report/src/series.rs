@@ -2,12 +2,13 @@
 //!
 //! Contract: a [`WheelSeries`] holds one value per sample and column (NaN where the
 //! estimator has none: below the speed guard, before the first identification); `road`
-//! holds the road-table index as f64. [`analyse_wheel`] fills one from the core's batch
+//! holds the road-table index as f64, `flags` the sample's `SampleFlags` bits as f64.
+//! [`analyse_wheel`] fills one from the core's batch
 //! API over a whole log. Whole-vehicle analyses are [`crate::analysis`]'s.
 
 use std::sync::Arc;
 
-use roadid_core::{identify_wheel, Config, ConfigError, Log, Wheel, WheelEstimate};
+use roadid_core::{identify_wheel, Config, ConfigError, Log, SampleFlags, Wheel, WheelEstimate};
 
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct WheelSeries {
@@ -19,6 +20,36 @@ pub struct WheelSeries {
     pub confidence: Vec<f64>,
     /// ω·R: the wheel's rim speed, to set beside the vehicle speed [m/s].
     pub rim_speed_m_s: Vec<f64>,
+    /// The identification's μmax band.
+    pub mu_max_lo: Vec<f64>,
+    pub mu_max_hi: Vec<f64>,
+    /// The sample's quality flags' bits.
+    pub flags: Vec<f64>,
+}
+
+/// How much a sample's flags say about its trust, for shading a plot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Trust {
+    /// An ordinary estimate, or one whose identification is only held.
+    Ordinary = 0,
+    /// The sample does not identify (low speed, stale speed, low rate, low excitation).
+    NotIdentifying = 1,
+    /// μ does not measure the road, or the sample was skipped.
+    Untrusted = 2,
+}
+
+impl Trust {
+    /// The trust a sample's flags' bits (as [`WheelSeries::flags`] holds them) give.
+    pub fn of(bits: f64) -> Trust {
+        let flags = SampleFlags::from_bits_truncate(bits as u16);
+        if flags.intersects(SampleFlags::NO_MU | SampleFlags::SKIPPED) {
+            Trust::Untrusted
+        } else if flags.intersects(SampleFlags::NO_IDENTIFICATION) {
+            Trust::NotIdentifying
+        } else {
+            Trust::Ordinary
+        }
+    }
 }
 
 /// A log's time and vehicle-speed columns, as its analyses hold them: shared, so that an
@@ -55,6 +86,9 @@ impl WheelSeries {
             road: column(),
             confidence: column(),
             rim_speed_m_s: column(),
+            mu_max_lo: column(),
+            mu_max_hi: column(),
+            flags: column(),
         }
     }
 
@@ -68,15 +102,22 @@ impl WheelSeries {
         self.optimal_slip.push(id.map_or(NONE, |d| d.optimal_slip));
         self.road.push(id.map_or(NONE, |d| d.road as f64));
         self.confidence.push(id.map_or(NONE, |d| d.confidence));
+        self.mu_max_lo.push(id.map_or(NONE, |d| d.mu_max_lo));
+        self.mu_max_hi.push(id.map_or(NONE, |d| d.mu_max_hi));
+        self.flags.push(f64::from(e.flags.bits()));
     }
 
     pub fn len(&self) -> usize {
         self.slip.len()
     }
 
+    /// How many columns a series has.
+    pub const COLUMNS: usize = 10;
+
     /// The series from its columns in [`WheelSeries::columns`]' order.
-    pub fn from_columns(columns: [Vec<f64>; 7]) -> Self {
-        let [slip, mu, mu_max, optimal_slip, road, confidence, rim_speed_m_s] = columns;
+    pub fn from_columns(columns: [Vec<f64>; Self::COLUMNS]) -> Self {
+        let [slip, mu, mu_max, optimal_slip, road, confidence, rim_speed_m_s, mu_max_lo, mu_max_hi, flags] =
+            columns;
         Self {
             slip,
             mu,
@@ -85,11 +126,14 @@ impl WheelSeries {
             road,
             confidence,
             rim_speed_m_s,
+            mu_max_lo,
+            mu_max_hi,
+            flags,
         }
     }
 
     /// The columns, in the order of the fields.
-    pub fn columns(&self) -> [&[f64]; 7] {
+    pub fn columns(&self) -> [&[f64]; Self::COLUMNS] {
         [
             &self.slip,
             &self.mu,
@@ -98,6 +142,9 @@ impl WheelSeries {
             &self.road,
             &self.confidence,
             &self.rim_speed_m_s,
+            &self.mu_max_lo,
+            &self.mu_max_hi,
+            &self.flags,
         ]
     }
 

@@ -1,7 +1,7 @@
 //! The figures to tune against, for the plotted wheel, now and before the last edit.
 
 use leptos::prelude::*;
-use roadid_report::format::{fixed, percent};
+use roadid_report::format::{fixed, flagged, percent};
 use roadid_report::WheelMetrics;
 
 use crate::ui::workbench::use_workbench;
@@ -9,7 +9,7 @@ use crate::ui::workbench::use_workbench;
 /// A row's label and how it shows a wheel's metrics.
 type Row = (&'static str, fn(&WheelMetrics) -> String);
 
-const ROWS: [Row; 8] = [
+const ROWS: [Row; 9] = [
     ("identified", |m| percent(Some(m.identified_share), 0)),
     ("road switches", |m| m.switches.to_string()),
     ("false switches", |m| {
@@ -27,6 +27,7 @@ const ROWS: [Row; 8] = [
     }),
     ("latency after each road change", latencies),
     ("time on each road", per_road),
+    ("flagged samples", |m| flagged(&m.flagged)),
 ];
 
 fn latencies(m: &WheelMetrics) -> String {

@@ -716,7 +716,7 @@ impl Reply {
         match kind(object)?.as_str() {
             "ready" => Ok(Reply::Ready),
             "result" => {
-                let columns = unpack::<7>(object)?;
+                let columns = unpack::<{ WheelSeries::COLUMNS }>(object)?;
                 Ok(Reply::Result {
                     job: index(object, "job")?,
                     wheel: wheel(object)?,
