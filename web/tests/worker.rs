@@ -112,12 +112,12 @@ fn replies_survive_the_trip() {
         let out = Reply::Result {
             job: 9,
             wheel: Wheel::FrontRight,
-            series: series.clone(),
+            series: Box::new(series.clone()),
             skipped,
             metrics: sent.clone(),
         }
         .encode();
-        assert_eq!(out.transfer.length(), 7);
+        assert_eq!(out.transfer.length(), WheelSeries::COLUMNS as u32);
         match Reply::decode(&out.message) {
             Ok(Reply::Result {
                 job,
@@ -498,7 +498,7 @@ fn a_results_buffers_are_filled_again_not_allocated() {
     let reply = Reply::Result {
         job: 3,
         wheel: Wheel::RearLeft,
-        series: series.clone(),
+        series: Box::new(series.clone()),
         skipped,
         metrics: None,
     };
@@ -508,7 +508,7 @@ fn a_results_buffers_are_filled_again_not_allocated() {
     assert!(Reply::decode(&first.message).is_ok());
     let mut page = Spares::default();
     page.reclaim_result(&first.message);
-    assert_eq!(page.len(), 7);
+    assert_eq!(page.len(), WheelSeries::COLUMNS);
     // ... and hands them back with the next run, which still reads as that run.
     let run = Request::Run {
         job: 4,
@@ -519,17 +519,17 @@ fn a_results_buffers_are_filled_again_not_allocated() {
     let out = run.encode();
     page.attach(&out);
     assert!(page.is_empty());
-    assert_eq!(out.transfer.length(), 7);
+    assert_eq!(out.transfer.length(), WheelSeries::COLUMNS as u32);
     assert_eq!(Request::decode(&out.message), Ok(run));
     let mut worker = Spares::default();
     worker.receive(&out.message);
-    assert_eq!(worker.len(), 7);
+    assert_eq!(worker.len(), WheelSeries::COLUMNS);
     // Plus one buffer too small for any column, which must not be used.
     let small = js_sys::ArrayBuffer::new(8);
     worker.keep(small.clone());
     let second = reply.encode_with(&mut worker);
     let second_buffers = transferred(&second);
-    assert_eq!(second_buffers.len(), 7);
+    assert_eq!(second_buffers.len(), WheelSeries::COLUMNS);
     assert!(second_buffers.iter().all(|b| is_one_of(b, &first_buffers)));
     assert!(!is_one_of(&small, &second_buffers));
     assert_eq!(worker.len(), 1);

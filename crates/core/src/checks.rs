@@ -5,7 +5,7 @@
 //!   flags of [`SampleFlags::VEHICLE`] that hold for all four wheels at that sample. It
 //!   is a pure state machine over the samples, so every path through the estimator (the
 //!   streaming one, the batch loops, a wheel alone in a Web Worker) computes the same
-//!   flags from the same log: [`vehicle_flags`] is it over a whole log.
+//!   flags from the same log: [`vehicle_verdicts`] is it over a whole log.
 //! - **Force balance** (`force_balance`): with each wheel's tyre force from its wheel
 //!   equation, `Fx_i = (T_i − J·ω̇_i − f_r·F_z,i·R)/R` (the torque over the interval, as
 //!   the RLS takes it), the sum over the four wheels must equal `M·a_x + ½ρ·C_dA·v²`
@@ -38,21 +38,22 @@
 //!   wheels flag it themselves).
 
 use crate::config::Config;
+use crate::estimator::VehicleVerdict;
 use crate::flags::SampleFlags;
 use crate::limits::SignalLimits;
 use crate::load::GRAVITY_M_S2;
-use crate::vehicle::{Log, VehicleSample};
+use crate::log::{Log, VehicleSample};
 
-/// The force balance's low-pass time constant [s]: long enough to average the ABS
+/// The force balance's low-pass time constant \[s\]: long enough to average the ABS
 /// cycles' wheel accelerations, short enough to follow a stop.
 pub const BALANCE_TIME_CONSTANT_S: f64 = 0.1;
 /// The force balance's absolute tolerance, in g of the vehicle's weight.
 pub const BALANCE_FLOOR_G: f64 = 0.02;
-/// The torque gain's forgetting time constant [s].
+/// The torque gain's forgetting time constant \[s\].
 pub const GAIN_TIME_CONSTANT_S: f64 = 2.0;
 /// The least |ΣT/R| a sample needs to enter the gain's fit, in g of the weight.
 pub const GAIN_MIN_FORCE_G: f64 = 0.15;
-/// The gain is used once this long of samples has entered its fit [s].
+/// The gain is used once this long of samples has entered its fit \[s\].
 pub const GAIN_MIN_EXCITATION_S: f64 = 0.3;
 /// A wheel braked at this slip or more keeps the sample out of the gain's fit.
 const LOCK_SLIP: f64 = crate::estimator::LOCK_SLIP;
@@ -73,7 +74,7 @@ struct Previous {
     wheel_torque_nm: [f64; 4],
 }
 
-/// The force balance's filtered sides [N], and how long it has run [s]: the torques'
+/// The force balance's filtered sides \[N\], and how long it has run \[s\]: the torques'
 /// force ΣT/R, what the torques must give (`M·a_x + drag + J·Σω̇/R + rolling`).
 #[derive(Debug, Clone, Copy, Default)]
 struct Balance {
@@ -105,21 +106,6 @@ impl GainFit {
     }
 }
 
-/// What the vehicle-level checks say of one sample, for all four wheels.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct VehicleVerdict {
-    pub flags: SampleFlags,
-    /// The factor the wheels' torques are to be scaled by (1 until a gain is fitted).
-    pub torque_gain: f64,
-}
-
-impl VehicleVerdict {
-    pub const NONE: VehicleVerdict = VehicleVerdict {
-        flags: SampleFlags::empty(),
-        torque_gain: 1.0,
-    };
-}
-
 /// The vehicle-level checks' state. Build it from a validated [`Config`].
 #[derive(Debug, Clone)]
 pub struct VehicleChecks {
@@ -127,7 +113,7 @@ pub struct VehicleChecks {
     drag_n_per_m2_s2: f64,
     wheel_radius_m: f64,
     wheel_inertia_kg_m2: f64,
-    /// f_r·M·g: the four wheels' rolling resistance together [N].
+    /// f_r·M·g: the four wheels' rolling resistance together \[N\].
     rolling_n: f64,
     tolerance: f64,
     floor_n: f64,
@@ -234,7 +220,7 @@ impl VehicleChecks {
     }
 
     /// The interval's torque force ΣT/R, and what the torques must give for the balance:
-    /// `M·a_x + drag + J·Σω̇/R + rolling` [N].
+    /// `M·a_x + drag + J·Σω̇/R + rolling` \[N\].
     fn sides(&self, prev: &Previous, sample: &VehicleSample, dt: f64) -> (f64, f64) {
         let torque: f64 = prev.wheel_torque_nm.iter().sum();
         let speed_change: f64 = sample

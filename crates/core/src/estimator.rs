@@ -89,6 +89,21 @@ pub struct WheelSample {
     pub torque_gain: f64,
 }
 
+/// What the vehicle-level checks say of one sample, for all four wheels.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VehicleVerdict {
+    pub flags: SampleFlags,
+    /// The factor the wheels' torques are to be scaled by (1 until a gain is fitted).
+    pub torque_gain: f64,
+}
+
+impl VehicleVerdict {
+    pub const NONE: VehicleVerdict = VehicleVerdict {
+        flags: SampleFlags::empty(),
+        torque_gain: 1.0,
+    };
+}
+
 /// The identified road and its characteristics.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Identification {

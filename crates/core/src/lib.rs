@@ -27,6 +27,7 @@ pub mod input;
 pub mod lanes;
 pub mod limits;
 pub mod load;
+pub mod log;
 pub(crate) mod numeric;
 pub mod rls;
 pub mod road;

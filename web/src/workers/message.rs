@@ -50,7 +50,8 @@ pub enum Reply {
     Result {
         job: u32,
         wheel: Wheel,
-        series: WheelSeries,
+        /// Boxed: ten columns' vectors would make every other reply as large.
+        series: Box<WheelSeries>,
         skipped: u64,
         /// The wheel's metrics, computed in the worker beside its series. A cache: `None`
         /// when they did not come through (the page then computes them).
@@ -724,7 +725,7 @@ impl Reply {
                     metrics: text(object, "metrics")
                         .ok()
                         .and_then(|json| serde_json::from_str(&json).ok()),
-                    series: WheelSeries::from_columns(columns),
+                    series: Box::new(WheelSeries::from_columns(columns)),
                 })
             }
             "parsed" => {

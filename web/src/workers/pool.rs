@@ -623,7 +623,7 @@ impl Pool {
                 series,
                 skipped,
                 metrics,
-            }) => self.wheel_in(job, wheel, (series, skipped), metrics.map(|m| *m)),
+            }) => self.wheel_in(job, wheel, (*series, skipped), metrics.map(|m| *m)),
             Ok(Reply::Parsed {
                 job,
                 parsed,

@@ -102,7 +102,7 @@ impl Worker {
             job,
             wheel,
             metrics: Some(Box::new(wheel_metrics(&parts))),
-            series,
+            series: Box::new(series),
             skipped,
         }
     }
