@@ -22,9 +22,7 @@ import roadid
 
 ROOT = Path(__file__).resolve().parents[2]
 BIN = os.environ.get("ROADID_BIN", str(ROOT / "target" / "debug" / "roadid"))
-NUMBERS = ["time", "slip", "mu", "fx", "fz", "mu_max", "s_op", "confidence",
-           "mu_max_lo", "mu_max_hi", "mu_seen", "mu_max_table", "scale", "scale_std",
-           "target_slip"]
+NUMBERS = [c for c in roadid.COLUMNS if c not in ("wheel", "road", "flags")]
 
 
 def cli(*args):
@@ -46,6 +44,7 @@ def cli_rows(*args):
 
 
 def assert_same_as_cli(result, rows):
+    assert list(rows[0].keys()) == list(roadid.COLUMNS), "the CLI's header"
     assert len(result["time"]) == len(rows)
     for name in NUMBERS:
         want = np.array([float(r[name]) if r[name] else math.nan for r in rows])

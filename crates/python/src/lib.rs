@@ -248,6 +248,14 @@ fn result_paths(logs: Vec<PathBuf>, dir: PathBuf, format: &str) -> PyResult<Vec<
     Ok(roadid_results::result_paths(&logs, &dir, format))
 }
 
+/// The result's columns, in the CLI's order (`roadid_results::Column::ALL`).
+#[pyfunction]
+fn column_names() -> Vec<&'static str> {
+    roadid_results::Column::ALL
+        .map(roadid_results::Column::name)
+        .to_vec()
+}
+
 /// Each quality flag's name and bit, as `roadid_core::SampleFlags` defines them.
 #[pyfunction]
 fn flag_names() -> Vec<(&'static str, u16)> {
@@ -261,6 +269,7 @@ fn flag_names() -> Vec<(&'static str, u16)> {
 fn _roadid(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(default_config, m)?)?;
     m.add_function(wrap_pyfunction!(flag_names, m)?)?;
+    m.add_function(wrap_pyfunction!(column_names, m)?)?;
     m.add_function(wrap_pyfunction!(identify_bytes, m)?)?;
     m.add_function(wrap_pyfunction!(identify_signals, m)?)?;
     m.add_function(wrap_pyfunction!(identify_columns, m)?)?;

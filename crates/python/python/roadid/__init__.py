@@ -2,9 +2,9 @@
 
 - ``identify(log, config=None, dbc=())`` identifies a log and returns a dict of numpy
   arrays, one entry per sample and wheel in the CLI's row order (sample by sample, wheels
-  ``fl``, ``fr``, ``rl``, ``rr``), with the CLI's columns: ``time, wheel, slip, mu, fx,
-  fz, road, mu_max, s_op, confidence, mu_max_table, scale, scale_std, target_slip,
-  flags``. Numbers are float64 (NaN where not available), ``wheel`` and ``road`` are
+  ``fl``, ``fr``, ``rl``, ``rr``), with the CLI's columns (``COLUMNS``): ``time, wheel,
+  slip, mu, fx, fz, road, mu_max, s_op, confidence, mu_max_lo, mu_max_hi, mu_seen,
+  mu_max_table, scale, scale_std, target_slip, flags``. Numbers are float64 (NaN where not available), ``wheel`` and ``road`` are
   strings (``road`` is None where no road is identified), ``flags`` the quality flags'
   bits (``FLAG_NAMES``). ``identify(..., frame=True)`` gives a pandas DataFrame.
 - ``log`` is a path, the bytes of a file (CSV, MDF, candump or ASC trace), an asammdf
@@ -29,12 +29,14 @@ import numpy as np
 
 from . import _roadid
 
-__all__ = ["identify", "read_log", "default_config", "FLAG_NAMES", "WHEELS"]
+__all__ = ["identify", "read_log", "default_config", "FLAG_NAMES", "COLUMNS", "WHEELS"]
 
 #: The wheels, in the order of the ``wheel`` codes.
 WHEELS = ("fl", "fr", "rl", "rr")
 #: Each quality flag's bit, as ``roadid_core::SampleFlags`` defines them.
 FLAG_NAMES = dict(_roadid.flag_names())
+#: The result's columns, in the CLI's order.
+COLUMNS = tuple(_roadid.column_names())
 
 
 def default_config() -> dict:
@@ -114,8 +116,7 @@ def identify(log: Any, config: Any = None, dbc: Iterable[Any] = (), frame: bool 
     raw = _raw(log, _config_json(config), dbc)
     roads = np.array(list(raw["road_names"]) + [None], dtype=object)
     out: dict[str, np.ndarray] = {}
-    for name in ("time", "wheel", "slip", "mu", "fx", "fz", "road", "mu_max", "s_op",
-                 "confidence", "mu_max_table", "scale", "scale_std", "target_slip", "flags"):
+    for name in COLUMNS:
         if name == "wheel":
             out[name] = np.array(WHEELS, dtype=object)[np.frombuffer(raw["wheel"], "u1")]
         elif name == "road":
