@@ -94,7 +94,7 @@ struct GainFit {
 
 impl GainFit {
     fn add(&mut self, u: f64, z: f64, dt: f64) {
-        let keep = (-dt / GAIN_TIME_CONSTANT_S).exp();
+        let keep = libm::exp(-dt / GAIN_TIME_CONSTANT_S);
         self.uz = keep * self.uz + u * z * dt;
         self.uu = keep * self.uu + u * u * dt;
         self.excitation_s = keep * self.excitation_s + dt;

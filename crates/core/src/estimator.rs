@@ -420,7 +420,7 @@ impl WheelEstimator {
         if tau > 0.0 {
             self.correlation_samples = (tau / interval.dt_s).max(1.0);
             self.rls
-                .update_forgetting(phi, y, (-interval.dt_s / tau).exp())
+                .update_forgetting(phi, y, libm::exp(-interval.dt_s / tau))
         } else {
             self.rls.update(phi, y)
         }

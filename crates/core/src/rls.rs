@@ -54,7 +54,8 @@ impl ForceRls {
     }
 
     /// [`ForceRls::update`] with this step's forgetting factor `lambda` in (0, 1]: a
-    /// forgetting time constant τ gives `λ = exp(−Δt/τ)` for each interval's own Δt.
+    /// forgetting time constant τ gives `λ = exp(−Δt/τ)` for each interval's own Δt (the
+    /// caller computes it with `libm::exp`, the same bits natively and in wasm).
     #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
     pub fn update_forgetting(&mut self, phi: f64, y: f64, lambda: f64) -> f64 {
         if !(phi.is_finite() && y.is_finite()) {
