@@ -148,25 +148,30 @@ fn mf(mu_max: f64, optimal_slip: f64, shape: f64) -> Surface {
     )
 }
 
-/// The held-out set: tyres and sensors no rule or default was made on, defined before
-/// its first run.
-fn held_out() -> Vec<Scenario> {
-    let base = |name: &str| scenario(name).expect("a preset");
-    let with = |name: &'static str, from: &str, track: Track, sensors: SensorModel| Scenario {
+/// A brush-model surface.
+fn brush(mu_max: f64, slip_stiffness: f64) -> Surface {
+    Surface::new(
+        format!("brush {mu_max}"),
+        TyreModel::Brush {
+            mu_max,
+            slip_stiffness,
+        },
+    )
+}
+
+/// The preset `from` as `name`, on `track` through `sensors`.
+fn with(name: &'static str, from: &str, track: Track, sensors: SensorModel) -> Scenario {
+    Scenario {
         name,
         track,
         sensors,
-        ..base(from)
-    };
-    let brush = |mu_max: f64, slip_stiffness: f64| {
-        Surface::new(
-            format!("brush {mu_max}"),
-            TyreModel::Brush {
-                mu_max,
-                slip_stiffness,
-            },
-        )
-    };
+        ..scenario(from).expect("a preset")
+    }
+}
+
+/// The held-out set: tyres and sensors no rule or default was made on, defined before
+/// its first run.
+fn held_out() -> Vec<Scenario> {
     let can = SensorModel {
         can_rate_hz: Some(100.0),
         torque_gain: 0.92,
@@ -223,20 +228,6 @@ fn held_out() -> Vec<Scenario> {
 
 /// The first held-out set, looked at once while the rules were made.
 fn held_out_v1() -> Vec<Scenario> {
-    let base = |name: &str| scenario(name).expect("a preset");
-    let with = |name: &'static str, from: &str, track: Track, sensors: SensorModel| Scenario {
-        name,
-        track,
-        sensors,
-        ..base(from)
-    };
-    let brush = Surface::new(
-        "brush 0.7",
-        TyreModel::Brush {
-            mu_max: 0.7,
-            slip_stiffness: 25.0,
-        },
-    );
     let gain = |g: f64| SensorModel {
         torque_gain: g,
         ..SensorModel::IDEAL
@@ -251,7 +242,7 @@ fn held_out_v1() -> Vec<Scenario> {
         with(
             "held-abs-brush",
             "snow-braking",
-            Track::uniform(brush),
+            Track::uniform(brush(0.7, 25.0)),
             gain(0.9),
         ),
         with(
@@ -284,13 +275,7 @@ fn held_out_v1() -> Vec<Scenario> {
         with(
             "held-traction-brush",
             "slope-traction",
-            Track::uniform(Surface::new(
-                "brush 0.9",
-                TyreModel::Brush {
-                    mu_max: 0.9,
-                    slip_stiffness: 40.0,
-                },
-            )),
+            Track::uniform(brush(0.9, 40.0)),
             SensorModel::IDEAL,
         ),
     ]
