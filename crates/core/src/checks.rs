@@ -38,7 +38,7 @@
 //!   wheels flag it themselves).
 
 use crate::config::Config;
-use crate::estimator::VehicleVerdict;
+use crate::estimator::{Decay, VehicleVerdict};
 use crate::flags::SampleFlags;
 use crate::limits::SignalLimits;
 use crate::load::GRAVITY_M_S2;
@@ -90,11 +90,12 @@ struct GainFit {
     uz: f64,
     uu: f64,
     excitation_s: f64,
+    decay: Decay,
 }
 
 impl GainFit {
     fn add(&mut self, u: f64, z: f64, dt: f64) {
-        let keep = libm::exp(-dt / GAIN_TIME_CONSTANT_S);
+        let keep = self.decay.at(dt, GAIN_TIME_CONSTANT_S);
         self.uz = keep * self.uz + u * z * dt;
         self.uu = keep * self.uu + u * u * dt;
         self.excitation_s = keep * self.excitation_s + dt;

@@ -183,6 +183,30 @@ struct Previous {
     rolling_torque_nm: f64,
 }
 
+/// `exp(−Δt/τ)`, by `libm` (the same bits natively and in wasm), computed again only
+/// when τ changes or Δt moves by more than 1 ppm of it: a log's interval is nearly always
+/// the same (to the rounding of its time stamps), and 1 ppm of Δt moves λ by 1e-6·Δt/τ.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Decay {
+    dt_s: f64,
+    tau_s: f64,
+    value: f64,
+}
+
+impl Decay {
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    pub(crate) fn at(&mut self, dt_s: f64, tau_s: f64) -> f64 {
+        if tau_s != self.tau_s || !((dt_s - self.dt_s).abs() <= 1e-6 * self.dt_s) {
+            *self = Self {
+                dt_s,
+                tau_s,
+                value: libm::exp(-dt_s / tau_s),
+            };
+        }
+        self.value
+    }
+}
+
 /// Streaming estimator of one wheel. Build it from a validated [`Config`].
 #[derive(Debug, Clone)]
 pub struct WheelEstimator {
@@ -192,6 +216,8 @@ pub struct WheelEstimator {
     peaks: Vec<RoadPeak>,
     /// The samples over which μ's noise is correlated: the RLS memory, 1/(1 − λ) or τ/Δt.
     correlation_samples: f64,
+    /// λ = exp(−Δt/τ) of the last interval.
+    forgetting: Decay,
     default_target_slip: f64,
     /// Fz as a line in a_x, and the floor below which there is no μ [N].
     load: WheelLoad,
@@ -224,6 +250,7 @@ impl WheelEstimator {
             params: p.clone(),
             peaks,
             correlation_samples: 1.0 / (1.0 - p.forgetting_factor).max(1e-9),
+            forgetting: Decay::default(),
             default_target_slip,
             load,
             min_load_n: MIN_LOAD_FRACTION * load.static_n,
@@ -418,9 +445,9 @@ impl WheelEstimator {
         let (phi, y) = self.model.regression(&interval);
         let tau = self.params.forgetting_time_s;
         if tau > 0.0 {
+            let lambda = self.forgetting.at(interval.dt_s, tau);
             self.correlation_samples = (tau / interval.dt_s).max(1.0);
-            self.rls
-                .update_forgetting(phi, y, libm::exp(-interval.dt_s / tau))
+            self.rls.update_forgetting(phi, y, lambda)
         } else {
             self.rls.update(phi, y)
         }

@@ -15,7 +15,7 @@
 //!   machine's speed, in one portable binary. Not FMA: it rounds once where the browser
 //!   rounds twice.
 
-use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
+use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 
 /// Four `f64` lanes.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -94,6 +94,14 @@ macro_rules! lanes {
             #[inline(always)]
             fn mul(self, rhs: Self) -> Self {
                 self.zip(rhs, |a, b| a * b)
+            }
+        }
+
+        impl Div for $name {
+            type Output = Self;
+            #[inline(always)]
+            fn div(self, rhs: Self) -> Self {
+                self.zip(rhs, |a, b| a / b)
             }
         }
 

@@ -371,17 +371,29 @@ impl RecognitionWindow {
         if n == 0 {
             return None;
         }
-        // Road j's (k_j, r_j, Σμʲ²), where its curve is not zero over the window.
-        let fit = |j: usize| {
-            let (smb, sbb) = self.road_sums(j)?;
-            (sbb > f64::MIN_POSITIVE)
-                .then(|| (smb / sbb, non_negative(self.sum_mu2 - smb * smb / sbb), sbb))
-        };
+        // Each road's k_j = Σμμʲ/Σμʲ² and r_j = Σμ² − k_j·Σμμʲ, a vector of roads at a
+        // time (two divisions for the paper's six roads); a curve that is zero over the
+        // window has no fit (its Σμʲ² is not above zero, or its r not finite).
         let roads = self.curves.len().min(peaks.len());
-        let best = (0..roads)
-            .filter_map(fit)
-            .map(|(_, r, _)| r)
-            .fold(f64::INFINITY, f64::min);
+        let mu2 = Lanes::splat(self.sum_mu2);
+        let fit = |v: &VectorSums| {
+            let k = v.mu_curve / v.curve2;
+            (
+                k.to_array(),
+                (mu2 - k * v.mu_curve).to_array(),
+                v.curve2.to_array(),
+            )
+        };
+        let usable = |r: f64, c2: f64| r.is_finite() && c2 > f64::MIN_POSITIVE;
+        let mut best = f64::INFINITY;
+        for (v, sums) in self.sums.iter().enumerate() {
+            let (_, r, c2) = fit(sums);
+            for l in 0..LANES.min(roads.saturating_sub(v * LANES)) {
+                if usable(r[l], c2[l]) {
+                    best = best.min(non_negative(r[l]));
+                }
+            }
+        }
         if !best.is_finite() {
             return None;
         }
@@ -389,12 +401,18 @@ impl RecognitionWindow {
         let m = correlation_samples.max(1.0);
         let threshold = sigmas * sigmas * m * variance;
         let (mut lo, mut hi, mut widest) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
-        for (j, peak) in peaks.iter().enumerate().take(roads) {
-            let Some((k, r, sbb)) = fit(j) else { continue };
-            if r - best <= threshold {
-                let sd = (m * variance / sbb).sqrt();
-                lo = lo.min(peak.mu_max * (k - sigmas * sd));
-                hi = hi.max(peak.mu_max * (k + sigmas * sd));
+        for (v, sums) in self.sums.iter().enumerate() {
+            let (k, r, c2) = fit(sums);
+            for l in 0..LANES.min(roads.saturating_sub(v * LANES)) {
+                if !(usable(r[l], c2[l]) && non_negative(r[l]) - best <= threshold) {
+                    continue;
+                }
+                let Some(peak) = peaks.get(v * LANES + l) else {
+                    continue;
+                };
+                let sd = (m * variance / c2[l]).sqrt();
+                lo = lo.min(peak.mu_max * (k[l] - sigmas * sd));
+                hi = hi.max(peak.mu_max * (k[l] + sigmas * sd));
                 widest = widest.max(peak.optimal_slip);
             }
         }
@@ -607,6 +625,42 @@ mod tests {
         assert!(
             (got - want).abs() <= 1e-9 * want,
             "{got:e} against {want:e}"
+        );
+    }
+
+    /// The band: past the peak only shapes like the true road's fit, so the band is narrow
+    /// about its scaled μmax; on the curves' linear part most roads fit with some scale,
+    /// so the band is wider.
+    #[wasm_bindgen_test(unsupported = test)]
+    fn the_band_is_narrow_past_the_peak_and_wide_on_the_linear_part() {
+        let roads = paper_road_table();
+        let peaks: Vec<_> = roads.iter().map(Road::peak).collect();
+        let band = |from: f64, to: f64| {
+            let mut window = RecognitionWindow::new(&roads, 1.0);
+            for i in 0..200 {
+                let s = from + (to - from) * i as f64 / 199.0;
+                window.push(i as f64 * 1e-3, s, 0.9 * roads[3].mu(s));
+            }
+            // Noise-free samples: the floor sets σ = 0.01, correlated over 20 samples.
+            window.band(&peaks, 20.0, 2.0, 0.01).unwrap()
+        };
+        let truth = 0.9 * peaks[3].mu_max;
+        // Past the peak, wet asphalt's shape and the asphalts' and cement's (whose curves
+        // differ by less than the noise over ten independent samples) scale to fit.
+        let past = band(0.02, 0.3);
+        assert!(past.lo <= truth && truth <= past.hi, "{past:?}");
+        assert!(past.width() < 0.3, "{past:?}");
+        // Below a sixth of s_op more roads, of more different μmax, scale to fit.
+        let linear = band(0.005, 0.02);
+        assert!(linear.lo <= truth && truth <= linear.hi, "{linear:?}");
+        assert!(
+            linear.width() > 2.0 * past.width(),
+            "{linear:?} against {past:?}"
+        );
+        // The floor: the largest μ seen, less 2σ.
+        assert!(
+            linear.lo >= 0.9 * roads[3].mu(0.02) - 0.02 - 1e-12,
+            "{linear:?}"
         );
     }
 

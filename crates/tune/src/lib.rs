@@ -205,6 +205,10 @@ fn road_index(base: &Config, r: &RoadCoefficient) -> Result<usize, TuneError> {
 pub fn configure(base: &Config, grid: &Grid, cell: &Cell) -> Result<Config, TuneError> {
     let mut config = base.clone();
     config.estimator.forgetting_factor = cell.forgetting_factor;
+    if grid.forgetting_factor.is_some() {
+        // A swept λ is per sample: the forgetting time, which would override it, is off.
+        config.estimator.forgetting_time_s = 0.0;
+    }
     config.estimator.window_s = cell.window_s;
     config.estimator.min_slip = cell.min_slip;
     if let (Some(r), Some(value)) = (&grid.road, cell.road_value) {

@@ -61,10 +61,16 @@ fn the_defaults_rank_where_direct_runs_put_them() {
     let grid = grid();
     let cells = grid.cells(&base).unwrap();
     assert_eq!(cells.len(), 9);
-    // The default (λ 0.95, T 0.2) is a cell of the grid: the 5th, λ slowest.
+    // The default (λ 0.95, T 0.2) is a cell of the grid: the 5th, λ slowest. A swept λ is
+    // per sample, so the cell has the forgetting time off (τ = 19.5 ms is λ 0.95 at 1 kHz).
     let default_cell = 4;
     assert_eq!((cells[4].forgetting_factor, cells[4].window_s), (0.95, 0.2));
-    assert_eq!(configure(&base, &grid, &cells[default_cell]).unwrap(), base);
+    let mut per_sample = base.clone();
+    per_sample.estimator.forgetting_time_s = 0.0;
+    assert_eq!(
+        configure(&base, &grid, &cells[default_cell]).unwrap(),
+        per_sample
+    );
 
     let rows = sweep(&logs, &base, &grid, Objective::WrongRoad, 2, None).unwrap();
     assert_eq!(rows.len(), 9 * 3, "per cell: two logs and their mean");
@@ -94,7 +100,7 @@ fn the_defaults_rank_where_direct_runs_put_them() {
         .collect();
     assert_eq!(rank(&swept), rank(&direct));
     // The per-log rows are what score_log gives for that log alone.
-    let joint_default = score_log(&logs[0], &base).unwrap();
+    let joint_default = score_log(&logs[0], &per_sample).unwrap();
     let row = rows
         .iter()
         .find(|r| r.cell_index == default_cell && r.log.as_deref() == Some("joint"))

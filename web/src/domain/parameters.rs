@@ -167,11 +167,14 @@ mod tests {
     #[test]
     fn every_field_the_page_edits_has_the_cores_bounds() {
         for (section, field) in [
+            ("estimator", "forgetting_time_s"),
             ("estimator", "forgetting_factor"),
             ("estimator", "window_s"),
             ("estimator", "min_slip"),
             ("estimator", "min_confidence"),
             ("estimator", "min_speed_m_s"),
+            ("estimator", "max_band_width"),
+            ("estimator", "force_balance_tolerance"),
             ("vehicle", "mass_kg"),
             ("vehicle", "wheelbase_m"),
             ("vehicle", "cg_to_front_axle_m"),
@@ -179,6 +182,7 @@ mod tests {
             ("vehicle", "wheel_radius_m"),
             ("vehicle", "wheel_inertia_kg_m2"),
             ("vehicle", "rolling_resistance_coeff"),
+            ("vehicle", "drag_area_m2"),
         ] {
             assert!(bounds_of(section, field).is_some(), "{section}.{field}");
         }

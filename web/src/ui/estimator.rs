@@ -1,5 +1,6 @@
-//! The estimator's parameters: λ, T, the minimum slip, the ambiguity gate, the minimum
-//! speed, and the two switches.
+//! The estimator's parameters: the RLS's forgetting (τ, or λ per sample where τ is 0), T,
+//! the minimum slip, the ambiguity gate, the minimum speed, the plausibility rules' band
+//! width and force-balance tolerance, and the switches.
 
 use leptos::prelude::*;
 use roadid_core::Config;
@@ -8,7 +9,15 @@ use crate::domain::parameters::edit;
 use crate::ui::number::{number_fields, Field};
 use crate::ui::workbench::use_workbench;
 
-const FIELDS: [Field; 5] = [
+const FIELDS: [Field; 8] = [
+    Field {
+        id: "forgetting-time",
+        label: "forgetting time τ (0: λ per sample below)",
+        unit: "s",
+        key: "forgetting_time_s",
+        get: |c| c.estimator.forgetting_time_s,
+        set: |c, v| c.estimator.forgetting_time_s = v,
+    },
     Field {
         id: "forgetting-factor",
         label: "forgetting factor λ",
@@ -49,6 +58,22 @@ const FIELDS: [Field; 5] = [
         get: |c| c.estimator.min_speed_m_s,
         set: |c, v| c.estimator.min_speed_m_s = v,
     },
+    Field {
+        id: "max-band-width",
+        label: "widest μmax band identified (0: any)",
+        unit: "",
+        key: "max_band_width",
+        get: |c| c.estimator.max_band_width,
+        set: |c, v| c.estimator.max_band_width = v,
+    },
+    Field {
+        id: "force-balance",
+        label: "force-balance tolerance (0: off)",
+        unit: "",
+        key: "force_balance_tolerance",
+        get: |c| c.estimator.force_balance_tolerance,
+        set: |c, v| c.estimator.force_balance_tolerance = v,
+    },
 ];
 
 #[component]
@@ -61,6 +86,8 @@ pub fn EstimatorPanel() -> impl IntoView {
                 get=|c| c.estimator.continuous_mu_max set=|c, on| c.estimator.continuous_mu_max = on />
             <Switch id="full-window" label="identify from a full window only"
                 get=|c| c.estimator.require_full_window set=|c, on| c.estimator.require_full_window = on />
+            <Switch id="plausibility" label="act on the plausibility flags"
+                get=|c| c.estimator.plausibility_rules set=|c, on| c.estimator.plausibility_rules = on />
         </fieldset>
     }
 }

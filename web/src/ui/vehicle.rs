@@ -5,7 +5,7 @@ use leptos::prelude::*;
 
 use crate::ui::number::{number_fields, Field};
 
-const FIELDS: [Field; 7] = [
+const FIELDS: [Field; 8] = [
     Field {
         id: "mass",
         label: "mass [kg]",
@@ -67,6 +67,14 @@ const FIELDS: [Field; 7] = [
         key: "rolling_resistance_coeff",
         get: |c| c.vehicle.rolling_resistance_coeff,
         set: |c, x| c.vehicle.rolling_resistance_coeff = x,
+    },
+    Field {
+        id: "drag-area",
+        label: "drag area C_d·A [m²] (force balance)",
+        unit: "",
+        key: "drag_area_m2",
+        get: |c| c.vehicle.drag_area_m2,
+        set: |c, x| c.vehicle.drag_area_m2 = x,
     },
 ];
 

@@ -12,7 +12,8 @@ pub const LOG_RATE_HZ: f64 = 1000.0;
 
 /// A deterministic braking log on wet asphalt, with no simulator dependency: the slip
 /// oscillates as under ABS (0.02–0.14), and each wheel's torque is what the single-wheel
-/// model (Eq. 4) needs for wet asphalt's μ at that slip under that axle's load. The
+/// model (Eq. 4) needs for wet asphalt's μ at that slip under that axle's load; a_x is
+/// what those forces and the drag give the car, so the log passes the force balance. The
 /// default configuration identifies it (wet asphalt at all but the first samples), so the
 /// benchmark times the identification updates too, not only the window.
 pub fn synthetic_log(seconds: f64, rate_hz: f64) -> Log {
@@ -26,8 +27,6 @@ pub fn synthetic_log(seconds: f64, rate_hz: f64) -> Log {
     else {
         return Log::default();
     };
-    let ax = -7.0;
-    let loads = normal_load(vehicle, ax);
     let dt = 1.0 / rate_hz;
     let state = |k: usize| {
         let t = k as f64 * dt;
@@ -39,6 +38,9 @@ pub fn synthetic_log(seconds: f64, rate_hz: f64) -> Log {
     for k in 0..n {
         let (t, v, slip, omega) = state(k);
         let omega_next = state(k + 1).3;
+        let drag = 0.5 * 1.2 * vehicle.drag_area_m2 * v * v;
+        let ax = -road.mu(slip) * 9.80665 - drag / vehicle.mass_kg;
+        let loads = normal_load(vehicle, ax);
         // J·ω̇ = T − T_f − R·Fx, with Fx = −μ(s)·Fz in braking.
         let torque = |w: Wheel| {
             let fz = loads.of(w);
