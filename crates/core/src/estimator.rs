@@ -196,7 +196,8 @@ pub(crate) struct Decay {
 impl Decay {
     #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
     pub(crate) fn at(&mut self, dt_s: f64, tau_s: f64) -> f64 {
-        if tau_s != self.tau_s || !((dt_s - self.dt_s).abs() <= 1e-6 * self.dt_s) {
+        let same_dt = (dt_s - self.dt_s).abs() <= 1e-6 * self.dt_s;
+        if tau_s != self.tau_s || !same_dt {
             *self = Self {
                 dt_s,
                 tau_s,
