@@ -66,6 +66,7 @@ fn the_report_holds_what_an_engineer_shares() {
     for id in [
         "wheels",
         "time-per-road",
+        "flagged",
         "log-meta",
         "signals",
         "roads",
@@ -88,6 +89,18 @@ fn the_report_holds_what_an_engineer_shares() {
         assert_eq!(j["final_mu_max"].as_f64(), s.final_mu_max);
     }
     assert_eq!(value["log"]["samples"].as_u64(), Some(log.len() as u64));
+    // The flagged samples, per wheel, as the metrics count them (the joint braking run has
+    // some on every wheel: low excitation where its slip controller eases off).
+    for wheel in roadid_core::Wheel::ALL {
+        let flagged = &analysis.metrics(wheel).flagged;
+        assert!(!flagged.is_empty(), "{wheel:?}");
+        let row = format!(
+            "<th scope=\"row\">{}</th><td>{}</td>",
+            wheel.code().to_uppercase(),
+            roadid_report::format::flagged(flagged)
+        );
+        assert!(html.contains(&row), "{row}");
+    }
     // The configuration comes back exactly.
     assert_eq!(config_from_report(&html, "r.html"), Ok(config));
 }
