@@ -301,7 +301,7 @@ fn run(command: Command) -> CliResult {
         Command::Channels { log, dbc } => channels(&log, &dbc.read()?),
         Command::Simulate { list: true, .. } | Command::Simulate { name: None, .. } => {
             write_out(None, |w| {
-                for s in roadid_sim::scenarios() {
+                for s in roadid_sim::all_scenarios() {
                     writeln!(w, "{:<22} {}", s.name, s.description)?;
                 }
                 Ok(())

@@ -164,6 +164,8 @@ fn config_errors_name_the_key() {
 fn simulate_lists_its_scenarios_and_refuses_unknown_ones() {
     let list = stdout(&roadid(&["simulate", "--list"]));
     assert!(list.lines().any(|l| l.starts_with("paper-braking ")));
+    // The imperfect-data scenarios too (issue 21).
+    assert!(list.lines().any(|l| l.starts_with("locked-wheel-stop ")));
     let err = stderr_of_failure(&roadid(&["simulate", "no-such-scenario"]));
     assert!(err.contains("no-such-scenario"), "{err}");
 }

@@ -37,7 +37,7 @@ pub fn LogPanel() -> impl IntoView {
             }
         })
     };
-    let scenarios = roadid_sim::scenarios().into_iter().map(|s| {
+    let scenarios = roadid_sim::all_scenarios().into_iter().map(|s| {
         view! { <option value=s.name selected=s.name == DEMO_SCENARIO>{s.name}</option> }
     });
     let warnings = move || {
