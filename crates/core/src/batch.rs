@@ -22,7 +22,7 @@
 //!   the same bits.
 //! - The only error is an invalid configuration, found before any sample is read.
 
-use crate::checks::checked;
+use crate::checks::{checked, vehicle_verdicts};
 use crate::config::Config;
 use crate::error::ConfigError;
 use crate::estimator::{WheelEstimate, WheelEstimator, WheelSample};
@@ -82,8 +82,12 @@ pub fn identify_wheel(
 ) -> Result<WheelEstimator, ConfigError> {
     config.validate()?;
     let mut estimator = WheelEstimator::new(wheel, config);
-    let (flags, _) = checked(log, config);
-    run_wheel(&mut estimator, log.wheel_samples(wheel, &flags), &mut sink);
+    let verdicts = vehicle_verdicts(log, config);
+    run_wheel(
+        &mut estimator,
+        log.wheel_samples(wheel, &verdicts),
+        &mut sink,
+    );
     Ok(estimator)
 }
 

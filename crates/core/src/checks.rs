@@ -38,11 +38,12 @@
 //!   wheels flag it themselves).
 
 use crate::config::Config;
-use crate::estimator::{Decay, VehicleVerdict};
+use crate::estimator::VehicleVerdict;
 use crate::flags::SampleFlags;
 use crate::limits::SignalLimits;
 use crate::load::GRAVITY_M_S2;
 use crate::log::{Log, VehicleSample};
+use crate::numeric::Decay;
 
 /// The force balance's low-pass time constant \[s\]: long enough to average the ABS
 /// cycles' wheel accelerations, short enough to follow a stop.

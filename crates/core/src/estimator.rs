@@ -21,7 +21,7 @@
 //!   recognition window ([`SampleFlags::NO_MU`]): beyond the physical
 //!   ([`SignalLimits::max_abs_mu`]), a wheel braked at a slip ≥ [`LOCK_SLIP`] (locked:
 //!   the torque is the brake's), or a broken force balance (the sample's
-//!   `vehicle_flags`, from [`crate::checks`]).
+//!   `vehicle` verdict, from [`crate::checks`]).
 //! - Below `min_speed_m_s` there is no slip (`low_speed`), hence no window sample and no
 //!   new identification (the RLS keeps tracking). A normal load below
 //!   [`MIN_LOAD_FRACTION`] of the static load gives no μ (lifted wheel).
@@ -50,7 +50,7 @@ use crate::config::{Config, EstimatorParams};
 use crate::flags::{FlagCounts, SampleFlags};
 use crate::limits::{Reading, SignalKind, SignalLimits};
 use crate::load::WheelLoad;
-use crate::numeric::non_negative;
+use crate::numeric::{non_negative, Decay};
 use crate::rls::{ForceRls, WheelInterval, WheelModel};
 use crate::road::{grippiest_road, Road, RoadPeak};
 use crate::slip::{slip_ratio, SlipMode};
@@ -83,10 +83,9 @@ pub struct WheelSample {
     pub longitudinal_accel_m_s2: f64,
     pub wheel_speed_rad_s: f64,
     pub torque_nm: f64,
-    /// The vehicle-level flags at this sample ([`crate::checks::VehicleChecks`]).
-    pub vehicle_flags: SampleFlags,
-    /// The factor the torque is scaled by: the force balance's fitted gain, or 1.
-    pub torque_gain: f64,
+    /// The vehicle-level checks' verdict at this sample ([`crate::checks::VehicleChecks`]):
+    /// their flags, and the force balance's torque gain.
+    pub vehicle: VehicleVerdict,
 }
 
 /// What the vehicle-level checks say of one sample, for all four wheels.
@@ -181,31 +180,6 @@ struct Previous {
     wheel_speed_rad_s: f64,
     torque_nm: f64,
     rolling_torque_nm: f64,
-}
-
-/// `exp(−Δt/τ)`, by `libm` (the same bits natively and in wasm), computed again only
-/// when τ changes or Δt moves by more than 1 ppm of it: a log's interval is nearly always
-/// the same (to the rounding of its time stamps), and 1 ppm of Δt moves λ by 1e-6·Δt/τ.
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct Decay {
-    dt_s: f64,
-    tau_s: f64,
-    value: f64,
-}
-
-impl Decay {
-    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
-    pub(crate) fn at(&mut self, dt_s: f64, tau_s: f64) -> f64 {
-        let same_dt = (dt_s - self.dt_s).abs() <= 1e-6 * self.dt_s;
-        if tau_s != self.tau_s || !same_dt {
-            *self = Self {
-                dt_s,
-                tau_s,
-                value: libm::exp(-dt_s / tau_s),
-            };
-        }
-        self.value
-    }
 }
 
 /// Streaming estimator of one wheel. Build it from a validated [`Config`].
@@ -382,7 +356,7 @@ impl WheelEstimator {
             self.wheel_radius_m,
             self.params.min_speed_m_s,
         );
-        let mut flags = sample.vehicle_flags & SampleFlags::VEHICLE;
+        let mut flags = sample.vehicle.flags & SampleFlags::VEHICLE;
         match slip {
             None => flags |= SampleFlags::LOW_SPEED,
             Some(s) if s.mode == SlipMode::Braking && s.ratio >= LOCK_SLIP => {
@@ -428,7 +402,7 @@ impl WheelEstimator {
     #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
     fn torque_gain(&self, sample: &WheelSample) -> f64 {
         if self.params.plausibility_rules {
-            sample.torque_gain
+            sample.vehicle.torque_gain
         } else {
             1.0
         }

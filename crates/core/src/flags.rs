@@ -76,19 +76,18 @@ pub const FLAG_NAMES: [(SampleFlags, &str); 12] = [
 ];
 
 /// The flags that are counted ([`FlagCounts`]): all but `held`, in [`FLAG_NAMES`] order.
-pub const COUNTED: [(SampleFlags, &str); 11] = [
-    FLAG_NAMES[0],
-    FLAG_NAMES[1],
-    FLAG_NAMES[2],
-    FLAG_NAMES[3],
-    FLAG_NAMES[5],
-    FLAG_NAMES[6],
-    FLAG_NAMES[7],
-    FLAG_NAMES[8],
-    FLAG_NAMES[9],
-    FLAG_NAMES[10],
-    FLAG_NAMES[11],
-];
+pub const COUNTED: [(SampleFlags, &str); FLAG_NAMES.len() - 1] = {
+    let mut counted = [FLAG_NAMES[0]; FLAG_NAMES.len() - 1];
+    let (mut from, mut to) = (0, 0);
+    while from < FLAG_NAMES.len() {
+        if FLAG_NAMES[from].0.bits() != SampleFlags::HELD.bits() {
+            counted[to] = FLAG_NAMES[from];
+            to += 1;
+        }
+        from += 1;
+    }
+    counted
+};
 
 impl SampleFlags {
     /// The flags that mean the sample was skipped.

@@ -41,8 +41,7 @@ impl VehicleSample {
             longitudinal_accel_m_s2: self.longitudinal_accel_m_s2,
             wheel_speed_rad_s: self.wheel_speed_rad_s[index],
             torque_nm: self.wheel_torque_nm[index],
-            vehicle_flags: verdict.flags,
-            torque_gain: verdict.torque_gain,
+            vehicle: verdict,
         }
     }
 }
@@ -116,8 +115,7 @@ impl Log {
                         longitudinal_accel_m_s2,
                         wheel_speed_rad_s,
                         torque_nm,
-                        vehicle_flags: verdict.flags,
-                        torque_gain: verdict.torque_gain,
+                        vehicle: verdict,
                     }
                 },
             )

@@ -1,7 +1,7 @@
 //! Scalar helpers of the per-sample loops, written for how they compile to wasm.
 //!
 //! Contract: each returns what the `std` call it replaces returns, for every input, and
-//! says where it differs in cost.
+//! says where it differs in cost; [`Decay`] is `libm::exp(−Δt/τ)`, kept while Δt holds.
 
 /// `x.max(0.0)`, as a comparison: NaN gives 0, −0 stays −0, everything else as `max`.
 ///
@@ -15,6 +15,31 @@ pub fn non_negative(x: f64) -> f64 {
         x
     } else {
         0.0
+    }
+}
+
+/// `exp(−Δt/τ)`, by `libm` (the same bits natively and in wasm), computed again only
+/// when τ changes or Δt moves by more than 1 ppm of it: a log's interval is nearly always
+/// the same (to the rounding of its time stamps), and 1 ppm of Δt moves λ by 1e-6·Δt/τ.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Decay {
+    dt_s: f64,
+    tau_s: f64,
+    value: f64,
+}
+
+impl Decay {
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    pub(crate) fn at(&mut self, dt_s: f64, tau_s: f64) -> f64 {
+        let same_dt = (dt_s - self.dt_s).abs() <= 1e-6 * self.dt_s;
+        if tau_s != self.tau_s || !same_dt {
+            *self = Self {
+                dt_s,
+                tau_s,
+                value: libm::exp(-dt_s / tau_s),
+            };
+        }
+        self.value
     }
 }
 

@@ -99,6 +99,26 @@ impl Tally {
         }
     }
 
+    /// Adds `other`'s sample counts and calibration bins; latencies stay per scenario.
+    fn add_counts(&mut self, other: &Tally) {
+        for (a, b) in [
+            (&mut self.samples, other.samples),
+            (&mut self.shown, other.shown),
+            (&mut self.wrong, other.wrong),
+            (&mut self.in_band, other.in_band),
+            (&mut self.excited, other.excited),
+            (&mut self.hits, other.hits),
+            (&mut self.locked, other.locked),
+            (&mut self.balance, other.balance),
+        ] {
+            *a += b;
+        }
+        for (t, c) in self.calibration.iter_mut().zip(other.calibration) {
+            t.0 += c.0;
+            t.1 += c.1;
+        }
+    }
+
     /// The calibration curve: each bin's share right, and its count.
     fn calibration_line(&self) -> String {
         let bins: Vec<String> = CONFIDENCE_BINS
@@ -308,22 +328,7 @@ fn main() {
             }
             for ((name, _), (tally, total)) in configs.iter().zip(tallies.iter().zip(&mut totals)) {
                 println!("{:22} {name:8} {}", s.name, tally.line());
-                for (a, b) in [
-                    (&mut total.samples, tally.samples),
-                    (&mut total.shown, tally.shown),
-                    (&mut total.wrong, tally.wrong),
-                    (&mut total.in_band, tally.in_band),
-                    (&mut total.excited, tally.excited),
-                    (&mut total.hits, tally.hits),
-                    (&mut total.locked, tally.locked),
-                    (&mut total.balance, tally.balance),
-                ] {
-                    *a += b;
-                }
-                for (t, c) in total.calibration.iter_mut().zip(tally.calibration) {
-                    t.0 += c.0;
-                    t.1 += c.1;
-                }
+                total.add_counts(tally);
             }
         }
         for ((name, _), total) in configs.iter().zip(&totals) {

@@ -25,12 +25,7 @@ pub struct ResultArrays {
 /// The columns that are an estimate's numbers ([`Column::number`]), in
 /// [`Column::ALL`] order.
 pub fn numeric_columns() -> impl Iterator<Item = Column> {
-    Column::ALL.into_iter().filter(|c| {
-        !matches!(
-            c,
-            Column::Time | Column::Wheel | Column::Road | Column::Flags
-        )
-    })
+    Column::ALL.into_iter().filter(|c| c.is_number())
 }
 
 impl ResultArrays {

@@ -100,6 +100,15 @@ impl Column {
         }
     }
 
+    /// Whether the column is an estimate's number ([`Column::number`]); `time`, `wheel`,
+    /// `road` and `flags` are not.
+    pub fn is_number(self) -> bool {
+        !matches!(
+            self,
+            Column::Time | Column::Wheel | Column::Road | Column::Flags
+        )
+    }
+
     /// The column's number in an estimate: `None` where the estimate has none (no
     /// identification yet, not finite) and for the columns that are not an estimate's
     /// number (`time`, `wheel`, `road`, `flags`). Every writer reads its numbers here.
