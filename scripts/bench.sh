@@ -7,6 +7,8 @@
 #   indexes (beside the one-pass reference) and metrics, in wasm; one wheel's run as a
 #   Web Worker answers it and the page's decoding of the reply, in wasm; and the
 #   workbench's longest main-thread task in Chromium (tests/e2e/measure-main-thread.mjs);
+#   a 1 GB MDF4 file opened in the workbench, its worker's and page's memory
+#   (tests/e2e/measure-big-file.mjs);
 #   sweep throughput natively (1 and 2 threads) and in 1 and 2 Web Workers
 #   (tests/e2e/measure-sweep.mjs); the CSV result writer beside the former one; and
 #   roadid identify end to end on a 10-minute log (scripts/bench/long_log.py) to CSV and
@@ -72,6 +74,9 @@ echo
 echo "the workbench's main thread in Chromium (release build):"
 trunk build --release
 (cd tests/e2e && npm ci --silent --no-audit --no-fund >/dev/null 2>&1 || true; node measure-main-thread.mjs)
+echo
+echo "a 1 GB, 500-channel MDF4 file opened in the workbench (the channels the mapping uses):"
+(cd tests/e2e && node measure-big-file.mjs)
 echo
 echo "sweep throughput, natively and in Chromium's Web Workers:"
 cargo build --release --locked -p roadid-cli

@@ -6,11 +6,12 @@
 // debug `roadid` binary that `cargo test` builds (scripts/test.sh runs it first).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdir, mkdtemp, readFile, writeFile } from 'node:fs/promises';
+import { mkdir, mkdtemp, readFile, rm, writeFile } from 'node:fs/promises';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
 import { execFileSync } from 'node:child_process';
 import { launchChromium, root, serveDist } from './serve.mjs';
+import { csvColumns, writePlainMdf } from './plain-mdf.mjs';
 
 const artifacts = join(root, 'tests/e2e/artifacts');
 
@@ -255,6 +256,43 @@ function unfinalised(bytes) {
   out.writeUInt16LE(0x05, 60);
   return out;
 }
+
+test('a big MDF4 file is read in the worker in its mapped channels only, identifies as the CLI reads it whole, and reads another channel when one is chosen', async () => {
+  // 72 MB: the braking log's 40 numeric channels (time too), 200 float32 channels more, 100 times
+  // over, in 4 MB data blocks that records straddle. Over the page's 64 MB threshold.
+  const dir = await mkdtemp(join(tmpdir(), 'roadid-big-'));
+  const big = join(dir, 'big.mf4');
+  const columns = csvColumns(await readFile(join(root, 'assets/logs/paper-braking.csv'), 'utf8'));
+  const { bytes, records } = await writePlainMdf(big, { columns, extra: 200, repeat: 100 });
+  assert.ok(bytes > 64 << 20, `${bytes} bytes`);
+  const rows = roadid('identify', big, '--columns', 'time,wheel,road').trim().split('\n').slice(1).map((l) => l.split(','));
+  const lastRoad = (wheel) => rows.filter((r) => r[1] === wheel && r[2]).at(-1)[2];
+  const want = ['fl', 'fr', 'rl', 'rr'].map(lastRoad);
+  const { page, errors } = await openWorkbench();
+  await page.setInputFiles('#log-file', big);
+  await page.waitForFunction((n) => document.querySelector('#log-source')?.textContent.startsWith(`big.mf4 · ${n} samples`), records, { timeout: 60_000 });
+  // Every channel is listed, and only those the mapping uses were read.
+  const source = await page.textContent('#log-source');
+  const [, listed, read] = source.match(/ · (\d+) channels, (\d+) read$/) ?? [];
+  assert.equal(Number(listed), columns.length + 200, source);
+  assert.ok(Number(read) >= 11 && Number(read) <= 30, source);
+  await page.waitForFunction((roads) => {
+    const shown = [...document.querySelectorAll('#results tbody td.road')].map((td) => td.textContent);
+    return JSON.stringify(shown) === roads;
+  }, JSON.stringify(want), { timeout: 60_000 });
+  // A channel that was not read, chosen for a signal: the worker reads the file again.
+  const options = await page.$$eval('#signals tr[data-signal="omega_fl"] option', (o) => o.map((x) => x.value));
+  assert.ok(options.includes('engine_speed') && options.includes('Sig_199'), `${options.length} options`);
+  await page.selectOption('#signals tr[data-signal="omega_fl"] select', 'engine_speed');
+  await page.waitForFunction(() => document.querySelector('#signals tr[data-signal="omega_fl"] td.origin')?.textContent.includes('engine_speed'), null, { timeout: 60_000 });
+  assert.match(await page.textContent('#signals tr[data-signal="omega_fl"] td.origin'), /engine_speed \[rad\/s\] \(configured\)/);
+  // omega_fl's own channel is no longer read, engine_speed is.
+  const again = await page.textContent('#log-source');
+  assert.ok(again.endsWith(`${columns.length + 200} channels, ${read} read`), again);
+  assert.deepEqual(errors, []);
+  await page.close();
+  await rm(dir, { recursive: true });
+});
 
 test('an MDF4 log from asammdf loads, shows where each signal came from, and identifies', async () => {
   const { page, errors } = await openWorkbench();

@@ -7,7 +7,7 @@
 use js_sys::{Array, Float64Array, Object, Reflect};
 use roadid_core::{Config, Log, Wheel};
 use roadid_report::WheelSeries;
-use roadid_web::workers::message::{Reply, Request, Spares, MAX_SPARES};
+use roadid_web::workers::message::{ParseInput, Reply, Request, Spares, MAX_SPARES};
 use roadid_web::workers::worker::Worker;
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
@@ -374,7 +374,7 @@ fn a_worker_parses_a_file_as_the_page_would() {
     let reply = worker.handle(Request::Parse {
         job: 11,
         name: "drive.csv".into(),
-        bytes: CSV.as_bytes().to_vec(),
+        input: ParseInput::Bytes(CSV.as_bytes().to_vec()),
         dbcs: Vec::new(),
     });
     let want = roadid_io::parse_log(CSV.as_bytes().to_vec(), "drive.csv", &[]).unwrap();
@@ -421,13 +421,64 @@ fn a_worker_parses_a_file_as_the_page_would() {
     let bad = worker.handle(Request::Parse {
         job: 12,
         name: "notes.csv".into(),
-        bytes: b"hello".to_vec(),
+        input: ParseInput::Bytes(b"hello".to_vec()),
         dbcs: Vec::new(),
     });
     assert!(
         matches!(&bad, Some(Reply::Error { job: 12, message }) if message.contains("notes.csv")),
         "{bad:?}"
     );
+}
+
+/// A parse request for a `File`, and a parsed table with channels left unread, through
+/// the messages and back: the file is the same file, the unread channels the same list.
+/// (A worker reading the `File` is driven end to end in tests/e2e: `FileReaderSync` is
+/// not on the page's main thread, where these tests run.)
+#[wasm_bindgen_test]
+fn a_file_and_the_unread_channels_survive_the_trip() {
+    let parts = Array::of1(&js_sys::Uint8Array::from(CSV.as_bytes()));
+    let file = web_sys::File::new_with_u8_array_sequence(&parts, "drive.csv").unwrap();
+    let request = Request::Parse {
+        job: 3,
+        name: "drive.csv".into(),
+        input: ParseInput::File {
+            file: file.clone(),
+            config_json: roadid_io::write_config(&Config::default()),
+        },
+        dbcs: Vec::new(),
+    };
+    let back = Request::decode(&request.encode().message).unwrap();
+    let Request::Parse {
+        input: ParseInput::File {
+            file: got,
+            config_json,
+        },
+        ..
+    } = back
+    else {
+        panic!("{back:?}")
+    };
+    assert_eq!((got.name(), got.size()), (file.name(), CSV.len() as f64));
+    assert_eq!(
+        roadid_io::read_config(&config_json, "t").unwrap(),
+        Config::default()
+    );
+    let mut parsed = roadid_io::parse_log(CSV.as_bytes().to_vec(), "drive.csv", &[]).unwrap();
+    parsed.table.unread = vec![roadid_io::UnreadChannel {
+        name: "BrakePressure".into(),
+        unit: "bar".into(),
+        position: 2,
+    }];
+    let reply = Reply::Parsed {
+        job: 3,
+        parsed: Box::new(parsed.clone()),
+        sha256: "0".repeat(64),
+    };
+    let Ok(Reply::Parsed { parsed: again, .. }) = Reply::decode(&reply.encode().message) else {
+        panic!("decode")
+    };
+    assert_eq!(again.table.unread, parsed.table.unread);
+    assert_eq!(again.table.names()[2], "BrakePressure");
 }
 
 const RAW_CAN: &[u8] = include_bytes!("../../tests/fixtures/can/joint-braking.mf4");
@@ -446,7 +497,7 @@ fn a_worker_decodes_a_raw_can_log_with_the_dbc_sent_along() {
     let request = |dbc: DbcFile| Request::Parse {
         job: 21,
         name: "joint-braking.mf4".into(),
-        bytes: RAW_CAN.to_vec(),
+        input: ParseInput::Bytes(RAW_CAN.to_vec()),
         dbcs: vec![dbc],
     };
     // Through the message, as the page sends it.

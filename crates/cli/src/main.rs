@@ -415,24 +415,16 @@ fn load_config(path: Option<&Path>) -> anyhow::Result<Config> {
     )?)
 }
 
-/// Reads a CSV or MDF log, its bus frames decoded with `dbcs`; the size limit is checked
-/// before the file is read.
+/// Reads a CSV or MDF log, its bus frames decoded with `dbcs`, its warnings on stderr. A
+/// file over the size limit for one log is read only in the channels the mapping uses,
+/// where it is a plain MDF4 file ([`roadid_io::parse_selected`]); another is refused
+/// before it is read.
 fn load_log(
     path: &Path,
     dbcs: &[Database],
     config: &Config,
 ) -> anyhow::Result<roadid_io::LoadedLog> {
-    map_log(path, read_log_bytes(path)?, dbcs, config)
-}
-
-/// A log's bytes parsed and mapped to the estimator's signals, its warnings on stderr.
-fn map_log(
-    path: &Path,
-    bytes: Vec<u8>,
-    dbcs: &[Database],
-    config: &Config,
-) -> anyhow::Result<roadid_io::LoadedLog> {
-    let loaded = map_quietly(path, bytes, dbcs, config)?;
+    let loaded = load_log_quietly(path, dbcs, config)?;
     warn_about(path, &loaded.summary);
     Ok(loaded)
 }
@@ -444,17 +436,8 @@ fn load_log_quietly(
     dbcs: &[Database],
     config: &Config,
 ) -> anyhow::Result<roadid_io::LoadedLog> {
-    map_quietly(path, read_log_bytes(path)?, dbcs, config)
-}
-
-fn map_quietly(
-    path: &Path,
-    bytes: Vec<u8>,
-    dbcs: &[Database],
-    config: &Config,
-) -> anyhow::Result<roadid_io::LoadedLog> {
     let name = path.display().to_string();
-    let parsed = roadid_io::parse_log(bytes, &name, dbcs)?;
+    let parsed = parse_any(path, dbcs, config)?;
     Ok(roadid_io::log_from_table(
         &parsed.table,
         &parsed.lines,
@@ -471,6 +454,25 @@ fn warn_about(path: &Path, summary: &roadid_io::LogSummary) {
     }
 }
 
+/// A log parsed: whole, or, over the size limit for one log, only in the channels
+/// `config`'s mapping uses where it is a plain MDF4 file.
+fn parse_any(
+    path: &Path,
+    dbcs: &[Database],
+    config: &Config,
+) -> anyhow::Result<roadid_io::ParsedLog> {
+    let name = path.display().to_string();
+    let source = roadid_io::source::FileSource::open(path).map_err(|e| anyhow!("{name}: {e}"))?;
+    let whole_below = roadid_io::MAX_LOG_BYTES + 1;
+    Ok(roadid_io::parse_selected(
+        &source,
+        &name,
+        config,
+        dbcs,
+        whole_below,
+    )?)
+}
+
 fn read_log_bytes(path: &Path) -> anyhow::Result<Vec<u8>> {
     let name = path.display().to_string();
     let size = fs::metadata(path)
@@ -482,9 +484,10 @@ fn read_log_bytes(path: &Path) -> anyhow::Result<Vec<u8>> {
 
 /// The static HTML report of a log, as the workbench's "Export report" writes it.
 fn report(path: &Path, dbcs: &[Database], config: &Config, out: &Path) -> CliResult {
-    let bytes = read_log_bytes(path)?;
-    let sha256 = roadid_report::html::sha256_hex(&bytes);
-    let loaded = map_log(path, bytes, dbcs, config)?;
+    let name = path.display().to_string();
+    let source = roadid_io::source::FileSource::open(path).map_err(|e| anyhow!("{name}: {e}"))?;
+    let sha256 = roadid_report::html::sha256_hex_of(&source).map_err(|e| anyhow!("{name}: {e}"))?;
+    let loaded = load_log(path, dbcs, config)?;
     let analysis = roadid_report::analyse_on(cores(), &loaded.log, &loaded.truth, config)?;
     // The file's name, not its place on this machine: the workbench knows only that.
     let file_name = path.file_name().map_or_else(
@@ -793,9 +796,8 @@ fn channels(path: &Path, dbcs: &[Database]) -> CliResult {
 }
 
 fn inspect(path: &Path, dbcs: &[Database], config: &Config) -> CliResult {
-    let bytes = read_log_bytes(path)?;
     let name = path.display().to_string();
-    let parsed = roadid_io::parse_log(bytes, &name, dbcs)?;
+    let parsed = parse_any(path, dbcs, config)?;
     let loaded = match roadid_io::log_from_table(&parsed.table, &parsed.lines, &name, config) {
         Ok(l) => l,
         Err(e) => {

@@ -224,6 +224,7 @@ fn read_rows_above(bytes: &[u8], file: &str, parallel_above: usize) -> Result<Cs
             channels,
             time_base: None,
             notes: Vec::new(),
+            unread: Vec::new(),
         },
         source_lines: lines,
     })
@@ -701,6 +702,7 @@ mod tests {
             ],
             time_base: None,
             notes: Vec::new(),
+            unread: Vec::new(),
         };
         let mut bytes = Vec::new();
         write_csv(&table, &mut bytes).unwrap();

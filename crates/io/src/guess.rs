@@ -185,20 +185,20 @@ fn fragments(signal: &str) -> &'static [&'static str] {
 
 /// Up to five channels whose names hold a fragment of `signal`'s usual names, in log
 /// order, leaving out those [`guess`] gives another signal: the candidates to map it to
-/// when [`guess`] found none.
+/// when [`guess`] found none. The table's unread channels are candidates too.
 pub fn candidates(table: &Table, signal: &str) -> Vec<String> {
     let fragments = fragments(signal);
     let taken: Vec<usize> = (SIGNALS.iter())
         .filter(|s| **s != signal)
         .filter_map(|s| guess(table, s))
         .collect();
-    (table.channels.iter().enumerate())
-        .filter(|(i, c)| {
-            let name = normalise(&c.name);
+    (table.names().into_iter().enumerate())
+        .filter(|(i, name)| {
+            let name = normalise(name);
             !taken.contains(i) && fragments.iter().any(|f| name.contains(f))
         })
         .take(5)
-        .map(|(_, c)| c.name.clone())
+        .map(|(_, name)| name.to_string())
         .collect()
 }
 
@@ -231,6 +231,7 @@ mod tests {
                 .collect(),
             time_base: None,
             notes: Vec::new(),
+            unread: Vec::new(),
         }
     }
 

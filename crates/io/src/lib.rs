@@ -23,9 +23,11 @@ pub mod mdf;
 pub mod mdf3;
 pub mod mdf_data;
 pub mod mdf_finalise;
+pub mod mdf_select;
 pub mod mdf_sort;
 pub mod mdf_write;
 pub mod screen;
+pub mod source;
 pub mod table;
 pub mod units;
 
@@ -36,10 +38,11 @@ pub use csv_log::{
 };
 pub use error::LogError;
 pub use log::{
-    load_log, log_from_table, parse_log, signal_sources, summarise, Labels, LoadedLog, LogSummary,
-    Origin, ParsedLog, SignalOrigin, Truth,
+    channels_read, load_log, log_from_table, parse_log, parse_selected, signal_sources, summarise,
+    Labels, LoadedLog, LogSummary, Origin, ParsedLog, SignalOrigin, Truth,
 };
 pub use mdf::{signals_table, Signal};
 pub use roadid_can::{Database, DbcError};
 pub use screen::SignalCheck;
-pub use table::{Channel, Table, Values};
+pub use source::{Source, SourceError};
+pub use table::{Channel, Table, UnreadChannel, Values};

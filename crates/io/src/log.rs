@@ -29,7 +29,9 @@ use roadid_core::{Config, Log, Wheel};
 use crate::derive::{self, ACCEL_HALF_WINDOW_S};
 use crate::error::LogError;
 use crate::guess::guess;
+use crate::mdf_select::{Catalogue, Opened};
 use crate::screen::{screen, Axis, SignalCheck};
+use crate::source::Source;
 use crate::table::{Channel, Table, Values};
 use crate::units::{to_si, Quantity};
 
@@ -173,6 +175,9 @@ pub struct LogSummary {
     pub first_non_finite_sample: Option<usize>,
     pub first_non_finite_line: Option<u64>,
     pub channels: Vec<String>,
+    /// How many of `channels` were not read (a big file is read in the channels its
+    /// mapping uses: [`crate::Table::unread`]).
+    pub unread_channels: usize,
     /// What the plausibility screen found in each of the estimator's signals
     /// ([`crate::screen`]), in signal order.
     pub checks: Vec<SignalCheck>,
@@ -645,6 +650,7 @@ pub fn log_from_table(
     );
     summary.checks = checks;
     summary.notes = table.notes.clone();
+    summary.unread_channels = table.unread.len();
     Ok(LoadedLog {
         truth: truth(table),
         summary,
@@ -716,6 +722,91 @@ pub fn parse_log(
     }
 }
 
+/// A log read through `source`: a plain MDF4 file of `whole_below` bytes or more is read
+/// only in the channels `config`'s mapping reads (and the truth columns), the others
+/// listed in [`Table::unread`] ([`crate::mdf_select`]); any other file is read whole, as
+/// [`parse_log`] reads it, within [`crate::MAX_LOG_BYTES`].
+pub fn parse_selected(
+    source: &dyn Source,
+    file: &str,
+    config: &Config,
+    databases: &[Database],
+    whole_below: u64,
+) -> Result<ParsedLog, LogError> {
+    let size = source.size();
+    if size >= whole_below {
+        match Catalogue::open(source, file)? {
+            Opened::Selectable(catalogue) => {
+                let names = channels_read(&catalogue.stub(), config);
+                match catalogue.unreadable(&names) {
+                    None => {
+                        return Ok(ParsedLog {
+                            table: catalogue.read(source, &names)?,
+                            lines: Vec::new(),
+                        })
+                    }
+                    Some(why) => whole_or_refused(size, file, why)?,
+                }
+            }
+            Opened::Whole(why) => whole_or_refused(size, file, why)?,
+            Opened::Other => {}
+        }
+    }
+    crate::check_size(size, file)?;
+    let len = usize::try_from(size).unwrap_or(usize::MAX);
+    let bytes = source.read_at(0, len).map_err(|e| LogError::Mdf {
+        file: file.to_string(),
+        message: e.to_string(),
+    })?;
+    parse_log(bytes, file, databases)
+}
+
+/// A file that cannot be read channel by channel (`why`) is read whole, if it is not too
+/// big for that.
+fn whole_or_refused(size: u64, file: &str, why: &str) -> Result<(), LogError> {
+    if size > crate::MAX_LOG_BYTES {
+        return Err(LogError::Mdf {
+            file: file.to_string(),
+            message: format!(
+                "a file over {} MB is read channel by channel, and this one cannot be: {why}",
+                crate::MAX_LOG_BYTES >> 20
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// The names of the channels of `table` (a table of names, [`crate::mdf_select::Catalogue::stub`])
+/// that mapping it with `config` reads: each signal's configured or guessed channel, and
+/// the truth columns.
+pub fn channels_read(table: &Table, config: &Config) -> Vec<String> {
+    let m = Mapper {
+        table,
+        file: "",
+        lines: &[],
+        config,
+    };
+    let mut names: Vec<String> = (roadid_core::input::SIGNALS.iter())
+        .filter_map(|s| m.channel(s).ok().flatten())
+        .map(|(c, _)| c.name.clone())
+        .collect();
+    let truth = ["mu_max_true", "road_true"];
+    let is_truth = |name: &str| {
+        truth.iter().any(|t| {
+            name.eq_ignore_ascii_case(t)
+                || Wheel::ALL
+                    .iter()
+                    .any(|w| name.eq_ignore_ascii_case(&format!("{t}_{}", w.code())))
+        })
+    };
+    names.extend(
+        (table.channels.iter())
+            .filter(|c| is_truth(&c.name))
+            .map(|c| c.name.clone()),
+    );
+    names
+}
+
 /// Reads a log from its bytes all the way to a [`LoadedLog`], with no DBC file (see
 /// [`parse_log`] for raw bus frames).
 pub fn load_log(bytes: Vec<u8>, file: &str, config: &Config) -> Result<LoadedLog, LogError> {
@@ -744,6 +835,7 @@ pub fn summarise(log: &Log, channels: Vec<String>, lines: &[u64]) -> LogSummary 
         first_non_finite_sample,
         first_non_finite_line: first_non_finite_sample.and_then(|i| lines.get(i).copied()),
         channels,
+        unread_channels: 0,
         checks: Vec::new(),
         notes: Vec::new(),
     }

@@ -86,7 +86,7 @@ fn check_record_count(group: &ChannelGroup<'_>, file: &str) -> Result<(), LogErr
     Ok(())
 }
 
-fn read_group(group: &ChannelGroup<'_>, file: &str) -> Result<Group, LogError> {
+pub(crate) fn read_group(group: &ChannelGroup<'_>, file: &str) -> Result<Group, LogError> {
     check_record_count(group, file)?;
     let master = match group.master_channel() {
         Some(m) => {
@@ -222,7 +222,7 @@ fn raw_values(group: &ChannelGroup<'_>, channel: &MdfChannel<'_>) -> Result<Vec<
 }
 
 /// `values` sampled at `from` times, linearly interpolated at `to` times.
-fn resample(from: &[f64], values: &[f64], to: &[f64]) -> Vec<f64> {
+pub(crate) fn resample(from: &[f64], values: &[f64], to: &[f64]) -> Vec<f64> {
     let mut k = 0;
     to.iter()
         .map(|&t| {
@@ -428,7 +428,7 @@ fn version(bytes: &[u8]) -> u16 {
 /// An MDF 4.00 file as 4.10, which `mf4-rs` reads: 4.10 gave meaning to fields 4.00 left
 /// reserved (zero) and added blocks (`##DZ`, joined beforehand), but moved none of the
 /// blocks' fields, so a 4.00 file is a valid 4.10 one.
-fn as_version_4_10(mut bytes: Vec<u8>) -> Vec<u8> {
+pub(crate) fn as_version_4_10(mut bytes: Vec<u8>) -> Vec<u8> {
     if (400..410).contains(&version(&bytes)) {
         bytes[8..16].copy_from_slice(b"4.10    ");
         bytes[28..30].copy_from_slice(&410u16.to_le_bytes());
@@ -510,6 +510,7 @@ pub(crate) fn groups_table(
         channels,
         time_base: Some(0),
         notes,
+        unread: Vec::new(),
     })
 }
 

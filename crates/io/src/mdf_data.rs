@@ -283,7 +283,7 @@ fn pieces(
 /// A `##DZ` block's body inflated (and transposed back) onto `out`: its header is the
 /// original block's kind, the zip type, the transposition's column count, and the
 /// original and compressed lengths.
-fn inflate(
+pub(crate) fn inflate(
     body: &[u8],
     kind: [u8; 2],
     limit: usize,

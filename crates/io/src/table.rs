@@ -82,6 +82,18 @@ pub struct Table {
     /// What reading the file did beyond parsing it, one line each for a person (an
     /// unfinalised MDF4 finalised in memory).
     pub notes: Vec<String>,
+    /// The file's channels that were not read (a big file is read only in the channels
+    /// its mapping uses: [`crate::mdf_select`]), in the file's order.
+    pub unread: Vec<UnreadChannel>,
+}
+
+/// A channel the file has and the table does not hold: its name, unit, and place among
+/// all of the file's channels (as the whole table would list them).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct UnreadChannel {
+    pub name: String,
+    pub unit: String,
+    pub position: usize,
 }
 
 impl Table {
@@ -96,7 +108,20 @@ impl Table {
             .find(|c| c.name.eq_ignore_ascii_case(name))
     }
 
+    /// Every channel's name, the unread ones too, in the file's order.
     pub fn names(&self) -> Vec<&str> {
-        self.channels.iter().map(|c| c.name.as_str()).collect()
+        let mut names = Vec::with_capacity(self.channels.len() + self.unread.len());
+        let mut read = self.channels.iter().map(|c| c.name.as_str());
+        for u in &self.unread {
+            while names.len() < u.position {
+                match read.next() {
+                    Some(name) => names.push(name),
+                    None => break,
+                }
+            }
+            names.push(u.name.as_str());
+        }
+        names.extend(read);
+        names
     }
 }

@@ -184,16 +184,8 @@ fn truncated_and_corrupt_files_are_errors() {
     ));
 }
 
-/// Cases per fuzz property: 256 in CI; `ROADID_FUZZ_CASES=100000` for a long run.
-fn fuzz_cases() -> u32 {
-    std::env::var("ROADID_FUZZ_CASES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(256)
-}
-
 proptest::proptest! {
-    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(fuzz_cases()))]
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(common::fuzz_cases()))]
     /// Random damage anywhere in a real file, sorted or unsorted (which goes through the
     /// column-oriented rewrite): an error or a log, never a panic.
     #[test]
@@ -521,7 +513,7 @@ fn an_mdf3_file_is_read_and_an_unread_conversion_is_named() {
 }
 
 proptest::proptest! {
-    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(fuzz_cases()))]
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(common::fuzz_cases()))]
 
     /// The MDF 3 reader on damaged files: an error or a table, never a panic.
     #[test]

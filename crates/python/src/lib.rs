@@ -164,6 +164,7 @@ fn identify_columns<'py>(
         channels,
         time_base: None,
         notes: Vec::new(),
+        unread: Vec::new(),
     };
     let loaded = mapped(&table, &[], "columns", &config)?;
     result_dict(py, &loaded, &config)

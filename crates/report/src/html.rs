@@ -77,12 +77,28 @@ impl LogMeta {
 /// SHA-256 of `bytes` in lower-case hex, as `sha256sum` prints it.
 pub fn sha256_hex(bytes: &[u8]) -> String {
     use sha2::Digest;
-    sha2::Sha256::digest(bytes)
-        .iter()
-        .fold(String::with_capacity(64), |mut s, b| {
-            put!(s, "{b:02x}");
-            s
-        })
+    hex(&sha2::Sha256::digest(bytes))
+}
+
+/// [`sha256_hex`] of a file read piece by piece (8 MB at a time), not held whole.
+pub fn sha256_hex_of(source: &dyn roadid_io::Source) -> Result<String, roadid_io::SourceError> {
+    use sha2::Digest;
+    const PIECE: u64 = 8 << 20;
+    let mut hasher = sha2::Sha256::new();
+    let mut at = 0;
+    while at < source.size() {
+        let n = PIECE.min(source.size() - at);
+        hasher.update(source.read_at(at, n as usize)?);
+        at += n;
+    }
+    Ok(hex(&hasher.finalize()))
+}
+
+fn hex(digest: &[u8]) -> String {
+    digest.iter().fold(String::with_capacity(64), |mut s, b| {
+        put!(s, "{b:02x}");
+        s
+    })
 }
 
 /// Text made safe for HTML content and attribute values.
@@ -677,6 +693,14 @@ mod tests {
             sha256_hex(b"abc"),
             "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
         );
+        // Read in pieces: FIPS 180-2's million "a"s, over a piece boundary when longer.
+        let million = vec![b'a'; 1_000_000];
+        assert_eq!(
+            sha256_hex_of(&million).unwrap(),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0"
+        );
+        let long = vec![7u8; (8 << 20) + 3];
+        assert_eq!(sha256_hex_of(&long).unwrap(), sha256_hex(&long));
     }
 
     #[wasm_bindgen_test(unsupported = test)]

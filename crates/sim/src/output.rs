@@ -75,6 +75,7 @@ impl SimLog {
             channels: ch,
             time_base: None,
             notes: Vec::new(),
+            unread: Vec::new(),
         }
     }
 

@@ -16,6 +16,7 @@ fn without(table: &Table, dropped: &[&str]) -> Table {
             .collect(),
         time_base: None,
         notes: Vec::new(),
+        unread: Vec::new(),
     }
 }
 

@@ -11,8 +11,20 @@
 //! - The allocator keeps what is freed (a wasm heap never shrinks), and the runs' columns
 //!   are then carved from those pages (a test checks that allocating as much again does
 //!   not grow the memory). Memory the heap already holds free is reused, not grown.
+//! - [`wasm_memory_bytes`] gives the memory's size, for the benchmarks.
 
 use std::cell::RefCell;
+
+/// The size of this wasm instance's memory \[bytes\]: its peak, since a wasm memory never
+/// shrinks. Exported (`wasmBindings.wasm_memory_bytes()` on the page, `wasm_bindgen.
+/// wasm_memory_bytes()` in a worker) for the memory benchmarks.
+#[wasm_bindgen::prelude::wasm_bindgen]
+pub fn wasm_memory_bytes() -> f64 {
+    use wasm_bindgen::JsCast;
+    let memory: js_sys::WebAssembly::Memory = wasm_bindgen::memory().unchecked_into();
+    let buffer: js_sys::ArrayBuffer = memory.buffer().unchecked_into();
+    buffer.byte_length() as f64
+}
 use std::rc::Rc;
 use std::time::Duration;
 

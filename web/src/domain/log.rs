@@ -36,17 +36,23 @@ pub struct LoadedLog {
     pub signals: Vec<SignalRow>,
     /// The same, as the log reader gave them (for the report).
     pub origins: Vec<SignalOrigin>,
-    /// The parsed file, kept to map it again when the engineer changes the mapping.
+    /// The parsed file, kept to map it again when the engineer changes the mapping; not
+    /// kept for a file read only in its mapped channels (it is read again instead: its
+    /// decoded channels would double what the page holds of it).
     pub parsed: Option<Arc<ParsedLog>>,
     pub summary: LogSummary,
     /// SHA-256 of the file's bytes, for the report; `None` for a simulated log.
     pub sha256: Option<String>,
     /// Where it was fetched from (`?log=`, a share link), to put in share links.
     pub url: Option<String>,
+    /// The file the engineer opened, kept to read another of its channels (a big file is
+    /// read only in the channels its mapping uses).
+    pub file: Option<web_sys::File>,
 }
 
 impl LoadedLog {
-    /// One line for the page: length, rate, gaps, non-finite samples, channels.
+    /// One line for the page: length, rate, gaps, non-finite samples, channels (and how
+    /// many were read, where a big file was read only in its mapped ones).
     pub fn describe(&self) -> String {
         let s = &self.summary;
         let rate = if s.median_dt_s > 0.0 {
@@ -70,8 +76,10 @@ impl LoadedLog {
                 s.non_finite_samples
             ));
         }
-        if !s.channels.is_empty() {
-            parts.push(format!("{} channels", s.channels.len()));
+        match (s.channels.len(), s.unread_channels) {
+            (0, _) => {}
+            (all, 0) => parts.push(format!("{all} channels")),
+            (all, unread) => parts.push(format!("{all} channels, {} read", all - unread)),
         }
         format!("{} · {}", self.source, parts.join(" · "))
     }
@@ -126,6 +134,7 @@ pub fn scenario_log(name: &str) -> Result<LoadedLog, WebError> {
         parsed: None,
         sha256: None,
         url: None,
+        file: None,
     })
 }
 
@@ -179,12 +188,48 @@ pub fn parse_file(
     bytes: Vec<u8>,
     dbcs: &[DbcFile],
 ) -> Result<(ParsedLog, String), LogError> {
-    let databases = dbcs
-        .iter()
-        .map(|d| roadid_io::Database::parse(&d.bytes, &d.name))
-        .collect::<Result<Vec<_>, _>>()?;
+    let databases = databases(dbcs)?;
     let sha256 = roadid_report::html::sha256_hex(&bytes);
     Ok((roadid_io::parse_log(bytes, name, &databases)?, sha256))
+}
+
+/// Files at least this big are read, in a Web Worker, only in the channels their mapping
+/// uses, where they are plain MDF4 ([`roadid_io::parse_selected`]); smaller ones whole, so
+/// that choosing another channel needs no new read.
+pub const READ_CHANNELS_FROM_BYTES: u64 = 64 << 20;
+
+/// A file read through `source` (a `File` in a worker) as [`roadid_io::parse_selected`]
+/// reads it with `config`'s mapping, `whole_below` its threshold, and hashed piece by
+/// piece; a smaller file is read once and parsed as [`parse_file`] parses it.
+pub fn parse_source(
+    name: &str,
+    source: &dyn roadid_io::Source,
+    dbcs: &[DbcFile],
+    config: &Config,
+    whole_below: u64,
+) -> Result<(ParsedLog, String), LogError> {
+    let unreadable = |e: roadid_io::SourceError| LogError::Mdf {
+        file: name.to_string(),
+        message: e.to_string(),
+    };
+    if source.size() < whole_below {
+        roadid_io::check_size(source.size(), name)?;
+        let bytes = source
+            .read_at(0, source.size() as usize)
+            .map_err(unreadable)?;
+        return parse_file(name, bytes, dbcs);
+    }
+    let databases = databases(dbcs)?;
+    let parsed = roadid_io::parse_selected(source, name, config, &databases, whole_below)?;
+    let sha256 = roadid_report::html::sha256_hex_of(source).map_err(unreadable)?;
+    Ok((parsed, sha256))
+}
+
+fn databases(dbcs: &[DbcFile]) -> Result<Vec<roadid_io::Database>, LogError> {
+    Ok(dbcs
+        .iter()
+        .map(|d| roadid_io::Database::parse(&d.bytes, &d.name))
+        .collect::<Result<Vec<_>, _>>()?)
 }
 
 /// A parsed file (from [`file_log`], or from a Web Worker) mapped as [`file_log`] maps it.
@@ -217,10 +262,11 @@ pub fn map_file(
         truth: Arc::new(loaded.truth),
         signals: loaded.signals.iter().map(SignalRow::of).collect(),
         origins: loaded.signals,
-        parsed: Some(parsed),
+        parsed: parsed.table.unread.is_empty().then_some(parsed),
         summary: loaded.summary,
         sha256,
         url: None,
+        file: None,
     })
 }
 

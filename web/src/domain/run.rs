@@ -168,11 +168,12 @@ impl Runs {
 }
 
 /// Whether `a` and `b` are the same log: the same file parse (by pointer, not by
-/// content) or the same scenario.
+/// content), the same file read only in its mapped channels (by its hash), or the same
+/// scenario.
 pub fn same_log(a: &LoadedLog, b: &LoadedLog) -> bool {
     let same_parse = match (&a.parsed, &b.parsed) {
         (Some(x), Some(y)) => Arc::ptr_eq(x, y),
-        (None, None) => true,
+        (None, None) => a.sha256 == b.sha256,
         _ => false,
     };
     a.source == b.source && same_parse

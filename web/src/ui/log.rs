@@ -69,14 +69,17 @@ fn choose_channel(workbench: Workbench, signal: &str, value: &str) {
     let Some(current) = workbench.log.get_untracked() else {
         return;
     };
-    let Some(parsed) = current.parsed.clone() else {
-        return;
-    };
     let channel = (!value.is_empty()).then_some(value);
     let next = with_channel(&workbench.config.get_untracked(), signal, channel);
+    let Some(parsed) = current.parsed.clone() else {
+        // A file read only in its mapped channels, not kept decoded: it is read again.
+        workbench.reread_with(next);
+        return;
+    };
     match map_file(&current.source, parsed, current.sha256.clone(), &next) {
         Ok(mut l) => {
             l.url = current.url.clone();
+            l.file = current.file.clone();
             workbench.config.set(next);
             workbench.open(l);
             workbench.clear_error();
@@ -105,9 +108,7 @@ fn SignalTable() -> impl IntoView {
 }
 
 fn signal_rows(workbench: Workbench, l: &Arc<LoadedLog>) -> impl IntoView {
-    let channels: Vec<String> = (l.parsed.as_ref())
-        .map(|p| p.table.names().iter().map(|n| n.to_string()).collect())
-        .unwrap_or_default();
+    let channels = &l.summary.channels;
     let rows = l.signals.iter().map(|row| {
         let signal = row.signal.clone();
         let picked = signal.clone();

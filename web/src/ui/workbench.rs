@@ -112,21 +112,55 @@ impl Workbench {
         }
     }
 
-    /// Reads `file` and opens it as the current log: parsed in a Web Worker (the page
-    /// stays responsive) with the DBC files given so far, mapped here. (A DBC file goes
-    /// through [`Workbench::load_files`].)
+    /// Reads `file` and opens it as the current log: read and parsed in a Web Worker (the
+    /// page stays responsive, and a big MDF4 file is read only in the channels the mapping
+    /// uses) with the DBC files given so far, mapped here. (A DBC file goes through
+    /// [`Workbench::load_files`].)
     pub fn load_file(self, file: web_sys::File) {
-        let name = file.name();
-        files::read_log_file(
-            file,
-            move |e| self.fail(e),
-            move |buffer| {
-                let open = self.opener(name.clone(), None);
-                let dbcs = self.dbcs.get_untracked();
-                self.analyser
-                    .with_value(|a| a.parse(&name, buffer, &dbcs, open));
-            },
-        );
+        let open = self.opener(file.name(), None, Some(file.clone()));
+        let dbcs = self.dbcs.get_untracked();
+        let config = self.config.get_untracked();
+        self.analyser
+            .with_value(|a| a.parse_file(file, &dbcs, &config, open));
+    }
+
+    /// Reads the current log's file again with `config`'s mapping (another channel was
+    /// chosen for a file read only in its mapped channels) and opens it; `config` becomes
+    /// the page's once it has. A failure is shown, and the current log and configuration
+    /// stay.
+    pub fn reread_with(self, config: Config) {
+        let Some(current) = self.log.get_untracked() else {
+            return;
+        };
+        let Some(file) = current.file.clone() else {
+            return;
+        };
+        self.status.set(Some(format!(
+            "reading {} again for the channel chosen…",
+            current.source
+        )));
+        let name = current.source.clone();
+        let (url, kept) = (current.url.clone(), file.clone());
+        let mapping = config.clone();
+        let open: ParseDone = Box::new(move |parsed| {
+            let loaded = parsed.and_then(|(parsed, sha256)| {
+                crate::domain::log::map_file(&name, Arc::new(parsed), Some(sha256), &mapping)
+            });
+            self.status.set(None);
+            match loaded {
+                Ok(mut l) => {
+                    l.url = url;
+                    l.file = Some(kept);
+                    self.config.set(mapping);
+                    self.open(l);
+                    self.clear_error();
+                }
+                Err(e) => self.fail(e),
+            }
+        });
+        let dbcs = self.dbcs.get_untracked();
+        self.analyser
+            .with_value(|a| a.parse_file(file, &dbcs, &config, open));
     }
 
     /// Opens the files chosen or dropped together: the DBC files are read and kept
@@ -174,7 +208,7 @@ impl Workbench {
     /// What becomes of a parsed file: mapped with the configuration and made the current
     /// log. `url` is where it was fetched from; a file the engineer opened also clears the
     /// error on show.
-    fn opener(self, name: String, url: Option<String>) -> ParseDone {
+    fn opener(self, name: String, url: Option<String>, file: Option<web_sys::File>) -> ParseDone {
         Box::new(move |parsed| {
             let loaded = parsed.and_then(|(parsed, sha256)| {
                 open_parsed(&name, parsed, sha256, &self.config.get_untracked())
@@ -185,6 +219,7 @@ impl Workbench {
                         self.clear_error();
                     }
                     l.url = url;
+                    l.file = file;
                     self.open(l);
                 }
                 Err(e) => self.fail(e),
@@ -238,7 +273,7 @@ impl Workbench {
     async fn fetch_log(self, at: String) -> Result<(), WebError> {
         let name = share::file_name(&at);
         let buffer = url::fetch_buffer(&at, roadid_io::MAX_LOG_BYTES).await?;
-        let open = self.opener(name.clone(), Some(at));
+        let open = self.opener(name.clone(), Some(at), None);
         let dbcs = self.dbcs.get_untracked();
         self.analyser
             .with_value(|a| a.parse(&name, buffer, &dbcs, open));

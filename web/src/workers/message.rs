@@ -7,8 +7,10 @@
 //! - `run` (page → worker): a job number, the log generation it is for, a wheel (0–3) and
 //!   the configuration as JSON (the project's config format, so the worker validates it
 //!   with the same code as the page).
-//! - `parse` (page → worker): a job number, a file's name and its bytes (transferred):
-//!   the worker parses it, so a big file does not freeze the page.
+//! - `parse` (page → worker): a job number, a file's name and its bytes (transferred), or
+//!   the `File` itself and the configuration as JSON: the worker parses it, so a big file
+//!   does not freeze the page; a `File` it reads piece by piece, a big plain MDF4 file
+//!   only in the channels the configuration's mapping uses.
 //! - `score` (page → worker): a job number, a log generation and a configuration: one
 //!   cell of a sweep, scored against the truth that came with the log (`scored` back:
 //!   five figures).
@@ -17,8 +19,9 @@
 //! - `ready`, `result`, `parsed`, `error` (worker → page): the worker is listening; one
 //!   wheel's series (seven columns), skipped count and metrics (as JSON, computed beside
 //!   the series so that the page need not); a parsed file (its channels, each
-//!   numbers or text, text as distinct labels and one code per row, its rows' CSV lines
-//!   and the file's SHA-256); or why a job failed.
+//!   numbers or text, text as distinct labels and one code per row, the names and units of
+//!   the channels not read, its rows' CSV lines and the file's SHA-256); or why a job
+//!   failed.
 //!
 //! Columns travel as `Float64Array`s whose buffers are transferred, not copied. Reading a
 //! message never panics: a malformed one is an error naming what is missing.
@@ -29,7 +32,7 @@
 
 use js_sys::{Array, ArrayBuffer, Float64Array, Object, Reflect, Uint32Array, Uint8Array};
 use roadid_core::{Log, Wheel};
-use roadid_io::{Channel, Labels, ParsedLog, Table, Truth, Values};
+use roadid_io::{Channel, Labels, ParsedLog, Table, Truth, UnreadChannel, Values};
 use roadid_report::{WheelMetrics, WheelSeries};
 use roadid_tune::Figures;
 use wasm_bindgen::{JsCast, JsValue};
@@ -89,7 +92,7 @@ pub enum Request {
     Parse {
         job: u32,
         name: String,
-        bytes: Vec<u8>,
+        input: ParseInput,
         dbcs: Vec<DbcFile>,
     },
     /// Score the held log and truth under a configuration (one cell of a sweep).
@@ -100,6 +103,17 @@ pub enum Request {
     },
     /// Drop a held log.
     Forget { generation: u32 },
+}
+
+/// What a `parse` request reads: a file's bytes, or the file itself and the configuration
+/// whose mapping chooses the channels read.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ParseInput {
+    Bytes(Vec<u8>),
+    File {
+        file: web_sys::File,
+        config_json: String,
+    },
 }
 
 fn set(object: &Object, key: &str, value: &JsValue) {
@@ -523,6 +537,72 @@ pub fn parse_request(
     }
 }
 
+/// A `parse` request for a `File` (structured-cloned: the bytes stay on disk), read with
+/// the configuration `config_json`'s mapping.
+pub fn parse_file_request(
+    job: u32,
+    file: &web_sys::File,
+    config_json: &str,
+    dbcs: &[DbcFile],
+) -> Outgoing {
+    Request::Parse {
+        job,
+        name: file.name(),
+        input: ParseInput::File {
+            file: file.clone(),
+            config_json: config_json.to_string(),
+        },
+        dbcs: dbcs.to_vec(),
+    }
+    .encode()
+}
+
+/// A parse request's input: its `file` and `config`, else its `bytes`.
+fn parse_input(object: &JsValue) -> Result<ParseInput, MessageError> {
+    match get(object, "file") {
+        Ok(file) => Ok(ParseInput::File {
+            file: file
+                .dyn_into()
+                .map_err(|_| wrong(field("file"), "a File"))?,
+            config_json: text(object, "config")?,
+        }),
+        Err(_) => Ok(ParseInput::Bytes(bytes(object, "bytes")?)),
+    }
+}
+
+/// The channels a file has and the table does not hold, as `{name, unit}` objects.
+fn pack_unread(unread: &[UnreadChannel]) -> Array {
+    unread
+        .iter()
+        .map(|c| {
+            let object = Object::new();
+            set(&object, "name", &JsValue::from_str(&c.name));
+            set(&object, "unit", &JsValue::from_str(&c.unit));
+            set(&object, "position", &(c.position as u32).into());
+            JsValue::from(object)
+        })
+        .collect()
+}
+
+/// A parsed file's unread channels; none where the message has none.
+fn unpack_unread(object: &JsValue) -> Result<Vec<UnreadChannel>, MessageError> {
+    let Ok(list) = get(object, "unread") else {
+        return Ok(Vec::new());
+    };
+    let list: Array = list
+        .dyn_into()
+        .map_err(|_| wrong(field("unread"), "an array"))?;
+    list.iter()
+        .map(|c| {
+            Ok(UnreadChannel {
+                name: text(&c, "name")?,
+                unit: text(&c, "unit")?,
+                position: index(&c, "position")? as usize,
+            })
+        })
+        .collect()
+}
+
 impl Request {
     pub fn encode(&self) -> Outgoing {
         let transfer = Array::new();
@@ -564,15 +644,23 @@ impl Request {
             Request::Parse {
                 job,
                 name,
-                bytes,
+                input,
                 dbcs,
             } => {
                 let object = message("parse");
                 set(&object, "job", &(*job).into());
                 set(&object, "name", &JsValue::from_str(name));
-                let array = Uint8Array::from(bytes.as_slice());
-                transfer.push(&array.buffer());
-                set(&object, "bytes", &array);
+                match input {
+                    ParseInput::Bytes(bytes) => {
+                        let array = Uint8Array::from(bytes.as_slice());
+                        transfer.push(&array.buffer());
+                        set(&object, "bytes", &array);
+                    }
+                    ParseInput::File { file, config_json } => {
+                        set(&object, "file", file);
+                        set(&object, "config", &JsValue::from_str(config_json));
+                    }
+                }
                 set(&object, "dbcs", &encode_dbcs(dbcs));
                 object
             }
@@ -617,7 +705,7 @@ impl Request {
             "parse" => Ok(Request::Parse {
                 job: index(object, "job")?,
                 name: text(object, "name")?,
-                bytes: bytes(object, "bytes")?,
+                input: parse_input(object)?,
                 dbcs: decode_dbcs(object)?,
             }),
             other => Err(MessageError::Unknown {
@@ -683,6 +771,7 @@ impl Reply {
                     .map(|n| JsValue::from_str(n))
                     .collect();
                 set(&object, "notes", &notes);
+                set(&object, "unread", &pack_unread(&parsed.table.unread));
                 let lines: Vec<f64> = parsed.lines.iter().map(|&l| l as f64).collect();
                 set(&object, "lines", &pack(&[&lines], &transfer).get(0));
                 object
@@ -742,6 +831,7 @@ impl Reply {
                                 .transpose()?
                                 .map(|i| i as usize),
                             notes: unpack_notes(object),
+                            unread: unpack_unread(object)?,
                             ..unpack_channels(&get(object, "channels")?)?
                         },
                         lines: lines.to_vec().into_iter().map(|l| l as u64).collect(),

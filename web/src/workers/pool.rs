@@ -28,7 +28,9 @@
 //!   to the worker that sent them with its next run ([`crate::workers::message::Spares`]):
 //!   it fills them rather than fault in fresh memory.
 //! - [`Analyser::parse`] reads a file in a worker too: its bytes are transferred there,
-//!   parsed and hashed, and the table comes back.
+//!   parsed and hashed, and the table comes back. [`Analyser::parse_file`] sends the
+//!   `File` itself, which the worker reads piece by piece (a big plain MDF4 file only in
+//!   its mapped channels): the page never holds its bytes.
 //! - The pool is re-entrant by construction: its state changes only inside `Pool::with`,
 //!   which queues every callback it owes (a `Call`) and runs them once the pool's borrow
 //!   has ended, so a callback may call the pool again.
@@ -46,7 +48,9 @@ use wasm_bindgen::prelude::*;
 
 use crate::domain::log::{parse_file, DbcFile, LoadedLog};
 use crate::error::{MessageError, WebError};
-use crate::workers::message::{log_request, parse_request, Outgoing, Reply, Request, Spares};
+use crate::workers::message::{
+    log_request, parse_file_request, parse_request, Outgoing, Reply, Request, Spares,
+};
 use crate::workers::outbox::{Outbox, Pending};
 
 /// The most workers the page starts: each holds its own copy of the logs.
@@ -155,6 +159,44 @@ impl Analyser {
         match self.pool() {
             Some(pool) => Pool::with(pool, |p| p.parse(name, buffer, dbcs, done)),
             None => done(parse_here(name, &buffer, dbcs)),
+        }
+    }
+
+    /// Parses a `File` (CSV, MDF4, a CAN trace) in a worker, which reads it piece by piece:
+    /// a big plain MDF4 file only in the channels `config`'s mapping uses. Without workers
+    /// the file is read whole here, within the log readers' size limit. `done` is called
+    /// once, on the main thread.
+    pub fn parse_file(
+        &self,
+        file: web_sys::File,
+        dbcs: &[DbcFile],
+        config: &Config,
+        done: ParseDone,
+    ) {
+        match self.pool() {
+            Some(pool) => {
+                let json = roadid_io::write_config(config);
+                Pool::with(pool, |p| p.parse_file(&file, &json, dbcs, done));
+            }
+            None => {
+                let name = file.name();
+                let dbcs = dbcs.to_vec();
+                let failed: Rc<RefCell<Option<ParseDone>>> = Rc::new(RefCell::new(Some(done)));
+                let on_error = failed.clone();
+                crate::browser::files::read_log_file(
+                    file,
+                    move |e| {
+                        if let Some(done) = on_error.borrow_mut().take() {
+                            done(Err(e));
+                        }
+                    },
+                    move |buffer| {
+                        if let Some(done) = failed.borrow_mut().take() {
+                            done(parse_here(&name, &buffer, &dbcs));
+                        }
+                    },
+                );
+            }
         }
     }
 
@@ -402,13 +444,29 @@ impl Pool {
         dbcs: &[DbcFile],
         done: ParseDone,
     ) {
+        self.send_parse(done, |id| parse_request(id, name, &buffer, dbcs));
+    }
+
+    fn parse_file(
+        &mut self,
+        file: &web_sys::File,
+        config_json: &str,
+        dbcs: &[DbcFile],
+        done: ParseDone,
+    ) {
+        self.send_parse(done, |id| parse_file_request(id, file, config_json, dbcs));
+    }
+
+    /// Sends the parse request `request` makes for a new job number to the last worker
+    /// (the first ones take wheels 0 and 1 of a run); `done` gets its answer.
+    fn send_parse(&mut self, done: ParseDone, request: impl FnOnce(u32) -> Outgoing) {
         self.next_id += 1;
         let id = self.next_id;
         self.parsing.push((id, done));
-        // The last worker: the first ones take wheels 0 and 1 of a run.
         let last = self.slots.len().saturating_sub(1);
-        self.send(last, parse_request(id, name, &buffer, dbcs));
+        self.send(last, request(id));
     }
+
     /// The generation of `log` in the workers, sending it to them if it is new; the
     /// workers then forget every log the page no longer needs.
     fn ship(&mut self, log: &Arc<LoadedLog>) -> u32 {

@@ -6,7 +6,8 @@
 //! each `run` with that wheel's series and metrics, computed by the same
 //! [`roadid_report::analyse_wheel`] and [`roadid_report::wheel_metrics`] the CLI and the
 //! page use, and each `parse` with the
-//! file parsed by the same [`roadid_io::parse_log`], and each `score` with a sweep
+//! file parsed by the same [`roadid_io::parse_log`] (a big plain MDF4 `File` read only in
+//! its mapped channels, [`roadid_io::parse_selected`]), and each `score` with a sweep
 //! cell's figures by the same [`roadid_tune::score_log`] as `roadid sweep`. A job that
 //! fails is answered with its error's text. [`Worker::handle`] is the logic, free of the
 //! messaging, so the page's tests drive it directly.
@@ -15,8 +16,10 @@ use roadid_core::{Log, Wheel};
 use roadid_io::Truth;
 use roadid_report::{analyse_wheel, wheel_metrics, WheelParts};
 
-use crate::domain::log::parse_file;
-use crate::workers::message::{Outgoing, Reply, Request, Spares};
+use crate::browser::blob_source::BlobSource;
+use crate::domain::log::{parse_file, parse_source, DbcFile, READ_CHANNELS_FROM_BYTES};
+use crate::error::WebError;
+use crate::workers::message::{Outgoing, ParseInput, Reply, Request, Spares};
 
 /// A job for a log the worker was told to forget, or never sent.
 #[derive(Debug, thiserror::Error)]
@@ -46,6 +49,31 @@ macro_rules! or_answer {
 #[derive(Debug, Default)]
 pub struct Worker {
     logs: Vec<(u32, Log, Truth)>,
+}
+
+/// A `parse` job: the bytes parsed, or the `File` read piece by piece with the mapping of
+/// the configuration that came with it.
+fn parse(job: u32, name: &str, input: ParseInput, dbcs: &[DbcFile]) -> Reply {
+    let parsed = match input {
+        ParseInput::Bytes(bytes) => parse_file(name, bytes, dbcs).map_err(WebError::from),
+        ParseInput::File { file, config_json } => {
+            let config = or_answer!(
+                job,
+                roadid_io::read_config(&config_json, "the worker's job")
+            );
+            let source = or_answer!(job, BlobSource::new(&file, name));
+            parse_source(name, &source, dbcs, &config, READ_CHANNELS_FROM_BYTES)
+                .map_err(WebError::from)
+        }
+    };
+    match parsed {
+        Ok((parsed, sha256)) => Reply::Parsed {
+            job,
+            parsed: Box::new(parsed),
+            sha256,
+        },
+        Err(e) => failed(job, &e),
+    }
 }
 
 impl Worker {
@@ -79,16 +107,9 @@ impl Worker {
             Request::Parse {
                 job,
                 name,
-                bytes,
+                input,
                 dbcs,
-            } => Some(match parse_file(&name, bytes, &dbcs) {
-                Ok((parsed, sha256)) => Reply::Parsed {
-                    job,
-                    parsed: Box::new(parsed),
-                    sha256,
-                },
-                Err(e) => failed(job, &e),
-            }),
+            } => Some(parse(job, &name, input, &dbcs)),
         }
     }
 

@@ -18,3 +18,12 @@ pub fn assert_trustworthy(loaded: &LoadedLog) {
     .unwrap();
     assert_eq!(count, loaded.log.len());
 }
+
+/// Cases per fuzz property: 256 in CI; `ROADID_FUZZ_CASES=100000` for a long run.
+#[allow(dead_code)] // not every test file that shares this module fuzzes
+pub fn fuzz_cases() -> u32 {
+    std::env::var("ROADID_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(256)
+}
