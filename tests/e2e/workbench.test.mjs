@@ -384,6 +384,37 @@ test('the joint-braking log from the CLI: each road in turn, and a new T updates
   await page.close();
 });
 
+test('the segment table says when the road changed, as roadid segments does, and a segment zooms the plot to it', async () => {
+  const { page, errors } = await openWorkbench();
+  const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
+  const log = join(dir, 'joint.csv');
+  simulateJoint(log, 500);
+  const cli = roadid('segments', log).trim().split('\n').slice(1).map((l) => l.split(','))
+    .filter((r) => r[0] === 'fl').map((r) => [Number(r[1]).toFixed(3), Number(r[2]).toFixed(3), r[3] || 'not identified']);
+  await page.setInputFiles('#log-file', log);
+  await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('joint.csv'));
+  assert.equal(await page.textContent('#segments caption'), 'Road segments, wheel fl');
+  // Once the run on this log is in: the CLI's table, row for row.
+  const rows = () => page.$$eval('#segments tbody tr', (trs) => trs.map((r) => [...r.querySelectorAll('td')].slice(0, 3).map((td) => td.textContent)));
+  await page.waitForFunction((want) => {
+    const trs = [...document.querySelectorAll('#segments tbody tr')];
+    return JSON.stringify(trs.map((r) => [...r.querySelectorAll('td')].slice(0, 3).map((td) => td.textContent))) === want;
+  }, JSON.stringify(cli), { timeout: 30_000 }).catch(() => {});
+  assert.deepEqual(await rows(), cli);
+  // The roads in time order, as the simulator drove them.
+  const long = cli.filter((r) => r[1] - r[0] >= 0.3 && r[2] !== 'not identified').map((r) => r[2]);
+  assert.deepEqual(long, ['dry asphalt', 'wet asphalt', 'snow']);
+  // The wet asphalt segment's button zooms the plot to it.
+  const wet = cli.findIndex((r) => r[2] === 'wet asphalt' && r[1] - r[0] >= 0.3);
+  await page.click(`#segments tbody tr:nth-child(${wet + 1}) button`);
+  await page.waitForFunction(() => document.querySelector('#plot')?.getAttribute('data-view')?.split(' ').map(Number)[0] > 0);
+  const [v0, v1] = (await page.getAttribute('#plot', 'data-view')).split(' ').map(Number);
+  const [from, to] = cli[wet].map(Number);
+  assert.ok(v0 <= from && v1 >= to && v1 - v0 <= 1.5 * (to - from) + 0.2, `view ${v0}–${v1} for ${from}–${to}`);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('an edit redraws the plotted wheel once, as its result draws it, and a replay after it still draws', async () => {
   const { page, errors } = await openWorkbench();
   const countDraws = () => page.evaluate(() => {

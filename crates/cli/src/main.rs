@@ -12,6 +12,9 @@
 //! - `roadid batch LOGS... --out DIR [--format csv|parquet|mf4] [--jobs N]` writes a result
 //!   per log and `DIR/summary.csv` (`log,wheel,status,result,samples,duration_s,…`);
 //!   exit status 1 when some logs failed, 130 when interrupted;
+//! - `roadid segments LOG [--config FILE] [--out FILE]` prints the road segments, each
+//!   wheel's runs of one recognised road in time order: `wheel,from_s,to_s,road,
+//!   mu_max_median,mu_max_lo,mu_max_hi,s_op_median,samples,flags`;
 //! - `roadid inspect LOG [--config FILE]` prints how each signal is read (`signal,origin`),
 //!   the log's summary, and what the plausibility screen found in each signal
 //!   (`signal,plausible_range,non_finite,sentinels,out_of_range,first_bad_line,…`);
@@ -85,6 +88,18 @@ enum Command {
         out: Option<PathBuf>,
         #[command(flatten)]
         csv: CsvArgs,
+    },
+    /// Print the road segments of a log: per wheel, in time order, each run of one
+    /// recognised road (or of none), with its μmax, band, s_op (medians) and flags.
+    Segments {
+        log: PathBuf,
+        #[command(flatten)]
+        dbc: DbcArgs,
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Write the table here instead of to stdout.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Show how a log (CSV or MDF4) is read: each signal's channel or derivation, and the
     /// log's summary. Nothing is identified.
@@ -294,6 +309,17 @@ fn run(command: Command) -> CliResult {
             &load_config(config.as_deref())?,
             out.as_deref(),
             &csv,
+        ),
+        Command::Segments {
+            log,
+            dbc,
+            config,
+            out,
+        } => segments(
+            &log,
+            &dbc.read()?,
+            &load_config(config.as_deref())?,
+            out.as_deref(),
         ),
         Command::Inspect { log, dbc, config } => {
             inspect(&log, &dbc.read()?, &load_config(config.as_deref())?)
@@ -793,6 +819,14 @@ fn channels(path: &Path, dbcs: &[Database]) -> CliResult {
         );
     }
     Ok(())
+}
+
+/// The road segments of a log, as the workbench's segment table and the report show them.
+fn segments(path: &Path, dbcs: &[Database], config: &Config, out: Option<&Path>) -> CliResult {
+    let loaded = load_log(path, dbcs, config)?;
+    let analysis = roadid_report::analyse_on(cores(), &loaded.log, &loaded.truth, config)?;
+    let table = roadid_report::segments::csv(&analysis);
+    write_out(out, |w| w.write_all(table.as_bytes()))
 }
 
 fn inspect(path: &Path, dbcs: &[Database], config: &Config) -> CliResult {

@@ -986,3 +986,51 @@ fn identify_to_a_full_device_fails_cleanly() {
         "{err}"
     );
 }
+
+/// `roadid segments`: per wheel, the runs of one recognised road, tiling the log, in the
+/// order the simulator drove the roads; the same rows as `identify`'s road column gives
+/// when its changes are counted by hand.
+#[test]
+fn segments_tile_the_log_in_the_order_of_the_roads() {
+    let log = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("segments-joint.csv");
+    simulate_joint_braking(&log);
+    let text = stdout(&roadid(&["segments", arg(&log)]));
+    let rows = csv_rows(&text);
+    assert_eq!(
+        rows[0].join(","),
+        "wheel,from_s,to_s,road,mu_max_median,mu_max_lo,mu_max_hi,s_op_median,samples,flags"
+    );
+    let fl: Vec<&Vec<String>> = rows[1..].iter().filter(|r| r[0] == "fl").collect();
+    assert!(
+        fl.windows(2).all(|p| p[0][2] == p[1][1]),
+        "segments follow each other"
+    );
+    // By hand from identify's road column: a new segment wherever the road changes.
+    let identified = stdout(&roadid(&[
+        "identify",
+        arg(&log),
+        "--columns",
+        "time,wheel,road",
+    ]));
+    let mut runs: Vec<(String, usize)> = Vec::new();
+    for r in csv_rows(&identified)
+        .iter()
+        .skip(1)
+        .filter(|r| r[1] == "fl")
+    {
+        match runs.last_mut() {
+            Some((road, n)) if *road == r[2] => *n += 1,
+            _ => runs.push((r[2].clone(), 1)),
+        }
+    }
+    let from_table: Vec<(String, usize)> = fl
+        .iter()
+        .map(|r| (r[3].clone(), r[8].parse().unwrap()))
+        .collect();
+    assert_eq!(from_table, runs);
+    let long: Vec<&str> = (fl.iter())
+        .filter(|r| !r[3].is_empty() && r[8].parse::<usize>().unwrap() >= 60)
+        .map(|r| r[3].as_str())
+        .collect();
+    assert_eq!(long, ["dry asphalt", "wet asphalt", "snow"]);
+}

@@ -348,6 +348,7 @@ fn results_section(out: &mut String, analysis: &Analysis) {
         &["wheel", "roads"],
         &time_rows,
     );
+    segments_table(out, analysis);
     let flag_rows: Vec<Vec<String>> = Wheel::ALL
         .iter()
         .map(|&w| {
@@ -365,6 +366,36 @@ fn results_section(out: &mut String, analysis: &Analysis) {
         &flag_rows,
     );
     out.push_str("</section>\n");
+}
+
+/// Each wheel's road segments in time order (`roadid segments` prints the same, whole).
+fn segments_table(out: &mut String, analysis: &Analysis) {
+    use crate::segments::{segments, CELLS, SHOWN};
+    let mut rows = Vec::new();
+    for w in Wheel::ALL {
+        let all = segments(&analysis.wheels[w.index()], &analysis.time_s);
+        for s in all.iter().take(SHOWN) {
+            let mut row = vec![w.code().to_uppercase()];
+            row.extend(s.cells(&analysis.roads).iter().map(|c| escape(c)));
+            rows.push(row);
+        }
+        if all.len() > SHOWN {
+            let more = format!(
+                "… {} more (roadid segments prints them all)",
+                all.len() - SHOWN
+            );
+            rows.push(vec![w.code().to_uppercase(), more]);
+        }
+    }
+    let mut head = vec!["wheel"];
+    head.extend(CELLS);
+    table(
+        out,
+        "segments",
+        "Road segments: each run of one recognised road, in time order (μmax, band and s_op: medians)",
+        &head,
+        &rows,
+    );
 }
 
 fn plots_section(out: &mut String, analysis: &Analysis) {

@@ -11,9 +11,11 @@ pub mod html;
 pub mod metrics;
 pub mod pareto;
 pub mod plot;
+pub mod segments;
 pub mod series;
 
 pub use analysis::{analyse, analyse_on, metrics, Analysis, AnalysisBuilder, WheelSummary};
 pub use metrics::{wheel_metrics, ChangeLatency, TruthMetrics, WheelMetrics, WheelParts};
 pub use plot::{draw_identification, identification_svg};
+pub use segments::{segments, Segment};
 pub use series::{analyse_wheel, LogAxes, WheelSeries};

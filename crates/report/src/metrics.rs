@@ -70,7 +70,7 @@ fn flag_counts(flags: &[f64]) -> Vec<(String, usize)> {
 /// in O(n log n): every re-run on a log with truth computes them for every wheel. Each is
 /// selected among the values above the one before, so the second costs what is left of
 /// the first's selection, not a second pass over everything.
-fn quantiles<const N: usize>(values: &mut [f64], qs: [f64; N]) -> [Option<f64>; N] {
+pub(crate) fn quantiles<const N: usize>(values: &mut [f64], qs: [f64; N]) -> [Option<f64>; N] {
     let n = values.len();
     let mut from = 0;
     qs.map(|q| {

@@ -66,6 +66,7 @@ fn the_report_holds_what_an_engineer_shares() {
     for id in [
         "wheels",
         "time-per-road",
+        "segments",
         "flagged",
         "log-meta",
         "signals",
@@ -98,6 +99,19 @@ fn the_report_holds_what_an_engineer_shares() {
             "<th scope=\"row\">{}</th><td>{}</td>",
             wheel.code().to_uppercase(),
             roadid_report::format::flagged(flagged)
+        );
+        assert!(html.contains(&row), "{row}");
+    }
+    // Each wheel's segments, in time order, as `roadid_report::segments` gives them.
+    for wheel in roadid_core::Wheel::ALL {
+        let segments = roadid_report::segments(&analysis.wheels[wheel.index()], &analysis.time_s);
+        let cells = segments[1].cells(&analysis.roads);
+        let row = format!(
+            "<th scope=\"row\">{}</th><td>{}</td><td>{}</td><td>{}</td>",
+            wheel.code().to_uppercase(),
+            cells[0],
+            cells[1],
+            cells[2]
         );
         assert!(html.contains(&row), "{row}");
     }

@@ -12,6 +12,7 @@ use crate::ui::plot::PlotPanel;
 use crate::ui::replay::ReplayPanel;
 use crate::ui::results::{ErrorBox, ResultTable, RunStatus};
 use crate::ui::roads::RoadPanel;
+use crate::ui::segments::SegmentTable;
 use crate::ui::tuning::TuningPanel;
 use crate::ui::vehicle::VehiclePanel;
 use crate::ui::workbench::Workbench;
@@ -46,6 +47,7 @@ pub fn App(analyser: Analyser) -> impl IntoView {
                 </div>
                 <ResultTable />
                 <PlotPanel />
+                <SegmentTable />
                 <ReplayPanel />
                 <MetricsPanel />
                 <RoadPanel />

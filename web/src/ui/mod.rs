@@ -13,6 +13,7 @@ pub mod plot;
 pub mod replay;
 pub mod results;
 pub mod roads;
+pub mod segments;
 pub mod sweep_results;
 pub mod tuning;
 pub mod vehicle;

@@ -176,7 +176,7 @@ pub fn PlotPanel() -> impl IntoView {
         canvas: NodeRef::new(),
         shown: Signal::derive(move || runs.with(|r| r.shown(plotted.get()))),
         plotted,
-        view_s: RwSignal::new(None),
+        view_s: workbench.view_s,
         cursor_s: RwSignal::new(None),
         reference_s: RwSignal::new(None),
         drag_from: StoredValue::new(None),

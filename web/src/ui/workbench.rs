@@ -3,8 +3,8 @@
 //!
 //! Contract:
 //! - Four signals are the page's state: the log, the configuration, the runs
-//!   ([`crate::domain::run::Runs`]) and the error on show; the plotted wheel, the status
-//!   line and undo go with them. Panels read them and change them through the methods
+//!   ([`crate::domain::run::Runs`]) and the error on show; the plotted wheel and its
+//!   zoomed time range, the status line and undo go with them. Panels read them and change them through the methods
 //!   here, which keep the rules in one place: an edit goes through the core's validation
 //!   ([`Workbench::apply`]), an error keeps what is open, and every change of the log or
 //!   the configuration starts a run ([`Workbench::connect`]).
@@ -35,6 +35,9 @@ pub struct Workbench {
     pub runs: RwSignal<Runs>,
     pub error: RwSignal<Option<WebError>>,
     pub plotted: RwSignal<Plotted>,
+    /// The plot's zoomed time range \[s\]; `None`: the whole log. The segment table sets
+    /// it too.
+    pub view_s: RwSignal<Option<(f64, f64)>>,
     pub status: RwSignal<Option<String>>,
     pub undo: RwSignal<Undo>,
     /// The DBC files given while the page is open: they decode the raw CAN frames of the
@@ -60,6 +63,7 @@ impl Workbench {
             runs: RwSignal::new(Runs::default()),
             error: RwSignal::new(None),
             plotted: RwSignal::new(Plotted::One(roadid_core::Wheel::FrontLeft)),
+            view_s: RwSignal::new(None),
             status: RwSignal::new(None),
             dbcs: RwSignal::new(Vec::new()),
         }
