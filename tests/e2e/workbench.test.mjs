@@ -415,6 +415,65 @@ test('the segment table says when the road changed, as roadid segments does, and
   await page.close();
 });
 
+test('truth marked on an own log: three segments marked from the segment table, scored, kept for the file, saved for the CLI, deleted', async () => {
+  const { page, errors } = await openWorkbench();
+  const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
+  const full = join(dir, 'full.csv');
+  simulateJoint(full, 500);
+  // The log without its truth columns: what an engineer's own log is.
+  const bare = join(dir, 'own.csv');
+  await writeFile(bare, (await readFile(full, 'utf8')).split('\n').map((l) => l.split(',').slice(0, 11).join(',')).join('\n'));
+  await page.setInputFiles('#log-file', bare);
+  await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('own.csv'));
+  const correct = () => page.$eval('#results tbody tr td:nth-child(6)', (td) => td.textContent);
+  await page.waitForFunction(() => document.querySelector('#segments tbody tr') !== null);
+  assert.equal(await correct(), '–', 'no truth yet');
+  // Each long segment: its button zooms the plot to it, then it is marked as its road.
+  const started = Date.now();
+  const segments = await page.$$eval('#segments tbody tr', (rows) => rows.map((r) => [...r.querySelectorAll('td')].map((td) => td.textContent)));
+  const long = segments.map((r, i) => [i, r]).filter(([, r]) => r[1] - r[0] >= 0.3 && r[2] !== 'not identified');
+  assert.equal(long.length, 3);
+  for (const [i, r] of long) {
+    await page.click(`#segments tbody tr:nth-child(${i + 1}) button`);
+    await page.selectOption('#mark-road', r[2]);
+    await page.click('#mark-view');
+  }
+  await page.waitForFunction(() => document.querySelectorAll('#marks li').length === 3);
+  console.log(`three segments marked in ${Date.now() - started} ms`);
+  assert.match(await page.textContent('#marks'), /dry asphalt · all wheels.*wet asphalt · all wheels.*snow · all wheels/);
+  await page.waitForFunction(() => /%$/.test(document.querySelector('#results tbody tr td:nth-child(6)')?.textContent ?? ''));
+  assert.ok(parseFloat(await correct()) >= 80, await correct());
+  // Saved for the CLI: the same file scores the log there.
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#save-truth')]);
+  assert.equal(download.suggestedFilename(), 'own.truth.json');
+  const saved = join(dir, 'saved.truth.json');
+  await download.saveAs(saved);
+  const report = join(dir, 'own.html');
+  roadid('report', bare, '--truth', saved, '--out', report);
+  assert.match(await readFile(report, 'utf8'), /"correct_road_share":0\.[89]/);
+  // Tuned against the marks: the sweep in the workers scores the log as the CLI does
+  // with the same file beside the log.
+  await download.saveAs(join(dir, 'own.truth.json'));
+  await sweepScoresAsTheCli(page, bare, dir);
+  // Kept for the file: opened again after a reload, the marks are back.
+  await page.reload();
+  await page.waitForSelector('#results[data-ready="true"]');
+  await page.setInputFiles('#log-file', bare);
+  await page.waitForFunction(() => document.querySelectorAll('#marks li').length === 3);
+  // Deleted one by one: no truth again.
+  for (let k = 0; k < 3; k++) await page.click('#marks li button');
+  await page.waitForFunction(() => document.querySelectorAll('#marks li').length === 0);
+  await page.waitForFunction(() => document.querySelector('#results tbody tr td:nth-child(6)')?.textContent === '–');
+  // A bad truth file: its error, and the marks stay as they were.
+  const bad = join(dir, 'bad.truth.json');
+  await writeFile(bad, '{"roadid_truth": 1, "marks": [{"from_s": 3, "to_s": 1, "road": "snow"}]}');
+  await page.setInputFiles('#truth-file', bad);
+  await page.waitForSelector('#error:not([hidden])');
+  assert.match(await page.textContent('#error'), /bad\.truth\.json: mark 1: from 3 s to 1 s/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('an edit redraws the plotted wheel once, as its result draws it, and a replay after it still draws', async () => {
   const { page, errors } = await openWorkbench();
   const countDraws = () => page.evaluate(() => {
@@ -597,6 +656,28 @@ test('hosted under a sub-path: ?log= and ?config= open shared files, a share lin
   }
 });
 
+/** Sweeps λ 0.9, 0.95 × T 0.1, 0.2 at a minimum slip of 0.03 for the wrong-road objective
+ * in the page's workers on the open log, and the same grid with the CLI on `log`: the same
+ * score for every cell. Gives the grid's file and the page's scores by cell. */
+async function sweepScoresAsTheCli(page, log, dir) {
+  const fill = async (id, value) => { await page.fill(id, value); await page.press(id, 'Enter'); };
+  await fill('#sweep-lambda', '0.9, 0.95');
+  await fill('#sweep-window', '0.1, 0.2');
+  await fill('#sweep-slip', '0.03');
+  await page.selectOption('#sweep-objective', 'wrong-road');
+  await page.click('#sweep-run');
+  await page.waitForFunction(() => document.querySelector('#sweep-progress')?.textContent.startsWith('4 / 4 cells in'));
+  const browserScores = await page.$$eval('#sweep-results tbody tr', (trs) =>
+    Object.fromEntries(trs.map((tr) => [tr.dataset.cell, Number(tr.dataset.score)])));
+  const grid = join(dir, 'grid.json');
+  await writeFile(grid, JSON.stringify({ forgetting_factor: [0.9, 0.95], window_s: [0.1, 0.2], min_slip: [0.03] }));
+  const cli = roadid('sweep', '--logs', log, '--grid', grid, '--objective', 'wrong-road').trim().split('\n').slice(1)
+    .map((line) => line.split(',')).filter((f) => f[1] === '*');
+  assert.equal(cli.length, 4);
+  for (const f of cli) assert.equal(browserScores[f[0]], Number(f[6]), `cell ${f[0]}`);
+  return { grid, browserScores };
+}
+
 test('a sweep in the workers: a log without truth is explained; one and two logs score as the CLI does; heat map, Pareto front, Apply; Cancel stops it', async () => {
   const { page, errors } = await openWorkbench();
   const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
@@ -614,21 +695,7 @@ test('a sweep in the workers: a log without truth is explained; one and two logs
   assert.equal(await page.textContent('#sweep-progress'), '');
   await page.setInputFiles('#log-file', log);
   await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('joint.csv'));
-  await fill('#sweep-lambda', '0.9, 0.95');
-  await fill('#sweep-window', '0.1, 0.2');
-  await fill('#sweep-slip', '0.03');
-  await page.selectOption('#sweep-objective', 'wrong-road');
-  await page.click('#sweep-run');
-  await page.waitForFunction(() => document.querySelector('#sweep-progress')?.textContent.startsWith('4 / 4 cells in'));
-  const browserScores = await page.$$eval('#sweep-results tbody tr', (trs) =>
-    Object.fromEntries(trs.map((tr) => [tr.dataset.cell, Number(tr.dataset.score)])));
-  // The CLI on the same file and grid: the same score for every cell.
-  const grid = join(dir, 'grid.json');
-  await writeFile(grid, JSON.stringify({ forgetting_factor: [0.9, 0.95], window_s: [0.1, 0.2], min_slip: [0.03] }));
-  const cli = roadid('sweep', '--logs', log, '--grid', grid, '--objective', 'wrong-road').trim().split('\n').slice(1)
-    .map((line) => line.split(',')).filter((f) => f[1] === '*');
-  assert.equal(cli.length, 4);
-  for (const f of cli) assert.equal(browserScores[f[0]], Number(f[6]), `cell ${f[0]}`);
+  const { grid } = await sweepScoresAsTheCli(page, log, dir);
   // The sweep's table, heat map and Pareto front controls are named too.
   assert.deepEqual(await unnamedControls(page), []);
   // Sorted by score; Apply puts the best row's parameters into the working set.

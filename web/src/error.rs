@@ -27,6 +27,8 @@ pub enum WebError {
     #[error(transparent)]
     ShareLink(Box<ShareLinkError>),
     #[error(transparent)]
+    Truth(Box<roadid_io::TruthFileError>),
+    #[error(transparent)]
     List(Box<ListError>),
     #[error("{label}: {text:?} is not a number")]
     NotANumber { label: String, text: String },
@@ -110,6 +112,7 @@ boxed_from! {
     Parameters: ParameterFileError,
     Tune: TuneError,
     ShareLink: ShareLinkError,
+    Truth: roadid_io::TruthFileError,
     List: ListError,
     Message: MessageError,
 }

@@ -30,6 +30,10 @@
 //!   score,correct_road_share,mu_max_error_median,mu_max_error_p95,latency_s,
 //!   false_switches_per_min`.
 //!
+//! A log's truth sidecar `STEM.truth.json` beside it (marks of known road or μmax,
+//! `roadid_io::truth_marks`), when there is one, is its truth in every command (said on
+//! stderr); `report` and `segments` take another with `--truth FILE`.
+//!
 //! Errors go to stderr, naming the file (and line and column where there is one),
 //! with exit status 2 (1 and 130 only for `batch`, as above). Warnings (a log's implausible samples, flagged results) go to
 //! stderr too; the exit status stays 0 and the output's `flags` column says where.
@@ -95,6 +99,8 @@ enum Command {
         log: PathBuf,
         #[command(flatten)]
         dbc: DbcArgs,
+        #[command(flatten)]
+        truth: TruthArgs,
         #[arg(long)]
         config: Option<PathBuf>,
         /// Write the table here instead of to stdout.
@@ -140,6 +146,8 @@ enum Command {
         log: PathBuf,
         #[command(flatten)]
         dbc: DbcArgs,
+        #[command(flatten)]
+        truth: TruthArgs,
         #[arg(long)]
         config: Option<PathBuf>,
         #[arg(long)]
@@ -215,6 +223,15 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+}
+
+/// Truth marked on a log by an engineer (`roadid_io::truth_marks`).
+#[derive(clap::Args)]
+struct TruthArgs {
+    /// A truth file (`{"roadid_truth": 1, "marks": [...]}`) to score the log against,
+    /// instead of its sidecar `STEM.truth.json` or its truth columns.
+    #[arg(long = "truth", value_name = "FILE")]
+    file: Option<PathBuf>,
 }
 
 /// The DBC files that decode a log's raw bus frames (MDF4 bus logging).
@@ -313,11 +330,13 @@ fn run(command: Command) -> CliResult {
         Command::Segments {
             log,
             dbc,
+            truth,
             config,
             out,
         } => segments(
             &log,
             &dbc.read()?,
+            truth.file.as_deref(),
             &load_config(config.as_deref())?,
             out.as_deref(),
         ),
@@ -401,9 +420,16 @@ fn run(command: Command) -> CliResult {
         Command::Report {
             log,
             dbc,
+            truth,
             config,
             out,
-        } => report(&log, &dbc.read()?, &load_config(config.as_deref())?, &out),
+        } => report(
+            &log,
+            &dbc.read()?,
+            truth.file.as_deref(),
+            &load_config(config.as_deref())?,
+            &out,
+        ),
     }
 }
 
@@ -452,6 +478,38 @@ fn load_log(
 ) -> anyhow::Result<roadid_io::LoadedLog> {
     let loaded = load_log_quietly(path, dbcs, config)?;
     warn_about(path, &loaded.summary);
+    let marks = sidecar(path);
+    if marks.exists() {
+        eprintln!("roadid: {}: truth from {}", path.display(), marks.display());
+    }
+    Ok(loaded)
+}
+
+/// A log's truth sidecar: `drive.truth.json` beside `drive.mf4`.
+fn sidecar(log: &Path) -> PathBuf {
+    let stem = log
+        .file_stem()
+        .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+    log.with_file_name(format!("{stem}.truth.json"))
+}
+
+/// The truth marks in `path`, checked against `config`'s road table.
+fn read_marks(path: &Path, config: &Config) -> anyhow::Result<roadid_io::TruthMarks> {
+    let text = fs::read_to_string(path).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+    let name = path.display().to_string();
+    Ok(roadid_io::read_truth_marks(&text, &name, &config.roads)?)
+}
+
+/// `loaded` with its truth from the marks in `file`, when one is given.
+fn with_truth_file(
+    mut loaded: roadid_io::LoadedLog,
+    file: Option<&Path>,
+    config: &Config,
+) -> anyhow::Result<roadid_io::LoadedLog> {
+    if let Some(file) = file {
+        let marks = read_marks(file, config)?;
+        loaded.truth = marks.truth(&loaded.log.time_s, &config.roads);
+    }
     Ok(loaded)
 }
 
@@ -464,12 +522,10 @@ fn load_log_quietly(
 ) -> anyhow::Result<roadid_io::LoadedLog> {
     let name = path.display().to_string();
     let parsed = parse_any(path, dbcs, config)?;
-    Ok(roadid_io::log_from_table(
-        &parsed.table,
-        &parsed.lines,
-        &name,
-        config,
-    )?)
+    let loaded = roadid_io::log_from_table(&parsed.table, &parsed.lines, &name, config)?;
+    // Truth marked by an engineer beside the log replaces its truth columns.
+    let marks = sidecar(path);
+    with_truth_file(loaded, marks.exists().then_some(marks.as_path()), config)
 }
 
 /// The plausibility screen's findings, one line each on stderr: the output is still
@@ -509,11 +565,17 @@ fn read_log_bytes(path: &Path) -> anyhow::Result<Vec<u8>> {
 }
 
 /// The static HTML report of a log, as the workbench's "Export report" writes it.
-fn report(path: &Path, dbcs: &[Database], config: &Config, out: &Path) -> CliResult {
+fn report(
+    path: &Path,
+    dbcs: &[Database],
+    truth: Option<&Path>,
+    config: &Config,
+    out: &Path,
+) -> CliResult {
     let name = path.display().to_string();
     let source = roadid_io::source::FileSource::open(path).map_err(|e| anyhow!("{name}: {e}"))?;
     let sha256 = roadid_report::html::sha256_hex_of(&source).map_err(|e| anyhow!("{name}: {e}"))?;
-    let loaded = load_log(path, dbcs, config)?;
+    let loaded = with_truth_file(load_log(path, dbcs, config)?, truth, config)?;
     let analysis = roadid_report::analyse_on(cores(), &loaded.log, &loaded.truth, config)?;
     // The file's name, not its place on this machine: the workbench knows only that.
     let file_name = path.file_name().map_or_else(
@@ -822,8 +884,14 @@ fn channels(path: &Path, dbcs: &[Database]) -> CliResult {
 }
 
 /// The road segments of a log, as the workbench's segment table and the report show them.
-fn segments(path: &Path, dbcs: &[Database], config: &Config, out: Option<&Path>) -> CliResult {
-    let loaded = load_log(path, dbcs, config)?;
+fn segments(
+    path: &Path,
+    dbcs: &[Database],
+    truth: Option<&Path>,
+    config: &Config,
+    out: Option<&Path>,
+) -> CliResult {
+    let loaded = with_truth_file(load_log(path, dbcs, config)?, truth, config)?;
     let analysis = roadid_report::analyse_on(cores(), &loaded.log, &loaded.truth, config)?;
     let table = roadid_report::segments::csv(&analysis);
     write_out(out, |w| w.write_all(table.as_bytes()))

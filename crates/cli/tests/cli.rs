@@ -1034,3 +1034,92 @@ fn segments_tile_the_log_in_the_order_of_the_roads() {
         .collect();
     assert_eq!(long, ["dry asphalt", "wet asphalt", "snow"]);
 }
+
+/// Truth marked beside a log (`STEM.truth.json`) scores it as its truth columns do: the
+/// joint braking's roads marked where the simulator changed them, on the log without its
+/// truth columns, give the sweep the same road figures; `--truth FILE` names another
+/// file for `report` and `segments`; a bad file is an error naming its mark.
+#[test]
+fn truth_marked_beside_a_log_scores_it_as_its_truth_columns() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("truth-marks");
+    let (full_dir, bare_dir) = (dir.join("full"), dir.join("bare"));
+    std::fs::create_dir_all(&full_dir).unwrap();
+    std::fs::create_dir_all(&bare_dir).unwrap();
+    let full = full_dir.join("joint.csv");
+    simulate_joint_braking(&full);
+    let text = std::fs::read_to_string(&full).unwrap();
+    let rows = csv_rows(&text);
+    // The marks: each run of each wheel's true road (the rear wheels reach a road later).
+    let end: f64 = rows.last().unwrap()[0].parse().unwrap();
+    let mut json = Vec::new();
+    for wheel in ["fl", "fr", "rl", "rr"] {
+        let road = (rows[0].iter())
+            .position(|h| *h == format!("road_true_{wheel}"))
+            .unwrap();
+        let mut marks: Vec<(f64, f64, String)> = Vec::new();
+        for r in &rows[1..] {
+            let t: f64 = r[0].parse().unwrap();
+            match marks.last_mut() {
+                Some(m) if m.2 == r[road] => {}
+                Some(m) => {
+                    m.1 = t;
+                    marks.push((t, end + 1.0, r[road].clone()));
+                }
+                None => marks.push((t, end + 1.0, r[road].clone())),
+            }
+        }
+        assert_eq!(marks.len(), 3, "{marks:?}");
+        json.extend(marks.iter().map(|(from, to, road)| {
+            format!(
+                r#"{{"from_s": {from}, "to_s": {to}, "road": "{road}", "wheels": ["{wheel}"]}}"#
+            )
+        }));
+    }
+    let sidecar = format!(r#"{{"roadid_truth": 1, "marks": [{}]}}"#, json.join(", "));
+    // The log without its truth columns, and the marks beside it.
+    let bare: String = (text.lines())
+        .map(|l| l.split(',').take(11).collect::<Vec<_>>().join(","))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let bare_log = bare_dir.join("joint.csv");
+    std::fs::write(&bare_log, bare).unwrap();
+    std::fs::write(bare_dir.join("joint.truth.json"), &sidecar).unwrap();
+    let grid = scratch("truth-grid.json", r#"{"window_s": [0.2, 0.3]}"#);
+    let sweep = |log: &PathBuf| {
+        let out = roadid(&["sweep", "--logs", arg(log), "--grid", arg(&grid)]);
+        let rows = csv_rows(&stdout(&out));
+        // correct_road_share, latency_s, false_switches_per_min of each row.
+        (rows.iter().skip(1))
+            .map(|r| (r[7].clone(), r[10].clone(), r[11].clone()))
+            .collect::<Vec<_>>()
+    };
+    let from_columns = sweep(&full);
+    assert_eq!(sweep(&bare_log), from_columns);
+    // Named with --truth, for a report: its truth figures are there.
+    let other = scratch("other-name.json", &sidecar);
+    let report = dir.join("report.html");
+    let args = [
+        "report",
+        arg(&bare_log),
+        "--truth",
+        arg(&other),
+        "--out",
+        arg(&report),
+    ];
+    stdout(&roadid(&args));
+    let html = std::fs::read_to_string(&report).unwrap();
+    assert!(
+        html.contains("\"correct_road_share\":"),
+        "the summary has truth figures"
+    );
+    // A bad mark: the command fails, naming it.
+    let bad = scratch(
+        "bad.truth.json",
+        r#"{"roadid_truth": 1, "marks": [{"from_s": 3, "to_s": 1, "road": "snow"}]}"#,
+    );
+    let err = stderr_of_failure(&roadid(&["segments", arg(&bare_log), "--truth", arg(&bad)]));
+    assert!(
+        err.contains("bad.truth.json: mark 1: from 3 s to 1 s"),
+        "{err}"
+    );
+}

@@ -29,6 +29,7 @@ pub mod mdf_write;
 pub mod screen;
 pub mod source;
 pub mod table;
+pub mod truth_marks;
 pub mod units;
 
 pub use channels::{list_channels, ChannelSummary};
@@ -46,3 +47,4 @@ pub use roadid_can::{Database, DbcError};
 pub use screen::SignalCheck;
 pub use source::{Source, SourceError};
 pub use table::{Channel, Table, UnreadChannel, Values};
+pub use truth_marks::{read_truth_marks, write_truth_marks, Mark, TruthFileError, TruthMarks};

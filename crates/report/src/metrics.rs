@@ -176,13 +176,26 @@ pub fn wheel_metrics(parts: &WheelParts) -> WheelMetrics {
                 .collect()
         });
         let [median, p95] = quantiles(&mut errors, [0.5, 0.95]);
+        // A sample whose true road is an empty label has none known (truth marked on part
+        // of a log): it is left out of the share, the switches and the changes.
+        let known = |i: usize| {
+            true_road
+                .and_then(|r| r.get(i))
+                .is_some_and(|l| !l.is_empty())
+        };
+        let known_samples = (0..n).filter(|&i| known(i)).count();
         TruthMetrics {
-            correct_road_share: true_road
-                .map(|_| (0..n).filter(|&i| is_true(i)).count() as f64 / n.max(1) as f64),
+            correct_road_share: true_road.and_then(|_| {
+                let right = (0..n).filter(|&i| is_true(i)).count();
+                (known_samples > 0).then(|| right as f64 / known_samples as f64)
+            }),
             mu_max_error_median: median,
             mu_max_error_p95: p95,
             changes: true_road.map_or(Vec::new(), |r| latencies(t, r, n, &is_true)),
-            false_switches: true_road.map(|_| switch_at.iter().filter(|&&i| !is_true(i)).count()),
+            false_switches: true_road.map(|_| {
+                let false_switch = |i: usize| known(i) && !is_true(i);
+                switch_at.iter().filter(|&&i| false_switch(i)).count()
+            }),
         }
     });
     WheelMetrics {
@@ -202,7 +215,19 @@ fn latencies(
 ) -> Vec<ChangeLatency> {
     let codes = truth.codes();
     let n = n.min(codes.len());
-    let changes: Vec<usize> = (1..n).filter(|&i| codes[i] != codes[i - 1]).collect();
+    // A change is where a known road starts that differs from the last known one before it
+    // (samples of no known road, an empty label, between them or not).
+    let known = |i: usize| truth.get(i).is_some_and(|l| !l.is_empty());
+    let mut changes: Vec<usize> = Vec::new();
+    let mut last_known = (0..n).find(|&i| known(i)).map(|i| codes[i]);
+    for (i, &code) in codes.iter().enumerate().take(n).skip(1) {
+        if known(i) {
+            if Some(code) != last_known {
+                changes.push(i);
+            }
+            last_known = Some(code);
+        }
+    }
     changes
         .iter()
         .enumerate()
@@ -275,6 +300,39 @@ mod tests {
         assert!((t.changes[0].latency_s.unwrap() - 0.2).abs() < 1e-12);
         // Switches at 2 (to ice, truth snow: false), 3 (to snow, true), 7 (to ice, true).
         assert_eq!(t.false_switches, Some(1));
+    }
+
+    /// Truth known on part of the log only (marked by an engineer): samples 0, 1 and 5
+    /// have none (an empty label) and are left out of the share and the switches.
+    #[test]
+    fn figures_by_hand_with_truth_on_part_of_the_log() {
+        let mut a = analysis();
+        let road = [
+            "", "", "snow", "snow", "snow", "", "ice", "ice", "ice", "ice",
+        ];
+        std::sync::Arc::make_mut(&mut a.truth).road[0] = Some(Labels::from_texts(&road));
+        let t = metrics(&a, Wheel::FrontLeft).truth.unwrap();
+        // Known: 2–4 and 6–9 (7 samples); right: 3, 4 (snow), 7, 8, 9 (ice).
+        assert_eq!(t.correct_road_share, Some(5.0 / 7.0));
+        // One change, to ice at 0.6 s (from snow, the last known road before it); ice is
+        // recognised at 0.7 s.
+        assert_eq!(t.changes.len(), 1);
+        // (Time 6 × 0.1 in f64.)
+        assert_eq!(
+            (t.changes[0].time_s, t.changes[0].road.as_str()),
+            (6.0 * 0.1, "ice")
+        );
+        assert!((t.changes[0].latency_s.unwrap() - 0.1).abs() < 1e-12);
+        // Switches at 2 (truth snow: false), 3 and 7 (true).
+        assert_eq!(t.false_switches, Some(1));
+        // No sample with a known road: no share.
+        let none = [""; 10];
+        std::sync::Arc::make_mut(&mut a.truth).road[0] = Some(Labels::from_texts(&none));
+        let t = metrics(&a, Wheel::FrontLeft).truth.unwrap();
+        assert_eq!(
+            (t.correct_road_share, t.changes.len(), t.false_switches),
+            (None, 0, Some(0))
+        );
     }
 
     #[test]

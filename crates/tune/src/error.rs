@@ -46,7 +46,8 @@ pub enum TuneError {
 #[derive(Debug, Clone, PartialEq, Error)]
 #[error(
     "{log}: no truth (mu_max_true or road_true columns), so a sweep cannot score it; \
-     simulator logs have it, or add the columns to the log"
+     simulator logs have it; mark the known roads (the workbench, or a STEM.truth.json \
+     file beside the log), or add the columns to the log"
 )]
 pub struct NoTruth {
     pub log: String,

@@ -29,8 +29,11 @@ pub struct LoadedLog {
     pub log: Log,
     /// Its time and vehicle speed, shared with every analysis of the whole log.
     pub axes: LogAxes,
-    /// Shared with every analysis of the whole log.
+    /// Shared with every analysis of the whole log: the marks' when the engineer marked
+    /// some ([`crate::domain::truth`]), else its own.
     pub truth: Arc<Truth>,
+    /// Its own truth (its columns', the simulator's), to go back to without marks.
+    pub own_truth: Arc<Truth>,
     /// For a file: each signal, where it came from, and the log channel it reads (if any);
     /// empty for a simulated log, whose signals are the simulator's own.
     pub signals: Vec<SignalRow>,
@@ -123,9 +126,11 @@ pub fn scenario_log(name: &str) -> Result<LoadedLog, WebError> {
     let scenario =
         roadid_sim::scenario(name).ok_or_else(|| WebError::NoScenario(name.to_string()))?;
     let sim = simulate(&scenario, SimOptions::default());
+    let truth = Arc::new(sim.truth());
     Ok(LoadedLog {
         source: format!("scenario {name}"),
-        truth: Arc::new(sim.truth()),
+        own_truth: truth.clone(),
+        truth,
         summary: roadid_io::summarise(&sim.log, Vec::new(), &[]),
         axes: LogAxes::of(&sim.log),
         log: sim.log,
@@ -255,11 +260,13 @@ pub fn map_file(
     config: &Config,
 ) -> Result<LoadedLog, WebError> {
     let loaded = roadid_io::log_from_table(&parsed.table, &parsed.lines, name, config)?;
+    let truth = Arc::new(loaded.truth);
     Ok(LoadedLog {
         source: name.to_string(),
         axes: LogAxes::of(&loaded.log),
         log: loaded.log,
-        truth: Arc::new(loaded.truth),
+        own_truth: truth.clone(),
+        truth,
         signals: loaded.signals.iter().map(SignalRow::of).collect(),
         origins: loaded.signals,
         parsed: parsed.table.unread.is_empty().then_some(parsed),

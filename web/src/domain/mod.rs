@@ -9,6 +9,7 @@
 //! - [`replay`]: the log through the streaming estimator, as in the car.
 //! - [`sweep`]: the tuning panel's grid, answers and results table.
 //! - [`share`]: the state a share link carries.
+//! - [`truth`]: truth the engineer marks on the log.
 
 pub mod history;
 pub mod log;
@@ -17,4 +18,5 @@ pub mod replay;
 pub mod run;
 pub mod share;
 pub mod sweep;
+pub mod truth;
 pub mod view;

@@ -13,6 +13,7 @@ use crate::ui::replay::ReplayPanel;
 use crate::ui::results::{ErrorBox, ResultTable, RunStatus};
 use crate::ui::roads::RoadPanel;
 use crate::ui::segments::SegmentTable;
+use crate::ui::truth::TruthPanel;
 use crate::ui::tuning::TuningPanel;
 use crate::ui::vehicle::VehiclePanel;
 use crate::ui::workbench::Workbench;
@@ -35,6 +36,7 @@ pub fn App(analyser: Analyser) -> impl IntoView {
             <aside class="panel">
                 <LogPanel />
                 <ErrorBox />
+                <TruthPanel />
                 <ParameterSetPanel />
                 <EstimatorPanel />
                 <VehiclePanel />

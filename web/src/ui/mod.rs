@@ -15,6 +15,7 @@ pub mod results;
 pub mod roads;
 pub mod segments;
 pub mod sweep_results;
+pub mod truth;
 pub mod tuning;
 pub mod vehicle;
 pub mod workbench;

@@ -1,5 +1,6 @@
 //! The plotted wheel's road segments, in time order: when the road changed, to what, with
-//! its μmax, band, s_op and the flags in force. A segment's button zooms the plot to it.
+//! its μmax, band, s_op and the flags in force. A segment's button zooms the plot to it
+//! (exactly: marking the view as a known road then marks the segment).
 
 use std::sync::Arc;
 
@@ -63,15 +64,13 @@ fn segment_row(workbench: Workbench, a: &Arc<Analysis>, s: &Segment) -> impl Int
     }
 }
 
-/// The view that shows segment `s` with a tenth of its length (at least 0.1 s) on either
-/// side, within the log's `(first, last)` time.
+/// The view that shows segment `s` exactly (so that marking the view marks the segment),
+/// or, for the last sample's segment of no length, the last 0.1 s of the log.
 fn zoomed(s: &Segment, (first, last): (Option<f64>, Option<f64>)) -> (f64, f64) {
-    let margin = (0.1 * s.duration_s()).max(0.1);
-    let from = (s.from_s - margin).max(first.unwrap_or(s.from_s));
-    let to = (s.to_s + margin).min(last.unwrap_or(s.to_s));
-    if to > from {
-        (from, to)
+    if s.to_s > s.from_s {
+        (s.from_s, s.to_s)
     } else {
-        (s.from_s, s.from_s + 0.1)
+        let last = last.unwrap_or(s.to_s);
+        ((last - 0.1).max(first.unwrap_or(last - 0.1)), last)
     }
 }

@@ -15,6 +15,7 @@ use std::sync::Arc;
 
 use leptos::prelude::*;
 use roadid_core::Config;
+use roadid_io::{read_truth_marks, write_truth_marks, TruthMarks};
 use roadid_report::plot::Plotted;
 
 use crate::browser::{files, heap, storage, url};
@@ -23,6 +24,7 @@ use crate::domain::log::{open_parsed, scenario_log, with_dbc, DbcFile, LoadedLog
 use crate::domain::parameters::{stored_config, STORAGE_KEY};
 use crate::domain::run::{RunId, Runs};
 use crate::domain::share;
+use crate::domain::truth;
 use crate::error::WebError;
 use crate::workers::pool::{Analyser, Done, ParseDone};
 
@@ -38,6 +40,8 @@ pub struct Workbench {
     /// The plot's zoomed time range \[s\]; `None`: the whole log. The segment table sets
     /// it too.
     pub view_s: RwSignal<Option<(f64, f64)>>,
+    /// The truth marked on the open log ([`crate::domain::truth`]).
+    pub marks: RwSignal<TruthMarks>,
     pub status: RwSignal<Option<String>>,
     pub undo: RwSignal<Undo>,
     /// The DBC files given while the page is open: they decode the raw CAN frames of the
@@ -64,6 +68,7 @@ impl Workbench {
             error: RwSignal::new(None),
             plotted: RwSignal::new(Plotted::One(roadid_core::Wheel::FrontLeft)),
             view_s: RwSignal::new(None),
+            marks: RwSignal::new(TruthMarks::new()),
             status: RwSignal::new(None),
             dbcs: RwSignal::new(Vec::new()),
         }
@@ -99,9 +104,51 @@ impl Workbench {
         }
     }
 
-    /// Makes `log` the current log.
+    /// Makes `log` the current log, with the truth marks kept for its file, if any.
     pub fn open(self, log: LoadedLog) {
+        let roads = self.config.with_untracked(|c| c.roads.clone());
+        let stored = (log.sha256.as_deref())
+            .and_then(|sha| storage::load(&truth::storage_key(sha)))
+            .and_then(|text| read_truth_marks(&text, "the stored marks", &roads).ok());
+        let marks = stored.unwrap_or_default();
+        let log = truth::marked(&log, &marks, &roads);
+        self.marks.set(marks);
         self.log.set(Some(Arc::new(log)));
+    }
+
+    /// Makes `marks` the open log's truth: checked against the road table, kept for its
+    /// file, and scored against from the next run. A refused one is shown and not kept.
+    pub fn set_marks(self, marks: TruthMarks) {
+        let roads = self.config.with_untracked(|c| c.roads.clone());
+        if let Err(e) = marks.check("the marks", &roads) {
+            return self.fail(e);
+        }
+        let Some(log) = self.log.get_untracked() else {
+            return;
+        };
+        if let Some(sha) = &log.sha256 {
+            storage::save(&truth::storage_key(sha), &write_truth_marks(&marks));
+        }
+        self.log
+            .set(Some(Arc::new(truth::marked(&log, &marks, &roads))));
+        self.marks.set(marks);
+        self.clear_error();
+    }
+
+    /// Marks the plot's view (the whole log when it is not zoomed) as `road`; it wins over
+    /// the marks it overlaps.
+    pub fn mark_view(self, road: &str) {
+        let Some(log) = self.log.get_untracked() else {
+            return;
+        };
+        let t = &log.log.time_s;
+        let span = (
+            t.first().copied().unwrap_or(0.0),
+            t.last().copied().unwrap_or(0.0),
+        );
+        let mark = truth::view_mark(self.view_s.get_untracked(), span, road);
+        let marks = self.marks.with_untracked(|m| truth::with_mark(m, mark));
+        self.set_marks(marks);
     }
 
     /// Undoes (or, `back` false, redoes) the last change of the configuration.
