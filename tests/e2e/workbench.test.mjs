@@ -474,6 +474,32 @@ test('truth marked on an own log: three segments marked from the segment table, 
   await page.close();
 });
 
+test('the result exported from the page is the file roadid identify writes, byte for byte', async () => {
+  const { page, errors } = await openWorkbench();
+  const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
+  const log = join(dir, 'joint.csv');
+  simulateJoint(log, 500);
+  await page.setInputFiles('#log-file', log);
+  await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('joint.csv'));
+  // A parameter the CLI then reads from a file too: T = 0.3 s.
+  await page.fill('#window', '0.3');
+  await page.press('#window', 'Enter');
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-result')]);
+  assert.equal(download.suggestedFilename(), 'joint.result.csv');
+  const exported = join(dir, 'exported.csv');
+  await download.saveAs(exported);
+  const config = join(dir, 'config.json');
+  const json = JSON.parse(roadid('config', 'default'));
+  json.estimator.window_s = 0.3;
+  await writeFile(config, JSON.stringify(json));
+  const cli = join(dir, 'cli.csv');
+  roadid('identify', log, '--config', config, '--out', cli);
+  const [a, b] = [await readFile(exported), await readFile(cli)];
+  assert.ok(a.length > 100_000 && a.equals(b), `${a.length} bytes exported, ${b.length} from the CLI`);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('an edit redraws the plotted wheel once, as its result draws it, and a replay after it still draws', async () => {
   const { page, errors } = await openWorkbench();
   const countDraws = () => page.evaluate(() => {

@@ -659,3 +659,47 @@ fn an_outbox_sends_one_log_per_task_in_order() {
     assert!(outbox.is_empty());
     assert_eq!(seen(outbox.next_batch().0), Vec::<u32>::new());
 }
+
+/// An `export` through the messages, as the page sends it: the worker answers with the
+/// CSV `roadid identify` writes (the one-thread writer, byte for byte), and a log it does
+/// not hold is an error for that job.
+#[wasm_bindgen_test]
+fn a_worker_exports_the_identification_as_the_cli_writes_it() {
+    let demo = demo();
+    let mut worker = Worker::default();
+    let log = Request::Log {
+        generation: 5,
+        log: Box::new(demo.log.clone()),
+        truth: Box::new((*demo.truth).clone()),
+    };
+    assert!(worker
+        .handle(Request::decode(&log.encode().message).unwrap())
+        .is_none());
+    let config_json = roadid_io::write_config(&Config::default());
+    let request = Request::Export {
+        job: 8,
+        generation: 5,
+        config_json: config_json.clone(),
+    };
+    let reply = worker.handle(Request::decode(&request.encode().message).unwrap());
+    let out = reply.expect("an answer").encode();
+    let Ok(Reply::Exported { job: 8, csv }) = Reply::decode(&out.message) else {
+        panic!("not exported")
+    };
+    let want = roadid_results::csv::identification_csv(
+        &demo.log,
+        &Config::default(),
+        roadid_results::OutputOptions::default(),
+    )
+    .unwrap();
+    assert!(csv == want, "{} bytes, {} wanted", csv.len(), want.len());
+    assert!(csv.starts_with(b"time,wheel,"));
+    let gone = worker.handle(Request::Export {
+        job: 9,
+        generation: 6,
+        config_json,
+    });
+    assert!(
+        matches!(&gone, Some(Reply::Error { job: 9, message }) if message.contains("does not hold log 6"))
+    );
+}

@@ -10,7 +10,7 @@
 //! - Nothing is allocated per field: numbers go straight into the buffer
 //!   ([`crate::number`]).
 
-use roadid_core::{Wheel, WheelEstimate};
+use roadid_core::{Config, ConfigError, Log, Wheel, WheelEstimate};
 use roadid_io::csv_field;
 
 use crate::columns::Column;
@@ -29,6 +29,24 @@ pub struct CsvFormat {
     options: OutputOptions,
     /// Each road's name as a CSV field.
     roads: Vec<Vec<u8>>,
+}
+
+/// `log`'s identification under `config` as CSV, on this thread: the bytes
+/// [`crate::write::write_csv`] writes with the same options (it formats blocks on several
+/// threads), for the browser, which has one.
+pub fn identification_csv(
+    log: &Log,
+    config: &Config,
+    options: OutputOptions,
+) -> Result<Vec<u8>, ConfigError> {
+    let roads: Vec<String> = config.roads.iter().map(|r| r.name.clone()).collect();
+    let mut rows = CsvRows::new(options, &roads, log.len());
+    let mut out = Vec::new();
+    rows.header(&mut out);
+    roadid_core::identify_log(log, config, |i, estimates| {
+        rows.sample(&mut out, i, log.time_s[i], estimates);
+    })?;
+    Ok(out)
 }
 
 impl CsvRows {

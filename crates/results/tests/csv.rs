@@ -120,3 +120,31 @@ fn time_is_written_in_full_whatever_the_precision() {
         assert_eq!(row[0][0].parse::<f64>().expect("a time"), *t);
     }
 }
+
+/// The browser's one-thread CSV is the CLI's threaded one, byte for byte: default options
+/// and a selection of columns, rows and precision, on a log longer than a block.
+#[test]
+fn the_one_thread_csv_is_the_threaded_one_byte_for_byte() {
+    let run = common::identified("paper-joint-braking", 3, 1000.0);
+    let config = roadid_core::Config::default();
+    let chosen = OutputOptions {
+        columns: roadid_results::parse_columns("time,wheel,road,mu_max,flags").unwrap(),
+        precision: roadid_results::Precision::Significant(3),
+        rows: roadid_results::Rows::Changes,
+    };
+    assert!(run.sim.log.len() > 4096, "more than one block");
+    for options in [OutputOptions::default(), chosen] {
+        let mut threaded = Vec::new();
+        roadid_results::write::write_csv(
+            &run.sim.log,
+            &config,
+            options.clone(),
+            &mut threaded,
+            &mut |_, _| {},
+        )
+        .unwrap();
+        let one = roadid_results::csv::identification_csv(&run.sim.log, &config, options).unwrap();
+        assert_eq!(one.len(), threaded.len());
+        assert!(one == threaded);
+    }
+}

@@ -7,14 +7,24 @@ use crate::error::WebError;
 
 /// Offers `text` to the user as the file `name`; `what` names it in an error ("report").
 pub fn download(what: &str, name: &str, text: &str, mime: &str) -> Result<(), WebError> {
+    offer(what, name, &wasm_bindgen::JsValue::from_str(text), mime)
+}
+
+/// Offers `bytes` to the user as the file `name`, as [`download`] offers a text.
+pub fn download_bytes(what: &str, name: &str, bytes: &[u8], mime: &str) -> Result<(), WebError> {
+    offer(what, name, &js_sys::Uint8Array::from(bytes), mime)
+}
+
+/// Offers one part (a string or a typed array) as the file `name`.
+fn offer(what: &str, name: &str, part: &wasm_bindgen::JsValue, mime: &str) -> Result<(), WebError> {
     let refused = |why| WebError::Download {
         what: what.to_string(),
         why,
     };
-    let parts = js_sys::Array::of1(&wasm_bindgen::JsValue::from_str(text));
+    let parts = js_sys::Array::of1(part);
     let options = web_sys::BlobPropertyBag::new();
     options.set_type(mime);
-    let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &options)
+    let blob = web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &options)
         .map_err(|_| refused("no Blob"))?;
     let url =
         web_sys::Url::create_object_url_with_blob(&blob).map_err(|_| refused("no object URL"))?;

@@ -3,7 +3,7 @@
 use leptos::prelude::*;
 
 use crate::browser::files;
-use crate::ui::buttons::{ReportButton, ShareButton};
+use crate::ui::buttons::{ExportResultButton, ReportButton, ShareButton};
 use crate::ui::estimator::EstimatorPanel;
 use crate::ui::log::LogPanel;
 use crate::ui::metrics::MetricsPanel;
@@ -45,6 +45,7 @@ pub fn App(analyser: Analyser) -> impl IntoView {
                 <div class="buttons">
                     <RunStatus />
                     <ReportButton />
+                    <ExportResultButton />
                     <ShareButton />
                 </div>
                 <ResultTable />

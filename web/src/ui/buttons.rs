@@ -1,4 +1,4 @@
-//! "Export report" and "Share link".
+//! "Export report", "Export result" and "Share link".
 
 use leptos::prelude::*;
 
@@ -6,6 +6,7 @@ use crate::browser::{download, url};
 use crate::domain::log::report_html;
 use crate::domain::share;
 use crate::ui::workbench::use_workbench;
+use crate::workers::pool::ExportDone;
 
 /// "Export report": the static HTML report of the result on screen, as `roadid report`
 /// writes it.
@@ -31,6 +32,42 @@ pub fn ReportButton() -> impl IntoView {
     view! {
         <button type="button" id="export-report" disabled=move || result().is_none()
             on:click=export>"Export report"</button>
+    }
+}
+
+/// "Export result": the identification of the log on show as CSV, the file `roadid
+/// identify LOG` writes with the same parameters, made in a worker.
+#[component]
+pub fn ExportResultButton() -> impl IntoView {
+    let workbench = use_workbench();
+    let busy = RwSignal::new(false);
+    let export = move |_| {
+        let Some(log) = workbench.log.get_untracked() else {
+            return;
+        };
+        let stem = log.source.strip_prefix("scenario ").unwrap_or(&log.source);
+        let stem = stem
+            .rsplit_once('.')
+            .map_or(stem, |(s, _)| s)
+            .replace(' ', "-");
+        let name = format!("{stem}.result.csv");
+        busy.set(true);
+        let done: ExportDone = Box::new(move |csv| {
+            busy.set(false);
+            let offered =
+                csv.and_then(|bytes| download::download_bytes("result", &name, &bytes, "text/csv"));
+            if let Err(e) = offered {
+                workbench.fail(e);
+            }
+        });
+        let config = workbench.config.get_untracked();
+        workbench
+            .analyser
+            .with_value(|a| a.export(&log, &config, done));
+    };
+    view! {
+        <button type="button" id="export-result" disabled=move || busy.get() || workbench.log.with(Option::is_none)
+            on:click=export>{move || if busy.get() { "Exporting…" } else { "Export result (CSV)" }}</button>
     }
 }
 

@@ -14,6 +14,8 @@
 //! - `score` (page → worker): a job number, a log generation and a configuration: one
 //!   cell of a sweep, scored against the truth that came with the log (`scored` back:
 //!   five figures).
+//! - `export` (page → worker): a job number, a log generation and a configuration: the
+//!   log's identification as the CLI's CSV (`exported` back: its bytes, transferred).
 //! - `forget` (page → worker): a log generation the worker may drop. A worker holds every
 //!   log it is sent until then; the page decides which (see `pool`).
 //! - `ready`, `result`, `parsed`, `error` (worker → page): the worker is listening; one
@@ -69,6 +71,11 @@ pub enum Reply {
         job: u32,
         figures: Figures,
     },
+    /// A held log's identification as CSV.
+    Exported {
+        job: u32,
+        csv: Vec<u8>,
+    },
     Error {
         job: u32,
         message: String,
@@ -97,6 +104,12 @@ pub enum Request {
     },
     /// Score the held log and truth under a configuration (one cell of a sweep).
     Score {
+        job: u32,
+        generation: u32,
+        config_json: String,
+    },
+    /// The held log's identification as `roadid identify` writes it (CSV).
+    Export {
         job: u32,
         generation: u32,
         config_json: String,
@@ -623,6 +636,17 @@ impl Request {
                 set(&object, "config", &JsValue::from_str(config_json));
                 object
             }
+            Request::Export {
+                job,
+                generation,
+                config_json,
+            } => {
+                let object = message("export");
+                set(&object, "job", &(*job).into());
+                set(&object, "generation", &(*generation).into());
+                set(&object, "config", &JsValue::from_str(config_json));
+                object
+            }
             Request::Forget { generation } => {
                 let object = message("forget");
                 set(&object, "generation", &(*generation).into());
@@ -693,6 +717,11 @@ impl Request {
                 generation: index(object, "generation")?,
                 config_json: text(object, "config")?,
             }),
+            "export" => Ok(Request::Export {
+                job: index(object, "job")?,
+                generation: index(object, "generation")?,
+                config_json: text(object, "config")?,
+            }),
             "forget" => Ok(Request::Forget {
                 generation: index(object, "generation")?,
             }),
@@ -714,6 +743,26 @@ impl Request {
             }),
         }
     }
+}
+
+/// A `parsed` reply: the table's channels (their buffers in `transfer`), time base, notes
+/// and unread channels, the rows' lines and the file's hash.
+fn parsed_message(job: u32, parsed: &ParsedLog, sha256: &str, transfer: &Array) -> Object {
+    let object = message("parsed");
+    set(&object, "job", &job.into());
+    set(&object, "sha256", &JsValue::from_str(sha256));
+    set(&object, "channels", &pack_channels(&parsed.table, transfer));
+    if let Some(i) = parsed.table.time_base {
+        set(&object, "time_base", &(i as u32).into());
+    }
+    let notes: Array = (parsed.table.notes.iter())
+        .map(|n| JsValue::from_str(n))
+        .collect();
+    set(&object, "notes", &notes);
+    set(&object, "unread", &pack_unread(&parsed.table.unread));
+    let lines: Vec<f64> = parsed.lines.iter().map(|&l| l as f64).collect();
+    set(&object, "lines", &pack(&[&lines], transfer).get(0));
+    object
 }
 
 impl Reply {
@@ -752,30 +801,7 @@ impl Reply {
                 job,
                 parsed,
                 sha256,
-            } => {
-                let object = message("parsed");
-                set(&object, "job", &(*job).into());
-                set(&object, "sha256", &JsValue::from_str(sha256));
-                set(
-                    &object,
-                    "channels",
-                    &pack_channels(&parsed.table, &transfer),
-                );
-                if let Some(i) = parsed.table.time_base {
-                    set(&object, "time_base", &(i as u32).into());
-                }
-                let notes: Array = parsed
-                    .table
-                    .notes
-                    .iter()
-                    .map(|n| JsValue::from_str(n))
-                    .collect();
-                set(&object, "notes", &notes);
-                set(&object, "unread", &pack_unread(&parsed.table.unread));
-                let lines: Vec<f64> = parsed.lines.iter().map(|&l| l as f64).collect();
-                set(&object, "lines", &pack(&[&lines], &transfer).get(0));
-                object
-            }
+            } => parsed_message(*job, parsed, sha256, &transfer),
             Reply::Scored { job, figures: f } => {
                 let object = message("scored");
                 set(&object, "job", &(*job).into());
@@ -787,6 +813,14 @@ impl Reply {
                     f.false_switches_per_min,
                 ];
                 set(&object, "figures", &pack(&[&values], &transfer).get(0));
+                object
+            }
+            Reply::Exported { job, csv } => {
+                let object = message("exported");
+                set(&object, "job", &(*job).into());
+                let array = Uint8Array::from(csv.as_slice());
+                transfer.push(&array.buffer());
+                set(&object, "csv", &array);
                 object
             }
             Reply::Error { job, message: text } => {
@@ -855,6 +889,10 @@ impl Reply {
                     },
                 })
             }
+            "exported" => Ok(Reply::Exported {
+                job: index(object, "job")?,
+                csv: bytes(object, "csv")?,
+            }),
             "error" => Ok(Reply::Error {
                 job: index(object, "job")?,
                 message: get(object, "message")?

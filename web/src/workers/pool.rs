@@ -22,6 +22,8 @@
 //! - [`Analyser::sweep`] scores each (cell, log) pair of a sweep as one job, in
 //!   [`sweep_workers`] workers, each with one job at a time; [`Analyser::cancel_sweep`]
 //!   sends no more and drops the answers still on their way.
+//! - [`Analyser::export`] writes a log's identification as the CLI's CSV in the first
+//!   worker, which holds the log already; its bytes come back transferred.
 //! - If a worker cannot start (its script is missing, say on a page served without it),
 //!   the pool falls back to the main thread for good and says so in [`Finished::place`].
 //! - A result's column buffers, once decoded (copied into the page's memory), go back
@@ -74,6 +76,8 @@ pub type Done = Box<dyn FnOnce(Result<Finished, WebError>)>;
 pub type Preview = (Wheel, Box<dyn FnOnce(Analysis)>);
 /// A parsed file and its SHA-256, or why not.
 pub type ParseDone = Box<dyn FnOnce(Result<(ParsedLog, String), WebError>)>;
+/// A log's identification as the CLI's CSV, or why not.
+pub type ExportDone = Box<dyn FnOnce(Result<Vec<u8>, WebError>)>;
 /// One (cell, log) pair of a sweep scored, by their indexes, or why not.
 pub type CellDone = Rc<dyn Fn(usize, usize, Result<Figures, WebError>)>;
 /// The four wheels' series, shared by a run's preview and its complete analysis.
@@ -200,6 +204,19 @@ impl Analyser {
         }
     }
 
+    /// `log`'s identification under `config` as the CSV `roadid identify` writes, made in
+    /// a worker (on the main thread without one); `done` is called once, on the main thread.
+    pub fn export(&self, log: &Arc<LoadedLog>, config: &Config, done: ExportDone) {
+        match self.pool() {
+            Some(pool) => Pool::with(pool, |p| p.export(log, config, done)),
+            None => {
+                let options = roadid_results::OutputOptions::default();
+                let csv = roadid_results::csv::identification_csv(&log.log, config, options);
+                done(csv.map_err(WebError::from));
+            }
+        }
+    }
+
     /// The pool, while its workers run.
     fn pool(&self) -> Option<&Rc<RefCell<Pool>>> {
         match self {
@@ -311,6 +328,7 @@ enum Call {
     Preview(Box<dyn FnOnce(Analysis)>, Analysis),
     Parsed(ParseDone, Result<(ParsedLog, String), WebError>),
     Cell(CellDone, usize, usize, Result<Figures, WebError>),
+    Exported(ExportDone, Result<Vec<u8>, WebError>),
     /// A run no worker will answer: it runs here, on the main thread.
     Here(Job),
 }
@@ -322,6 +340,7 @@ impl Call {
             Call::Preview(call, analysis) => call(analysis),
             Call::Parsed(done, result) => done(result),
             Call::Cell(done, cell, log, result) => done(cell, log, result),
+            Call::Exported(done, result) => done(result),
             Call::Here(job) => (job.done)(on_main_thread(&job.log, &job.config, now_ms())),
         }
     }
@@ -357,6 +376,7 @@ pub struct Pool {
     waiting: Option<Job>,
     /// Files being parsed, by job number.
     parsing: Vec<(u32, ParseDone)>,
+    exporting: Vec<(u32, ExportDone)>,
     sweep: Option<Sweep>,
     failed: bool,
     /// The callbacks owed, run when the pool is released.
@@ -393,6 +413,7 @@ impl Pool {
                 running: None,
                 waiting: None,
                 parsing: Vec::new(),
+                exporting: Vec::new(),
                 sweep: None,
                 failed: false,
                 calls: Vec::new(),
@@ -692,6 +713,11 @@ impl Pool {
                 }
             }
             Ok(Reply::Scored { job, figures }) => self.cell_done(job, Ok(figures)),
+            Ok(Reply::Exported { job, csv }) => {
+                if let Some(done) = take(&mut self.exporting, job) {
+                    self.calls.push(Call::Exported(done, Ok(csv)));
+                }
+            }
             Ok(Reply::Error { job, message }) => self.job_failed(job, WebError::Worker(message)),
             Err(e) => {
                 if let Some(r) = self.running.take() {
@@ -747,6 +773,8 @@ impl Pool {
             self.cell_done(job, Err(error));
         } else if let Some(done) = self.take_parse(job) {
             self.calls.push(Call::Parsed(done, Err(error)));
+        } else if let Some(done) = take(&mut self.exporting, job) {
+            self.calls.push(Call::Exported(done, Err(error)));
         } else if let Some(r) = self.running.take_if(|r| r.id == job) {
             self.end_run(r.job.done, Err(error));
         }
@@ -761,8 +789,24 @@ impl Pool {
     }
 
     fn take_parse(&mut self, job: u32) -> Option<ParseDone> {
-        let at = self.parsing.iter().position(|(id, _)| *id == job)?;
-        Some(self.parsing.remove(at).1)
+        take(&mut self.parsing, job)
+    }
+
+    /// Sends `log`'s export under `config` to the first worker.
+    fn export(&mut self, log: &Arc<LoadedLog>, config: &Config, done: ExportDone) {
+        let generation = self.ship(log);
+        self.next_id += 1;
+        let job = self.next_id;
+        self.exporting.push((job, done));
+        let config_json = roadid_io::write_config(config);
+        self.post(
+            0,
+            Request::Export {
+                job,
+                generation,
+                config_json,
+            },
+        );
     }
 
     fn ready(&mut self, index: usize) {
@@ -798,6 +842,10 @@ impl Pool {
         for (_, done) in std::mem::take(&mut self.parsing) {
             self.calls
                 .push(Call::Parsed(done, Err(WebError::WorkerStoppedReading)));
+        }
+        for (_, done) in std::mem::take(&mut self.exporting) {
+            self.calls
+                .push(Call::Exported(done, Err(WebError::WorkerStopped)));
         }
         web_sys::console::warn_1(
             &"roadid: the Web Worker could not start; identifying on the main thread".into(),
@@ -842,4 +890,10 @@ fn on_error(pool: &Rc<RefCell<Pool>>) -> Closure<dyn FnMut(JsValue)> {
             Pool::with(&pool, Pool::fail);
         }
     })
+}
+
+/// The callback of job `job` in `pending`, taken out.
+fn take<T>(pending: &mut Vec<(u32, T)>, job: u32) -> Option<T> {
+    let at = pending.iter().position(|(id, _)| *id == job)?;
+    Some(pending.remove(at).1)
 }

@@ -8,7 +8,9 @@
 //! page use, and each `parse` with the
 //! file parsed by the same [`roadid_io::parse_log`] (a big plain MDF4 `File` read only in
 //! its mapped channels, [`roadid_io::parse_selected`]), and each `score` with a sweep
-//! cell's figures by the same [`roadid_tune::score_log`] as `roadid sweep`. A job that
+//! cell's figures by the same [`roadid_tune::score_log`] as `roadid sweep`, and each
+//! `export` with the log's identification as the CSV `roadid identify` writes
+//! ([`roadid_results::csv::identification_csv`]). A job that
 //! fails is answered with its error's text. [`Worker::handle`] is the logic, free of the
 //! messaging, so the page's tests drive it directly.
 
@@ -110,6 +112,11 @@ impl Worker {
                 input,
                 dbcs,
             } => Some(parse(job, &name, input, &dbcs)),
+            Request::Export {
+                job,
+                generation,
+                config_json,
+            } => Some(self.export(job, generation, &config_json)),
         }
     }
 
@@ -126,6 +133,17 @@ impl Worker {
             series: Box::new(series),
             skipped,
         }
+    }
+
+    fn export(&self, job: u32, generation: u32, json: &str) -> Reply {
+        let (_, log, _) = or_answer!(job, self.held(generation));
+        let config = or_answer!(job, roadid_io::read_config(json, "the worker's job"));
+        let options = roadid_results::OutputOptions::default();
+        let csv = or_answer!(
+            job,
+            roadid_results::csv::identification_csv(log, &config, options)
+        );
+        Reply::Exported { job, csv }
     }
 
     fn held(&self, generation: u32) -> Result<&(u32, Log, Truth), NotHeld> {
