@@ -80,7 +80,7 @@ test('the demo opens with an identification, a drawn plot and no console errors'
   assert.deepEqual(roads, ['snow', 'snow', 'snow', 'snow']);
   // The identification ran in the Web Workers, not on the page's main thread.
   const status = await page.textContent('#run-status');
-  assert.match(status, /^identified in \d+ ms in \d Web Workers?$/);
+  assert.match(status, /^identified in \d+ ms, in the background \(\d workers?\)$/);
   // All of it under the Content-Security-Policy the static build ships.
   const policy = await page.$eval('meta[http-equiv="Content-Security-Policy"]', (m) => m.content);
   assert.match(policy, /script-src 'self' 'wasm-unsafe-eval' 'sha256-[A-Za-z0-9+/=]+'/);
@@ -101,6 +101,53 @@ test('an invalid forgetting factor shows an error and keeps the result', async (
   assert.equal(await page.getAttribute('#forgetting-factor', 'aria-invalid'), 'true');
   assert.equal(await page.$$eval('#results tbody tr', (r) => r.length), 4);
   assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('Ctrl+Z undoes an edit and Ctrl+Shift+Z redoes it; a random file named .mf4 is said to be no MDF', async () => {
+  const { page, errors } = await openWorkbench();
+  const before = await page.inputValue('#window');
+  await page.fill('#window', '0.4');
+  await page.press('#window', 'Enter');
+  await page.locator('#window').blur();
+  await page.keyboard.press('Control+z');
+  await page.waitForFunction((v) => document.querySelector('#window').value === v, before);
+  await page.keyboard.press('Control+Shift+z');
+  await page.waitForFunction(() => document.querySelector('#window').value === '0.4');
+  // Random bytes named like MDF: what they are not, not a CSV complaint.
+  const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
+  const random = join(dir, 'drive.mf4');
+  await writeFile(random, Buffer.from('PK\x03\x04 not a measurement, 1,2\n3\n', 'latin1'));
+  await page.setInputFiles('#log-file', random);
+  await page.waitForSelector('#error:not([hidden])');
+  assert.match(await page.textContent('#error'), /drive\.mf4: named like an MDF file, but it does not start with an MDF identification block/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('a first visit is told what the demo is until it dismisses the hint; a share link is copied, and its recipient told the log did not come with it', async () => {
+  const { page, errors } = await openWorkbench();
+  assert.equal(await page.isVisible('#first-visit'), true);
+  assert.match(await page.textContent('#first-visit'), /paper-joint-braking run\. Braking from 140 km\/h over dry asphalt, wet asphalt and snow/);
+  await page.click('#dismiss-hint');
+  assert.equal(await page.isVisible('#first-visit'), false);
+  await page.reload();
+  await page.waitForSelector('#results[data-ready="true"]');
+  assert.equal(await page.isVisible('#first-visit'), false, 'dismissed for good');
+  // A share link of a page whose log came from a file: copied, and said not to carry it.
+  await page.context().grantPermissions(['clipboard-read', 'clipboard-write']);
+  await page.click('#share');
+  await page.click('#copy-share-link');
+  await page.waitForFunction(() => document.querySelector('#copy-share-link')?.textContent === 'Copied');
+  const link = await page.inputValue('#share-link');
+  assert.equal(await page.evaluate(() => navigator.clipboard.readText()), link);
+  assert.match(await page.textContent('#share-hint'), /a log opened from a file stays on this machine/);
+  const other = await browser.newPage();
+  await other.goto(link);
+  await other.waitForSelector('#notice:not([hidden])');
+  assert.match(await other.textContent('#notice'), /the sender's log did not come with the link/);
+  assert.deepEqual(errors, []);
+  await other.close();
   await page.close();
 });
 
@@ -648,7 +695,7 @@ test('hosted under a sub-path: ?log= and ?config= open shared files, a share lin
     await page.goto(`${hosted.base}?log=shared/joint.csv&config=shared/set.dcm`);
     await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('joint.csv'));
     await page.waitForFunction(() => document.querySelector('#window').value === '0.3');
-    await page.waitForFunction(() => document.querySelector('#run-status')?.textContent.includes('Web Worker'));
+    await page.waitForFunction(() => document.querySelector('#run-status')?.textContent.includes('in the background'));
     assert.deepEqual(errors, [], 'the app, its worker and the shared files load from the sub-path');
     // The share link carries the parameters and the log's URL; a fresh page restores both.
     await page.fill('#min-slip', '0.04');

@@ -16,6 +16,11 @@ pub enum LogError {
          and not MDF (no MDF identification block)"
     )]
     NotText { file: String, offset: usize },
+    #[error(
+        "{file}: named like an MDF file, but it does not start with an MDF identification \
+         block (\"MDF     \" or \"UnFinMF \"; it starts with {start:?}): a damaged or other file"
+    )]
+    NotMdf { file: String, start: String },
     #[error("{file}: the header line is {bytes} bytes, over the {limit}-byte limit")]
     HeaderTooLong {
         file: String,

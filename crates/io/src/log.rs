@@ -694,7 +694,14 @@ pub struct ParsedLog {
     pub lines: Vec<u64>,
 }
 
-/// Parses a log's bytes: MDF (told by its identification block), a text CAN trace
+/// Whether a file's name says MDF (`.mf4`, `.mdf`, INCA's `.dat`), whatever its case.
+fn named_like_mdf(file: &str) -> bool {
+    let ext = file.rsplit_once('.').map(|(_, e)| e.to_ascii_lowercase());
+    matches!(ext.as_deref(), Some("mf4" | "mdf" | "dat"))
+}
+
+/// Parses a log's bytes: MDF (told by its identification block; a file named `.mf4`,
+/// `.mdf` or `.dat` that is not MDF is an error saying so), a text CAN trace
 /// (candump, `.asc`: [`crate::can_trace`]) or CSV. Raw bus frames (an MDF4 file's or a
 /// trace's) are decoded with `databases` (DBC files), which a CSV log does not use.
 pub fn parse_log(
@@ -706,6 +713,12 @@ pub fn parse_log(
         Ok(ParsedLog {
             table: crate::mdf::read_mdf(bytes, file, databases)?,
             lines: Vec::new(),
+        })
+    } else if named_like_mdf(file) && !bytes.is_empty() {
+        let start = bytes.iter().take(8).map(|&b| char::from(b)).collect();
+        Err(LogError::NotMdf {
+            file: file.to_string(),
+            start,
         })
     } else if let Some(format) = crate::can_trace::is_trace(&bytes) {
         let groups = crate::can_trace::read_groups(&bytes, format, file, databases)?;

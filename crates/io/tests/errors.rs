@@ -214,3 +214,23 @@ fn a_configured_channel_the_log_lacks_is_named() {
         other => panic!("{other:?}"),
     }
 }
+
+/// Bytes that are not MDF in a file named like one (`.mf4`, `.mdf`, `.dat`): an error that
+/// says so, with what the file starts with, not a CSV parser's complaint; the same bytes
+/// named `.csv` are read as CSV (and fail as CSV).
+#[test]
+fn random_bytes_named_like_mdf_are_said_to_be_no_mdf() {
+    let bytes = b"\x7fELF random bytes, 1,2\n3\n".to_vec();
+    for name in ["drive.mf4", "DRIVE.MDF", "inca.dat"] {
+        let e = roadid_io::parse_log(bytes.clone(), name, &[]).unwrap_err();
+        assert!(matches!(e, LogError::NotMdf { .. }), "{name}: {e}");
+        let text = e.to_string();
+        assert!(
+            text.starts_with(&format!("{name}: named like an MDF file"))
+                && text.contains("\"\\u{7f}ELF ran\""),
+            "{text}"
+        );
+    }
+    let csv = roadid_io::parse_log(bytes, "drive.csv", &[]).unwrap_err();
+    assert!(!matches!(csv, LogError::NotMdf { .. }), "{csv}");
+}

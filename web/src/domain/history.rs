@@ -3,6 +3,8 @@
 //! Contract: every configuration the page applies is recorded ([`Undo::observe`]), by
 //! whatever applied it (an edit, an import, a sweep's Apply), except what undo and redo
 //! themselves apply. A new edit after an undo drops what was redoable.
+//! [`Shortcut::of`] reads the keys: Ctrl+Z (⌘Z) undoes, Ctrl+Shift+Z and Ctrl+Y redo,
+//! except in a text field, whose own undo the browser keeps.
 
 use roadid_core::Config;
 
@@ -97,9 +99,42 @@ impl Undo {
     }
 }
 
+/// A key press that undoes or redoes the configuration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shortcut {
+    Undo,
+    Redo,
+}
+
+impl Shortcut {
+    /// The shortcut of a key press: `key` as the browser names it, `command` Ctrl or ⌘
+    /// held; none in a text field.
+    pub fn of(key: &str, command: bool, shift: bool, in_text_field: bool) -> Option<Shortcut> {
+        if !command || in_text_field {
+            return None;
+        }
+        match (key.to_ascii_lowercase().as_str(), shift) {
+            ("z", false) => Some(Shortcut::Undo),
+            ("z", true) | ("y", false) => Some(Shortcut::Redo),
+            _ => None,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ctrl_z_undoes_and_ctrl_shift_z_or_ctrl_y_redo_outside_text_fields() {
+        assert_eq!(Shortcut::of("z", true, false, false), Some(Shortcut::Undo));
+        assert_eq!(Shortcut::of("Z", true, true, false), Some(Shortcut::Redo));
+        assert_eq!(Shortcut::of("y", true, false, false), Some(Shortcut::Redo));
+        // Without Ctrl or ⌘, in a text field, or another key: nothing.
+        assert_eq!(Shortcut::of("z", false, false, false), None);
+        assert_eq!(Shortcut::of("z", true, false, true), None);
+        assert_eq!(Shortcut::of("x", true, false, false), None);
+    }
 
     #[test]
     fn undo_and_redo_walk_the_history() {

@@ -3,8 +3,10 @@
 use leptos::prelude::*;
 
 use crate::browser::files;
+use crate::domain::history::Shortcut;
 use crate::ui::buttons::{ExportResultButton, ReportButton, ShareButton};
 use crate::ui::estimator::EstimatorPanel;
+use crate::ui::hint::FirstVisitHint;
 use crate::ui::log::LogPanel;
 use crate::ui::metrics::MetricsPanel;
 use crate::ui::parameter_set::ParameterSetPanel;
@@ -26,6 +28,17 @@ pub fn App(analyser: Analyser) -> impl IntoView {
     workbench.provide();
     workbench.connect();
     workbench.open_from_url();
+    let shortcuts = window_event_listener(leptos::ev::keydown, move |ev| {
+        let in_text_field = ev.target().is_some_and(|t| is_text_field(&t));
+        let command = ev.ctrl_key() || ev.meta_key();
+        match Shortcut::of(&ev.key(), command, ev.shift_key(), in_text_field) {
+            Some(Shortcut::Undo) => workbench.step(true),
+            Some(Shortcut::Redo) => workbench.step(false),
+            None => return,
+        }
+        ev.prevent_default();
+    });
+    on_cleanup(move || shortcuts.remove());
     view! {
         <header class="bar">
             <h1>"roadid"</h1>
@@ -42,6 +55,7 @@ pub fn App(analyser: Analyser) -> impl IntoView {
                 <VehiclePanel />
             </aside>
             <section class="results">
+                <FirstVisitHint />
                 <div class="buttons">
                     <RunStatus />
                     <ReportButton />
@@ -58,6 +72,18 @@ pub fn App(analyser: Analyser) -> impl IntoView {
             </section>
         </main>
     }
+}
+
+/// Whether `target` is a field whose own text undo the browser keeps (an input that is
+/// not a checkbox, radio or button; a text area).
+fn is_text_field(target: &web_sys::EventTarget) -> bool {
+    use wasm_bindgen::JsCast;
+    if target.dyn_ref::<web_sys::HtmlTextAreaElement>().is_some() {
+        return true;
+    }
+    target
+        .dyn_ref::<web_sys::HtmlInputElement>()
+        .is_some_and(|i| !matches!(i.type_().as_str(), "checkbox" | "radio" | "button" | "file"))
 }
 
 /// A log dropped anywhere on the page opens; DBC files dropped with it (or before it)

@@ -92,13 +92,25 @@ pub fn ShareButton() -> impl IntoView {
             "the link carries the parameters; a log opened from a file stays on this machine"
         }
     };
+    let copied = RwSignal::new(false);
+    let copy = move |_| {
+        let clipboard = web_sys::window().map(|w| w.navigator().clipboard());
+        if let Some(clipboard) = clipboard {
+            // The promise is the browser's; the button says it was asked.
+            let _ = clipboard.write_text(&link.get_untracked());
+            copied.set(true);
+        }
+    };
     view! {
-        <button type="button" id="share" on:click=share_now>"Share link"</button>
+        <button type="button" id="share" on:click=move |ev| { copied.set(false); share_now(ev) }>"Share link"</button>
         <input id="share-link" type="text" readonly aria-label="share link"
             hidden=move || link.get().is_empty() prop:value=move || link.get()
             title=hint on:focus=|ev| {
                 let input: web_sys::HtmlInputElement = event_target(&ev);
                 input.select();
             } />
+        <button type="button" id="copy-share-link" hidden=move || link.get().is_empty()
+            on:click=copy>{move || if copied.get() { "Copied" } else { "Copy" }}</button>
+        <span class="hint" id="share-hint" hidden=move || link.get().is_empty()>{hint}</span>
     }
 }

@@ -5,6 +5,7 @@
 pub mod app;
 pub mod buttons;
 pub mod estimator;
+pub mod hint;
 pub mod log;
 pub mod metrics;
 pub mod number;

@@ -39,11 +39,16 @@ pub fn ResultTable() -> impl IntoView {
     }
 }
 
-/// How the last run went: "identifying…", or how long it took and where.
+/// How the last run went: "identifying…", or how long it took and where; and a notice
+/// that stays until a log is opened.
 #[component]
 pub fn RunStatus() -> impl IntoView {
-    let status = use_workbench().status;
-    view! { <p id="run-status" class="status" aria-live="polite">{move || status.get()}</p> }
+    let workbench = use_workbench();
+    let (status, notice) = (workbench.status, workbench.notice);
+    view! {
+        <p id="run-status" class="status" aria-live="polite">{move || status.get()}</p>
+        <p id="notice" class="status" hidden=move || notice.with(Option::is_none)>{move || notice.get()}</p>
+    }
 }
 
 #[component]

@@ -42,6 +42,9 @@ pub struct Workbench {
     pub view_s: RwSignal<Option<(f64, f64)>>,
     /// The truth marked on the open log ([`crate::domain::truth`]).
     pub marks: RwSignal<TruthMarks>,
+    /// A note for the engineer that stays until a log is opened (what a share link did
+    /// not bring).
+    pub notice: RwSignal<Option<String>>,
     pub status: RwSignal<Option<String>>,
     pub undo: RwSignal<Undo>,
     /// The DBC files given while the page is open: they decode the raw CAN frames of the
@@ -69,6 +72,7 @@ impl Workbench {
             plotted: RwSignal::new(Plotted::One(roadid_core::Wheel::FrontLeft)),
             view_s: RwSignal::new(None),
             marks: RwSignal::new(TruthMarks::new()),
+            notice: RwSignal::new(None),
             status: RwSignal::new(None),
             dbcs: RwSignal::new(Vec::new()),
         }
@@ -168,6 +172,7 @@ impl Workbench {
     /// uses) with the DBC files given so far, mapped here. (A DBC file goes through
     /// [`Workbench::load_files`].)
     pub fn load_file(self, file: web_sys::File) {
+        self.notice.set(None);
         let open = self.opener(file.name(), None, Some(file.clone()));
         let dbcs = self.dbcs.get_untracked();
         let config = self.config.get_untracked();
@@ -288,6 +293,13 @@ impl Workbench {
             Ok(Some(shared)) => {
                 self.config.set(shared.config);
                 config_url = None;
+                if shared.log_url.is_none() && log_url.is_none() {
+                    self.notice.set(Some(
+                        "the shared parameters are applied; the sender's log did not come with \
+                         the link (a log opened from a file stays on its machine): open it here"
+                            .into(),
+                    ));
+                }
                 log_url = shared.log_url.or(log_url);
             }
             Ok(None) => {}
@@ -396,7 +408,7 @@ impl Workbench {
                     heap::warm(2 * bytes);
                 }
                 self.status
-                    .set(Some(format!("identified in {elapsed_ms:.0} ms in {place}")));
+                    .set(Some(format!("identified in {elapsed_ms:.0} ms, {place}")));
             }
             Err(e) => {
                 self.runs.update(|r| r.fail(run));

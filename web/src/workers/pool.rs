@@ -67,7 +67,8 @@ pub struct Finished {
     pub analysis: Analysis,
     /// Wall time from the request to the assembled analysis \[ms\].
     pub elapsed_ms: f64,
-    /// Where it ran, for the status line: "2 Web Workers" or "the main thread".
+    /// Where it ran, for the status line: "in the background (2 workers)", or "on the page
+    /// itself (no background workers)" (the main thread).
     pub place: String,
 }
 
@@ -265,7 +266,7 @@ fn on_main_thread(log: &LoadedLog, config: &Config, started: f64) -> Result<Fini
     Ok(Finished {
         analysis,
         elapsed_ms: now_ms() - started,
-        place: "the main thread".into(),
+        place: "on the page itself (no background workers)".into(),
     })
 }
 
@@ -755,7 +756,10 @@ impl Pool {
         let count = self.run_slots();
         if let Some(r) = self.running.take() {
             let wheels = r.wheels.map(Option::unwrap_or_default);
-            let place = format!("{count} Web Worker{}", if count == 1 { "" } else { "s" });
+            let place = format!(
+                "in the background ({count} worker{})",
+                if count == 1 { "" } else { "s" }
+            );
             let result = Finished {
                 analysis: assemble(&r.job.log, &r.job.config, wheels, r.metrics),
                 elapsed_ms: now_ms() - r.started,
