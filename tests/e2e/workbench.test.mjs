@@ -100,6 +100,19 @@ test('an invalid forgetting factor shows an error and keeps the result', async (
   assert.match(await page.textContent('#error'), /forgetting factor λ: 1.5 is outside/);
   assert.equal(await page.getAttribute('#forgetting-factor', 'aria-invalid'), 'true');
   assert.equal(await page.$$eval('#results tbody tr', (r) => r.length), 4);
+  // Another, valid edit: λ shows the value in use again and is no longer marked; so does
+  // λ typed back as it was.
+  await page.fill('#window', '0.4');
+  await page.press('#window', 'Enter');
+  await page.waitForFunction(() => document.querySelector('#forgetting-factor').getAttribute('aria-invalid') === 'false');
+  const lambda = await page.inputValue('#forgetting-factor');
+  assert.notEqual(lambda, '1.5');
+  await page.fill('#forgetting-factor', '1.5');
+  await page.press('#forgetting-factor', 'Enter');
+  await page.waitForFunction(() => document.querySelector('#forgetting-factor').getAttribute('aria-invalid') === 'true');
+  await page.fill('#forgetting-factor', lambda);
+  await page.press('#forgetting-factor', 'Enter');
+  await page.waitForFunction(() => document.querySelector('#forgetting-factor').getAttribute('aria-invalid') === 'false');
   assert.deepEqual(errors, []);
   await page.close();
 });

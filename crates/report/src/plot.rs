@@ -165,6 +165,7 @@ struct Axes<'f> {
     x: Range<f64>,
     y: Range<f64>,
     x_desc: &'f str,
+    y_desc: &'f str,
     y_labels: usize,
     y_format: &'f dyn Fn(&f64) -> String,
     /// Room for the y labels; equal on the time panels, so their x axes line up.
@@ -178,6 +179,7 @@ impl<'f> Axes<'f> {
             x,
             y,
             x_desc: "",
+            y_desc: "",
             y_labels: 5,
             y_format: &number,
             y_label_width: Y_LABEL_WIDTH,
@@ -205,6 +207,7 @@ fn panel<'a, DB: DrawingBackend>(
         .max_light_lines(4)
         .y_label_formatter(axes.y_format)
         .x_desc(axes.x_desc)
+        .y_desc(axes.y_desc)
         .draw()
         .map_err(err)?;
     Ok(chart)
@@ -503,10 +506,17 @@ fn draw_mu_slip<DB: DrawingBackend>(
         .filter(|(slip, mu)| slip.is_finite() && mu.is_finite())
         .collect();
     let slip_top = points.iter().map(|p| p.0).fold(0.25, f64::max).min(1.0);
+    // Room above the curves for the legend, which would cover snow's and ice's low
+    // curves in the lower corner.
     let axes = Axes {
         x_desc: "slip ratio",
-        y_label_width: 48,
-        ..Axes::over_time("μ-s samples and table curves", 0.0..slip_top, 0.0..mu_top)
+        y_desc: "|μ|",
+        y_label_width: 56,
+        ..Axes::over_time(
+            "μ-s samples and table curves",
+            0.0..slip_top,
+            0.0..mu_top * 1.45,
+        )
     };
     let mut chart = panel(area, axes)?;
     for (j, road) in analysis.roads.iter().enumerate() {
@@ -542,7 +552,7 @@ fn draw_mu_slip<DB: DrawingBackend>(
             )
         })
         .collect();
-    legend(&chart, SeriesLabelPosition::LowerRight, &rows)
+    legend(&chart, SeriesLabelPosition::UpperRight, &rows)
 }
 
 /// What a legend row shows left of its label.
@@ -715,6 +725,35 @@ mod tests {
             // Once on the recognised-road axis, once in the legend.
             assert_eq!(svg.matches(&text).count(), 2, "{}", road.name);
         }
+        // The μ axis is named; the legend sits in the upper corner, above every curve:
+        // its frame ends higher (a smaller y) than the highest curve's top on screen.
+        assert_eq!(svg.matches(">\n|μ|\n</text>").count(), 1);
+        let legend_rows: Vec<f64> = (analysis.roads.iter())
+            .filter_map(|r| {
+                let at = svg.rfind(&format!(">\n{}\n</text>", r.name))?;
+                let tag = &svg[svg[..at].rfind("<text")?..at];
+                let y = tag.split("y=\"").nth(1)?.split('"').next()?;
+                y.parse().ok()
+            })
+            .collect();
+        let lowest_row = legend_rows.iter().copied().fold(f64::MIN, f64::max);
+        let top_of_curves = svg
+            .split("<polyline")
+            .skip(1)
+            .filter_map(|p| p.split("points=\"").nth(1)?.split('"').next())
+            // The table's curves: 201 points each.
+            .filter(|points| points.split_whitespace().count() == 201)
+            .flat_map(|points| {
+                (points.split_whitespace())
+                    .filter_map(|xy| xy.split(',').nth(1)?.parse::<f64>().ok())
+            })
+            .fold(f64::MAX, f64::min);
+        assert_eq!(legend_rows.len(), analysis.roads.len());
+        assert!(top_of_curves < f64::MAX, "the curves are found");
+        assert!(
+            lowest_row < top_of_curves,
+            "legend {lowest_row} vs curves {top_of_curves}"
+        );
     }
 
     #[test]

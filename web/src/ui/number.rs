@@ -10,7 +10,8 @@ use crate::ui::workbench::use_workbench;
 /// A number of the configuration, typed as text. It is written only if it is a number
 /// within `bounds` (the core's for its field, [`roadid_core::bounds::bounds_of`]) and
 /// the configuration it makes passes the core's validation; otherwise the field is marked
-/// invalid, the error shows, and the configuration in use stays.
+/// invalid, the error shows, and the configuration in use stays. Once the configuration
+/// changes (any edit, undo, an import) the field shows its value and is no longer marked.
 #[component]
 pub fn NumberField(
     id: String,
@@ -27,6 +28,11 @@ pub fn NumberField(
         let next = edit_number(&config, &name, &event_target_value(&ev), bounds, set);
         invalid.set(!workbench.apply(next));
     };
+    // Any change of the configuration shows its value here, which is valid.
+    Effect::new(move |_| {
+        workbench.config.track();
+        invalid.set(false);
+    });
     let value = move || workbench.config.with(|c| get(c)).to_string();
     view! {
         <input id=id type="text" inputmode="decimal" prop:value=value aria-label=label
