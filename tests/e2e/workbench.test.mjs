@@ -33,6 +33,17 @@ after(async () => {
   server?.close();
 });
 
+/** The simulator's joint-braking run at 500 Hz, written to a new folder as `joint.csv`
+ * and opened in `page`: the folder and the log's path. */
+async function openJoint(page) {
+  const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
+  const log = join(dir, 'joint.csv');
+  simulateJoint(log, 500);
+  await page.setInputFiles('#log-file', log);
+  await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('joint.csv'));
+  return { dir, log };
+}
+
 async function openWorkbench() {
   const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
   const errors = [];
@@ -408,11 +419,7 @@ test('a parameter set exported by the CLI imports, and a broken one is refused w
 
 test('the joint-braking log from the CLI: each road in turn, and a new T updates the metrics', async () => {
   const { page, errors } = await openWorkbench();
-  const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
-  const log = join(dir, 'joint.csv');
-  simulateJoint(log, 500);
-  await page.setInputFiles('#log-file', log);
-  await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('joint.csv'));
+  const { dir, log } = await openJoint(page);
   const metric = (label, column) => page.$eval(
     `#metrics tbody tr:has(th:text-is("${label}")) td.${column}`, (td) => td.textContent);
   // The recognised road goes dry asphalt → wet asphalt → snow: time on each, and each change followed.
@@ -536,11 +543,7 @@ test('truth marked on an own log: three segments marked from the segment table, 
 
 test('the result exported from the page is the file roadid identify writes, byte for byte', async () => {
   const { page, errors } = await openWorkbench();
-  const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
-  const log = join(dir, 'joint.csv');
-  simulateJoint(log, 500);
-  await page.setInputFiles('#log-file', log);
-  await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('joint.csv'));
+  const { dir, log } = await openJoint(page);
   // A parameter the CLI then reads from a file too: T = 0.3 s.
   await page.fill('#window', '0.3');
   await page.press('#window', 'Enter');
