@@ -188,17 +188,19 @@ fn fragments(signal: &str) -> &'static [&'static str] {
 /// when [`guess`] found none. The table's unread channels are candidates too.
 pub fn candidates(table: &Table, signal: &str) -> Vec<String> {
     let fragments = fragments(signal);
-    let taken: Vec<usize> = (SIGNALS.iter())
+    // By name: `guess` indexes the read channels, the candidates are every channel.
+    let taken: Vec<&str> = (SIGNALS.iter())
         .filter(|s| **s != signal)
         .filter_map(|s| guess(table, s))
+        .map(|i| table.channels[i].name.as_str())
         .collect();
-    (table.names().into_iter().enumerate())
-        .filter(|(i, name)| {
-            let name = normalise(name);
-            !taken.contains(i) && fragments.iter().any(|f| name.contains(f))
+    (table.names().into_iter())
+        .filter(|name| {
+            let normalised = normalise(name);
+            !taken.contains(name) && fragments.iter().any(|f| normalised.contains(f))
         })
         .take(5)
-        .map(|(_, name)| name.to_string())
+        .map(str::to_string)
         .collect()
 }
 
@@ -221,6 +223,24 @@ mod tests {
         // WhlSpdFL is the front left's: not a candidate for the rear right.
         assert_eq!(candidates(&t, "omega_rr"), ["Radgeschw_HR"]);
         assert!(candidates(&t, "ax").is_empty());
+        // With channels left unread in between (a big file read in its mapped channels),
+        // the guessed ones are still left out, and the unread ones are candidates.
+        let mut t = table(&["time", "WhlSpdFL", "TQ"]);
+        t.unread = ["Trq_Front", "Radgeschw_HR"]
+            .iter()
+            .enumerate()
+            .map(|(i, n)| crate::table::UnreadChannel {
+                name: n.to_string(),
+                unit: String::new(),
+                position: i + 1,
+            })
+            .collect();
+        assert_eq!(
+            t.names(),
+            ["time", "Trq_Front", "Radgeschw_HR", "WhlSpdFL", "TQ"]
+        );
+        assert_eq!(candidates(&t, "torque_fl"), ["Trq_Front", "TQ"]);
+        assert_eq!(candidates(&t, "omega_rr"), ["Radgeschw_HR"]);
     }
 
     fn table(names: &[&str]) -> Table {
