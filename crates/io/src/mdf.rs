@@ -260,30 +260,11 @@ fn check_block_graph(bytes: &[u8]) -> Result<(), String> {
         if addr == 0 || !seen.insert(addr) {
             continue;
         }
-        let at = usize::try_from(addr).map_err(|_| format!("link {addr:#x} past the end"))?;
-        let end = at.checked_add(HEADER).filter(|&e| e <= bytes.len());
-        if end.is_none() || bytes.get(at..at + 2) != Some(b"##") {
-            return Err(format!(
-                "link to {addr:#x}, which is not a block inside the file"
-            ));
-        }
-        let (length, links) = (read_u64(at + 8), read_u64(at + 16));
-        let (Some(length), Some(links)) = (length, links) else {
-            return Err(format!("block at {addr:#x} is cut off"));
-        };
-        let fits = links
-            .checked_mul(8)
-            .and_then(|l| l.checked_add(HEADER as u64))
-            .is_some_and(|need| need <= length)
-            && addr
-                .checked_add(length)
-                .is_some_and(|e| e <= bytes.len() as u64);
-        if !fits {
-            return Err(format!(
-                "block at {addr:#x} claims {length} bytes and {links} links, past the end"
-            ));
-        }
-        let is_list = bytes.get(at..at + 4) == Some(b"##DL");
+        let at = usize::try_from(addr).ok();
+        let head = at.and_then(|at| bytes.get(at..at.checked_add(HEADER)?));
+        let (kind, _, links) = crate::mdf_data::checked_header(addr, head, bytes.len() as u64)?;
+        let at = at.unwrap_or_default(); // the header read there
+        let is_list = kind == *b"DL";
         for i in 0..links as usize {
             let Some(link) = read_u64(at + HEADER + 8 * i) else {
                 continue;

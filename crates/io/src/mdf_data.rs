@@ -50,6 +50,31 @@ pub(crate) fn u32_at(bytes: &[u8], at: usize) -> Option<u32> {
     ))
 }
 
+/// The block header `head` (its first [`HEADER`] bytes, `None` where the file has none
+/// there) of the block at `addr` in a file of `size` bytes: its kind, length and link
+/// count, checked to lie inside the file with its links. The error says which.
+pub(crate) fn checked_header(
+    addr: u64,
+    head: Option<&[u8]>,
+    size: u64,
+) -> Result<([u8; 2], u64, u64), String> {
+    let outside = || format!("link to {addr:#x}, which is not a block inside the file");
+    let head = head.filter(|h| h.len() >= HEADER && h.starts_with(b"##"));
+    let head = head.ok_or_else(outside)?;
+    let (length, links) = (u64_at(head, 8).unwrap_or(0), u64_at(head, 16).unwrap_or(0));
+    let fits = links
+        .checked_mul(8)
+        .and_then(|l| l.checked_add(HEADER as u64))
+        .is_some_and(|need| need <= length)
+        && addr.checked_add(length).is_some_and(|e| e <= size);
+    if !fits {
+        return Err(format!(
+            "block at {addr:#x} claims {length} bytes and {links} links, past the end"
+        ));
+    }
+    Ok(([head[2], head[3]], length, links))
+}
+
 /// Points link `index` of the block at `holder` to `to` (the block lies in the file).
 pub(crate) fn set_link(bytes: &mut [u8], holder: u64, index: usize, to: u64) {
     let at = holder as usize + HEADER + 8 * index;

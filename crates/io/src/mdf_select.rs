@@ -30,7 +30,7 @@ use std::collections::{HashMap, HashSet};
 use mf4_rs::api::mdf::MDF;
 
 use crate::error::LogError;
-use crate::mdf_data::{append_block, block, set_link, u64_at, HEADER};
+use crate::mdf_data::{append_block, block, checked_header, set_link, u64_at, HEADER};
 use crate::source::Source;
 use crate::table::{Channel, Table, UnreadChannel, Values};
 
@@ -417,32 +417,8 @@ impl Gatherer<'_> {
 /// A block's header read through `source`: its kind, length and link count, checked to
 /// lie inside the file.
 fn header(source: &dyn Source, addr: u64, file: &str) -> Result<([u8; 2], u64, u64), LogError> {
-    let outside = || {
-        mdf_error(
-            file,
-            format!("link to {addr:#x}, which is not a block inside the file"),
-        )
-    };
-    let head = source.read_at(addr, HEADER).map_err(|_| outside())?;
-    if &head[0..2] != b"##" {
-        return Err(outside());
-    }
-    let (length, links) = (
-        u64_at(&head, 8).unwrap_or(0),
-        u64_at(&head, 16).unwrap_or(0),
-    );
-    let fits = links
-        .checked_mul(8)
-        .and_then(|l| l.checked_add(HEADER as u64))
-        .is_some_and(|need| need <= length)
-        && addr.checked_add(length).is_some_and(|e| e <= source.size());
-    if !fits {
-        return Err(mdf_error(
-            file,
-            format!("block at {addr:#x} claims {length} bytes and {links} links, past the end"),
-        ));
-    }
-    Ok(([head[2], head[3]], length, links))
+    let head = source.read_at(addr, HEADER).ok();
+    checked_header(addr, head.as_deref(), source.size()).map_err(|e| mdf_error(file, e))
 }
 
 /// Feeds the records of the data at `addr` (a `##DT`, a `##DZ`, or a list of them) to
