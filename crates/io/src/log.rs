@@ -659,6 +659,14 @@ pub fn log_from_table(
     })
 }
 
+/// The truth columns a log may carry: `mu_max_true` and `road_true`, for all wheels.
+const TRUTH_COLUMNS: [&str; 2] = ["mu_max_true", "road_true"];
+
+/// A truth column's name for one wheel (`mu_max_true_fl`).
+fn wheel_column(column: &str, wheel: Wheel) -> String {
+    format!("{column}_{}", wheel.code())
+}
+
 fn truth(table: &Table) -> Truth {
     let numbers = |name: &str| {
         table
@@ -675,13 +683,11 @@ fn truth(table: &Table) -> Truth {
         None => None,
     };
     // The four wheels' shared column, coded once.
-    let shared = texts("road_true");
+    let [mu_max, road] = TRUTH_COLUMNS;
+    let shared = texts(road);
     Truth {
-        mu_max: Wheel::ALL.map(|w| {
-            numbers(&format!("mu_max_true_{}", w.code())).or_else(|| numbers("mu_max_true"))
-        }),
-        road: Wheel::ALL
-            .map(|w| texts(&format!("road_true_{}", w.code())).or_else(|| shared.clone())),
+        mu_max: Wheel::ALL.map(|w| numbers(&wheel_column(mu_max, w)).or_else(|| numbers(mu_max))),
+        road: Wheel::ALL.map(|w| texts(&wheel_column(road, w)).or_else(|| shared.clone())),
     }
 }
 
@@ -803,13 +809,10 @@ pub fn channels_read(table: &Table, config: &Config) -> Vec<String> {
         .filter_map(|s| m.channel(s).ok().flatten())
         .map(|(c, _)| c.name.clone())
         .collect();
-    let truth = ["mu_max_true", "road_true"];
     let is_truth = |name: &str| {
-        truth.iter().any(|t| {
+        TRUTH_COLUMNS.iter().any(|t| {
             name.eq_ignore_ascii_case(t)
-                || Wheel::ALL
-                    .iter()
-                    .any(|w| name.eq_ignore_ascii_case(&format!("{t}_{}", w.code())))
+                || (Wheel::ALL.iter()).any(|&w| name.eq_ignore_ascii_case(&wheel_column(t, w)))
         })
     };
     names.extend(

@@ -178,11 +178,7 @@ pub fn wheel_metrics(parts: &WheelParts) -> WheelMetrics {
         let [median, p95] = quantiles(&mut errors, [0.5, 0.95]);
         // A sample whose true road is an empty label has none known (truth marked on part
         // of a log): it is left out of the share, the switches and the changes.
-        let known = |i: usize| {
-            true_road
-                .and_then(|r| r.get(i))
-                .is_some_and(|l| !l.is_empty())
-        };
+        let known = |i: usize| true_road.is_some_and(|r| known_road(r, i));
         let known_samples = (0..n).filter(|&i| known(i)).count();
         TruthMetrics {
             correct_road_share: true_road.and_then(|_| {
@@ -207,6 +203,12 @@ pub fn wheel_metrics(parts: &WheelParts) -> WheelMetrics {
     }
 }
 
+/// Whether sample `i` has a known true road: its label is not empty (truth marked on part
+/// of a log leaves the rest empty).
+fn known_road(truth: &Labels, i: usize) -> bool {
+    truth.get(i).is_some_and(|l| !l.is_empty())
+}
+
 fn latencies(
     t: &[f64],
     truth: &Labels,
@@ -217,7 +219,7 @@ fn latencies(
     let n = n.min(codes.len());
     // A change is where a known road starts that differs from the last known one before it
     // (samples of no known road, an empty label, between them or not).
-    let known = |i: usize| truth.get(i).is_some_and(|l| !l.is_empty());
+    let known = |i: usize| known_road(truth, i);
     let mut changes: Vec<usize> = Vec::new();
     let mut last_known = (0..n).find(|&i| known(i)).map(|i| codes[i]);
     for (i, &code) in codes.iter().enumerate().take(n).skip(1) {
