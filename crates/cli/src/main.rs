@@ -470,19 +470,59 @@ fn load_config(path: Option<&Path>) -> anyhow::Result<Config> {
 /// Reads a CSV or MDF log, its bus frames decoded with `dbcs`, its warnings on stderr. A
 /// file over the size limit for one log is read only in the channels the mapping uses,
 /// where it is a plain MDF4 file ([`roadid_io::parse_selected`]); another is refused
-/// before it is read.
+/// before it is read. Its truth sidecar, if it has one, is its truth.
 fn load_log(
     path: &Path,
     dbcs: &[Database],
     config: &Config,
 ) -> anyhow::Result<roadid_io::LoadedLog> {
-    let loaded = load_log_quietly(path, dbcs, config)?;
+    load_log_with_truth(path, dbcs, config, None)
+}
+
+/// [`load_log`], its truth from the marks in `truth` (a `--truth FILE`) when given, else
+/// from its sidecar; the file the truth came from said on stderr.
+fn load_log_with_truth(
+    path: &Path,
+    dbcs: &[Database],
+    config: &Config,
+    truth: Option<&Path>,
+) -> anyhow::Result<roadid_io::LoadedLog> {
+    let (loaded, marks) = read_log(path, dbcs, config, truth)?;
     warn_about(path, &loaded.summary);
-    let marks = sidecar(path);
-    if marks.exists() {
+    if let Some(marks) = marks {
         eprintln!("roadid: {}: truth from {}", path.display(), marks.display());
     }
     Ok(loaded)
+}
+
+/// [`load_log`] without the warnings on stderr (`roadid batch`: the summary's flag
+/// counts say where samples were implausible).
+fn load_log_quietly(
+    path: &Path,
+    dbcs: &[Database],
+    config: &Config,
+) -> anyhow::Result<roadid_io::LoadedLog> {
+    Ok(read_log(path, dbcs, config, None)?.0)
+}
+
+/// A log parsed and mapped, its truth from the marks in `truth`, else in its sidecar
+/// `STEM.truth.json` if there is one (replacing its truth columns); and the marks' file.
+fn read_log(
+    path: &Path,
+    dbcs: &[Database],
+    config: &Config,
+    truth: Option<&Path>,
+) -> anyhow::Result<(roadid_io::LoadedLog, Option<PathBuf>)> {
+    let name = path.display().to_string();
+    let parsed = parse_any(path, dbcs, config)?;
+    let mut loaded = roadid_io::log_from_table(&parsed.table, &parsed.lines, &name, config)?;
+    let marks = truth
+        .map(Path::to_path_buf)
+        .or_else(|| Some(sidecar(path)).filter(|p| p.exists()));
+    if let Some(file) = &marks {
+        loaded.truth = read_marks(file, config)?.truth(&loaded.log.time_s, &config.roads);
+    }
+    Ok((loaded, marks))
 }
 
 /// A log's truth sidecar: `drive.truth.json` beside `drive.mf4`.
@@ -498,34 +538,6 @@ fn read_marks(path: &Path, config: &Config) -> anyhow::Result<roadid_io::TruthMa
     let text = fs::read_to_string(path).map_err(|e| anyhow!("{}: {e}", path.display()))?;
     let name = path.display().to_string();
     Ok(roadid_io::read_truth_marks(&text, &name, &config.roads)?)
-}
-
-/// `loaded` with its truth from the marks in `file`, when one is given.
-fn with_truth_file(
-    mut loaded: roadid_io::LoadedLog,
-    file: Option<&Path>,
-    config: &Config,
-) -> anyhow::Result<roadid_io::LoadedLog> {
-    if let Some(file) = file {
-        let marks = read_marks(file, config)?;
-        loaded.truth = marks.truth(&loaded.log.time_s, &config.roads);
-    }
-    Ok(loaded)
-}
-
-/// [`load_log`] without the warnings on stderr (`roadid batch`: the summary's flag
-/// counts say where samples were implausible).
-fn load_log_quietly(
-    path: &Path,
-    dbcs: &[Database],
-    config: &Config,
-) -> anyhow::Result<roadid_io::LoadedLog> {
-    let name = path.display().to_string();
-    let parsed = parse_any(path, dbcs, config)?;
-    let loaded = roadid_io::log_from_table(&parsed.table, &parsed.lines, &name, config)?;
-    // Truth marked by an engineer beside the log replaces its truth columns.
-    let marks = sidecar(path);
-    with_truth_file(loaded, marks.exists().then_some(marks.as_path()), config)
 }
 
 /// The plausibility screen's findings, one line each on stderr: the output is still
@@ -575,7 +587,7 @@ fn report(
     let name = path.display().to_string();
     let source = roadid_io::source::FileSource::open(path).map_err(|e| anyhow!("{name}: {e}"))?;
     let sha256 = roadid_report::html::sha256_hex_of(&source).map_err(|e| anyhow!("{name}: {e}"))?;
-    let loaded = with_truth_file(load_log(path, dbcs, config)?, truth, config)?;
+    let loaded = load_log_with_truth(path, dbcs, config, truth)?;
     let analysis = roadid_report::analyse_on(cores(), &loaded.log, &loaded.truth, config)?;
     // The file's name, not its place on this machine: the workbench knows only that.
     let file_name = path.file_name().map_or_else(
@@ -891,7 +903,7 @@ fn segments(
     config: &Config,
     out: Option<&Path>,
 ) -> CliResult {
-    let loaded = with_truth_file(load_log(path, dbcs, config)?, truth, config)?;
+    let loaded = load_log_with_truth(path, dbcs, config, truth)?;
     let analysis = roadid_report::analyse_on(cores(), &loaded.log, &loaded.truth, config)?;
     let table = roadid_report::segments::csv(&analysis);
     write_out(out, |w| w.write_all(table.as_bytes()))
