@@ -44,6 +44,13 @@ async function openJoint(page) {
   return { dir, log };
 }
 
+/** The simulator's CSV log `from` written to `to` with only its first eleven columns
+ * (time, vx, ax, the wheel speeds and torques): a log without truth, as an own log is. */
+async function writeWithoutTruth(from, to) {
+  const lines = (await readFile(from, 'utf8')).split('\n');
+  await writeFile(to, lines.map((l) => l.split(',').slice(0, 11).join(',')).join('\n'));
+}
+
 async function openWorkbench() {
   const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
   const errors = [];
@@ -489,7 +496,7 @@ test('truth marked on an own log: three segments marked from the segment table, 
   simulateJoint(full, 500);
   // The log without its truth columns: what an engineer's own log is.
   const bare = join(dir, 'own.csv');
-  await writeFile(bare, (await readFile(full, 'utf8')).split('\n').map((l) => l.split(',').slice(0, 11).join(',')).join('\n'));
+  await writeWithoutTruth(full, bare);
   await page.setInputFiles('#log-file', bare);
   await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('own.csv'));
   const correct = () => page.$eval('#results tbody tr td:nth-child(6)', (td) => td.textContent);
@@ -775,7 +782,7 @@ test('a sweep in the workers: a log without truth is explained; one and two logs
   const fill = async (id, value) => { await page.fill(id, value); await page.press(id, 'Enter'); };
   // The same log without its truth columns: the sweep says why it cannot score it.
   const bare = join(dir, 'bare.csv');
-  await writeFile(bare, (await readFile(log, 'utf8')).split('\n').map((l) => l.split(',').slice(0, 11).join(',')).join('\n'));
+  await writeWithoutTruth(log, bare);
   await page.setInputFiles('#log-file', bare);
   await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('bare.csv'));
   await page.click('#sweep-run');

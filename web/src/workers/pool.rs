@@ -709,7 +709,7 @@ impl Pool {
                 parsed,
                 sha256,
             }) => {
-                if let Some(done) = self.take_parse(job) {
+                if let Some(done) = take(&mut self.parsing, job) {
                     self.calls.push(Call::Parsed(done, Ok((*parsed, sha256))));
                 }
             }
@@ -775,7 +775,7 @@ impl Pool {
             (self.sweep.as_ref()).is_some_and(|s| s.in_flight.iter().any(|f| f.job == job));
         if is_cell {
             self.cell_done(job, Err(error));
-        } else if let Some(done) = self.take_parse(job) {
+        } else if let Some(done) = take(&mut self.parsing, job) {
             self.calls.push(Call::Parsed(done, Err(error)));
         } else if let Some(done) = take(&mut self.exporting, job) {
             self.calls.push(Call::Exported(done, Err(error)));
@@ -790,10 +790,6 @@ impl Pool {
         if let Some(job) = self.waiting.take() {
             self.request(job);
         }
-    }
-
-    fn take_parse(&mut self, job: u32) -> Option<ParseDone> {
-        take(&mut self.parsing, job)
     }
 
     /// Sends `log`'s export under `config` to the first worker.
