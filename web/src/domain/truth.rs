@@ -17,17 +17,14 @@ use roadid_io::{Mark, TruthMarks};
 use crate::domain::log::LoadedLog;
 
 /// `log` with `marks` as its truth (its own truth where there are none), μmax of a marked
-/// road from `roads`.
-pub fn marked(log: &LoadedLog, marks: &TruthMarks, roads: &[Road]) -> LoadedLog {
+/// road from `roads`. The log is moved, not copied.
+pub fn marked(log: LoadedLog, marks: &TruthMarks, roads: &[Road]) -> LoadedLog {
     let truth = if marks.marks.is_empty() {
         log.own_truth.clone()
     } else {
         Arc::new(marks.truth(&log.log.time_s, roads))
     };
-    LoadedLog {
-        truth,
-        ..log.clone()
-    }
+    LoadedLog { truth, ..log }
 }
 
 /// The mark of `road` over the plot's `view` \[s\], or over the whole log (`span`) when
@@ -99,14 +96,14 @@ mod tests {
         marks
             .marks
             .push(view_mark(Some((0.5, 1.0)), (0.0, 10.0), "ice"));
-        let with = marked(&log, &marks, &roads);
+        let with = marked(log.clone(), &marks, &roads);
         let labels = with.truth.road[0].as_ref().unwrap();
         let at = |t: f64| log.log.time_s.iter().position(|&x| x >= t).unwrap();
         assert_eq!(labels.get(at(0.7)), Some("ice"));
         assert_eq!(labels.get(at(0.2)), Some(""));
         // The view's last sample is covered.
         assert_eq!(labels.get(at(1.0)), Some("ice"));
-        let without = marked(&with, &TruthMarks::new(), &roads);
+        let without = marked(with.clone(), &TruthMarks::new(), &roads);
         assert!(Arc::ptr_eq(&without.truth, &log.truth));
         assert_eq!(
             describe(&marks.marks[0]),

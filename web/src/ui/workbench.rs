@@ -115,7 +115,7 @@ impl Workbench {
             .and_then(|sha| storage::load(&truth::storage_key(sha)))
             .and_then(|text| read_truth_marks(&text, "the stored marks", &roads).ok());
         let marks = stored.unwrap_or_default();
-        let log = truth::marked(&log, &marks, &roads);
+        let log = truth::marked(log, &marks, &roads);
         self.marks.set(marks);
         self.log.set(Some(Arc::new(log)));
     }
@@ -133,8 +133,11 @@ impl Workbench {
         if let Some(sha) = &log.sha256 {
             storage::save(&truth::storage_key(sha), &write_truth_marks(&marks));
         }
-        self.log
-            .set(Some(Arc::new(truth::marked(&log, &marks, &roads))));
+        self.log.set(Some(Arc::new(truth::marked(
+            (*log).clone(),
+            &marks,
+            &roads,
+        ))));
         self.marks.set(marks);
         self.clear_error();
     }
