@@ -647,28 +647,52 @@ fn identify_writes_mf4_that_asammdf_reads_with_the_csv_values() {
         roadid_io::Values::Text(t) => t.clone(),
         other => panic!("road_fl read as {other:?}"),
     };
-    let mu_max = column("mu_max_fl").numbers().unwrap();
-    let fx = column("fx_fl").numbers().unwrap();
     let rows: Vec<Vec<&str>> = csv
         .lines()
         .skip(1)
         .map(|l| l.split(',').collect())
         .collect();
-    let fl: Vec<&Vec<&str>> = rows.iter().filter(|r| r[1] == "fl").collect();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let at = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let fl: Vec<&Vec<&str>> = rows.iter().filter(|r| r[at("wheel")] == "fl").collect();
     assert_eq!(fl.len(), road.len());
     for (k, row) in fl.iter().enumerate() {
-        let shown = if row[6].is_empty() {
+        let shown = if row[at("road")].is_empty() {
             "not identified"
         } else {
-            row[6]
+            row[at("road")]
         };
         assert_eq!(road[k], shown, "sample {k}: road");
-        let number = |text: &str| text.parse::<f64>().unwrap_or(f64::NAN);
-        assert!(
-            number(row[7]).total_cmp(&mu_max[k]).is_eq(),
-            "sample {k}: mu_max"
-        );
-        assert!(number(row[4]).total_cmp(&fx[k]).is_eq(), "sample {k}: fx");
+    }
+    // Every number the MF4 holds, the band and the largest |μ| seen included.
+    let numbers = [
+        "slip",
+        "mu",
+        "fx",
+        "fz",
+        "mu_max",
+        "s_op",
+        "confidence",
+        "mu_max_lo",
+        "mu_max_hi",
+        "mu_seen",
+    ];
+    for name in numbers {
+        let values = column(&format!("{name}_fl")).numbers().unwrap();
+        for (k, row) in fl.iter().enumerate() {
+            let number = row[at(name)].parse::<f64>().unwrap_or(f64::NAN);
+            assert!(
+                number.total_cmp(&values[k]).is_eq(),
+                "sample {k}: {name} {number} against {}",
+                values[k]
+            );
+        }
+    }
+    // The flags as their bits.
+    let flags = column("flags_fl").numbers().unwrap();
+    for (k, row) in fl.iter().enumerate() {
+        let bits = roadid_core::SampleFlags::from_names(row[at("flags")]).unwrap();
+        assert_eq!(f64::from(bits.bits()), flags[k], "sample {k}: flags");
     }
 }
 

@@ -2,68 +2,84 @@
 //! `roadid batch --format mf4`), to open beside the measurement in asammdf or CANape.
 //!
 //! Contract: one channel group on the log's time, with per wheel (`_fl`, `_fr`, `_rl`,
-//! `_rr`) the columns of the CSV output that are numbers: `slip`, `mu`, `fx` \[N\], `fz`
-//! \[N\], `road` (the road's index in the table, with a value-to-text conversion to its
-//! name; "not identified" where none is), `mu_max`, `s_op`, `confidence`, and `flags` (the
-//! quality flags' bits, `roadid_core::SampleFlags`). A sample without a value is NaN.
+//! `_rr`) the columns of the CSV output that are numbers, in [`MF4_COLUMNS`] order:
+//! `slip`, `mu`, `fx` \[N\], `fz` \[N\], `road` (the road's index in the table, with a
+//! value-to-text conversion to its name; "not identified" where none is), `mu_max`,
+//! `s_op`, `confidence`, the band `mu_max_lo` and `mu_max_hi`, `mu_seen`, and `flags`
+//! (the quality flags' bits, `roadid_core::SampleFlags`). A sample without a value is NaN,
+//! each number as [`ResultColumn::number`] gives it (the CSV's and Parquet's too).
 
 use roadid_core::{Config, Log, Wheel, WheelEstimate};
 use roadid_io::mdf_write::{write_mf4, Column, ColumnGroup};
 
 use crate::columns::Column as ResultColumn;
 
-/// The numeric columns of one wheel, filled sample by sample.
-#[derive(Default)]
-struct WheelColumns {
-    slip: Vec<f64>,
-    mu: Vec<f64>,
-    fx: Vec<f64>,
-    fz: Vec<f64>,
-    road: Vec<f64>,
-    mu_max: Vec<f64>,
-    s_op: Vec<f64>,
-    confidence: Vec<f64>,
-    flags: Vec<f64>,
+/// The result columns an MF4 file holds per wheel, in its order.
+pub const MF4_COLUMNS: [ResultColumn; 12] = [
+    ResultColumn::Slip,
+    ResultColumn::Mu,
+    ResultColumn::Fx,
+    ResultColumn::Fz,
+    ResultColumn::Road,
+    ResultColumn::MuMax,
+    ResultColumn::SOp,
+    ResultColumn::Confidence,
+    ResultColumn::MuMaxLo,
+    ResultColumn::MuMaxHi,
+    ResultColumn::MuSeen,
+    ResultColumn::Flags,
+];
+
+/// One wheel's [`MF4_COLUMNS`], filled sample by sample.
+struct WheelColumns([Vec<f64>; MF4_COLUMNS.len()]);
+
+impl Default for WheelColumns {
+    fn default() -> Self {
+        Self(std::array::from_fn(|_| Vec::new()))
+    }
+}
+
+/// A column's value in an estimate, as the MF4 file holds it.
+fn mf4_value(column: ResultColumn, e: &WheelEstimate) -> f64 {
+    match column {
+        ResultColumn::Road => e.identification.map_or(f64::NAN, |d| d.road as f64),
+        ResultColumn::Flags => f64::from(e.flags.bits()),
+        number => number.number(e).unwrap_or(f64::NAN),
+    }
 }
 
 impl WheelColumns {
     fn push(&mut self, e: &WheelEstimate) {
-        let nan = |column: ResultColumn| column.number(e).unwrap_or(f64::NAN);
-        self.slip.push(nan(ResultColumn::Slip));
-        self.mu.push(nan(ResultColumn::Mu));
-        self.fx.push(nan(ResultColumn::Fx));
-        self.fz.push(nan(ResultColumn::Fz));
-        let road = e.identification.map(|d| d.road as f64);
-        self.road.push(road.unwrap_or(f64::NAN));
-        self.mu_max.push(nan(ResultColumn::MuMax));
-        self.s_op.push(nan(ResultColumn::SOp));
-        self.confidence.push(nan(ResultColumn::Confidence));
-        self.flags.push(f64::from(e.flags.bits()));
+        for (values, column) in self.0.iter_mut().zip(MF4_COLUMNS) {
+            values.push(mf4_value(column, e));
+        }
     }
 
     fn columns(self, wheel: Wheel, roads: &[(i64, String)]) -> Vec<Column> {
         let c = wheel.code();
-        let plain = |name: &str, unit: &str, values: Vec<f64>| Column {
-            name: format!("{name}_{c}"),
-            unit: unit.to_string(),
-            values,
-            ..Column::default()
-        };
-        vec![
-            plain("slip", "", self.slip),
-            plain("mu", "", self.mu),
-            plain("fx", "N", self.fx),
-            plain("fz", "N", self.fz),
-            Column {
-                labels: roads.to_vec(),
-                default: "not identified".into(),
-                ..plain("road", "", self.road)
-            },
-            plain("mu_max", "", self.mu_max),
-            plain("s_op", "", self.s_op),
-            plain("confidence", "", self.confidence),
-            plain("flags", "", self.flags),
-        ]
+        (MF4_COLUMNS.into_iter().zip(self.0))
+            .map(|(column, values)| {
+                let unit = match column {
+                    ResultColumn::Fx | ResultColumn::Fz => "N",
+                    _ => "",
+                };
+                let plain = Column {
+                    name: format!("{}_{c}", column.name()),
+                    unit: unit.to_string(),
+                    values,
+                    ..Column::default()
+                };
+                if column == ResultColumn::Road {
+                    Column {
+                        labels: roads.to_vec(),
+                        default: "not identified".into(),
+                        ..plain
+                    }
+                } else {
+                    plain
+                }
+            })
+            .collect()
     }
 }
 
