@@ -14,7 +14,7 @@
 //!   exit status 1 when some logs failed, 130 when interrupted;
 //! - `roadid segments LOG [--config FILE] [--out FILE]` prints the road segments, each
 //!   wheel's runs of one recognised road in time order: `wheel,from_s,to_s,road,
-//!   mu_max_median,mu_max_lo,mu_max_hi,s_op_median,samples,flags`;
+//!   mu_max_median,mu_max_lo,mu_max_hi,s_op_median,mu_sliding_median,samples,flags`;
 //! - `roadid inspect LOG [--config FILE]` prints how each signal is read (`signal,origin`),
 //!   the log's summary, and what the plausibility screen found in each signal
 //!   (`signal,plausible_range,non_finite,sentinels,out_of_range,first_bad_line,…`);

@@ -664,7 +664,7 @@ fn identify_writes_mf4_that_asammdf_reads_with_the_csv_values() {
         };
         assert_eq!(road[k], shown, "sample {k}: road");
     }
-    // Every number the MF4 holds, the band and the largest |μ| seen included.
+    // Every number the MF4 holds: the band, the largest |μ| seen and the sliding μ too.
     let numbers = [
         "slip",
         "mu",
@@ -676,6 +676,7 @@ fn identify_writes_mf4_that_asammdf_reads_with_the_csv_values() {
         "mu_max_lo",
         "mu_max_hi",
         "mu_seen",
+        "mu_sliding",
     ];
     for name in numbers {
         let values = column(&format!("{name}_fl")).numbers().unwrap();
@@ -1022,7 +1023,7 @@ fn segments_tile_the_log_in_the_order_of_the_roads() {
     let rows = csv_rows(&text);
     assert_eq!(
         rows[0].join(","),
-        "wheel,from_s,to_s,road,mu_max_median,mu_max_lo,mu_max_hi,s_op_median,samples,flags"
+        "wheel,from_s,to_s,road,mu_max_median,mu_max_lo,mu_max_hi,s_op_median,mu_sliding_median,samples,flags"
     );
     let fl: Vec<&Vec<String>> = rows[1..].iter().filter(|r| r[0] == "fl").collect();
     assert!(
@@ -1049,11 +1050,11 @@ fn segments_tile_the_log_in_the_order_of_the_roads() {
     }
     let from_table: Vec<(String, usize)> = fl
         .iter()
-        .map(|r| (r[3].clone(), r[8].parse().unwrap()))
+        .map(|r| (r[3].clone(), r[9].parse().unwrap()))
         .collect();
     assert_eq!(from_table, runs);
     let long: Vec<&str> = (fl.iter())
-        .filter(|r| !r[3].is_empty() && r[8].parse::<usize>().unwrap() >= 60)
+        .filter(|r| !r[3].is_empty() && r[9].parse::<usize>().unwrap() >= 60)
         .map(|r| r[3].as_str())
         .collect();
     assert_eq!(long, ["dry asphalt", "wet asphalt", "snow"]);

@@ -33,6 +33,9 @@
 //!   (a 10 Hz GNSS) is late as well, by up to its period, which the slip cannot bear.
 //! - **Low rate** (`low_rate`): the sample interval is above T / [`MIN_WINDOW_SAMPLES`],
 //!   so the recognition window holds too few samples to compare roads.
+//! - **Sliding friction**: while a wheel is locked, [`crate::sliding`]'s μ_sliding of the
+//!   locked wheels, from the vehicle's deceleration and the rolling wheels' forces
+//!   ([`VehicleVerdict::sliding_mu`]).
 //! - A sample with a value that is not finite or not plausible ([`SignalLimits`]), or a
 //!   time not after the last, changes no state and raises none of these flags (the
 //!   wheels flag it themselves).
@@ -44,6 +47,7 @@ use crate::limits::SignalLimits;
 use crate::load::GRAVITY_M_S2;
 use crate::log::{Log, VehicleSample};
 use crate::numeric::Decay;
+use crate::sliding::{locked_wheels, IntervalStart, SlidingFriction};
 
 /// The force balance's low-pass time constant \[s\]: long enough to average the ABS
 /// cycles' wheel accelerations, short enough to follow a stop.
@@ -56,8 +60,6 @@ pub const GAIN_TIME_CONSTANT_S: f64 = 2.0;
 pub const GAIN_MIN_FORCE_G: f64 = 0.15;
 /// The gain is used once this long of samples has entered its fit \[s\].
 pub const GAIN_MIN_EXCITATION_S: f64 = 0.3;
-/// A wheel braked at this slip or more keeps the sample out of the gain's fit.
-const LOCK_SLIP: f64 = crate::estimator::LOCK_SLIP;
 /// A held speed is stale once the acceleration says it should have moved this much.
 pub const STALE_SPEED_M_S: f64 = 0.2;
 /// The checks run above this speed, or `min_speed_m_s` if lower: they need no slip, so
@@ -71,8 +73,7 @@ const AIR_DENSITY_KG_M3: f64 = 1.2;
 #[derive(Debug, Clone, Copy)]
 struct Previous {
     time_s: f64,
-    wheel_speed_rad_s: [f64; 4],
-    wheel_torque_nm: [f64; 4],
+    interval: IntervalStart,
 }
 
 /// The force balance's filtered sides \[N\], and how long it has run \[s\]: the torques'
@@ -132,15 +133,17 @@ pub struct VehicleChecks {
     implied_change_m_s: f64,
     /// Whether the speed's last update came after a stale hold.
     slow_speed: bool,
+    sliding: SlidingFriction,
 }
 
 impl VehicleChecks {
     pub fn new(config: &Config) -> Self {
         let v = &config.vehicle;
         let p = &config.estimator;
+        let drag_n_per_m2_s2 = 0.5 * AIR_DENSITY_KG_M3 * v.drag_area_m2;
         Self {
             mass_kg: v.mass_kg,
-            drag_n_per_m2_s2: 0.5 * AIR_DENSITY_KG_M3 * v.drag_area_m2,
+            drag_n_per_m2_s2,
             wheel_radius_m: v.wheel_radius_m,
             wheel_inertia_kg_m2: v.wheel_inertia_kg_m2,
             rolling_n: v.rolling_resistance_coeff * v.mass_kg * GRAVITY_M_S2,
@@ -156,6 +159,7 @@ impl VehicleChecks {
             held_speed_m_s: f64::NAN,
             implied_change_m_s: 0.0,
             slow_speed: false,
+            sliding: SlidingFriction::new(config, drag_n_per_m2_s2),
         }
     }
 
@@ -168,6 +172,8 @@ impl VehicleChecks {
         }
         let mut flags = SampleFlags::empty();
         let mut torque_gain = 1.0;
+        let mut sliding_mu = None;
+        let locked = self.locked(sample);
         if let Some(prev) = self.previous {
             let dt = sample.time_s - prev.time_s;
             if dt > self.max_interval_s {
@@ -186,13 +192,20 @@ impl VehicleChecks {
                     flags |= SampleFlags::TORQUE_SCALED;
                 }
             }
+            sliding_mu = (self.sliding).push(&prev.interval, sample, locked, dt, torque_gain);
         }
         self.previous = Some(Previous {
             time_s: sample.time_s,
-            wheel_speed_rad_s: sample.wheel_speed_rad_s,
-            wheel_torque_nm: sample.wheel_torque_nm,
+            interval: IntervalStart {
+                wheel_speed_rad_s: sample.wheel_speed_rad_s,
+                wheel_torque_nm: sample.wheel_torque_nm,
+            },
         });
-        VehicleVerdict { flags, torque_gain }
+        VehicleVerdict {
+            flags,
+            torque_gain,
+            sliding_mu,
+        }
     }
 
     /// Whether every value of `sample` is finite and plausible.
@@ -224,11 +237,11 @@ impl VehicleChecks {
     /// The interval's torque force ΣT/R, and what the torques must give for the balance:
     /// `M·a_x + drag + J·Σω̇/R + rolling` \[N\].
     fn sides(&self, prev: &Previous, sample: &VehicleSample, dt: f64) -> (f64, f64) {
-        let torque: f64 = prev.wheel_torque_nm.iter().sum();
+        let torque: f64 = prev.interval.wheel_torque_nm.iter().sum();
         let speed_change: f64 = sample
             .wheel_speed_rad_s
             .iter()
-            .zip(&prev.wheel_speed_rad_s)
+            .zip(&prev.interval.wheel_speed_rad_s)
             .map(|(now, before)| now - before)
             .sum();
         let v = sample.vehicle_speed_m_s;
@@ -240,13 +253,14 @@ impl VehicleChecks {
         (torque / r, needed)
     }
 
-    /// Whether a wheel is braked at a lock's slip.
-    fn a_wheel_locked(&self, sample: &VehicleSample) -> bool {
-        let v = sample.vehicle_speed_m_s;
-        sample
-            .wheel_speed_rad_s
-            .iter()
-            .any(|w| v >= self.min_speed_m_s && (v - w * self.wheel_radius_m) / v >= LOCK_SLIP)
+    /// The wheels braked at a lock's slip.
+    fn locked(&self, sample: &VehicleSample) -> [bool; 4] {
+        locked_wheels(
+            sample.vehicle_speed_m_s,
+            &sample.wheel_speed_rad_s,
+            self.wheel_radius_m,
+            self.min_speed_m_s,
+        )
     }
 
     /// Updates the filtered balance and the gains: whether the balance holds with the
@@ -272,7 +286,7 @@ impl VehicleChecks {
         let fits = settled
             && moving
             && u.abs() >= GAIN_MIN_FORCE_G * weight
-            && !self.a_wheel_locked(sample);
+            && !self.locked(sample).contains(&true);
         let fit = if u < 0.0 {
             &mut self.braking_gain
         } else {

@@ -45,6 +45,9 @@
 //! - Every identification carries its band, [`Identification::mu_max_lo`] to
 //!   [`Identification::mu_max_hi`], which holds its μmax; every estimate carries the
 //!   window's largest |μ| ([`WheelEstimate::mu_seen`]), the certain lower bound.
+//! - A wheel flagged `wheel_locked` carries the locked wheels' sliding friction from the
+//!   vehicle's deceleration ([`WheelEstimate::mu_sliding`], [`crate::sliding`]) once it
+//!   has settled: what the road gives a sliding tyre, beside the held identification.
 
 use crate::config::{Config, EstimatorParams};
 use crate::flags::{FlagCounts, SampleFlags};
@@ -53,16 +56,13 @@ use crate::load::WheelLoad;
 use crate::numeric::{non_negative, Decay};
 use crate::rls::{ForceRls, WheelInterval, WheelModel};
 use crate::road::{grippiest_road, Road, RoadPeak};
+use crate::sliding::LOCK_SLIP;
 use crate::slip::{slip_ratio, SlipMode};
 use crate::wheel::Wheel;
 use crate::window::{MuMaxBand, RecognitionWindow, ScaleSpread};
 
 /// A load below this share of the wheel's static load gives no μ.
 pub const MIN_LOAD_FRACTION: f64 = 0.05;
-
-/// A braked wheel at this slip or more is locked or near lock: past every road's s_op
-/// (the table's largest is dry cobblestone's 0.4), where ABS would have released it.
-pub const LOCK_SLIP: f64 = 0.6;
 
 /// The band's half-width in standard errors, and the least noise it assumes in μ: this
 /// share of the window's largest |μ|, taken as at least [`BAND_NOISE_FLOOR_MU`].
@@ -94,12 +94,16 @@ pub struct VehicleVerdict {
     pub flags: SampleFlags,
     /// The factor the wheels' torques are to be scaled by (1 until a gain is fitted).
     pub torque_gain: f64,
+    /// The locked wheels' sliding friction ([`crate::sliding`]); `None` with no wheel
+    /// locked, or before it has settled.
+    pub sliding_mu: Option<f64>,
 }
 
 impl VehicleVerdict {
     pub const NONE: VehicleVerdict = VehicleVerdict {
         flags: SampleFlags::empty(),
         torque_gain: 1.0,
+        sliding_mu: None,
     };
 }
 
@@ -138,6 +142,9 @@ pub struct WheelEstimate {
     /// The largest |μ| in the recognition window: μmax is at least this (within the
     /// noise), whatever the road. `None` while the window is empty.
     pub mu_seen: Option<f64>,
+    /// The sliding friction of the locked wheels, this one among them
+    /// ([`crate::sliding`]): given only where the estimate is flagged `wheel_locked`.
+    pub mu_sliding: Option<f64>,
     /// The held identification; `None` before the first.
     pub identification: Option<Identification>,
     /// The slip a controller should aim at: the identified s_op, or the default.
@@ -153,7 +160,7 @@ impl WheelEstimate {
     /// value that is not finite, a μ beyond `limits.max_abs_mu` without its flag, or an
     /// identified μmax beyond 5. The fuzz tests hold every estimate to it.
     pub fn untrustworthy(&self, limits: &SignalLimits) -> Option<&'static str> {
-        let values = [self.slip, self.fx_n, self.fz_n, self.mu];
+        let values = [self.slip, self.fx_n, self.fz_n, self.mu, self.mu_sliding];
         if values.into_iter().flatten().any(|v| !v.is_finite()) {
             return Some("a value that is not finite");
         }
@@ -272,6 +279,7 @@ impl WheelEstimator {
             fz_n: None,
             mu: None,
             mu_seen: self.window.max_mu(),
+            mu_sliding: None,
             identification: self.identification,
             target_slip: self.target_slip(),
             updated: false,
@@ -390,6 +398,10 @@ impl WheelEstimator {
             fz_n: Some(fz_n),
             mu,
             mu_seen: self.window.max_mu(),
+            mu_sliding: sample
+                .vehicle
+                .sliding_mu
+                .filter(|_| flags.contains(SampleFlags::WHEEL_LOCKED)),
             identification: self.identification,
             target_slip: self.target_slip(),
             updated,

@@ -31,6 +31,7 @@ pub mod log;
 pub(crate) mod numeric;
 pub mod rls;
 pub mod road;
+pub mod sliding;
 pub mod slip;
 pub mod vehicle;
 pub mod wheel;

@@ -153,7 +153,7 @@ impl AnalysisBuilder {
 /// compares equal always.
 #[derive(Debug, Clone, Default)]
 pub struct Derived {
-    blocks: [OnceLock<[BlockIndex; 11]>; 4],
+    blocks: [OnceLock<[BlockIndex; 12]>; 4],
     metrics: [OnceLock<WheelMetrics>; 4],
 }
 
@@ -215,7 +215,7 @@ impl Analysis {
     }
 
     /// The block indexes of `wheel`'s plotted series, built once.
-    pub fn block_indexes(&self, wheel: Wheel) -> &[BlockIndex; 11] {
+    pub fn block_indexes(&self, wheel: Wheel) -> &[BlockIndex; 12] {
         let w = wheel.index();
         self.derived.blocks[w].get_or_init(|| {
             let s = &self.wheels[w];
@@ -233,6 +233,7 @@ impl Analysis {
                 index(&s.mu_max_lo),
                 index(&s.mu_max_hi),
                 BlockIndex::one_pass(s.flags.len(), |i| Trust::of(s.flags[i]) as u8 as f64),
+                index(&s.mu_sliding),
             ]
         })
     }
@@ -296,8 +297,8 @@ mod tests {
                 .map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>())
         };
         assert_eq!(bits(&back), bits(wheel));
-        // Ten columns of one f64 per sample.
-        assert_eq!(wheel.bytes(), 10 * 8 * sim.log.len());
+        // Eleven columns of one f64 per sample.
+        assert_eq!(wheel.bytes(), 11 * 8 * sim.log.len());
     }
 
     /// The split-μ scenario: every wheel on its own road, so a wheel's columns landing in

@@ -347,7 +347,8 @@ pub fn draw_identification<DB: DrawingBackend>(
     let axes = Axes::over_time("slip ratio and identified s_op", x.clone(), 0.0..0.4);
     let mut slip = panel(&panels[1], axes)?;
     cursor_line(&mut slip, cursor, 0.0..0.4)?;
-    let axes = Axes::over_time("instantaneous |μ| = |Fx|/Fz", x.clone(), 0.0..mu_top);
+    let caption = "instantaneous |μ| = |Fx|/Fz; thick: a locked wheel's sliding μ";
+    let axes = Axes::over_time(caption, x.clone(), 0.0..mu_top);
     let mut mu = panel(&panels[2], axes)?;
     cursor_line(&mut mu, cursor, 0.0..mu_top)?;
     let axes = Axes {
@@ -392,6 +393,11 @@ pub fn draw_identification<DB: DrawingBackend>(
             &bins,
         ));
         lines(&mut mu, abs_mu, colour(w, ROAD_COLOURS[0]).stroke_width(1))?;
+        lines(
+            &mut mu,
+            decimate(&s.mu_sliding, &ix[11]),
+            colour(w, ROAD_COLOURS[4]).stroke_width(2),
+        )?;
         if let Some(truth) = truth(w) {
             lines(&mut mu_max, decimate(truth, &ix[5]), TRUTH.stroke_width(1))?;
         }

@@ -7,7 +7,8 @@
 //!   next segment starts (the last one at the log's last sample), so the segments tile the
 //!   log.
 //! - Its μmax, band and s_op are the medians (nearest rank) of its samples' values; NaN
-//!   for a segment without an identification.
+//!   for a segment without an identification. Its sliding μ is the median of the
+//!   samples that carry one (a locked wheel's); NaN where none does.
 //! - Its flags are the counts of each flag over its samples ([`FlagCounts`]: `held` is not
 //!   counted; a held identification's segment is its road's).
 //! - [`csv`] writes the table with [`HEADER`]'s columns, as `roadid segments` prints it.
@@ -31,6 +32,7 @@ pub struct Segment {
     pub mu_max_lo: f64,
     pub mu_max_hi: f64,
     pub optimal_slip: f64,
+    pub mu_sliding: f64,
     pub flags: FlagCounts,
 }
 
@@ -52,13 +54,14 @@ impl Segment {
 }
 
 /// The columns of [`Segment::cells`], as the page's and the report's tables head them.
-pub const CELLS: [&str; 7] = [
+pub const CELLS: [&str; 8] = [
     "from (s)",
     "to (s)",
     "road",
     "μmax",
     "μmax band",
     "s_op",
+    "sliding μ (locked)",
     "flags",
 ];
 
@@ -69,7 +72,7 @@ pub const SHOWN: usize = 200;
 impl Segment {
     /// The segment as a table's cells ([`CELLS`]), its road named from `roads`: times to
     /// the millisecond, μ and slip to 3 decimals, "–" where there is none.
-    pub fn cells(&self, roads: &[Road]) -> [String; 7] {
+    pub fn cells(&self, roads: &[Road]) -> [String; 8] {
         let road = self.road.and_then(|r| roads.get(r));
         let value = |x: f64| crate::format::fixed(x.is_finite().then_some(x), 3);
         let band = if self.mu_max_lo.is_finite() && self.mu_max_hi.is_finite() {
@@ -85,6 +88,7 @@ impl Segment {
             value(self.mu_max),
             band,
             value(self.optimal_slip),
+            value(self.mu_sliding),
             if flags.is_empty() {
                 "–".into()
             } else {
@@ -127,11 +131,9 @@ fn segment(
     road: Option<usize>,
 ) -> Segment {
     let median = |column: &[f64]| {
-        let mut values: Vec<f64> = column[samples.clone()]
-            .iter()
-            .copied()
-            .filter(|v| !v.is_nan())
-            .collect();
+        // A column shorter than the road's (none kept) has no values.
+        let values = column.get(samples.clone()).unwrap_or(&[]);
+        let mut values: Vec<f64> = values.iter().copied().filter(|v| !v.is_nan()).collect();
         let [m] = crate::metrics::quantiles(&mut values, [0.5]);
         m.unwrap_or(f64::NAN)
     };
@@ -148,13 +150,14 @@ fn segment(
         mu_max_lo: median(&series.mu_max_lo),
         mu_max_hi: median(&series.mu_max_hi),
         optimal_slip: median(&series.optimal_slip),
+        mu_sliding: median(&series.mu_sliding),
         flags,
     }
 }
 
 /// The segment table's columns.
 pub const HEADER: &str =
-    "wheel,from_s,to_s,road,mu_max_median,mu_max_lo,mu_max_hi,s_op_median,samples,flags";
+    "wheel,from_s,to_s,road,mu_max_median,mu_max_lo,mu_max_hi,s_op_median,mu_sliding_median,samples,flags";
 
 /// Every wheel's segments of `analysis` as CSV (a header, then a row a segment, wheel by
 /// wheel); μ and slip to 4 decimals, times to the microsecond, empty for none.
@@ -173,7 +176,7 @@ pub fn csv(analysis: &Analysis) -> String {
             };
             let _ = writeln!(
                 out,
-                "{},{:.6},{:.6},{},{},{},{},{},{},{}",
+                "{},{:.6},{:.6},{},{},{},{},{},{},{},{}",
                 wheel.code(),
                 s.from_s,
                 s.to_s,
@@ -182,6 +185,7 @@ pub fn csv(analysis: &Analysis) -> String {
                 number(s.mu_max_lo),
                 number(s.mu_max_hi),
                 number(s.optimal_slip),
+                number(s.mu_sliding),
                 s.samples,
                 s.flags_text(),
             );
@@ -209,6 +213,7 @@ mod tests {
             mu_max_lo: vec![NAN, NAN, 0.7, 0.8, 0.75, 0.2, 0.21, NAN],
             mu_max_hi: vec![NAN, NAN, 0.9, 1.0, 0.95, 0.4, 0.41, NAN],
             optimal_slip: vec![NAN, NAN, 0.17, 0.17, 0.13, 0.06, 0.06, NAN],
+            mu_sliding: vec![NAN, NAN, NAN, NAN, NAN, 0.35, NAN, 0.4],
             flags: vec![0.0, low_speed, 0.0, 0.0, held_low, 0.0, 0.0, 0.0],
             ..WheelSeries::default()
         };
@@ -234,6 +239,9 @@ mod tests {
         );
         assert_eq!((s[1].optimal_slip, s[2].mu_max), (0.17, 0.3));
         assert!(s[0].mu_max.is_nan() && s[3].optimal_slip.is_nan());
+        // A sliding μ where a sample has one.
+        assert!(s[1].mu_sliding.is_nan());
+        assert_eq!((s[2].mu_sliding, s[3].mu_sliding), (0.35, 0.4));
         // Flags counted per segment; `held` is not.
         assert_eq!(s[0].flags_text(), "low_speed:1");
         assert_eq!(s[1].flags_text(), "low_excitation:1");

@@ -23,6 +23,8 @@ pub struct WheelSeries {
     /// The identification's μmax band.
     pub mu_max_lo: Vec<f64>,
     pub mu_max_hi: Vec<f64>,
+    /// A locked wheel's sliding friction ([`WheelEstimate::mu_sliding`]).
+    pub mu_sliding: Vec<f64>,
     /// The sample's quality flags' bits.
     pub flags: Vec<f64>,
 }
@@ -88,6 +90,7 @@ impl WheelSeries {
             rim_speed_m_s: column(),
             mu_max_lo: column(),
             mu_max_hi: column(),
+            mu_sliding: column(),
             flags: column(),
         }
     }
@@ -104,6 +107,7 @@ impl WheelSeries {
         self.confidence.push(id.map_or(NONE, |d| d.confidence));
         self.mu_max_lo.push(id.map_or(NONE, |d| d.mu_max_lo));
         self.mu_max_hi.push(id.map_or(NONE, |d| d.mu_max_hi));
+        self.mu_sliding.push(e.mu_sliding.unwrap_or(NONE));
         self.flags.push(f64::from(e.flags.bits()));
     }
 
@@ -112,11 +116,11 @@ impl WheelSeries {
     }
 
     /// How many columns a series has.
-    pub const COLUMNS: usize = 10;
+    pub const COLUMNS: usize = 11;
 
     /// The series from its columns in [`WheelSeries::columns`]' order.
     pub fn from_columns(columns: [Vec<f64>; Self::COLUMNS]) -> Self {
-        let [slip, mu, mu_max, optimal_slip, road, confidence, rim_speed_m_s, mu_max_lo, mu_max_hi, flags] =
+        let [slip, mu, mu_max, optimal_slip, road, confidence, rim_speed_m_s, mu_max_lo, mu_max_hi, mu_sliding, flags] =
             columns;
         Self {
             slip,
@@ -128,6 +132,7 @@ impl WheelSeries {
             rim_speed_m_s,
             mu_max_lo,
             mu_max_hi,
+            mu_sliding,
             flags,
         }
     }
@@ -144,6 +149,7 @@ impl WheelSeries {
             &self.rim_speed_m_s,
             &self.mu_max_lo,
             &self.mu_max_hi,
+            &self.mu_sliding,
             &self.flags,
         ]
     }

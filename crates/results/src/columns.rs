@@ -41,6 +41,8 @@ pub enum Column {
     MuMaxHi,
     /// The largest |μ| in the recognition window: the certain lower bound on μmax.
     MuSeen,
+    /// The locked wheels' sliding friction from the deceleration (locked wheels only).
+    MuSliding,
     /// μmax of the recognised road in the table.
     MuMaxTable,
     /// The fitted scale of the road's curve.
@@ -55,7 +57,7 @@ pub enum Column {
 
 impl Column {
     /// Every column, in the default order.
-    pub const ALL: [Column; 18] = [
+    pub const ALL: [Column; 19] = [
         Column::Time,
         Column::Wheel,
         Column::Slip,
@@ -69,6 +71,7 @@ impl Column {
         Column::MuMaxLo,
         Column::MuMaxHi,
         Column::MuSeen,
+        Column::MuSliding,
         Column::MuMaxTable,
         Column::Scale,
         Column::ScaleStd,
@@ -92,6 +95,7 @@ impl Column {
             Column::MuMaxLo => "mu_max_lo",
             Column::MuMaxHi => "mu_max_hi",
             Column::MuSeen => "mu_seen",
+            Column::MuSliding => "mu_sliding",
             Column::MuMaxTable => "mu_max_table",
             Column::Scale => "scale",
             Column::ScaleStd => "scale_std",
@@ -125,6 +129,7 @@ impl Column {
             Column::MuMaxLo => id.map(|d| d.mu_max_lo).or(e.mu_seen),
             Column::MuMaxHi => id.map(|d| d.mu_max_hi),
             Column::MuSeen => e.mu_seen,
+            Column::MuSliding => e.mu_sliding,
             Column::MuMaxTable => id.map(|d| d.mu_max_table),
             Column::Scale => id.map(|d| d.scale),
             Column::ScaleStd => id.map(|d| d.scale_std()),

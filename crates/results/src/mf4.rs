@@ -5,7 +5,7 @@
 //! `_rr`) the columns of the CSV output that are numbers, in [`MF4_COLUMNS`] order:
 //! `slip`, `mu`, `fx` \[N\], `fz` \[N\], `road` (the road's index in the table, with a
 //! value-to-text conversion to its name; "not identified" where none is), `mu_max`,
-//! `s_op`, `confidence`, the band `mu_max_lo` and `mu_max_hi`, `mu_seen`, and `flags`
+//! `s_op`, `confidence`, the band `mu_max_lo` and `mu_max_hi`, `mu_seen`, `mu_sliding`, and `flags`
 //! (the quality flags' bits, `roadid_core::SampleFlags`). A sample without a value is NaN,
 //! each number as [`ResultColumn::number`] gives it (the CSV's and Parquet's too).
 
@@ -15,7 +15,7 @@ use roadid_io::mdf_write::{write_mf4, Column, ColumnGroup};
 use crate::columns::Column as ResultColumn;
 
 /// The result columns an MF4 file holds per wheel, in its order.
-pub const MF4_COLUMNS: [ResultColumn; 12] = [
+pub const MF4_COLUMNS: [ResultColumn; 13] = [
     ResultColumn::Slip,
     ResultColumn::Mu,
     ResultColumn::Fx,
@@ -27,6 +27,7 @@ pub const MF4_COLUMNS: [ResultColumn; 12] = [
     ResultColumn::MuMaxLo,
     ResultColumn::MuMaxHi,
     ResultColumn::MuSeen,
+    ResultColumn::MuSliding,
     ResultColumn::Flags,
 ];
 

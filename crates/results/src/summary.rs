@@ -12,6 +12,8 @@
 //! - The μmax quantiles are over the samples that carry an identification, linearly
 //!   interpolated between order statistics (numpy's default, "linear"); `None` without
 //!   any.
+//! - `mu_sliding_median` is the median of `mu_sliding` over the samples that carry it
+//!   (a locked wheel's sliding friction); `None` where the wheel never locked.
 //! - `flags` counts the samples that carry each flag.
 //! - [`summary_header`] and [`push_summary_rows`] write it as CSV, with a log's name, its
 //!   result file and, for a log that could not be identified, its error instead
@@ -34,6 +36,7 @@ pub struct WheelSummary {
     pub mu_max_p5: Option<f64>,
     pub mu_max_median: Option<f64>,
     pub mu_max_p95: Option<f64>,
+    pub mu_sliding_median: Option<f64>,
     pub flags: FlagCounts,
 }
 
@@ -54,6 +57,7 @@ pub struct WheelTally {
     updated: u64,
     time_on_road_s: Vec<f64>,
     mu_max: Vec<f64>,
+    mu_sliding: Vec<f64>,
     flags: FlagCounts,
 }
 
@@ -79,6 +83,7 @@ impl WheelTally {
         self.samples += 1;
         self.updated += u64::from(e.updated);
         self.flags.add(e.flags);
+        self.mu_sliding.extend(e.mu_sliding);
         if let Some(id) = e.identification {
             self.identified += 1;
             self.mu_max.push(id.mu_max);
@@ -92,6 +97,7 @@ impl WheelTally {
     pub fn summary(mut self) -> WheelSummary {
         let share = |n: u64| n as f64 / self.samples.max(1) as f64;
         self.mu_max.sort_by(f64::total_cmp);
+        self.mu_sliding.sort_by(f64::total_cmp);
         WheelSummary {
             samples: self.samples,
             duration_s: self.first_s.map_or(0.0, |t0| self.last_s - t0),
@@ -100,6 +106,7 @@ impl WheelTally {
             mu_max_p5: quantile(&self.mu_max, 0.05),
             mu_max_median: quantile(&self.mu_max, 0.5),
             mu_max_p95: quantile(&self.mu_max, 0.95),
+            mu_sliding_median: quantile(&self.mu_sliding, 0.5),
             time_on_road_s: self.time_on_road_s,
             flags: self.flags,
         }
@@ -116,7 +123,7 @@ pub fn quantile(sorted: &[f64], q: f64) -> Option<f64> {
 }
 
 /// The summary's header: `log,wheel,status,result,samples,duration_s,identified_share,
-/// updated_share,mu_max_p5,mu_max_median,mu_max_p95`, then `time_on:ROAD` for each road,
+/// updated_share,mu_max_p5,mu_max_median,mu_max_p95,mu_sliding_median`, then `time_on:ROAD` for each road,
 /// `flags:NAME` for each flag, and `error`.
 pub fn summary_header(roads: &[String]) -> String {
     let mut names: Vec<String> = [
@@ -131,6 +138,7 @@ pub fn summary_header(roads: &[String]) -> String {
         "mu_max_p5",
         "mu_max_median",
         "mu_max_p95",
+        "mu_sliding_median",
     ]
     .map(String::from)
     .to_vec();
@@ -168,6 +176,10 @@ pub fn summary_fields(s: &WheelSummary, roads: &[String]) -> Vec<(String, Figure
         ("mu_max_p5".into(), Figure::Value(s.mu_max_p5)),
         ("mu_max_median".into(), Figure::Value(s.mu_max_median)),
         ("mu_max_p95".into(), Figure::Value(s.mu_max_p95)),
+        (
+            "mu_sliding_median".into(),
+            Figure::Value(s.mu_sliding_median),
+        ),
     ];
     for (road, t) in roads.iter().zip(&s.time_on_road_s) {
         fields.push((format!("time_on:{road}"), value(*t)));

@@ -1,7 +1,7 @@
 //! The plot's time view (zoom about a time and pan, never leaving the log) and the
 //! read-out under it.
 
-use roadid_core::Wheel;
+use roadid_core::{SampleFlags, Wheel};
 use roadid_report::format::fixed;
 use roadid_report::Analysis;
 
@@ -34,7 +34,8 @@ fn clamp_view(view: (f64, f64), full: (f64, f64)) -> (f64, f64) {
 }
 
 /// The read-out under the plot at time `cursor_s`, for `wheel`: time, speed, slip, |μ|,
-/// road, μmax and s_op; with a `reference_s` (shift-click), the changes from there.
+/// road, μmax with its band and s_op, a locked wheel's sliding μ, and the sample's flags;
+/// with a `reference_s` (shift-click), the changes from there.
 pub fn readout(
     a: &Analysis,
     wheel: Wheel,
@@ -48,8 +49,27 @@ pub fn readout(
         .and_then(|&r| a.roads.get(r as usize))
         .map_or("–".into(), |r| r.name.clone());
     let at = |v: &[f64], d: usize| fixed(v.get(i).copied(), d);
+    let band = match (s.mu_max_lo.get(i), s.mu_max_hi.get(i)) {
+        (Some(lo), Some(hi)) if lo.is_finite() && hi.is_finite() => {
+            format!(" ({}–{})", fixed(Some(*lo), 3), fixed(Some(*hi), 3))
+        }
+        _ => String::new(),
+    };
+    let sliding = (s.mu_sliding.get(i))
+        .filter(|m| m.is_finite())
+        .map_or(String::new(), |m| {
+            format!(" · sliding μ {}", fixed(Some(*m), 3))
+        });
+    let flags: Vec<&str> = (s.flags.get(i))
+        .map(|&bits| SampleFlags::from_bits_truncate(bits as u16))
+        .map_or(Vec::new(), |f| f.names().collect());
+    let flags = if flags.is_empty() {
+        String::new()
+    } else {
+        format!(" · flags {}", flags.join(", "))
+    };
     let here = format!(
-        "t {:.3} s · v {} m/s · slip {} · |μ| {} · road {road} · μmax {} · s_op {}",
+        "t {:.3} s · v {} m/s · slip {} · |μ| {} · road {road} · μmax {}{band} · s_op {}{sliding}{flags}",
         a.time_s[i],
         at(&a.vehicle_speed_m_s, 2),
         at(&s.slip, 3),
@@ -102,5 +122,29 @@ mod tests {
         assert!(text.contains(&format!("Δv {dv:.3} m/s")), "{text}");
         assert!(text.contains(&format!("Δt {:.3} s", t1 - t0)), "{text}");
         assert_eq!(readout(&a, Wheel::FrontLeft, a.time_s[0] - 1.0, None), None);
+    }
+
+    #[test]
+    fn the_readout_gives_the_band_the_flags_and_a_locked_wheels_sliding_mu() {
+        let log = crate::domain::log::scenario_log("locked-wheel-stop").unwrap();
+        let a =
+            roadid_report::analyse(&log.log, &log.truth, &roadid_core::Config::default()).unwrap();
+        let s = &a.wheels[Wheel::FrontLeft.index()];
+        let locked = (0..s.len())
+            .find(|&i| s.mu_sliding[i].is_finite())
+            .expect("a locked sample with its sliding μ");
+        let text = readout(&a, Wheel::FrontLeft, a.time_s[locked], None).unwrap();
+        let mu = format!("sliding μ {:.3}", s.mu_sliding[locked]);
+        assert!(text.contains(&mu), "{text}");
+        assert!(
+            text.contains("flags ") && text.contains("wheel_locked"),
+            "{text}"
+        );
+        let banded = (0..s.len())
+            .find(|&i| s.mu_max_lo[i].is_finite())
+            .expect("an identification before the lock");
+        let text = readout(&a, Wheel::FrontLeft, a.time_s[banded], None).unwrap();
+        let band = format!("({:.3}–{:.3})", s.mu_max_lo[banded], s.mu_max_hi[banded]);
+        assert!(text.contains(&band), "{text}");
     }
 }

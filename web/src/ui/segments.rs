@@ -47,7 +47,7 @@ pub fn SegmentTable() -> impl IntoView {
 
 /// One segment's row; its first cell is a button that zooms the plot to it.
 fn segment_row(workbench: Workbench, a: &Arc<Analysis>, s: &Segment) -> impl IntoView {
-    let [from, to, road, mu_max, band, s_op, flags] = s.cells(&a.roads);
+    let [from, to, road, mu_max, band, s_op, sliding, flags] = s.cells(&a.roads);
     let span = zoomed(s, (a.time_s.first().copied(), a.time_s.last().copied()));
     let label = format!("zoom the plot to {from}–{to} s");
     view! {
@@ -59,6 +59,7 @@ fn segment_row(workbench: Workbench, a: &Arc<Analysis>, s: &Segment) -> impl Int
             <td>{mu_max}</td>
             <td>{band}</td>
             <td>{s_op}</td>
+            <td>{sliding}</td>
             <td class="flags">{flags}</td>
         </tr>
     }

@@ -3,7 +3,7 @@
 - ``identify(log, config=None, dbc=())`` identifies a log and returns a dict of numpy
   arrays, one entry per sample and wheel in the CLI's row order (sample by sample, wheels
   ``fl``, ``fr``, ``rl``, ``rr``), with the CLI's columns (``COLUMNS``): ``time, wheel,
-  slip, mu, fx, fz, road, mu_max, s_op, confidence, mu_max_lo, mu_max_hi, mu_seen,
+  slip, mu, fx, fz, road, mu_max, s_op, confidence, mu_max_lo, mu_max_hi, mu_seen, mu_sliding,
   mu_max_table, scale, scale_std, target_slip, flags``. Numbers are float64 (NaN where not available), ``wheel`` and ``road`` are
   strings (``road`` is None where no road is identified), ``flags`` the quality flags'
   bits (``FLAG_NAMES``). ``identify(..., frame=True)`` gives a pandas DataFrame.
