@@ -7,6 +7,9 @@
 //!   its own sink) on one thread and on one per core, up to four.
 //! - `window/incremental` vs `window/naive`: the same 0.2 s window of samples scored
 //!   against the six roads per new sample, by running sums and by recomputing Eq. (14).
+//! - `fusion/speed_timing/10min_1kHz`: the reader's check of that log's vehicle speed
+//!   against its a_x (is it slow or late?), which every log with both measured pays;
+//!   `fusion/fuse_speed/10min_1kHz` the fused speed, which a slow or late one pays too.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use roadid_core::window::{brute_force_mse, RecognitionWindow};
@@ -73,5 +76,25 @@ fn window(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, pipeline, window);
+fn fusion(c: &mut Criterion) {
+    let log = synthetic_log(LOG_SECONDS, LOG_RATE_HZ);
+    let (t, v, a) = (
+        &log.time_s,
+        &log.vehicle_speed_m_s,
+        &log.longitudinal_accel_m_s2,
+    );
+    let mut group = c.benchmark_group("fusion");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(log.len() as u64));
+    group.bench_function("speed_timing/10min_1kHz", |b| {
+        b.iter(|| roadid_core::fusion::speed_timing(t, v, a))
+    });
+    let timing = roadid_core::fusion::speed_timing(t, v, a);
+    group.bench_function("fuse_speed/10min_1kHz", |b| {
+        b.iter(|| roadid_core::fusion::fuse_speed(t, v, a, &timing))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, pipeline, window, fusion);
 criterion_main!(benches);

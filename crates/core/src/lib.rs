@@ -22,6 +22,7 @@ pub mod curves;
 pub mod error;
 pub mod estimator;
 pub mod flags;
+pub mod fusion;
 pub mod input;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod lanes;

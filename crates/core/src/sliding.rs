@@ -38,8 +38,10 @@ pub fn locked_wheels(
     wheel_radius_m: f64,
     min_speed_m_s: f64,
 ) -> [bool; 4] {
+    // (v − ω·R)/v ≥ LOCK_SLIP without the division, v being positive.
     let v = vehicle_speed_m_s;
-    wheel_speed_rad_s.map(|w| v >= min_speed_m_s && (v - w * wheel_radius_m) / v >= LOCK_SLIP)
+    let rim_limit = (1.0 - LOCK_SLIP) * v;
+    wheel_speed_rad_s.map(|w| v > 0.0 && v >= min_speed_m_s && w * wheel_radius_m <= rim_limit)
 }
 
 /// The filter's state while one set of wheels stays locked.

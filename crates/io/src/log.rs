@@ -22,6 +22,7 @@
 //!   (a per-wheel column wins over the shared one).
 
 use roadid_can::Database;
+use roadid_core::fusion;
 use roadid_core::input::DrivenAxle;
 use roadid_core::limits::{SignalKind, SignalLimits};
 use roadid_core::{Config, Log, Wheel};
@@ -207,6 +208,9 @@ pub enum Origin {
     },
     /// Computed from other signals; the text says how.
     Derived(String),
+    /// A log channel corrected with other signals ([`roadid_core::fusion`]: a slow or
+    /// late vehicle speed with the accelerometer); the text says how.
+    Fused { channel: String, how: String },
 }
 
 impl std::fmt::Display for Origin {
@@ -222,6 +226,7 @@ impl std::fmt::Display for Origin {
                 write!(f, "measured: {channel} [{unit}] ({how})")
             }
             Origin::Derived(how) => write!(f, "derived: {how}"),
+            Origin::Fused { how, .. } => write!(f, "fused: {how}"),
         }
     }
 }
@@ -356,7 +361,9 @@ impl Mapper<'_> {
     /// Time must strictly increase, at a rate no faster than [`MAX_RATE_HZ`].
     fn check_time(&self, time: &[f64], origin: &Origin) -> Result<(), LogError> {
         let column = match origin {
-            Origin::Measured { channel, .. } => self.column_of(channel),
+            Origin::Measured { channel, .. } | Origin::Fused { channel, .. } => {
+                self.column_of(channel)
+            }
             Origin::Derived(_) => 0,
         };
         self.check_increasing(time, column)?;
@@ -364,7 +371,7 @@ impl Mapper<'_> {
         if median_dt_s > 0.0 && median_dt_s < 1.0 / MAX_RATE_HZ {
             let (channel, unit) = match origin {
                 Origin::Measured { channel, unit, .. } => (channel.clone(), unit.clone()),
-                Origin::Derived(_) => (String::new(), String::new()),
+                Origin::Derived(_) | Origin::Fused { .. } => (String::new(), String::new()),
             };
             return Err(LogError::ImplausibleRate {
                 file: self.file.to_string(),
@@ -466,6 +473,42 @@ impl Mapper<'_> {
             )),
         }
     }
+}
+
+/// A measured vehicle speed that comes too slowly or too late, fused with a measured a_x
+/// ([`roadid_core::fusion`]); any other as it is.
+fn fused_if_slow(time_s: &[f64], vx: Resolved, ax: &Resolved) -> Resolved {
+    let (
+        Origin::Measured { channel, unit, .. },
+        Origin::Measured {
+            channel: ax_name, ..
+        },
+    ) = (&vx.1, &ax.1)
+    else {
+        return vx;
+    };
+    let timing = fusion::speed_timing(time_s, &vx.0, &ax.0);
+    if !timing.needs_fusion() {
+        return vx;
+    }
+    let period = (timing.update_period_s).map_or(String::new(), |p| {
+        format!("updates every {} s, ", round_ms(p))
+    });
+    let how = format!(
+        "{channel} [{unit}] ({period}{} s late) with {ax_name}: its last update, dated back \
+         by the lag, plus a_x integrated since (a_x bias {:.3} m/s²)",
+        round_ms(timing.lag_s),
+        -timing.accel_bias_m_s2,
+    );
+    let fused = fusion::fuse_speed(time_s, &vx.0, &ax.0, &timing);
+    let channel = channel.clone();
+    (fused, Origin::Fused { channel, how })
+}
+
+/// Seconds to the millisecond, as text without trailing zeros.
+fn round_ms(s: f64) -> String {
+    let ms = (s * 1e3).round() / 1e3;
+    format!("{ms}")
 }
 
 fn derived_speed(
@@ -630,6 +673,7 @@ pub fn log_from_table(
             ),
         ),
     };
+    let vx = fused_if_slow(&time_s, vx, &ax);
     let vehicle_speed_m_s = keep("vx", vx);
     let longitudinal_accel_m_s2 = keep("ax", ax);
     let names = ["omega_fl", "omega_fr", "omega_rl", "omega_rr"];

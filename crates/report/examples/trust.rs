@@ -4,7 +4,8 @@
 //! `cargo run --release -p roadid-report --example trust [held-out | held-out-v1]`
 //!
 //! Runs every simulator scenario (the paper's and the imperfect-data ones) at 1 kHz and
-//! at 100 Hz, over seeds 1–3, or with `held-out` the held-out set: scenarios on tyres and
+//! at 100 Hz, over seeds 1–3, each log read as a file of it would be (its channels mapped
+//! by name, a slow or late speed fused with a_x: `roadid_core::fusion`), or with `held-out` the held-out set: scenarios on tyres and
 //! sensors no default was tuned on, seeds 2001–2003. (`held-out-v1`, seeds 1001–1003, was
 //! looked at once while the rules were made, and so is no longer held out: see
 //! `docs/method.md`.) For the default configuration and
@@ -23,6 +24,7 @@
 //!   counts the changes after which the wheel was excited but never right).
 
 use roadid_core::{identify_log, Config, SampleFlags, WheelEstimate};
+use roadid_io::log::log_from_table;
 use roadid_sim::tyre::{Surface, Track, TyreModel};
 use roadid_sim::{all_scenarios, scenario, simulate, Scenario, SensorModel, SimLog, SimOptions};
 
@@ -315,13 +317,19 @@ fn main() {
             let mut tallies: Vec<Tally> = configs.iter().map(|_| Tally::default()).collect();
             for seed in seeds {
                 let sim = simulate(s, SimOptions { seed, rate_hz });
+                // The log as a user's file of it is read: its channels mapped by name,
+                // a slow or late speed fused with a_x.
+                let table = sim.to_table();
                 for ((_, base), tally) in configs.iter().zip(&mut tallies) {
                     let config = Config {
                         vehicle: sim.vehicle.clone(),
                         ..base.clone()
                     };
+                    let Ok(read) = log_from_table(&table, &[], &s.name, &config) else {
+                        continue;
+                    };
                     let mut out = Vec::new();
-                    if identify_log(&sim.log, &config, |_, e| out.push(*e)).is_ok() {
+                    if identify_log(&read.log, &config, |_, e| out.push(*e)).is_ok() {
                         tally.add(&sim, &out, config.estimator.window_s);
                     }
                 }

@@ -128,3 +128,60 @@ fn traction_torque_from_the_engine_and_gear() {
     // The undriven rear wheels: no drive torque, and the log has brake pressures (zero).
     assert!(loaded.log.wheel_torque_nm[2].iter().all(|&x| x == 0.0));
 }
+
+/// Issue 21: the production-sensors ABS stop, its speed from a 10 Hz GNSS 0.1 s late. The
+/// reader finds it slow and late, says so in the signal's origin, and fuses it with a_x;
+/// the slip it gives is then near the simulator's true slip, where the logged speed's is
+/// not. Measured on the front-left wheel (seed 1, the default): the median |error| of
+/// the slip 0.0025 with the fused speed, 0.079 with the logged one. Asserted: under 0.005,
+/// and under a tenth of the logged one's.
+#[test]
+fn a_slow_late_speed_is_fused_with_ax_and_gives_the_true_slip() {
+    let (sim, config) = run("production-abs");
+    let table = sim.to_table();
+    let loaded = log_from_table(&table, &[], "production", &config).unwrap();
+    let vx = loaded.signals.iter().find(|s| s.signal == "vx").unwrap();
+    let Origin::Fused { channel, how } = &vx.origin else {
+        panic!("vx not fused: {}", vx.origin);
+    };
+    assert_eq!(channel, "vx");
+    assert!(
+        how.contains("updates every 0.1 s") && how.contains("s late"),
+        "{how}"
+    );
+    let r = config.vehicle.wheel_radius_m;
+    let slip = |v: f64, omega: f64| {
+        roadid_core::slip::slip_ratio(omega, v, r, config.estimator.min_speed_m_s).map(|s| s.ratio)
+    };
+    let truth = &sim.truth[0].slip;
+    let omega = &sim.log.wheel_speed_rad_s[0];
+    let errors = |speed: &[f64]| {
+        let mut e: Vec<f64> = (0..speed.len())
+            .filter_map(|i| Some((slip(speed[i], omega[i])? - truth[i]).abs()))
+            .collect();
+        e.sort_by(f64::total_cmp);
+        e[e.len() / 2]
+    };
+    let fused = errors(&loaded.log.vehicle_speed_m_s);
+    let logged = errors(&sim.log.vehicle_speed_m_s);
+    assert!(
+        fused < 0.005 && fused < logged / 10.0,
+        "{fused} against {logged}"
+    );
+}
+
+/// The simulator's other scenarios log the speed at the log's own rate and on time: the
+/// reader keeps it as measured.
+#[test]
+fn a_speed_on_time_is_kept_as_measured() {
+    for name in ["paper-joint-braking", "split-mu-braking", "ice-braking"] {
+        let (sim, config) = run(name);
+        let loaded = log_from_table(&sim.to_table(), &[], name, &config).unwrap();
+        let vx = loaded.signals.iter().find(|s| s.signal == "vx").unwrap();
+        assert!(
+            matches!(vx.origin, Origin::Measured { .. }),
+            "{name}: {}",
+            vx.origin
+        );
+    }
+}

@@ -103,7 +103,9 @@ impl SignalRow {
             signal: s.signal.to_string(),
             origin: s.origin.to_string(),
             channel: match &s.origin {
-                Origin::Measured { channel, .. } => Some(channel.clone()),
+                Origin::Measured { channel, .. } | Origin::Fused { channel, .. } => {
+                    Some(channel.clone())
+                }
                 Origin::Derived(_) => None,
             },
         }
