@@ -921,3 +921,63 @@ test('a sweep in the workers: a log without truth is explained; one and two logs
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+test('any channel plotted: found by search, in panels on the plot\'s time axis, kept on reload; two cursors give values and statistics', async () => {
+  const { page, errors } = await openWorkbench();
+  const { log } = await openJoint(page);
+  const columns = csvColumns(await readFile(log, 'utf8'));
+  const column = (name) => columns.find((c) => c.name === name);
+  // The search finds the brake pressure by name and unit; it goes to a new panel.
+  await page.fill('#channel-search', 'pressure_fl bar');
+  const listed = await page.$$eval('#channel-list li .channel', (s) => s.map((e) => e.textContent));
+  assert.deepEqual(listed, ['brake_pressure_fl [bar]']);
+  await page.click('#channel-list li:first-child button:has-text("+ new panel")');
+  await page.waitForSelector('#channels-plot[data-drawn="1"]');
+  // The file's vehicle speed, beside it; the estimator's slip of fl in a second panel.
+  await page.fill('#channel-search', 'vx');
+  await page.click('#channel-list li:has(.channel:text-is("vx [m/s]")) button:has-text("+ last panel")');
+  await page.fill('#channel-search', 'slip_fl');
+  await page.click('#channel-list li:has(.channel:text-is("slip_fl (identified)")) button:has-text("+ new panel")');
+  await page.waitForSelector('#channels-plot[data-drawn="2"]');
+  const panels = await page.$$eval('#channel-panels .panel-spec', (ps) => ps.map((p) => [...p.querySelectorAll('.chip')].map((c) => c.firstChild.textContent)));
+  assert.deepEqual(panels, [['brake_pressure_fl', 'vx'], ['slip_fl']]);
+  // Cursor A by a click on the plot, B by a shift-click, both on the time panels.
+  await page.locator('#plot').scrollIntoViewIfNeeded();
+  const box = await page.locator('#plot').boundingBox();
+  await page.mouse.click(box.x + box.width * 0.25, box.y + box.height * 0.3);
+  await page.keyboard.down('Shift');
+  await page.mouse.click(box.x + box.width * 0.45, box.y + box.height * 0.3);
+  await page.keyboard.up('Shift');
+  await page.waitForSelector('#cursor-table[data-b]');
+  const [a, b] = await page.$eval('#cursor-table', (t) => [Number(t.dataset.a), Number(t.dataset.b)]);
+  assert.ok(a < b, `A ${a} before B ${b}`);
+  const cells = await page.$$eval('#cursor-table tbody tr', (rs) => rs.map((r) => [...r.querySelectorAll('th, td')].map((c) => c.textContent)));
+  assert.deepEqual(cells.map((r) => r[0]), ['brake_pressure_fl', 'vx', 'slip_fl']);
+  // Against the file's own samples, by hand: the value of the last sample at or before
+  // each cursor, and min, max, mean and RMS of the samples between (5 significant digits).
+  const time = column('time').values;
+  for (const [row, name] of [[cells[0], 'brake_pressure_fl'], [cells[1], 'vx']]) {
+    const v = column(name).values;
+    const at = (t) => v[time.findLastIndex((x) => x <= t)];
+    const between = [...v].filter((_, i) => time[i] >= a && time[i] <= b);
+    const mean = between.reduce((s, x) => s + x, 0) / between.length;
+    const rms = Math.sqrt(between.reduce((s, x) => s + x * x, 0) / between.length);
+    const expected = [at(a), at(b), at(b) - at(a), Math.min(...between), Math.max(...between), mean, rms];
+    row.slice(2).forEach((text, k) => {
+      const tolerance = 5e-5 * Math.max(Math.abs(expected[k]), 1e-3);
+      assert.ok(Math.abs(Number(text) - expected[k]) <= tolerance, `${name} column ${k}: ${text} against ${expected[k]}`);
+    });
+  }
+  // A y range for the second panel; a wrong one is refused beside the panels' error box.
+  await page.fill('#channel-panels [data-panel="1"] input.y-range >> nth=0', '0');
+  await page.fill('#channel-panels [data-panel="1"] input.y-range >> nth=1', '0.5');
+  await page.press('#channel-panels [data-panel="1"] input.y-range >> nth=1', 'Enter');
+  await page.waitForFunction(() => localStorage.getItem('roadid.channel-panels')?.includes('0.5'));
+  // The layout comes back on reload.
+  await page.reload();
+  await page.waitForSelector('#results[data-ready="true"]', { timeout: 30_000 });
+  const again = await page.$$eval('#channel-panels .panel-spec', (ps) => ps.length);
+  assert.equal(again, 2);
+  assert.deepEqual(errors, []);
+  await page.close();
+});

@@ -48,6 +48,8 @@ pub enum WebError {
     Download { what: String, why: &'static str },
     #[error("export: {0}")]
     Export(Box<ExchangeError>),
+    #[error("channel panel {panel}: its y range needs two numbers, the first below the second (or neither, for automatic)")]
+    YRange { panel: usize },
     #[error("parameter set: give it a name")]
     UnnamedSet,
     #[error("sweep: choose at least one log (the open log, a file or a scenario)")]

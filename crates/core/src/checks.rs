@@ -47,7 +47,7 @@ use crate::limits::SignalLimits;
 use crate::load::GRAVITY_M_S2;
 use crate::log::{Log, VehicleSample};
 use crate::numeric::Decay;
-use crate::sliding::{locked_wheels, IntervalStart, SlidingFriction};
+use crate::sliding::{locked_wheels, IntervalEnd, IntervalStart, SlidingFriction};
 
 /// The force balance's low-pass time constant \[s\]: long enough to average the ABS
 /// cycles' wheel accelerations, short enough to follow a stop.
@@ -159,7 +159,7 @@ impl VehicleChecks {
             held_speed_m_s: f64::NAN,
             implied_change_m_s: 0.0,
             slow_speed: false,
-            sliding: SlidingFriction::new(config, drag_n_per_m2_s2),
+            sliding: SlidingFriction::new(config, drag_n_per_m2_s2, BALANCE_TIME_CONSTANT_S),
         }
     }
 
@@ -192,7 +192,12 @@ impl VehicleChecks {
                     flags |= SampleFlags::TORQUE_SCALED;
                 }
             }
-            sliding_mu = (self.sliding).push(&prev.interval, sample, locked, dt, torque_gain);
+            let end = IntervalEnd {
+                vehicle_speed_m_s: sample.vehicle_speed_m_s,
+                longitudinal_accel_m_s2: sample.longitudinal_accel_m_s2,
+                wheel_speed_rad_s: &sample.wheel_speed_rad_s,
+            };
+            sliding_mu = (self.sliding).push(&prev.interval, &end, locked, dt, torque_gain);
         }
         self.previous = Some(Previous {
             time_s: sample.time_s,

@@ -10,7 +10,8 @@
 //!   [`crate::checks`]; the torque held over the interval, as there).
 //! - The sliding friction is `μ_sliding = −F_L / Σ_{i locked} F_z,i` (positive when
 //!   braking), the loads by load transfer ([`crate::load`]). Numerator and denominator are
-//!   low-passed over [`crate::checks::BALANCE_TIME_CONSTANT_S`] from the sample at which the
+//!   low-passed over the time constant it is built with (the force balance's,
+//!   [`crate::checks::BALANCE_TIME_CONSTANT_S`]) from the sample at which the
 //!   set of locked wheels last changed, and μ_sliding is given once that set has held for
 //!   one time constant; otherwise `None`.
 //! - It is what the road gives a tyre sliding at a slip near 1, which on every road is
@@ -20,10 +21,8 @@
 //! - A sample whose interval is not positive, or whose values are not finite, resets the
 //!   filter and gives `None`.
 
-use crate::checks::BALANCE_TIME_CONSTANT_S;
 use crate::config::Config;
 use crate::load::WheelLoad;
-use crate::log::VehicleSample;
 use crate::wheel::Wheel;
 
 /// A braked wheel at this slip or more is locked or near lock: past every road's s_op
@@ -60,6 +59,14 @@ pub struct IntervalStart {
     pub wheel_torque_nm: [f64; 4],
 }
 
+/// What this sample says at the interval's end.
+#[derive(Debug, Clone, Copy)]
+pub struct IntervalEnd<'a> {
+    pub vehicle_speed_m_s: f64,
+    pub longitudinal_accel_m_s2: f64,
+    pub wheel_speed_rad_s: &'a [f64; 4],
+}
+
 /// The sliding-friction state of one vehicle. Build it from a validated [`Config`].
 #[derive(Debug, Clone)]
 pub struct SlidingFriction {
@@ -69,11 +76,12 @@ pub struct SlidingFriction {
     wheel_inertia_kg_m2: f64,
     rolling_coeff: f64,
     loads: [WheelLoad; 4],
+    time_constant_s: f64,
     filtered: Option<Filtered>,
 }
 
 impl SlidingFriction {
-    pub fn new(config: &Config, drag_n_per_m2_s2: f64) -> Self {
+    pub fn new(config: &Config, drag_n_per_m2_s2: f64, time_constant_s: f64) -> Self {
         let v = &config.vehicle;
         Self {
             mass_kg: v.mass_kg,
@@ -82,6 +90,7 @@ impl SlidingFriction {
             wheel_inertia_kg_m2: v.wheel_inertia_kg_m2,
             rolling_coeff: v.rolling_resistance_coeff,
             loads: Wheel::ALL.map(|w| WheelLoad::new(v, w)),
+            time_constant_s,
             filtered: None,
         }
     }
@@ -91,12 +100,12 @@ impl SlidingFriction {
     pub fn push(
         &mut self,
         start: &IntervalStart,
-        sample: &VehicleSample,
+        sample: &IntervalEnd<'_>,
         locked: [bool; 4],
         dt: f64,
         torque_gain: f64,
     ) -> Option<f64> {
-        if !locked.contains(&true) || !(dt > 0.0) {
+        if !locked.contains(&true) || dt.is_nan() || dt <= 0.0 {
             self.filtered = None;
             return None;
         }
@@ -105,7 +114,7 @@ impl SlidingFriction {
             self.filtered = None;
             return None;
         }
-        let alpha = dt / (BALANCE_TIME_CONSTANT_S + dt);
+        let alpha = dt / (self.time_constant_s + dt);
         let f = match &mut self.filtered {
             Some(f) if f.locked == locked => {
                 f.force_n += alpha * (force - f.force_n);
@@ -120,14 +129,14 @@ impl SlidingFriction {
                 running_s: 0.0,
             }),
         };
-        (f.running_s >= BALANCE_TIME_CONSTANT_S && f.load_n > 0.0).then(|| -f.force_n / f.load_n)
+        (f.running_s >= self.time_constant_s && f.load_n > 0.0).then(|| -f.force_n / f.load_n)
     }
 
     /// The force the locked wheels transmit together, `F_L`, and their normal load \[N\].
     fn locked_force_and_load(
         &self,
         start: &IntervalStart,
-        sample: &VehicleSample,
+        sample: &IntervalEnd<'_>,
         locked: [bool; 4],
         dt: f64,
         torque_gain: f64,
@@ -137,17 +146,17 @@ impl SlidingFriction {
         let r = self.wheel_radius_m;
         let mut force = self.mass_kg * a_x + self.drag_n_per_m2_s2 * v * v.abs();
         let mut load = 0.0;
-        for w in 0..4 {
-            let fz = self.loads[w].at(a_x);
-            if locked[w] {
+        for (w, (wheel_load, is_locked)) in self.loads.iter().zip(locked).enumerate() {
+            let fz = wheel_load.at(a_x);
+            if is_locked {
                 load += fz;
                 continue;
             }
-            let omega_dot = (sample.wheel_speed_rad_s[w] - start.wheel_speed_rad_s[w]) / dt;
-            let rolling = self.rolling_coeff * fz.max(0.0) * sample.wheel_speed_rad_s[w].signum();
-            force -=
-                (torque_gain * start.wheel_torque_nm[w] - self.wheel_inertia_kg_m2 * omega_dot) / r
-                    - rolling;
+            let omega = sample.wheel_speed_rad_s[w];
+            let omega_dot = (omega - start.wheel_speed_rad_s[w]) / dt;
+            let rolling = self.rolling_coeff * fz.max(0.0) * omega.signum();
+            let torque = torque_gain * start.wheel_torque_nm[w];
+            force -= (torque - self.wheel_inertia_kg_m2 * omega_dot) / r - rolling;
         }
         (force, load)
     }
@@ -165,7 +174,7 @@ mod tests {
     fn stop(config: &Config, decel_g: f64, locked: [bool; 4], rolling_mu: f64) -> Vec<Option<f64>> {
         let v = &config.vehicle;
         let drag = 0.5 * 1.2 * v.drag_area_m2;
-        let mut sliding = SlidingFriction::new(config, drag);
+        let mut sliding = SlidingFriction::new(config, drag, 0.1);
         let a = -decel_g * GRAVITY_M_S2;
         let dt = 1e-3;
         let wheel = |t: f64, w: usize| {
@@ -190,14 +199,13 @@ mod tests {
                     wheel_speed_rad_s: std::array::from_fn(|w| wheel(t0, w)),
                     wheel_torque_nm: std::array::from_fn(|w| torque(t0, w)),
                 };
-                let sample = VehicleSample {
-                    time_s: t,
+                let speeds = std::array::from_fn(|w| wheel(t, w));
+                let end = IntervalEnd {
                     vehicle_speed_m_s: 20.0 + a * t,
                     longitudinal_accel_m_s2: a,
-                    wheel_speed_rad_s: std::array::from_fn(|w| wheel(t, w)),
-                    wheel_torque_nm: std::array::from_fn(|w| torque(t, w)),
+                    wheel_speed_rad_s: &speeds,
                 };
-                sliding.push(&start, &sample, locked, dt, 1.0)
+                sliding.push(&start, &end, locked, dt, 1.0)
             })
             .collect()
     }
@@ -246,17 +254,15 @@ mod tests {
         assert!(stop(&config, 0.5, [false; 4], 0.5)
             .iter()
             .all(Option::is_none));
-        let mut sliding = SlidingFriction::new(&config, 0.0);
+        let mut sliding = SlidingFriction::new(&config, 0.0, 0.1);
         let start = IntervalStart {
             wheel_speed_rad_s: [10.0; 4],
             wheel_torque_nm: [-500.0; 4],
         };
-        let sample = VehicleSample {
-            time_s: 0.0,
+        let sample = IntervalEnd {
             vehicle_speed_m_s: 20.0,
             longitudinal_accel_m_s2: -5.0,
-            wheel_speed_rad_s: [10.0; 4],
-            wheel_torque_nm: [-500.0; 4],
+            wheel_speed_rad_s: &[10.0; 4],
         };
         let one = [true, false, false, false];
         let given: Vec<bool> = (0..300)

@@ -325,7 +325,7 @@ fn main() {
                         vehicle: sim.vehicle.clone(),
                         ..base.clone()
                     };
-                    let Ok(read) = log_from_table(&table, &[], &s.name, &config) else {
+                    let Ok(read) = log_from_table(&table, &[], s.name, &config) else {
                         continue;
                     };
                     let mut out = Vec::new();

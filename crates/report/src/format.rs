@@ -15,6 +15,24 @@ pub fn percent(v: Option<f64>, digits: usize) -> String {
         .map_or("–".into(), |x| format!("{:.digits$} %", 100.0 * x))
 }
 
+/// `v` to `digits` significant digits in plain decimals (`1234.6`, `0.051234`, `-3.0000`),
+/// or "–"; beyond 10⁹ or below 10⁻⁶ in magnitude, in exponent form (`1.2346e10`).
+pub fn significant(v: Option<f64>, digits: usize) -> String {
+    let Some(x) = v.filter(|x| x.is_finite()) else {
+        return "–".into();
+    };
+    let digits = digits.max(1);
+    if x == 0.0 {
+        return format!("{:.*}", digits - 1, 0.0);
+    }
+    let magnitude = x.abs().log10().floor();
+    if !(-6.0..9.0).contains(&magnitude) {
+        return format!("{:.*e}", digits - 1, x);
+    }
+    let decimals = (digits as i32 - 1 - magnitude as i32).max(0) as usize;
+    format!("{x:.decimals$}")
+}
+
 /// Flag counts as `name n, name n`, or "none".
 pub fn flagged(counts: &[(String, usize)]) -> String {
     if counts.is_empty() {
@@ -30,6 +48,18 @@ pub fn flagged(counts: &[(String, usize)]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn significant_digits_by_hand() {
+        assert_eq!(significant(Some(1234.56), 5), "1234.6");
+        assert_eq!(significant(Some(0.0512344), 5), "0.051234");
+        assert_eq!(significant(Some(-3.0), 5), "-3.0000");
+        assert_eq!(significant(Some(0.0), 3), "0.00");
+        assert_eq!(significant(Some(123456.0), 3), "123456");
+        assert_eq!(significant(Some(1.23456e10), 5), "1.2346e10");
+        assert_eq!(significant(Some(f64::NAN), 5), "–");
+        assert_eq!(significant(None, 5), "–");
+    }
 
     #[test]
     fn flag_counts_read_as_a_list() {

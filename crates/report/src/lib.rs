@@ -1,13 +1,16 @@
 //! roadid's plots and report data: result series ([`series`], [`analysis`]) and their
 //! figures ([`mod@metrics`]), decimation
 //! ([`downsample`]) and the plotting code ([`plot`], and [`pareto`] for sweeps) shared
-//! by the web app (canvas), the CLI and the reports (SVG); the static HTML report itself
+//! by the web app (canvas), the CLI and the reports (SVG), with any log channel on the same
+//! time axis ([`channels`]) and cursor figures ([`measure`]); the static HTML report itself
 //! ([`html`]).
 
 pub mod analysis;
+pub mod channels;
 pub mod downsample;
 pub mod format;
 pub mod html;
+pub mod measure;
 pub mod metrics;
 pub mod pareto;
 pub mod plot;

@@ -50,10 +50,10 @@ const WHEEL_COLOURS: [RGBColor; 4] = [
 pub const MAX_SCATTER_POINTS: usize = 3000;
 const FONT: (&str, u32) = ("sans-serif", 14);
 /// Share of the width the time panels take; the μ-s plane has the rest.
-const TIME_PANELS_SHARE: (u32, u32) = (2, 3);
+pub(crate) const TIME_PANELS_SHARE: (u32, u32) = (2, 3);
 const MARGIN: u32 = 6;
 const Y_LABEL_WIDTH: u32 = 110;
-const CURSOR: RGBColor = RGBColor(200, 0, 0);
+pub(crate) const CURSOR: RGBColor = RGBColor(200, 0, 0);
 /// The shading of spans whose samples cannot be trusted, and of those that do not identify.
 const UNTRUSTED: RGBAColor = RGBAColor(213, 94, 0, 0.18);
 const NOT_IDENTIFYING: RGBAColor = RGBAColor(120, 120, 120, 0.15);
@@ -133,10 +133,10 @@ pub(crate) fn err<E: std::fmt::Debug>(e: E) -> PlotError {
     PlotError(format!("{e:?}"))
 }
 
-type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+pub(crate) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// Splits a series at NaN into drawable runs.
-fn runs(points: Vec<(f64, f64)>) -> Vec<Vec<(f64, f64)>> {
+pub(crate) fn runs(points: Vec<(f64, f64)>) -> Vec<Vec<(f64, f64)>> {
     let mut out = vec![Vec::new()];
     for p in points {
         if p.1.is_finite() {
@@ -160,7 +160,7 @@ pub fn full_range(a: &Analysis) -> (f64, f64) {
 }
 
 /// One panel's axes. [`Axes::over_time`] gives the time panels' defaults.
-struct Axes<'f> {
+pub(crate) struct Axes<'f> {
     caption: &'f str,
     x: Range<f64>,
     y: Range<f64>,
@@ -173,7 +173,7 @@ struct Axes<'f> {
 }
 
 impl<'f> Axes<'f> {
-    fn over_time(caption: &'f str, x: Range<f64>, y: Range<f64>) -> Self {
+    pub(crate) fn over_time(caption: &'f str, x: Range<f64>, y: Range<f64>) -> Self {
         Self {
             caption,
             x,
@@ -187,7 +187,7 @@ impl<'f> Axes<'f> {
     }
 }
 
-fn panel<'a, DB: DrawingBackend>(
+pub(crate) fn panel<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     axes: Axes<'_>,
 ) -> Result<Chart<'a, DB>, PlotError> {
@@ -213,7 +213,7 @@ fn panel<'a, DB: DrawingBackend>(
     Ok(chart)
 }
 
-fn lines<DB: DrawingBackend>(
+pub(crate) fn lines<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
     runs: Vec<Vec<(f64, f64)>>,
     style: ShapeStyle,
@@ -227,7 +227,7 @@ fn lines<DB: DrawingBackend>(
 }
 
 /// A vertical line at the cursor time across a time panel.
-fn cursor_line<DB: DrawingBackend>(
+pub(crate) fn cursor_line<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
     cursor: Option<f64>,
     y: Range<f64>,

@@ -13,7 +13,7 @@
 use std::sync::Arc;
 
 use roadid_core::{Config, Log};
-use roadid_io::{LogError, LogSummary, Origin, ParsedLog, SignalOrigin, Truth};
+use roadid_io::{LogError, LogSummary, Origin, ParsedLog, SignalOrigin, Table, Truth};
 use roadid_report::{Analysis, LogAxes};
 use roadid_sim::{simulate, SimOptions};
 
@@ -51,6 +51,9 @@ pub struct LoadedLog {
     /// The file the engineer opened, kept to read another of its channels (a big file is
     /// read only in the channels its mapping uses).
     pub file: Option<web_sys::File>,
+    /// A scenario's channels as the simulator writes them (brake pressures, engine torque,
+    /// the truth), to plot; `None` for a file.
+    pub simulated: Option<Arc<Table>>,
 }
 
 impl LoadedLog {
@@ -113,6 +116,12 @@ impl SignalRow {
 }
 
 impl LoadedLog {
+    /// The channels of its file, or of its simulation: what the channel panels plot
+    /// beside the estimator's signals. `None` for a file read only in its mapped channels.
+    pub fn channel_table(&self) -> Option<&Table> {
+        (self.parsed.as_ref().map(|p| &p.table)).or(self.simulated.as_deref())
+    }
+
     /// This log as a sweep scores it: its name, log and truth.
     pub fn scored(&self) -> roadid_tune::ScoredLog<'_> {
         roadid_tune::ScoredLog {
@@ -135,6 +144,7 @@ pub fn scenario_log(name: &str) -> Result<LoadedLog, WebError> {
         truth,
         summary: roadid_io::summarise(&sim.log, Vec::new(), &[]),
         axes: LogAxes::of(&sim.log),
+        simulated: Some(Arc::new(sim.to_table())),
         log: sim.log,
         signals: Vec::new(),
         origins: Vec::new(),
@@ -276,6 +286,7 @@ pub fn map_file(
         sha256,
         url: None,
         file: None,
+        simulated: None,
     })
 }
 

@@ -2,6 +2,7 @@
 //! tested natively. The components in [`crate::ui`] render it and dispatch to it.
 //!
 //! - [`log`]: the loaded log, where it came from and how its file was mapped.
+//! - [`channels`]: the channel panels and the measurement cursors' table.
 //! - [`parameters`]: the gate every edit goes through, and the stored configurations.
 //! - [`history`]: undo and redo.
 //! - [`run`]: which identification is on show while runs start, preview and finish.
@@ -11,6 +12,7 @@
 //! - [`share`]: the state a share link carries.
 //! - [`truth`]: truth the engineer marks on the log.
 
+pub mod channels;
 pub mod history;
 pub mod log;
 pub mod parameters;

@@ -5,6 +5,7 @@ use leptos::prelude::*;
 use crate::browser::files;
 use crate::domain::history::Shortcut;
 use crate::ui::buttons::{ExportResultButton, ReportButton, ShareButton};
+use crate::ui::channels::ChannelPanels;
 use crate::ui::estimator::EstimatorPanel;
 use crate::ui::hint::FirstVisitHint;
 use crate::ui::log::LogPanel;
@@ -64,6 +65,7 @@ pub fn App(analyser: Analyser) -> impl IntoView {
                 </div>
                 <ResultTable />
                 <PlotPanel />
+                <ChannelPanels />
                 <SegmentTable />
                 <ReplayPanel />
                 <MetricsPanel />

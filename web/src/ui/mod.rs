@@ -4,6 +4,7 @@
 
 pub mod app;
 pub mod buttons;
+pub mod channels;
 pub mod estimator;
 pub mod hint;
 pub mod log;

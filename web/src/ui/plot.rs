@@ -1,7 +1,8 @@
 //! The identification plot with a linked time axis: mouse wheel zooms about the pointer,
 //! drag pans, double-click resets; keys `+` `-` zoom, arrows pan, `0` resets. Moving over
 //! the time panels sets the cursor, shown on every panel and read out below; the μ-s plane
-//! then shows the window at the cursor. Shift-click sets the delta reference.
+//! then shows the window at the cursor. A click sets measurement cursor A, shift-click
+//! cursor B (the read-out's delta reference); the channel panels show both.
 
 use std::sync::Arc;
 
@@ -25,9 +26,13 @@ struct PlotState {
     /// The zoomed time range; `None`: the whole log.
     view_s: RwSignal<Option<(f64, f64)>>,
     cursor_s: RwSignal<Option<f64>>,
+    /// Cursor A (click) and B (shift-click, the delta reference).
+    cursor_a: RwSignal<Option<f64>>,
     reference_s: RwSignal<Option<f64>>,
     /// Where a drag started: the time under the pointer and the view then.
     drag_from: StoredValue<Option<(f64, (f64, f64))>>,
+    /// The view when the mouse button went down: a click that did not pan sets cursor A.
+    down_view: StoredValue<Option<(f64, f64)>>,
 }
 
 /// What was drawn last, to skip a redraw of the same picture (a preview's result in). It
@@ -94,10 +99,11 @@ impl PlotState {
         self.view_s.set(next);
     }
 
-    /// Shift-click sets the delta reference; shift-click off the time panels clears it.
+    /// Shift-click sets cursor B, the delta reference; a click that did not pan sets
+    /// cursor A. Either off the time panels clears it.
     fn on_click(self, ev: leptos::ev::MouseEvent) {
+        let at = self.time_at(&ev);
         if ev.shift_key() {
-            let at = self.time_at(&ev);
             self.reference_s.update(|r| {
                 *r = if r.is_some() && at.is_none() {
                     None
@@ -105,7 +111,16 @@ impl PlotState {
                     at
                 }
             });
+        } else if self.down_view.get_value() == Some(self.view()) {
+            self.cursor_a.set(at);
         }
+    }
+
+    fn on_down(self, ev: &leptos::ev::MouseEvent) {
+        let view = self.view();
+        self.down_view.set_value(Some(view));
+        self.drag_from
+            .set_value(self.time_at(ev).map(|t| (t, view)));
     }
 
     /// Draws the plot whenever what it shows changes, unless it is the picture on screen.
@@ -178,8 +193,10 @@ pub fn PlotPanel() -> impl IntoView {
         plotted,
         view_s: workbench.view_s,
         cursor_s: RwSignal::new(None),
-        reference_s: RwSignal::new(None),
+        cursor_a: workbench.cursor_a,
+        reference_s: workbench.cursor_b,
         drag_from: StoredValue::new(None),
+        down_view: StoredValue::new(None),
     };
     state.keep_view_if_it_fits();
     state.draw_on_change();
@@ -200,11 +217,11 @@ pub fn PlotPanel() -> impl IntoView {
         <div class="plot">
             <label for="wheel">"Wheel"</label>
             <select id="wheel" on:change=choose>{options.collect_view()}</select>
-            <span class="hint">"wheel: zoom · drag: pan · double-click or 0: reset · + − ← → · shift-click: delta reference"</span>
+            <span class="hint">"wheel: zoom · drag: pan · double-click or 0: reset · + − ← → · click: cursor A · shift-click: cursor B (delta reference)"</span>
             <canvas id="plot" node_ref=state.canvas width="1000" height="800" tabindex="0"
                 aria-label="identification plot; arrows pan, plus and minus zoom, 0 resets"
                 on:wheel=move |ev| state.on_wheel(ev)
-                on:mousedown=move |ev| state.drag_from.set_value(state.time_at(&ev).map(|t| (t, state.view())))
+                on:mousedown=move |ev| state.on_down(&ev)
                 on:mousemove=move |ev| state.on_move(ev)
                 on:mouseup=move |_| state.drag_from.set_value(None)
                 on:mouseleave=move |_| { state.drag_from.set_value(None); state.cursor_s.set(None) }

@@ -19,6 +19,7 @@ use roadid_io::{read_truth_marks, write_truth_marks, TruthMarks};
 use roadid_report::plot::Plotted;
 
 use crate::browser::{files, heap, storage, url};
+use crate::domain::channels::Layout;
 use crate::domain::history::Undo;
 use crate::domain::log::{open_parsed, scenario_log, with_dbc, DbcFile, LoadedLog, DEMO_SCENARIO};
 use crate::domain::parameters::{stored_config, STORAGE_KEY};
@@ -40,6 +41,12 @@ pub struct Workbench {
     /// The plot's zoomed time range \[s\]; `None`: the whole log. The segment table sets
     /// it too.
     pub view_s: RwSignal<Option<(f64, f64)>>,
+    /// The measurement cursors A (click) and B (shift-click) on the plots' time axis.
+    pub cursor_a: RwSignal<Option<f64>>,
+    pub cursor_b: RwSignal<Option<f64>>,
+    /// The channel panels under the plot ([`crate::domain::channels`]), kept in
+    /// `localStorage`.
+    pub channel_layout: RwSignal<Layout>,
     /// The truth marked on the open log ([`crate::domain::truth`]).
     pub marks: RwSignal<TruthMarks>,
     /// A note for the engineer that stays until a log is opened (what a share link did
@@ -51,6 +58,9 @@ pub struct Workbench {
     /// logs opened after them.
     pub dbcs: RwSignal<Vec<DbcFile>>,
 }
+
+/// Where the channel panels are kept.
+const LAYOUT_KEY: &str = "roadid.channel-panels";
 
 /// The workbench of the page, as [`Workbench::provide`] gave it.
 pub fn use_workbench() -> Workbench {
@@ -71,6 +81,13 @@ impl Workbench {
             error: RwSignal::new(None),
             plotted: RwSignal::new(Plotted::One(roadid_core::Wheel::FrontLeft)),
             view_s: RwSignal::new(None),
+            cursor_a: RwSignal::new(None),
+            cursor_b: RwSignal::new(None),
+            channel_layout: RwSignal::new(
+                storage::load(LAYOUT_KEY)
+                    .and_then(|text| Layout::from_json(&text))
+                    .unwrap_or_default(),
+            ),
             marks: RwSignal::new(TruthMarks::new()),
             notice: RwSignal::new(None),
             status: RwSignal::new(None),
@@ -106,6 +123,12 @@ impl Workbench {
                 false
             }
         }
+    }
+
+    /// Sets the channel panels, and keeps them for the next visit.
+    pub fn set_layout(self, layout: Layout) {
+        storage::save(LAYOUT_KEY, &layout.to_json());
+        self.channel_layout.set(layout);
     }
 
     /// Makes `log` the current log, with the truth marks kept for its file, if any.
