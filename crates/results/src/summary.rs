@@ -237,8 +237,8 @@ pub fn push_summary_rows(out: &mut Vec<u8>, log: &str, roads: &[String], outcome
             out.push(b',');
             text(out, outcome.status());
             out.push(b',');
-            // Empty figures: 7 fixed, one per road, one per flag.
-            let empty = 7 + roads.len() + FlagCounts::default().named().len();
+            // Empty figures: as many as an identified log's row has.
+            let empty = summary_fields(&WheelSummary::empty(roads.len()), roads).len();
             out.extend(std::iter::repeat_n(b',', empty));
             out.extend_from_slice(csv_field(&outcome.error().unwrap_or_default()).as_bytes());
             out.push(b'\n');
@@ -277,5 +277,35 @@ mod tests {
         }
         assert_eq!(quantile(&[], 0.5), None);
         assert_eq!(quantile(&[7.0], 0.95), Some(7.0));
+    }
+
+    /// Every row has the header's fields: an identified log's four, a failed one's and an
+    /// interrupted one's, the error in the last column.
+    #[test]
+    fn every_row_has_the_headers_fields() {
+        let roads = ["dry".to_string(), "wet".to_string()];
+        let header = summary_header(&roads);
+        let fields = header.trim_end().split(',').count();
+        let mut out = Vec::new();
+        let wheels = Box::new(std::array::from_fn(|_| WheelSummary::empty(roads.len())));
+        let outcomes = [
+            Outcome::Identified {
+                result: "a.csv".into(),
+                wheels,
+            },
+            Outcome::Failed {
+                error: "no data rows".into(),
+            },
+            Outcome::Interrupted,
+        ];
+        for outcome in &outcomes {
+            push_summary_rows(&mut out, "log", &roads, outcome);
+        }
+        let text = String::from_utf8(out).unwrap();
+        let rows: Vec<Vec<&str>> = text.lines().map(|l| l.split(',').collect()).collect();
+        assert_eq!(rows.len(), 4 + 1 + 1);
+        assert!(rows.iter().all(|r| r.len() == fields), "{text}");
+        assert_eq!(rows[4].last(), Some(&"no data rows"));
+        assert_eq!(rows[4][2], "failed");
     }
 }
