@@ -184,8 +184,9 @@ def test_a_dask_fleet_run_is_roadid_batch(log, tmp_path):
     for column in want.columns:
         if column in ("log", "result", "status", "error", "wheel"):
             continue
-        got = summary.loc[ok, column].to_numpy(dtype=float)
-        expected = want.loc[ok.to_numpy(), column].to_numpy(dtype=float)
+        got = pd.to_numeric(summary.loc[ok, column]).to_numpy(dtype=float)
+        # An empty field (no figure: mu_sliding_median of a wheel that never locked) is NaN.
+        expected = pd.to_numeric(want.loc[ok.to_numpy(), column].replace("", np.nan)).to_numpy(dtype=float)
         # summary.csv holds six significant digits.
         np.testing.assert_allclose(got, expected, rtol=5e-6, atol=1e-12, err_msg=column)
     for name in ["a", "b"]:
