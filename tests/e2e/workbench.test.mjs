@@ -595,6 +595,8 @@ test('an edit redraws the plotted wheel once, as its result draws it, and a repl
       }
     }).observe(document.querySelector('#metrics'), { subtree: true, childList: true, characterData: true });
   });
+  // The pictures compared below are without the dashed μmax of before the last edit.
+  await page.uncheck('#show-before');
   await countDraws();
   await page.selectOption('#wheel', '2'); // rear left: not the first wheel, so it is sent first
   await page.waitForFunction(() => window.__draws >= 1);
@@ -616,6 +618,14 @@ test('an edit redraws the plotted wheel once, as its result draws it, and a repl
   const editedFigures = await figuresNow();
   const edited = await picture();
   assert.notEqual(edited, before, 'the plot shows the new T');
+  assert.equal(await page.getAttribute('#plot', 'data-before'), 'false');
+  // The identification before the edit, dashed, on request; then off again.
+  await page.check('#show-before');
+  await page.waitForSelector('#plot[data-before="true"]');
+  assert.notEqual(await picture(), edited, 'the dashed μmax of before the edit is drawn');
+  await page.uncheck('#show-before');
+  await page.waitForSelector('#plot[data-before="false"]');
+  assert.equal(await picture(), edited, 'and taken away again');
   // A replay replaces the result: the plot follows it, not the run's preview.
   await page.evaluate(() => { window.__draws = 0; });
   await page.selectOption('#replay-speed', '10'); // the 10 s demo in 20 ticks of 50 ms
@@ -627,6 +637,7 @@ test('an edit redraws the plotted wheel once, as its result draws it, and a repl
   await page.reload();
   await page.waitForSelector('#plot[data-drawn="true"]', { timeout: 30_000 });
   assert.equal(await page.inputValue('#window'), '0.6');
+  await page.uncheck('#show-before');
   await countDraws();
   await page.selectOption('#wheel', '2');
   await page.waitForFunction(() => window.__draws >= 1);

@@ -10,7 +10,7 @@
 //!   ([`SERIES_COLOURS`], in order), named with its unit in the panel's caption. A panel's
 //!   y range is its own (`y`), or else that of its visible samples, padded by 5 % (±1
 //!   about a flat signal; 0 to 1 with none).
-//! - Cursor A is drawn solid, cursor B dashed, on every panel.
+//! - Cursor A is drawn solid, cursor B dashed, on every panel, as on the plot.
 
 use std::ops::Range;
 
@@ -18,7 +18,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::downsample::min_max;
-use crate::plot::{cursor_line, err, lines, panel, runs, Axes, PlotError, TIME_PANELS_SHARE};
+use crate::plot::{
+    err, lines, measurement_cursors, panel, runs, Axes, PlotError, TIME_PANELS_SHARE,
+};
 
 /// The series' colours, in order (Okabe–Ito, as the wheels').
 pub const SERIES_COLOURS: [RGBColor; 6] = [
@@ -67,26 +69,6 @@ fn auto_range(points: &[Vec<(f64, f64)>]) -> Range<f64> {
     lo - pad..hi + pad
 }
 
-/// A dashed vertical line at cursor B.
-fn dashed_line<DB: DrawingBackend>(
-    chart: &mut crate::plot::Chart<'_, DB>,
-    at: Option<f64>,
-    y: Range<f64>,
-) -> Result<(), PlotError> {
-    let Some(at) = at else { return Ok(()) };
-    let steps = 24;
-    let dy = (y.end - y.start) / f64::from(steps);
-    let dashes = (0..steps).step_by(2).map(|k| {
-        let y0 = y.start + f64::from(k) * dy;
-        PathElement::new(
-            vec![(at, y0), (at, y0 + dy)],
-            crate::plot::CURSOR.stroke_width(1),
-        )
-    });
-    chart.draw_series(dashes).map_err(err)?;
-    Ok(())
-}
-
 /// Draws `panels` over `view` with cursors A and B; see the module docs.
 pub fn draw_channels<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
@@ -124,8 +106,7 @@ pub fn draw_channels<DB: DrawingBackend>(
             let colour = SERIES_COLOURS[k % SERIES_COLOURS.len()];
             lines(&mut chart, runs(points), colour.stroke_width(1))?;
         }
-        cursor_line(&mut chart, cursors[0], y.clone())?;
-        dashed_line(&mut chart, cursors[1], y)?;
+        measurement_cursors(&mut chart, cursors, y)?;
     }
     Ok(())
 }
@@ -194,9 +175,8 @@ mod tests {
         for c in colours {
             assert!(svg.contains(&c), "{c}");
         }
-        assert!(
-            svg.matches("#C80000").count() >= 2 + 2 * 12,
-            "cursor A and B's dashes"
-        );
+        // Per panel, cursor A's line and at least two of B's dashes, in their colour.
+        let cursors = svg.matches("#282828").count();
+        assert!(cursors >= 2 * (1 + 2), "cursor A and B's dashes: {cursors}");
     }
 }

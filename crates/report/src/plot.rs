@@ -283,6 +283,45 @@ fn number(y: &f64) -> String {
     format!("{y:.2}")
 }
 
+/// What the identification plot draws beside its analysis: the measurement cursors A
+/// (solid) and B (dashed) on the time panels, and the identification before the last
+/// edit, its μmax dashed (drawn only where it is of the same log: the same time axis).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Overlay<'a> {
+    pub cursors: [Option<f64>; 2],
+    pub before: Option<&'a Analysis>,
+}
+
+/// The colour of the measurement cursors A and B (the hover cursor is [`CURSOR`]'s).
+pub(crate) const MEASURE: RGBColor = RGBColor(40, 40, 40);
+
+/// Cursor A as a solid line and B as a dashed one across a time panel of height `y`.
+pub(crate) fn measurement_cursors<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    [a, b]: [Option<f64>; 2],
+    y: Range<f64>,
+) -> Result<(), PlotError> {
+    if let Some(a) = a {
+        let line = [(a, y.start), (a, y.end)];
+        chart
+            .draw_series(LineSeries::new(line, MEASURE.stroke_width(1)))
+            .map_err(err)?;
+    }
+    if let Some(b) = b {
+        let line = [(b, y.start), (b, y.end)];
+        let dashed = DashedLineSeries::new(line, 6, 4, MEASURE.stroke_width(1));
+        chart.draw_series(dashed).map_err(err)?;
+    }
+    Ok(())
+}
+
+/// Whether `before` is of the same log as `now`: the same time axis.
+fn same_log(now: &Analysis, before: &Analysis) -> bool {
+    now.time_s.len() == before.time_s.len()
+        && now.time_s.first() == before.time_s.first()
+        && now.time_s.last() == before.time_s.last()
+}
+
 /// Draws the figure of the `plotted` wheel (or the four overlaid, a colour each) over the time range `view`; with a `cursor` time, a cursor line on the
 /// time panels, and the μ-s plane shows only the window [cursor − T, cursor] with the road
 /// recognised at the cursor drawn thick.
@@ -292,6 +331,19 @@ pub fn draw_identification<DB: DrawingBackend>(
     plotted: Plotted,
     view: (f64, f64),
     cursor: Option<f64>,
+) -> Result<(), PlotError> {
+    draw_identification_over(root, analysis, plotted, view, cursor, Overlay::default())
+}
+
+/// [`draw_identification`] with an [`Overlay`]: the measurement cursors and the
+/// identification before the last edit.
+pub fn draw_identification_over<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    analysis: &Analysis,
+    plotted: Plotted,
+    view: (f64, f64),
+    cursor: Option<f64>,
+    extra: Overlay<'_>,
 ) -> Result<(), PlotError> {
     root.fill(&WHITE).map_err(err)?;
     let overlay = plotted == Plotted::AllFour;
@@ -339,6 +391,7 @@ pub fn draw_identification<DB: DrawingBackend>(
     let caption = format!("vehicle speed (grey) and rim speed ω·R [m/s]{legend}");
     let mut speed = panel(&panels[0], Axes::over_time(&caption, x.clone(), 0.0..v_top))?;
     cursor_line(&mut speed, cursor, 0.0..v_top)?;
+    measurement_cursors(&mut speed, extra.cursors, 0.0..v_top)?;
     lines(
         &mut speed,
         decimate(&analysis.vehicle_speed_m_s, vx_index),
@@ -347,14 +400,16 @@ pub fn draw_identification<DB: DrawingBackend>(
     let axes = Axes::over_time("slip ratio and identified s_op", x.clone(), 0.0..0.4);
     let mut slip = panel(&panels[1], axes)?;
     cursor_line(&mut slip, cursor, 0.0..0.4)?;
+    measurement_cursors(&mut slip, extra.cursors, 0.0..0.4)?;
     let caption = "instantaneous |μ| = |Fx|/Fz; thick: a locked wheel's sliding μ";
     let axes = Axes::over_time(caption, x.clone(), 0.0..mu_top);
     let mut mu = panel(&panels[2], axes)?;
     cursor_line(&mut mu, cursor, 0.0..mu_top)?;
+    measurement_cursors(&mut mu, extra.cursors, 0.0..mu_top)?;
     let axes = Axes {
         x_desc: "time [s]",
         ..Axes::over_time(
-            "identified μmax and its band (grey: true; shaded: red untrusted, grey not identifying)",
+            "μmax and band (grey true, dashed before edit; red untrusted, grey not identifying)",
             x.clone(),
             0.0..mu_top,
         )
@@ -367,6 +422,8 @@ pub fn draw_identification<DB: DrawingBackend>(
         shade(&mut mu_max, &trust_spans(&points), 0.0..mu_top)?;
     }
     cursor_line(&mut mu_max, cursor, 0.0..mu_top)?;
+    measurement_cursors(&mut mu_max, extra.cursors, 0.0..mu_top)?;
+    let before = extra.before.filter(|b| same_log(analysis, b));
     let mut roads = Vec::new();
     for (k, &w) in shown.iter().enumerate() {
         let (s, ix) = series(w);
@@ -407,6 +464,14 @@ pub fn draw_identification<DB: DrawingBackend>(
                 decimate(band, index),
                 colour(w, ROAD_COLOURS[0]).stroke_width(1),
             )?;
+        }
+        if let Some(b) = before {
+            let (old, old_ix) = (&b.wheels[w.index()], b.block_indexes(w));
+            let style = colour(w, ROAD_COLOURS[0]).stroke_width(1);
+            for run in decimate(&old.mu_max, &old_ix[4]) {
+                let dashed = DashedLineSeries::new(run, 5, 4, style);
+                mu_max.draw_series(dashed).map_err(err)?;
+            }
         }
         lines(
             &mut mu_max,
@@ -791,6 +856,68 @@ mod tests {
         );
         assert!(all.contains("fl blue, fr orange"));
         assert!(!one.contains("fl blue"));
+    }
+
+    /// With an overlay: the measurement cursors on the four time panels (A a line, B
+    /// dashes, in their own colour), and the identification before an edit dashed in the
+    /// μmax panel, but only when it is of the same log.
+    #[test]
+    fn the_overlay_draws_the_cursors_and_the_identification_before() {
+        let sim = roadid_sim::simulate(
+            &roadid_sim::scenario("snow-braking").unwrap(),
+            roadid_sim::SimOptions::default(),
+        );
+        let config = roadid_core::Config::default();
+        let now = crate::analyse(&sim.log, &sim.truth(), &config).unwrap();
+        let mut edited = config.clone();
+        edited.estimator.window_s = 0.4;
+        let before = crate::analyse(&sim.log, &sim.truth(), &edited).unwrap();
+        let other_sim = roadid_sim::simulate(
+            &roadid_sim::scenario("ice-braking").unwrap(),
+            roadid_sim::SimOptions::default(),
+        );
+        let other = crate::analyse(&other_sim.log, &other_sim.truth(), &config).unwrap();
+        let draw = |extra: Overlay<'_>| {
+            let mut svg = String::new();
+            {
+                let root = SVGBackend::with_string(&mut svg, (1000, 860)).into_drawing_area();
+                let plotted = Plotted::One(Wheel::FrontLeft);
+                draw_identification_over(&root, &now, plotted, full_range(&now), None, extra)
+                    .unwrap();
+            }
+            svg
+        };
+        let plain = draw(Overlay::default());
+        let t = &now.time_s;
+        let cursors = [Some(t[t.len() / 4]), Some(t[t.len() / 2])];
+        let with_cursors = draw(Overlay {
+            cursors,
+            before: None,
+        });
+        let measure = |svg: &str| svg.matches("#282828").count();
+        assert_eq!(measure(&plain), 0);
+        assert!(
+            measure(&with_cursors) >= 4 * (1 + 2),
+            "{}",
+            measure(&with_cursors)
+        );
+        // The dashed μmax adds its dashes (segments) to the plot; another log's adds none.
+        let segments = |svg: &str| svg.matches("<polyline").count() + svg.matches("<line").count();
+        let dashed = draw(Overlay {
+            cursors: [None; 2],
+            before: Some(&before),
+        });
+        assert!(
+            segments(&dashed) > segments(&plain) + 10,
+            "{} vs {}",
+            segments(&dashed),
+            segments(&plain)
+        );
+        let elsewhere = draw(Overlay {
+            cursors: [None; 2],
+            before: Some(&other),
+        });
+        assert_eq!(segments(&elsewhere), segments(&plain));
     }
 
     #[test]

@@ -9,8 +9,9 @@ use std::sync::Arc;
 use leptos::html;
 use leptos::prelude::*;
 use plotters::prelude::IntoDrawingArea;
+use roadid_report::plot::{draw_identification_over, Overlay};
 use roadid_report::plot::{full_range, time_at_pixel, Plotted};
-use roadid_report::{draw_identification, Analysis};
+use roadid_report::Analysis;
 
 use crate::browser::canvas::Canvas;
 use crate::domain::view::{pan, readout, zoom};
@@ -22,6 +23,8 @@ struct PlotState {
     canvas: NodeRef<html::Canvas>,
     /// The analysis on show for the plotted wheel (the run's preview while it is ahead).
     shown: Signal<Option<Arc<Analysis>>>,
+    /// The identification before the last edit, drawn dashed.
+    before: Signal<Option<Arc<Analysis>>>,
     plotted: RwSignal<Plotted>,
     /// The zoomed time range; `None`: the whole log.
     view_s: RwSignal<Option<(f64, f64)>>,
@@ -36,8 +39,30 @@ struct PlotState {
 }
 
 /// What was drawn last, to skip a redraw of the same picture (a preview's result in). It
-/// holds the analysis, so that no other can take its address.
-type Picture = (Arc<Analysis>, Plotted, (f64, f64), Option<f64>);
+/// holds the analyses, so that no other can take their addresses.
+#[derive(Clone)]
+struct Picture {
+    analysis: Arc<Analysis>,
+    before: Option<Arc<Analysis>>,
+    plotted: Plotted,
+    view: (f64, f64),
+    cursor: Option<f64>,
+    measure: [Option<f64>; 2],
+}
+
+impl Picture {
+    fn same(&self, other: &Picture) -> bool {
+        let before = match (&self.before, &other.before) {
+            (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+            (None, None) => true,
+            _ => false,
+        };
+        Arc::ptr_eq(&self.analysis, &other.analysis)
+            && before
+            && (self.plotted, self.view, self.cursor, self.measure)
+                == (other.plotted, other.view, other.cursor, other.measure)
+    }
+}
 
 impl PlotState {
     fn full(self) -> (f64, f64) {
@@ -130,32 +155,36 @@ impl PlotState {
             let (Some(element), Some(analysis)) = (self.canvas.get(), self.shown.get()) else {
                 return;
             };
-            let picture = (
+            let picture = Picture {
                 analysis,
-                self.plotted.get(),
-                self.view(),
-                self.cursor_s.get(),
-            );
-            let same = drawn.with_value(|d| {
-                d.as_ref().is_some_and(|d| {
-                    Arc::ptr_eq(&d.0, &picture.0)
-                        && (d.1, d.2, d.3) == (picture.1, picture.2, picture.3)
-                })
-            });
-            if same {
+                before: self.before.get(),
+                plotted: self.plotted.get(),
+                view: self.view(),
+                cursor: self.cursor_s.get(),
+                measure: [self.cursor_a.get(), self.reference_s.get()],
+            };
+            if drawn.with_value(|d| d.as_ref().is_some_and(|d| d.same(&picture))) {
                 return;
             }
             let Some(backend) = Canvas::new(element.clone()) else {
                 return;
             };
             let root = backend.into_drawing_area();
-            let (a, plotted, v, cursor) = &picture;
-            match draw_identification(&root, a, *plotted, *v, *cursor) {
+            let p = &picture;
+            let overlay = Overlay {
+                cursors: p.measure,
+                before: p.before.as_deref(),
+            };
+            match draw_identification_over(&root, &p.analysis, p.plotted, p.view, p.cursor, overlay)
+            {
                 Err(e) => element.set_attribute("data-error", &e.to_string()).ok(),
                 Ok(()) => {
+                    let v = p.view;
                     element
                         .set_attribute("data-view", &format!("{:.4} {:.4}", v.0, v.1))
                         .ok();
+                    let before = p.before.is_some().to_string();
+                    element.set_attribute("data-before", &before).ok();
                     drawn.set_value(Some(picture));
                     element.set_attribute("data-drawn", "true").ok()
                 }
@@ -187,9 +216,15 @@ impl PlotState {
 pub fn PlotPanel() -> impl IntoView {
     let workbench = use_workbench();
     let (runs, plotted) = (workbench.runs, workbench.plotted);
+    let show_before = RwSignal::new(true);
     let state = PlotState {
         canvas: NodeRef::new(),
         shown: Signal::derive(move || runs.with(|r| r.shown(plotted.get()))),
+        before: Signal::derive(move || {
+            let shown = show_before.get();
+            runs.with(|r| r.figures(plotted.get()).and_then(|(_, before)| before))
+                .filter(|_| shown)
+        }),
         plotted,
         view_s: workbench.view_s,
         cursor_s: RwSignal::new(None),
@@ -217,6 +252,9 @@ pub fn PlotPanel() -> impl IntoView {
         <div class="plot">
             <label for="wheel">"Wheel"</label>
             <select id="wheel" on:change=choose>{options.collect_view()}</select>
+            <label><input type="checkbox" id="show-before" prop:checked=move || show_before.get()
+                on:change=move |ev| show_before.set(event_target_checked(&ev))/>
+                " before the last edit (dashed)"</label>
             <span class="hint">"wheel: zoom · drag: pan · double-click or 0: reset · + − ← → · click: cursor A · shift-click: cursor B (delta reference)"</span>
             <canvas id="plot" node_ref=state.canvas width="1000" height="800" tabindex="0"
                 aria-label="identification plot; arrows pan, plus and minus zoom, 0 resets"
