@@ -19,17 +19,19 @@ use plotters::prelude::*;
 
 use crate::downsample::min_max;
 use crate::plot::{
-    err, lines, measurement_cursors, panel, runs, Axes, PlotError, TIME_PANELS_SHARE,
+    err, lines, measurement_cursors, panel, runs, Axes, PlotError, ROAD_COLOURS, TIME_PANELS_SHARE,
+    WHEEL_COLOURS,
 };
 
-/// The series' colours, in order (Okabe–Ito, as the wheels').
+/// The series' colours, in order: the wheels' four, then two more of the roads' palette
+/// (Okabe–Ito, all of them).
 pub const SERIES_COLOURS: [RGBColor; 6] = [
-    RGBColor(0, 114, 178),
-    RGBColor(230, 159, 0),
-    RGBColor(0, 158, 115),
-    RGBColor(204, 121, 167),
-    RGBColor(86, 180, 233),
-    RGBColor(213, 94, 0),
+    WHEEL_COLOURS[0],
+    WHEEL_COLOURS[1],
+    WHEEL_COLOURS[2],
+    WHEEL_COLOURS[3],
+    ROAD_COLOURS[1],
+    ROAD_COLOURS[4],
 ];
 
 /// The height of one panel \[px\].

@@ -40,7 +40,7 @@ pub const ROAD_COLOURS: [RGBColor; 8] = [
 ];
 const TRUTH: RGBColor = RGBColor(120, 120, 120);
 /// A colour per wheel (fl fr rl rr) when all four are overlaid: Okabe–Ito again.
-const WHEEL_COLOURS: [RGBColor; 4] = [
+pub(crate) const WHEEL_COLOURS: [RGBColor; 4] = [
     RGBColor(0, 114, 178),
     RGBColor(230, 159, 0),
     RGBColor(0, 158, 115),
