@@ -734,6 +734,9 @@ test('hosted under a sub-path: ?log= and ?config= open shared files, a share lin
     // The share link carries the parameters and the log's URL; a fresh page restores both.
     await page.fill('#min-slip', '0.04');
     await page.press('#min-slip', 'Enter');
+    // A channel panel, which the link carries too.
+    await page.fill('#channel-search', 'pressure_rr');
+    await page.click('#channel-list li:first-child button:has-text("+ new panel")');
     await page.click('#share');
     const link = await page.inputValue('#share-link');
     assert.match(link, new RegExp(`^${hosted.base}#s=[A-Za-z0-9_-]+$`));
@@ -743,6 +746,8 @@ test('hosted under a sub-path: ?log= and ?config= open shared files, a share lin
     await other.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('joint.csv'));
     assert.equal(await other.inputValue('#window'), '0.3');
     assert.equal(await other.inputValue('#min-slip'), '0.04');
+    const panels = await other.$$eval('#channel-panels .chip', (c) => c.map((e) => e.firstChild.textContent));
+    assert.deepEqual(panels, ['brake_pressure_rr']);
     const names = await other.$$eval('#roads input', (inputs) => inputs.map((i) => i.value));
     assert.ok(names.includes('Eis <b>glatt</b>'), names.join(' | '));
     assert.equal(await other.$$eval('#roads b', (b) => b.length), 0, 'the name is text, not markup');

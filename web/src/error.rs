@@ -144,6 +144,8 @@ pub enum ShareLinkError {
     OtherVersion,
     #[error("share link: no configuration")]
     NoConfiguration,
+    #[error("share link: its channel panels are not a layout (at most 8 panels of 6 channels)")]
+    NotPanels,
     #[error(transparent)]
     Config(#[from] roadid_io::ConfigFileError),
 }

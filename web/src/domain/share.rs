@@ -3,10 +3,12 @@
 //! (the page's URL, fetching) is [`crate::browser::url`].
 //!
 //! Contract:
-//! - A share link's fragment is `#s=` and the state (the configuration, and the log's URL
-//!   when the log came from one) as JSON, deflated and base64url-encoded. The fragment
-//!   never reaches a server. [`encode`] and [`decode`] are inverse; the configuration is
-//!   validated by the core on the way in.
+//! - A share link's fragment is `#s=` and the state (the configuration, the log's URL
+//!   when the log came from one, and the channel panels) as JSON, deflated and
+//!   base64url-encoded. The fragment never reaches a server. [`encode`] and [`decode`] are
+//!   inverse; the configuration is validated by the core on the way in. A link without
+//!   panels (made before they were shared) carries none; panels that are not a layout
+//!   ([`Layout::from_json`]) are refused.
 //! - `?log=URL` and `?config=URL` open a log and a parameter set (JSON, DCM, CDFX or a
 //!   roadid report) from the same origin or a CORS-enabled one; relative URLs resolve
 //!   against the page.
@@ -20,6 +22,7 @@ use base64::Engine;
 use roadid_core::Config;
 use serde_json::{json, Value};
 
+use crate::domain::channels::Layout;
 use crate::error::ShareLinkError;
 
 /// Longest fragment read back, in characters.
@@ -36,6 +39,8 @@ const KEY: &str = "s=";
 pub struct SharedState {
     pub config: Config,
     pub log_url: Option<String>,
+    /// The channel panels; `None` from a link that has none.
+    pub panels: Option<Layout>,
 }
 
 /// The fragment (without `#`) of a share link for `state`.
@@ -44,6 +49,7 @@ pub fn encode(state: &SharedState) -> String {
         "v": 1,
         "config": serde_json::to_value(&state.config).unwrap_or(Value::Null),
         "log": state.log_url,
+        "panels": state.panels.as_ref().map(|p| serde_json::to_value(p).unwrap_or(Value::Null)),
     });
     let deflated = miniz_oxide::deflate::compress_to_vec(value.to_string().as_bytes(), 9);
     format!("{KEY}{}", URL_SAFE_NO_PAD.encode(deflated))
@@ -76,7 +82,15 @@ pub fn decode(fragment: &str) -> Result<Option<SharedState>, ShareLinkError> {
         .to_string();
     let config = roadid_io::read_config(&config, "share link")?;
     let log_url = value.get("log").and_then(Value::as_str).map(str::to_string);
-    Ok(Some(SharedState { config, log_url }))
+    let panels = match value.get("panels") {
+        None | Some(Value::Null) => None,
+        Some(p) => Some(Layout::from_json(&p.to_string()).ok_or(ShareLinkError::NotPanels)?),
+    };
+    Ok(Some(SharedState {
+        config,
+        log_url,
+        panels,
+    }))
 }
 
 /// The last path segment of a URL: the name a fetched file goes by.
@@ -105,6 +119,12 @@ mod tests {
         SharedState {
             config,
             log_url: Some("logs/winter test.csv".into()),
+            panels: Some(
+                Layout::default()
+                    .with_channel("file:brake_pressure_fl", None)
+                    .with_channel("input:vx", Some(0))
+                    .with_channel("result:mu_max_fl", None),
+            ),
         }
     }
 
@@ -139,6 +159,24 @@ mod tests {
         let mut bad = state();
         bad.config.estimator.window_s = -1.0;
         assert!(err(&encode(&bad)).contains("window"));
+    }
+
+    /// The panels travel with the link; a link of before them has none; panels that are
+    /// no layout are refused.
+    #[test]
+    fn the_channel_panels_travel_with_the_link() {
+        let link = |value: Value| {
+            let deflated = miniz_oxide::deflate::compress_to_vec(value.to_string().as_bytes(), 9);
+            format!("s={}", URL_SAFE_NO_PAD.encode(deflated))
+        };
+        let config = serde_json::to_value(Config::default()).unwrap();
+        let old = decode(&link(json!({"v": 1, "config": config, "log": null}))).unwrap();
+        assert_eq!(old.map(|s| s.panels), Some(None));
+        let shared = decode(&encode(&state())).unwrap().unwrap();
+        assert_eq!(shared.panels.unwrap().panels.len(), 2);
+        let nine = json!({"panels": vec![json!({"keys": ["input:vx"], "y": null}); 9]});
+        let refused = decode(&link(json!({"v": 1, "config": config, "panels": nine})));
+        assert_eq!(refused, Err(ShareLinkError::NotPanels));
     }
 
     #[test]

@@ -81,6 +81,7 @@ pub fn ShareButton() -> impl IntoView {
         let state = share::SharedState {
             config: workbench.config.get_untracked(),
             log_url: workbench.log.get_untracked().and_then(|l| l.url.clone()),
+            panels: Some(workbench.channel_layout.get_untracked()),
         };
         link.set(url::publish(&share::encode(&state)).unwrap_or_default());
     };

@@ -318,6 +318,9 @@ impl Workbench {
         match share::decode(&url::fragment()) {
             Ok(Some(shared)) => {
                 self.config.set(shared.config);
+                if let Some(panels) = shared.panels {
+                    self.set_layout(panels);
+                }
                 config_url = None;
                 if shared.log_url.is_none() && log_url.is_none() {
                     self.notice.set(Some(
