@@ -632,6 +632,10 @@ test('an edit redraws the plotted wheel once, as its result draws it, and a repl
   await page.click('#replay-play');
   await page.waitForFunction(() => document.querySelector('#replay')?.dataset.status === 'done', null, { timeout: 60_000 });
   assert.ok(await page.evaluate(() => window.__draws) > 1, 'the replay redraws the plot');
+  // The status line followed the replay: its ticks, then its end.
+  const during = await page.evaluate(() => window.__drawnWhile);
+  assert.ok(during.some((s) => /^replay at 10×: \d+\.\d\d s of \d+\.\d\d s/.test(s)), during.join(' | '));
+  assert.match(await page.textContent('#run-status'), /^replay done: \d+\.\d\d s of log/);
   // The same configuration after a reload (it is stored), drawn from the whole result:
   // the same picture of the rear left wheel as the preview drew.
   await page.reload();

@@ -52,6 +52,40 @@ impl Replay {
         self.log.log.time_s.first().copied().unwrap_or(0.0)
     }
 
+    /// The log time the replay has reached: its last sample fed, or the start.
+    pub fn at_s(&self) -> f64 {
+        let t = &self.log.log.time_s;
+        self.next
+            .checked_sub(1)
+            .and_then(|i| t.get(i))
+            .copied()
+            .unwrap_or(self.start_s())
+    }
+
+    /// The status line while it plays and once it is done, e.g. "replay at 10×: 3.20 s of
+    /// 10.00 s through the streaming estimator, as in the car".
+    pub fn status(&self, speed: &str) -> String {
+        let t = &self.log.log.time_s;
+        let (start, end) = (self.start_s(), t.last().copied().unwrap_or(0.0));
+        let pace = match speed {
+            "1" => "1×",
+            "10" => "10×",
+            _ => "full speed",
+        };
+        if self.done() {
+            format!(
+                "replay done: {:.2} s of log through the streaming estimator",
+                end - start
+            )
+        } else {
+            format!(
+                "replay at {pace}: {:.2} s of {:.2} s through the streaming estimator, as in the car",
+                self.at_s() - start,
+                end - start
+            )
+        }
+    }
+
     pub fn snapshot(&self) -> Analysis {
         self.builder
             .snapshot(&self.log.truth, self.estimator.skipped())
@@ -62,6 +96,31 @@ impl Replay {
 mod tests {
     use super::*;
     use crate::domain::log::scenario_log;
+
+    #[test]
+    fn the_status_says_how_far_the_replay_is() {
+        let log = Arc::new(scenario_log("snow-braking").unwrap());
+        let (t0, t_end) = (log.log.time_s[0], *log.log.time_s.last().unwrap());
+        let mut replay = Replay::new(log.clone(), &Config::default()).unwrap();
+        assert!(replay.status("10").starts_with("replay at 10×: 0.00 s of "));
+        replay.advance(t0 + 1.0, usize::MAX);
+        let at = replay.at_s() - t0;
+        assert!((at - 1.0).abs() <= 0.002, "{at}");
+        let want = format!("replay at 1×: {at:.2} s of {:.2} s", t_end - t0);
+        assert!(
+            replay.status("1").starts_with(&want),
+            "{}",
+            replay.status("1")
+        );
+        replay.advance(f64::INFINITY, usize::MAX);
+        assert_eq!(
+            replay.status("max"),
+            format!(
+                "replay done: {:.2} s of log through the streaming estimator",
+                t_end - t0
+            )
+        );
+    }
 
     #[test]
     fn a_replay_to_the_end_is_the_batch_result() {

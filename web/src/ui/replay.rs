@@ -1,6 +1,6 @@
 //! Replays the loaded log through the streaming estimator at 1×, 10× or as fast as it
-//! goes; the plots and figures grow as they would in the car. An edit or another log ends
-//! it (the whole-log result replaces it).
+//! goes; the plots and figures grow as they would in the car, and the status line says
+//! how far it is. An edit or another log ends it (the whole-log result replaces it).
 
 use std::cell::RefCell;
 use std::time::Duration;
@@ -43,6 +43,8 @@ fn play(workbench: Workbench, speed: &str, status: RwSignal<String>, timer: Time
         Err(e) => return workbench.fail(e),
     };
     let (per_tick_s, per_tick_samples) = pace(speed);
+    workbench.status.set(Some(replay.status(speed)));
+    let speed = speed.to_string();
     let clock = RefCell::new((replay.start_s(), replay));
     status.set("playing".into());
     let tick = move || {
@@ -52,6 +54,7 @@ fn play(workbench: Workbench, speed: &str, status: RwSignal<String>, timer: Time
         let done = replay.advance(*until, per_tick_samples);
         let snapshot = replay.snapshot();
         workbench.runs.update(|r| r.replayed(snapshot));
+        workbench.status.set(Some(replay.status(&speed)));
         if done {
             status.set("done".into());
             if let Some(handle) = timer.get_value() {
@@ -60,6 +63,19 @@ fn play(workbench: Workbench, speed: &str, status: RwSignal<String>, timer: Time
         }
     };
     timer.set_value(set_interval_with_handle(tick, TICK).ok());
+}
+
+/// The stop button: the replay ends where it is, and the status line says so.
+fn halt(workbench: Workbench, timer: Timer, status: RwSignal<String>) {
+    if timer.get_value().is_some() {
+        workbench.status.set(Some(
+            "replay stopped: the plot shows the log up to where it stopped; an edit runs the \
+             whole log again"
+                .into(),
+        ));
+    }
+    stop(timer);
+    status.set("stopped".into());
 }
 
 #[component]
@@ -85,7 +101,7 @@ pub fn ReplayPanel() -> impl IntoView {
                 <option value="max">"as fast as possible"</option>
             </select>
             <button type="button" id="replay-play" on:click=start>"play"</button>
-            <button type="button" id="replay-stop" on:click=move |_| { stop(timer); status.set("stopped".into()) }>"stop"</button>
+            <button type="button" id="replay-stop" on:click=move |_| halt(workbench, timer, status)>"stop"</button>
             <span class="status">{move || status.get()}</span>
         </div>
     }
