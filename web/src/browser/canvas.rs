@@ -145,3 +145,16 @@ fn pixels(length: f64) -> u32 {
         0
     }
 }
+
+/// The time under the mouse event `ev` on `canvas`, whose time panels show `view`, if it
+/// is over them: the canvas's pixels as drawn, however CSS scales it on the page.
+pub fn time_under(
+    canvas: &HtmlCanvasElement,
+    ev: &web_sys::MouseEvent,
+    view: (f64, f64),
+) -> Option<f64> {
+    let rect = canvas.get_bounding_client_rect();
+    let scale = f64::from(canvas.width()) / rect.width().max(1.0);
+    let x = (f64::from(ev.client_x()) - rect.left()) * scale;
+    roadid_report::plot::time_at_pixel(canvas.width(), view, x)
+}

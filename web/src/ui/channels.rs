@@ -11,10 +11,9 @@ use leptos::prelude::*;
 use plotters::prelude::IntoDrawingArea;
 use roadid_report::channels::{draw_channels, ChannelPanel, ChannelSeries, PANEL_HEIGHT_PX};
 use roadid_report::format::significant;
-use roadid_report::plot::time_at_pixel;
 use roadid_report::Analysis;
 
-use crate::browser::canvas::Canvas;
+use crate::browser::canvas::{time_under, Canvas};
 use crate::domain::channels::{available, cursor_rows, search, ChannelIndex, Layout};
 use crate::domain::log::LoadedLog;
 use crate::domain::view::zoom;
@@ -187,11 +186,7 @@ fn ChannelCanvas() -> impl IntoView {
         draw(&element, &log, analysis.as_ref(), &layout, view, cursors);
     });
     let time_at = move |ev: &leptos::ev::MouseEvent| {
-        let element = canvas.get_untracked()?;
-        let rect = element.get_bounding_client_rect();
-        let scale = f64::from(element.width()) / rect.width().max(1.0);
-        let x = (f64::from(ev.client_x()) - rect.left()) * scale;
-        time_at_pixel(element.width(), workbench.shown_view()?, x)
+        time_under(&canvas.get_untracked()?, ev, workbench.shown_view()?)
     };
     let click = move |ev: leptos::ev::MouseEvent| {
         let cursor = if ev.shift_key() {

@@ -10,10 +10,10 @@ use leptos::html;
 use leptos::prelude::*;
 use plotters::prelude::IntoDrawingArea;
 use roadid_report::plot::{draw_identification_over, Overlay};
-use roadid_report::plot::{full_range, time_at_pixel, Plotted};
+use roadid_report::plot::{full_range, Plotted};
 use roadid_report::Analysis;
 
-use crate::browser::canvas::Canvas;
+use crate::browser::canvas::{time_under, Canvas};
 use crate::domain::view::{pan, readout, zoom};
 use crate::ui::workbench::use_workbench;
 
@@ -76,11 +76,7 @@ impl PlotState {
     /// The time under the mouse, if it is over the time panels (the canvas may be scaled
     /// by CSS).
     fn time_at(self, ev: &leptos::ev::MouseEvent) -> Option<f64> {
-        let element = self.canvas.get_untracked()?;
-        let rect = element.get_bounding_client_rect();
-        let scale = f64::from(element.width()) / rect.width().max(1.0);
-        let x = (f64::from(ev.client_x()) - rect.left()) * scale;
-        time_at_pixel(element.width(), self.view(), x)
+        time_under(&self.canvas.get_untracked()?, ev, self.view())
     }
 
     fn on_wheel(self, ev: leptos::ev::WheelEvent) {
