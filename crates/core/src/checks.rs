@@ -183,7 +183,8 @@ impl VehicleChecks {
                 flags |= SampleFlags::STALE_INPUT;
             }
             if self.tolerance > 0.0 {
-                let (balanced, gain) = self.balance(&prev, sample, dt);
+                let a_wheel_locked = locked.contains(&true);
+                let (balanced, gain) = self.balance(&prev, sample, dt, a_wheel_locked);
                 torque_gain = gain;
                 if !balanced {
                     flags |= SampleFlags::FORCE_BALANCE;
@@ -269,8 +270,15 @@ impl VehicleChecks {
     }
 
     /// Updates the filtered balance and the gains: whether the balance holds with the
-    /// gain in force, and that gain.
-    fn balance(&mut self, prev: &Previous, sample: &VehicleSample, dt: f64) -> (bool, f64) {
+    /// gain in force, and that gain. With `a_wheel_locked` the sample stays out of the
+    /// gains' fits.
+    fn balance(
+        &mut self,
+        prev: &Previous,
+        sample: &VehicleSample,
+        dt: f64,
+        a_wheel_locked: bool,
+    ) -> (bool, f64) {
         let (torque, needed) = self.sides(prev, sample, dt);
         let alpha = dt / (BALANCE_TIME_CONSTANT_S + dt);
         let b = self.balance.get_or_insert(Balance {
@@ -288,10 +296,7 @@ impl VehicleChecks {
         );
         let moving = sample.vehicle_speed_m_s >= self.min_speed_m_s;
         let weight = self.mass_kg * GRAVITY_M_S2;
-        let fits = settled
-            && moving
-            && u.abs() >= GAIN_MIN_FORCE_G * weight
-            && !self.locked(sample).contains(&true);
+        let fits = settled && moving && u.abs() >= GAIN_MIN_FORCE_G * weight && !a_wheel_locked;
         let fit = if u < 0.0 {
             &mut self.braking_gain
         } else {
