@@ -27,6 +27,8 @@
 //!   sample after the one it gives, so it is causal. Before the first update, and where
 //!   the speed or `a_x` is missing for longer than [`MAX_HOLD_S`], the logged value is
 //!   kept.
+//! - [`fused_if_needed`] is both, over one integral of `a_x`, for a speed that needs it:
+//!   what the log reader calls.
 //! - A missing `a_x` sample counts as the last finite one; a missing speed sample is no
 //!   update. Everything is total: NaN in, no panic.
 
@@ -265,22 +267,47 @@ fn fit_lag(
 pub fn speed_timing(time_s: &[f64], speed_m_s: &[f64], accel_m_s2: &[f64]) -> SpeedTiming {
     let n = time_s.len().min(speed_m_s.len());
     let (time_s, speed) = (&time_s[..n], &speed_m_s[..n]);
+    timing_over(time_s, speed, &accel_integral(time_s, accel_m_s2))
+}
+
+/// The fused speed where the logged one is slow or late ([`SpeedTiming::needs_fusion`]),
+/// with its timing: [`speed_timing`] and [`fuse_speed`] over one integral of `a_x`.
+/// `None` for a speed that needs none.
+pub fn fused_if_needed(
+    time_s: &[f64],
+    speed_m_s: &[f64],
+    accel_m_s2: &[f64],
+) -> Option<(Vec<f64>, SpeedTiming)> {
+    let n = time_s.len().min(speed_m_s.len());
+    let (time_s, speed) = (&time_s[..n], &speed_m_s[..n]);
+    let integral = accel_integral(time_s, accel_m_s2);
+    let timing = timing_over(time_s, speed, &integral);
+    timing.needs_fusion().then(|| {
+        (
+            fused_over(time_s, speed, accel_m_s2, &integral, &timing),
+            timing,
+        )
+    })
+}
+
+/// [`speed_timing`] of a speed as long as the time, with `a_x`'s integral.
+fn timing_over(time_s: &[f64], speed: &[f64], integral: &[f64]) -> SpeedTiming {
+    let n = time_s.len();
     // The median interval, of at most 10 000 spread over the log.
     let every = (n / 10_000).max(1);
     let steps: Vec<f64> = (time_s.windows(2).step_by(every))
         .map(|p| p[1] - p[0])
         .collect();
     let sample_s = median(steps).unwrap_or(0.0);
-    let integral = accel_integral(time_s, accel_m_s2);
     let ups = updates(speed);
-    let update_period_s = update_period(time_s, speed, &integral, &ups);
+    let update_period_s = update_period(time_s, speed, integral, &ups);
     let pairs = pairs(time_s, speed, &ups);
     let (lag_s, accel_bias_m_s2) = if pairs.is_empty() {
         (0.0, 0.0)
     } else {
         // A lag is claimed only where it explains a good share of what no lag leaves:
         // noise alone moves the best lag about, but hardly lowers the residual.
-        let (best, none) = fit_lag(time_s, speed, &integral, &pairs);
+        let (best, none) = fit_lag(time_s, speed, integral, &pairs);
         if best.residual <= LAG_EXPLAINS * none.residual {
             (best.lag_s, best.bias_m_s2)
         } else {
@@ -303,7 +330,25 @@ pub fn fuse_speed(
     timing: &SpeedTiming,
 ) -> Vec<f64> {
     let n = time_s.len().min(speed_m_s.len());
-    let integral = accel_integral(&time_s[..n], accel_m_s2);
+    let (time_s, speed) = (&time_s[..n], &speed_m_s[..n]);
+    fused_over(
+        time_s,
+        speed,
+        accel_m_s2,
+        &accel_integral(time_s, accel_m_s2),
+        timing,
+    )
+}
+
+/// [`fuse_speed`] of a speed as long as the time, with `a_x`'s integral.
+fn fused_over(
+    time_s: &[f64],
+    speed_m_s: &[f64],
+    accel_m_s2: &[f64],
+    integral: &[f64],
+    timing: &SpeedTiming,
+) -> Vec<f64> {
+    let n = time_s.len();
     let (lag, bias) = (timing.lag_s, timing.accel_bias_m_s2);
     let mut last: Option<(f64, f64, f64)> = None; // (v_k, t_k − L, A(t_k − L))
     let mut last_accel_s = f64::NEG_INFINITY;
@@ -316,7 +361,7 @@ pub fn fuse_speed(
             let new = v.is_finite() && last.is_none_or(|(v_k, _, _)| v != v_k);
             if new {
                 let at = t - lag;
-                last = Some((v, at, integral_at(&time_s[..n], &integral, at, i)));
+                last = Some((v, at, integral_at(time_s, integral, at, i)));
             }
             match last {
                 Some((v_k, at, a_k))
@@ -408,6 +453,19 @@ mod tests {
                 .fold(0.0, f64::max);
             assert!(held > 0.3, "the logged speed is off by {held} m/s");
         }
+    }
+
+    #[wasm_bindgen_test(unsupported = test)]
+    fn fused_if_needed_is_the_check_and_the_fusion_together() {
+        let (time, _, logged, ax) = stop(1000.0, 10.0, 0.1, 0.05);
+        let timing = speed_timing(&time, &logged, &ax);
+        let apart = fuse_speed(&time, &logged, &ax, &timing);
+        let (together, same_timing) = fused_if_needed(&time, &logged, &ax).unwrap();
+        assert_eq!(same_timing, timing);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&together), bits(&apart));
+        let (time, _, logged, ax) = stop(1000.0, 1000.0, 0.0, 0.0);
+        assert!(fused_if_needed(&time, &logged, &ax).is_none());
     }
 
     #[wasm_bindgen_test(unsupported = test)]

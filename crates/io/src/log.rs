@@ -487,10 +487,9 @@ fn fused_if_slow(time_s: &[f64], vx: Resolved, ax: &Resolved) -> Resolved {
     else {
         return vx;
     };
-    let timing = fusion::speed_timing(time_s, &vx.0, &ax.0);
-    if !timing.needs_fusion() {
+    let Some((fused, timing)) = fusion::fused_if_needed(time_s, &vx.0, &ax.0) else {
         return vx;
-    }
+    };
     let period = (timing.update_period_s).map_or(String::new(), |p| {
         format!("updates every {} s, ", round_ms(p))
     });
@@ -500,7 +499,6 @@ fn fused_if_slow(time_s: &[f64], vx: Resolved, ax: &Resolved) -> Resolved {
         round_ms(timing.lag_s),
         -timing.accel_bias_m_s2,
     );
-    let fused = fusion::fuse_speed(time_s, &vx.0, &ax.0, &timing);
     let channel = channel.clone();
     (fused, Origin::Fused { channel, how })
 }
