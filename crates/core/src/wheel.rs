@@ -31,6 +31,11 @@ impl Wheel {
         }
     }
 
+    /// The wheel whose [`Wheel::code`] is `code`, if any.
+    pub fn from_code(code: &str) -> Option<Wheel> {
+        Wheel::ALL.into_iter().find(|w| w.code() == code)
+    }
+
     /// The wheel's place in per-wheel arrays (0 for fl … 3 for rr).
     pub fn index(self) -> usize {
         self as usize

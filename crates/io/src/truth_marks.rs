@@ -136,8 +136,7 @@ impl Mark {
         if let Some(mu) = self.mu_max.filter(|&m| !(m > 0.0 && m <= 2.0)) {
             return Some(MarkProblem::MuMax(mu));
         }
-        let unknown = (self.wheels.iter().flatten())
-            .find(|c| !Wheel::ALL.iter().any(|w| w.code() == c.as_str()));
+        let unknown = (self.wheels.iter().flatten()).find(|c| Wheel::from_code(c).is_none());
         unknown.map(|w| MarkProblem::UnknownWheel(w.clone()))
     }
 }
