@@ -153,7 +153,12 @@ pub(crate) fn runs(points: Vec<(f64, f64)>) -> Vec<Vec<(f64, f64)>> {
 
 /// The log's full time range, or (0, 1) for an empty log.
 pub fn full_range(a: &Analysis) -> (f64, f64) {
-    match (a.time_s.first(), a.time_s.last()) {
+    time_range(&a.time_s)
+}
+
+/// The range of the times `time_s` (non-decreasing), or (0, 1) for less than a span.
+pub fn time_range(time_s: &[f64]) -> (f64, f64) {
+    match (time_s.first(), time_s.last()) {
         (Some(&t0), Some(&t1)) if t1 > t0 => (t0, t1),
         _ => (0.0, 1.0),
     }

@@ -8,7 +8,8 @@
 //!   that signal (measured, derived or fused: the signal table says which), `result:NAME_W`
 //!   an identified series of wheel `W` (`slip`, `mu`, `mu_max`, `mu_max_lo`, `mu_max_hi`,
 //!   `mu_sliding`, `confidence`). [`available`] lists the log's, [`ChannelIndex::values`]
-//!   resolves one; a key the log does not have resolves to none (a layout kept from another
+//!   resolves one (borrowing its values where they are kept), [`channel_name`] is a key's
+//!   name without its kind; a key the log does not have resolves to none (a layout kept from another
 //!   log shows what it can).
 //! - [`Layout`] is the panels: each a list of keys and an optional y range. It is kept in
 //!   `localStorage` as JSON ([`Layout::to_json`], [`Layout::from_json`]: unreadable text
@@ -67,7 +68,12 @@ pub struct ChannelIndex<'a> {
     pub analysis: Option<&'a Arc<Analysis>>,
 }
 
-fn series(s: &WheelSeries, name: &str) -> Option<Vec<f64>> {
+/// A key's channel name, its kind left off: `brake_pressure_fl` of `file:brake_pressure_fl`.
+pub fn channel_name(key: &str) -> &str {
+    key.split_once(':').map_or(key, |(_, name)| name)
+}
+
+fn series<'a>(s: &'a WheelSeries, name: &str) -> Option<&'a [f64]> {
     let column = match name {
         "slip" => &s.slip,
         "mu" => &s.mu,
@@ -78,14 +84,11 @@ fn series(s: &WheelSeries, name: &str) -> Option<Vec<f64>> {
         "confidence" => &s.confidence,
         _ => return None,
     };
-    Some(column.clone())
+    Some(column)
 }
 
-fn input(log: &roadid_core::Log, signal: &str) -> Option<Vec<f64>> {
-    let wheel = |prefix: &str| {
-        let code = signal.strip_prefix(prefix)?;
-        Wheel::ALL.into_iter().find(|w| w.code() == code)
-    };
+fn input<'a>(log: &'a roadid_core::Log, signal: &str) -> Option<&'a [f64]> {
+    let wheel = |prefix: &str| Wheel::from_code(signal.strip_prefix(prefix)?);
     let column = match signal {
         "vx" => &log.vehicle_speed_m_s,
         "ax" => &log.longitudinal_accel_m_s2,
@@ -95,33 +98,33 @@ fn input(log: &roadid_core::Log, signal: &str) -> Option<Vec<f64>> {
             _ => return None,
         },
     };
-    Some(column.clone())
+    Some(column)
 }
 
-impl ChannelIndex<'_> {
-    fn table(&self) -> Option<&Table> {
+impl<'a> ChannelIndex<'a> {
+    fn table(&self) -> Option<&'a Table> {
         self.log.channel_table()
     }
 
     /// The values of the channel `key` on the log's time axis, and its unit.
-    pub fn values(&self, key: &str) -> Option<(Vec<f64>, String)> {
+    pub fn values(&self, key: &str) -> Option<(&'a [f64], &'a str)> {
         let (kind, name) = key.split_once(':')?;
         let n = self.log.log.len();
         let found = match kind {
             "file" => {
                 let channel = self.table()?.channel(name)?;
-                Some((channel.numbers()?.to_vec(), channel.unit.clone()))
+                Some((channel.numbers()?, channel.unit.as_str()))
             }
             "input" => {
                 let unit = INPUTS.iter().find(|(s, _)| *s == name)?.1;
-                Some((input(&self.log.log, name)?, unit.to_string()))
+                Some((input(&self.log.log, name)?, unit))
             }
             "result" => {
                 let (series_name, code) = name.rsplit_once('_')?;
-                let wheel = Wheel::ALL.into_iter().find(|w| w.code() == code)?;
-                let a = self.analysis?;
+                let wheel = Wheel::from_code(code)?;
+                let a: &'a Analysis = self.analysis?;
                 let s = a.wheels.get(wheel.index())?;
-                Some((series(s, series_name)?, String::new()))
+                Some((series(s, series_name)?, ""))
             }
             _ => None,
         };
@@ -281,18 +284,15 @@ pub fn cursor_rows(
         let Some((values, unit)) = index.values(key) else {
             continue;
         };
-        let at = |c: Option<f64>| c.and_then(|t| value_at(time, &values, t));
+        let at = |c: Option<f64>| c.and_then(|t| value_at(time, values, t));
         rows.push(CursorRow {
-            label: key
-                .split_once(':')
-                .map_or(key.as_str(), |(_, n)| n)
-                .to_string(),
-            unit,
+            label: channel_name(key).to_string(),
+            unit: unit.to_string(),
             at_a: at(a),
             at_b: at(b),
             stats: a
                 .zip(b)
-                .and_then(|(a, b)| Stats::between(time, &values, a, b)),
+                .and_then(|(a, b)| Stats::between(time, values, a, b)),
         });
     }
     rows
@@ -321,12 +321,9 @@ mod tests {
             analysis: None,
         };
         let (vx, unit) = index.values("input:vx").unwrap();
-        assert_eq!(
-            (vx, unit.as_str()),
-            (log.log.vehicle_speed_m_s.clone(), "m/s")
-        );
+        assert_eq!((vx, unit), (&log.log.vehicle_speed_m_s[..], "m/s"));
         let (torque, _) = index.values("input:torque_rl").unwrap();
-        assert_eq!(torque, log.log.wheel_torque_nm[2]);
+        assert_eq!(torque, &log.log.wheel_torque_nm[2][..]);
         // No analysis yet: no result; an unknown key: none.
         assert!(index.values("result:mu_fl").is_none());
         assert!(index.values("file:no such channel").is_none());

@@ -11,10 +11,11 @@ use leptos::prelude::*;
 use plotters::prelude::IntoDrawingArea;
 use roadid_report::channels::{draw_channels, ChannelPanel, ChannelSeries, PANEL_HEIGHT_PX};
 use roadid_report::format::significant;
+use roadid_report::plot::time_range;
 use roadid_report::Analysis;
 
 use crate::browser::canvas::{time_under, Canvas};
-use crate::domain::channels::{available, cursor_rows, search, ChannelIndex, Layout};
+use crate::domain::channels::{available, channel_name, cursor_rows, search, ChannelIndex, Layout};
 use crate::domain::log::LoadedLog;
 use crate::domain::view::zoom;
 use crate::error::WebError;
@@ -22,14 +23,6 @@ use crate::ui::workbench::{use_workbench, Workbench};
 
 /// At most this many channels are listed for a search.
 const LISTED: usize = 40;
-
-/// The log's time range, or (0, 1) for none.
-fn full_range(log: &LoadedLog) -> (f64, f64) {
-    match (log.log.time_s.first(), log.log.time_s.last()) {
-        (Some(&a), Some(&b)) if b > a => (a, b),
-        _ => (0.0, 1.0),
-    }
-}
 
 impl Workbench {
     /// The identification the channel panels take their `result:` series from.
@@ -40,7 +33,11 @@ impl Workbench {
     /// The time range the plot shows.
     fn shown_view(self) -> Option<(f64, f64)> {
         let log = self.log.get()?;
-        Some(self.view_s.get().unwrap_or_else(|| full_range(&log)))
+        Some(
+            self.view_s
+                .get()
+                .unwrap_or_else(|| time_range(&log.log.time_s)),
+        )
     }
 }
 
@@ -117,7 +114,7 @@ fn PanelList() -> impl IntoView {
             .map(|(p, spec)| {
                 let chips = (spec.keys.iter().cloned())
                     .map(|key| {
-                        let label = key.split_once(':').map_or(key.clone(), |(_, n)| n.to_string());
+                        let label = channel_name(&key).to_string();
                         let remove = move |_| {
                             let layout = workbench.channel_layout.get_untracked();
                             workbench.set_layout(layout.without_channel(p, &key));
@@ -208,7 +205,7 @@ fn ChannelCanvas() -> impl IntoView {
         let factor = if ev.delta_y() > 0.0 { 1.25 } else { 0.8 };
         workbench
             .view_s
-            .set(Some(zoom(view, full_range(&log), at, factor)));
+            .set(Some(zoom(view, time_range(&log.log.time_s), at, factor)));
     };
     let hidden = move || workbench.channel_layout.with(|l| l.panels.is_empty());
     view! {
@@ -228,21 +225,14 @@ fn draw(
     cursors: [Option<f64>; 2],
 ) {
     let index = ChannelIndex { log, analysis };
-    let resolved: Vec<Vec<(String, Vec<f64>, String)>> = (layout.panels.iter())
-        .map(|p| {
-            (p.keys.iter())
+    let panels: Vec<ChannelPanel<'_>> = (layout.panels.iter())
+        .map(|spec| ChannelPanel {
+            series: (spec.keys.iter())
                 .filter_map(|k| {
                     let (values, unit) = index.values(k)?;
-                    let name = k.split_once(':').map_or(k.as_str(), |(_, n)| n);
-                    Some((name.to_string(), values, unit))
+                    let name = channel_name(k);
+                    Some(ChannelSeries { name, unit, values })
                 })
-                .collect()
-        })
-        .collect();
-    let panels: Vec<ChannelPanel<'_>> = (resolved.iter().zip(&layout.panels))
-        .map(|(series, spec)| ChannelPanel {
-            series: (series.iter())
-                .map(|(name, values, unit)| ChannelSeries { name, unit, values })
                 .collect(),
             y: spec.y,
         })
