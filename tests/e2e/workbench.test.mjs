@@ -51,8 +51,8 @@ async function writeWithoutTruth(from, to) {
   await writeFile(to, lines.map((l) => l.split(',').slice(0, 11).join(',')).join('\n'));
 }
 
-async function openWorkbench() {
-  const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
+async function openWorkbench(viewport = { width: 1400, height: 1000 }) {
+  const page = await browser.newPage({ viewport });
   const errors = [];
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
   page.on('pageerror', (e) => errors.push(String(e)));
@@ -109,20 +109,68 @@ test('the demo opens with an identification, a drawn plot and no console errors'
   await page.close();
 });
 
-test('an invalid forgetting factor shows an error and keeps the result', async () => {
+test('at 1024×768 nothing scrolls sideways and the plot is drawn at its size in text of 11 px or more; a wider window redraws it wider', async () => {
+  const page = await browser.newPage({ viewport: { width: 1024, height: 768 } });
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(String(e)));
+  // Every font the page's canvases are given, as the 2D context is told it.
+  await page.addInitScript(() => {
+    const font = Object.getOwnPropertyDescriptor(CanvasRenderingContext2D.prototype, 'font');
+    window.canvasFonts = new Set();
+    Object.defineProperty(CanvasRenderingContext2D.prototype, 'font', {
+      get() { return font.get.call(this); },
+      set(v) { window.canvasFonts.add(v); font.set.call(this, v); },
+    });
+  });
+  await page.goto(base);
+  await page.waitForSelector('#plot[data-drawn="true"]', { timeout: 30_000 });
+  const layout = () => page.evaluate(() => {
+    const plot = document.querySelector('#plot');
+    const channels = document.querySelector('#channels-plot');
+    return { scroll: document.documentElement.scrollWidth, inner: innerWidth, width: plot.width,
+      css: plot.getBoundingClientRect().width, channels: channels.width };
+  });
+  let l = await layout();
+  assert.equal(l.scroll, l.inner, JSON.stringify(l));
+  assert.ok(Math.abs(l.width - l.css) <= 1 && l.width < 1000, JSON.stringify(l));
+  assert.equal(l.channels, l.width, 'the channel panels share the plot\'s width, so the time axes line up');
+  const sizes = await page.evaluate(() => [...window.canvasFonts].map((f) => Number(/(\d+(?:\.\d+)?)px/.exec(f)?.[1])));
+  assert.ok(sizes.length > 0 && Math.min(...sizes) >= 11, JSON.stringify(sizes));
+  await page.setViewportSize({ width: 1400, height: 1000 });
+  await page.waitForFunction((w) => document.querySelector('#plot').width > w + 300, l.width);
+  await page.waitForSelector('#plot[data-drawn="true"]');
+  l = await layout();
+  assert.ok(Math.abs(l.width - l.css) <= 1 && l.channels === l.width, JSON.stringify(l));
+  assert.ok(await inkShare(page) > 0.02);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('an invalid forgetting factor shows an error beside it and keeps the result', async () => {
   const { page, errors } = await openWorkbench();
   await page.fill('#forgetting-factor', '1.5');
   await page.press('#forgetting-factor', 'Enter');
   await page.locator('#forgetting-factor').blur();
-  await page.waitForSelector('#error:not([hidden])');
-  assert.match(await page.textContent('#error'), /forgetting factor λ: 1.5 is outside/);
+  await page.waitForSelector('#forgetting-factor-error:not([hidden])');
+  assert.equal(await page.textContent('#forgetting-factor-error'), 'forgetting factor λ: 1.5 is outside (0, 1]');
   assert.equal(await page.getAttribute('#forgetting-factor', 'aria-invalid'), 'true');
+  // A second refused field keeps its own reason, in the page's words; the first stays.
+  const lf = Number(await page.inputValue('#cg-front'));
+  await page.fill('#wheelbase', String(lf - 0.15));
+  await page.press('#wheelbase', 'Enter');
+  await page.waitForSelector('#wheelbase-error:not([hidden])');
+  const wheelbase = await page.textContent('#wheelbase-error');
+  assert.match(wheelbase, /^CG to rear axle l_r \(wheelbase − l_f\) \[m\] = -0\.15: must be in/);
+  assert.equal(await page.textContent('#forgetting-factor-error'), 'forgetting factor λ: 1.5 is outside (0, 1]');
+  assert.equal(await page.isVisible('#error'), false);
   assert.equal(await page.$$eval('#results tbody tr', (r) => r.length), 4);
   // Another, valid edit: λ shows the value in use again and is no longer marked; so does
   // λ typed back as it was.
   await page.fill('#window', '0.4');
   await page.press('#window', 'Enter');
   await page.waitForFunction(() => document.querySelector('#forgetting-factor').getAttribute('aria-invalid') === 'false');
+  assert.equal(await page.isVisible('#forgetting-factor-error'), false);
+  assert.equal(await page.getAttribute('#wheelbase', 'aria-invalid'), 'false');
   const lambda = await page.inputValue('#forgetting-factor');
   assert.notEqual(lambda, '1.5');
   await page.fill('#forgetting-factor', '1.5');

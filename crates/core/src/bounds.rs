@@ -5,6 +5,8 @@
 //!   the configuration its bounds (a car's mass is not 1e308 kg); [`crate::Config::validate`]
 //!   checks them through [`within`] and names the field, the value and the broken
 //!   [`Rule`]. The CLI and the workbench show the same ranges ([`bounds_of`]).
+//! - [`name_of`] gives each number and switch ([`SWITCHES`]) the name an engineer knows
+//!   it by, the same in the page, the report and the CLI.
 //! - [`Shown`] writes a number for a message, without float noise.
 //! - The ranges of a log's samples are derived from these and the vehicle in
 //!   [`crate::limits`].
@@ -113,18 +115,26 @@ fn trim_zeros(text: &str) -> &str {
     }
 }
 
-/// One configuration number's bounds: its section, its key and its range.
+/// One configuration number's bounds: its section, its key, the name an engineer knows it
+/// by (the page's, the report's and the CLI's) and its range.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ParameterBounds {
     pub section: &'static str,
     pub field: &'static str,
+    pub name: &'static str,
     pub bounds: Bounds,
 }
 
-const fn p(section: &'static str, field: &'static str, bounds: Bounds) -> ParameterBounds {
+const fn p(
+    section: &'static str,
+    field: &'static str,
+    name: &'static str,
+    bounds: Bounds,
+) -> ParameterBounds {
     ParameterBounds {
         section,
         field,
+        name,
         bounds,
     }
 }
@@ -133,113 +143,231 @@ const fn p(section: &'static str, field: &'static str, bounds: Bounds) -> Parame
 /// from a light quadricycle to a loaded truck, and for every estimator setting that can
 /// give a meaningful result; narrow enough that no product of them overflows.
 pub const PARAMETERS: [ParameterBounds; 34] = [
-    p("vehicle", "mass_kg", Bounds::closed(50.0, 100_000.0, "kg")),
-    p("vehicle", "wheelbase_m", Bounds::closed(0.5, 20.0, "m")),
+    p(
+        "vehicle",
+        "mass_kg",
+        "mass",
+        Bounds::closed(50.0, 100_000.0, "kg"),
+    ),
+    p(
+        "vehicle",
+        "wheelbase_m",
+        "wheelbase",
+        Bounds::closed(0.5, 20.0, "m"),
+    ),
     p(
         "vehicle",
         "cg_to_front_axle_m",
+        "CG to front axle l_f",
         Bounds::above(0.0, 20.0, "m"),
     ),
     p(
         "vehicle",
         "cg_to_rear_axle_m",
+        "CG to rear axle l_r",
         Bounds::above(0.0, 20.0, "m"),
     ),
-    p("vehicle", "cg_height_m", Bounds::closed(0.05, 5.0, "m")),
-    p("vehicle", "wheel_radius_m", Bounds::closed(0.05, 2.0, "m")),
+    p(
+        "vehicle",
+        "cg_height_m",
+        "CG height",
+        Bounds::closed(0.05, 5.0, "m"),
+    ),
+    p(
+        "vehicle",
+        "wheel_radius_m",
+        "wheel radius",
+        Bounds::closed(0.05, 2.0, "m"),
+    ),
     p(
         "vehicle",
         "wheel_inertia_kg_m2",
+        "wheel inertia J",
         Bounds::above(0.0, 200.0, "kg·m²"),
     ),
     p(
         "vehicle",
         "rolling_resistance_coeff",
+        "rolling resistance f_r",
         Bounds::below(0.0, 0.5, ""),
     ),
-    p("vehicle", "drag_area_m2", Bounds::closed(0.0, 20.0, "m²")),
+    p(
+        "vehicle",
+        "drag_area_m2",
+        "drag area C_d·A",
+        Bounds::closed(0.0, 20.0, "m²"),
+    ),
     p(
         "estimator",
         "forgetting_factor",
+        "forgetting factor λ (per sample)",
         Bounds::above(0.0, 1.0, ""),
     ),
     p(
         "estimator",
         "forgetting_time_s",
+        "forgetting time τ",
         Bounds::closed(0.0, 60.0, "s"),
     ),
-    p("estimator", "window_s", Bounds::above(0.0, 60.0, "s")),
-    p("estimator", "min_slip", Bounds::below(0.0, 1.0, "")),
+    p(
+        "estimator",
+        "window_s",
+        "window T",
+        Bounds::above(0.0, 60.0, "s"),
+    ),
+    p(
+        "estimator",
+        "min_slip",
+        "minimum slip",
+        Bounds::below(0.0, 1.0, ""),
+    ),
     p(
         "estimator",
         "min_speed_m_s",
+        "minimum speed",
         Bounds::above(0.0, 100.0, "m/s"),
     ),
     p(
         "estimator",
         "initial_force_n",
+        "RLS initial force F̂x(0)",
         Bounds::closed(-1e6, 1e6, "N"),
     ),
-    p("estimator", "initial_gain", Bounds::above(0.0, 1e12, "")),
-    p("estimator", "max_gain", Bounds::above(0.0, 1e15, "")),
-    p("estimator", "min_confidence", Bounds::closed(0.0, 1.0, "")),
+    p(
+        "estimator",
+        "initial_gain",
+        "RLS initial gain P(0)",
+        Bounds::above(0.0, 1e12, ""),
+    ),
+    p(
+        "estimator",
+        "max_gain",
+        "RLS largest gain",
+        Bounds::above(0.0, 1e15, ""),
+    ),
+    p(
+        "estimator",
+        "min_confidence",
+        "ambiguity gate (min. confidence)",
+        Bounds::closed(0.0, 1.0, ""),
+    ),
     p(
         "estimator",
         "continuous_min_excitation",
+        "continuous μmax: least excitation",
         Bounds::closed(0.0, 10.0, ""),
     ),
     p(
         "estimator",
         "force_balance_tolerance",
+        "force-balance tolerance",
         Bounds::closed(0.0, 10.0, ""),
     ),
-    p("estimator", "max_band_width", Bounds::closed(0.0, 10.0, "")),
-    p("road", "c1", Bounds::above(0.0, 5.0, "")),
-    p("road", "c2", Bounds::above(0.0, 10_000.0, "")),
-    p("road", "c3", Bounds::closed(0.0, 10.0, "")),
+    p(
+        "estimator",
+        "max_band_width",
+        "widest μmax band identified",
+        Bounds::closed(0.0, 10.0, ""),
+    ),
+    p("road", "c1", "Burckhardt c1", Bounds::above(0.0, 5.0, "")),
+    p(
+        "road",
+        "c2",
+        "Burckhardt c2",
+        Bounds::above(0.0, 10_000.0, ""),
+    ),
+    p("road", "c3", "Burckhardt c3", Bounds::closed(0.0, 10.0, "")),
     p(
         "input",
         "driveline.gear_ratios",
+        "gear ratios",
         Bounds::above(0.0, 50.0, ""),
     ),
     p(
         "input",
         "driveline.final_drive_ratio",
+        "final drive ratio",
         Bounds::above(0.0, 50.0, ""),
     ),
-    p("input", "driveline.efficiency", Bounds::above(0.0, 1.0, "")),
+    p(
+        "input",
+        "driveline.efficiency",
+        "driveline efficiency",
+        Bounds::above(0.0, 1.0, ""),
+    ),
     p(
         "input",
         "brakes.front_nm_per_bar",
+        "front brake gain",
         Bounds::above(0.0, 10_000.0, "N·m/bar"),
     ),
     p(
         "input",
         "brakes.rear_nm_per_bar",
+        "rear brake gain",
         Bounds::above(0.0, 10_000.0, "N·m/bar"),
     ),
     p(
         "input",
         "limits.top_speed_m_s",
+        "top speed",
         Bounds::above(0.0, 200.0, "m/s"),
     ),
     p(
         "input",
         "limits.reverse_speed_m_s",
+        "reverse speed",
         Bounds::closed(0.0, 50.0, "m/s"),
     ),
     p(
         "input",
         "limits.max_accel_m_s2",
+        "largest acceleration",
         Bounds::above(0.0, 100.0, "m/s²"),
     ),
     p(
         "input",
         "limits.torque_margin",
+        "torque margin",
         Bounds::closed(1.0, 100.0, ""),
     ),
-    p("input", "limits.mu_margin", Bounds::closed(1.0, 100.0, "")),
+    p(
+        "input",
+        "limits.mu_margin",
+        "μ margin",
+        Bounds::closed(1.0, 100.0, ""),
+    ),
 ];
+
+/// The configuration's yes/no settings: section, key and name.
+pub const SWITCHES: [(&str, &str, &str); 3] = [
+    ("estimator", "continuous_mu_max", "continuous μmax (k·μmax)"),
+    (
+        "estimator",
+        "require_full_window",
+        "identify from a full window only",
+    ),
+    (
+        "estimator",
+        "plausibility_rules",
+        "act on the plausibility flags",
+    ),
+];
+
+/// The name an engineer knows `section.field` by (`"forgetting factor λ (per sample)"`),
+/// a number's or a switch's; `None` if it is neither.
+pub fn name_of(section: &str, field: &str) -> Option<&'static str> {
+    let number = PARAMETERS
+        .iter()
+        .find(|b| b.section == section && b.field == field)
+        .map(|b| b.name);
+    number.or_else(|| {
+        SWITCHES
+            .iter()
+            .find(|(s, f, _)| *s == section && *f == field)
+            .map(|(_, _, name)| *name)
+    })
+}
 
 /// The most roads a table may have: every sample evaluates every road's curve.
 pub const MAX_ROADS: usize = 64;
@@ -295,6 +423,26 @@ impl fmt::Display for Rule {
 mod tests {
     use super::*;
     use wasm_bindgen_test::wasm_bindgen_test;
+
+    /// Every key of the vehicle and estimator sections, as the configuration serialises
+    /// them, has a name, and no two keys of a section share one.
+    #[wasm_bindgen_test(unsupported = test)]
+    fn every_setting_has_its_own_name() {
+        let json = serde_json::to_value(crate::Config::default()).expect("serialises");
+        for section in ["vehicle", "estimator"] {
+            let keys = json[section].as_object().expect("a section");
+            let mut names: Vec<&str> = keys
+                .keys()
+                .map(|k| name_of(section, k).unwrap_or_else(|| panic!("{section}.{k}")))
+                .collect();
+            let count = names.len();
+            names.sort_unstable();
+            names.dedup();
+            assert_eq!(names.len(), count, "{section}");
+        }
+        assert_eq!(name_of("estimator", "window_s"), Some("window T"));
+        assert_eq!(name_of("vehicle", "window_s"), None);
+    }
 
     #[wasm_bindgen_test(unsupported = test)]
     fn bounds_read_as_written() {

@@ -21,6 +21,7 @@
 //!   `\u003c` inside the JSON); the file has no script, loads nothing, and says so to the
 //!   browser with a Content-Security-Policy of `default-src 'none'`.
 
+use roadid_core::bounds::{bounds_of, name_of, Shown};
 use roadid_core::{Config, Wheel};
 use roadid_io::{LogSummary, SignalOrigin};
 use serde_json::{json, Value};
@@ -219,17 +220,76 @@ fn table(out: &mut String, id: &str, caption: &str, head: &[&str], rows: &[Vec<S
     out.push_str("</tbody></table>\n");
 }
 
-/// Key–value rows of a configuration section, from its JSON.
-fn section_rows(value: &Value) -> Vec<Vec<String>> {
-    value
-        .as_object()
-        .map(|fields| {
-            fields
-                .iter()
-                .map(|(k, v)| vec![escape(k), escape(&v.to_string())])
-                .collect()
-        })
-        .unwrap_or_default()
+/// Rows of a configuration section, from its JSON: each setting by the name the page gives
+/// it ([`roadid_core::bounds::name_of`]), its value as a person writes it (six significant
+/// digits, its unit, on/off) and its key in the parameter file. Nested objects (the input's
+/// driveline, brakes, limits) are flattened into dotted keys.
+fn section_rows(section: &str, value: &Value) -> Vec<Vec<String>> {
+    let mut rows = Vec::new();
+    setting_rows(section, "", value, &mut rows);
+    rows
+}
+
+fn setting_rows(section: &str, prefix: &str, value: &Value, rows: &mut Vec<Vec<String>>) {
+    let Some(fields) = value.as_object() else {
+        return;
+    };
+    for (k, v) in fields {
+        let key = format!("{prefix}{k}");
+        match v {
+            Value::Object(map) if k == "channels" || k == "units" => {
+                let name = if k == "channels" {
+                    "channel mapping"
+                } else {
+                    "units of the log's channels"
+                };
+                rows.push(vec![
+                    name.into(),
+                    escape(&mapping_text(map)),
+                    format!("<code>{key}</code>"),
+                ]);
+            }
+            Value::Object(_) => setting_rows(section, &format!("{key}."), v, rows),
+            _ => rows.push(vec![
+                escape(name_of(section, &key).unwrap_or(&key)),
+                escape(&setting_text(section, &key, v)),
+                format!("<code>{}</code>", escape(&key)),
+            ]),
+        }
+    }
+}
+
+/// `signal ← channel, …`, or that the names are the defaults.
+fn mapping_text(map: &serde_json::Map<String, Value>) -> String {
+    if map.is_empty() {
+        return "– (the default names)".into();
+    }
+    let pair = |(k, v): (&String, &Value)| {
+        format!("{k} ← {}", v.as_str().map_or(v.to_string(), str::to_string))
+    };
+    map.iter().map(pair).collect::<Vec<_>>().join(", ")
+}
+
+/// A setting's value as a person reads it: numbers at six significant digits with their
+/// unit, switches on or off.
+fn setting_text(section: &str, key: &str, value: &Value) -> String {
+    let unit = bounds_of(section, key).map_or("", |b| b.unit);
+    let number = |v: &Value| {
+        v.as_f64()
+            .map_or_else(|| v.to_string(), |x| Shown(x).to_string())
+    };
+    let text = match value {
+        Value::Bool(on) => return if *on { "on" } else { "off" }.into(),
+        Value::String(s) => return s.clone(),
+        Value::Number(_) => number(value),
+        Value::Array(items) => items.iter().map(number).collect::<Vec<_>>().join(", "),
+        other => other.to_string(),
+    };
+    if unit.is_empty() {
+        text
+    } else {
+        format!("{text} {unit}")
+    }
 }
 
 fn log_section(out: &mut String, log: &LogMeta) {
@@ -458,22 +518,22 @@ fn config_section(out: &mut String, config: &Config) {
         out,
         "estimator",
         "Estimator",
-        &["parameter", "value"],
-        &section_rows(&json["estimator"]),
+        &["parameter", "value", "key"],
+        &section_rows("estimator", &json["estimator"]),
     );
     table(
         out,
         "vehicle",
         "Vehicle",
-        &["parameter", "value"],
-        &section_rows(&json["vehicle"]),
+        &["parameter", "value", "key"],
+        &section_rows("vehicle", &json["vehicle"]),
     );
     table(
         out,
         "input",
         "Input: channel mapping, units, driveline and brakes",
-        &["parameter", "value"],
-        &section_rows(&json["input"]),
+        &["parameter", "value", "key"],
+        &section_rows("input", &json["input"]),
     );
     out.push_str("</section>\n");
 }
@@ -707,6 +767,49 @@ pub fn utc_timestamp(unix_s: i64) -> String {
 mod tests {
     use super::*;
     use wasm_bindgen_test::wasm_bindgen_test;
+
+    /// The case: the report said `forgetting_factor` and `0.9030699999999999`
+    /// where the page says λ. Each setting is named as the page names it, at six
+    /// significant digits with its unit, and keeps its key for the parameter file.
+    #[wasm_bindgen_test(unsupported = test)]
+    fn the_configuration_speaks_the_pages_words() {
+        let mut config = Config::default();
+        config.input.driveline.efficiency = 0.9030699999999999;
+        let mut out = String::new();
+        config_section(&mut out, &config);
+        let row = |name: &str, value: &str, key: &str| {
+            format!(
+                "<tr><th scope=\"row\">{name}</th><td>{value}</td><td><code>{key}</code></td></tr>"
+            )
+        };
+        for want in [
+            row(
+                "forgetting factor λ (per sample)",
+                "0.95",
+                "forgetting_factor",
+            ),
+            row("window T", "0.2 s", "window_s"),
+            row("mass", "1230 kg", "mass_kg"),
+            row(
+                "identify from a full window only",
+                "on",
+                "require_full_window",
+            ),
+            row("driveline efficiency", "0.90307", "driveline.efficiency"),
+            row(
+                "gear ratios",
+                "2.875, 1.568, 1, 0.697",
+                "driveline.gear_ratios",
+            ),
+            row("channel mapping", "– (the default names)", "channels"),
+        ] {
+            assert!(
+                out.contains(&want),
+                "{want} not in the configuration section"
+            );
+        }
+        assert!(!out.contains("0.9030699999999999"));
+    }
 
     #[wasm_bindgen_test(unsupported = test)]
     fn timestamps_by_hand() {

@@ -39,16 +39,22 @@ pub const ROAD_COLOURS: [RGBColor; 8] = [
     RGBColor(0, 0, 0),
 ];
 const TRUTH: RGBColor = RGBColor(120, 120, 120);
-/// A colour per wheel (fl fr rl rr) when all four are overlaid: Okabe–Ito again.
-pub(crate) const WHEEL_COLOURS: [RGBColor; 4] = [
-    RGBColor(0, 114, 178),
-    RGBColor(230, 159, 0),
-    RGBColor(0, 158, 115),
-    RGBColor(204, 121, 167),
+/// A colour per wheel (fl fr rl rr) when all four are overlaid: black, brown, indigo and
+/// dark grey, dark tones the road colours do not use, so that no wheel is mistaken for a
+/// road (each is at least 22 ΔE*ab from every road colour and from the other wheels, in
+/// normal vision and the three dichromacies; `tests/road_colours.rs`).
+pub const WHEEL_COLOURS: [RGBColor; 4] = [
+    RGBColor(0, 0, 0),
+    RGBColor(102, 51, 0),
+    RGBColor(51, 34, 136),
+    RGBColor(80, 80, 80),
 ];
 /// At most this many points in the μ-s scatter.
 pub const MAX_SCATTER_POINTS: usize = 3000;
 const FONT: (&str, u32) = ("sans-serif", 14);
+/// The axes' tick labels and descriptions: a fixed 12 px, where plotters' default is 12 %
+/// of the plotting area's height (7 px on a 100 px panel).
+const LABEL_FONT: (&str, u32) = ("sans-serif", 12);
 /// Share of the width the time panels take; the μ-s plane has the rest.
 pub(crate) const TIME_PANELS_SHARE: (u32, u32) = (2, 3);
 const MARGIN: u32 = 6;
@@ -210,6 +216,7 @@ pub(crate) fn panel<'a, DB: DrawingBackend>(
         // Four light lines between labelled ones (plotters draws ten): a readable grid,
         // and a third of the lines to draw on every redraw.
         .max_light_lines(4)
+        .label_style(LABEL_FONT)
         .y_label_formatter(axes.y_format)
         .x_desc(axes.x_desc)
         .y_desc(axes.y_desc)
@@ -388,7 +395,7 @@ pub fn draw_identification_over<DB: DrawingBackend>(
     mu_top *= 1.15;
     let x = view.0..view.1;
     let legend = if overlay {
-        " · fl blue, fr orange, rl green, rr purple"
+        " · fl black, fr brown, rl indigo, rr grey"
     } else {
         ""
     };
@@ -414,7 +421,7 @@ pub fn draw_identification_over<DB: DrawingBackend>(
     let axes = Axes {
         x_desc: "time [s]",
         ..Axes::over_time(
-            "μmax and band (grey true, dashed before edit; red untrusted, grey not identifying)",
+            "μmax, band; grey: true; dashed: before edit; shaded: untrusted",
             x.clone(),
             0.0..mu_top,
         )
@@ -843,6 +850,27 @@ mod tests {
         assert_eq!(time_at_pixel(1200, view, 900.0), None, "over the μ-s plane");
     }
 
+    /// Every text of the figure is at least 11 px (the legend's; tick labels 12 px) at
+    /// any size: plotters' default tick labels are 12 % of the panel's height. Its SVG
+    /// backend writes a size as `size / 1.24` (plotters-svg 0.3's `draw_text`).
+    #[test]
+    fn text_keeps_its_size_on_a_small_figure() {
+        let sim = roadid_sim::simulate(
+            &roadid_sim::scenario("paper-braking").unwrap(),
+            roadid_sim::SimOptions::default(),
+        );
+        let a = crate::analyse(&sim.log, &sim.truth(), &roadid_core::Config::default()).unwrap();
+        let svg = identification_svg(&a, Plotted::One(Wheel::FrontLeft), (670, 536)).unwrap();
+        let sizes: Vec<f64> = svg
+            .split("font-size=\"")
+            .skip(1)
+            .filter_map(|rest| rest.split('"').next()?.parse().ok())
+            .collect();
+        assert!(sizes.len() > 20, "{} texts", sizes.len());
+        let smallest = sizes.iter().copied().fold(f64::INFINITY, f64::min) * 1.24;
+        assert!(smallest >= 11.0 - 1e-9, "smallest text {smallest} px");
+    }
+
     #[test]
     fn all_four_wheels_overlay_in_one_figure() {
         let sim = roadid_sim::simulate(
@@ -859,8 +887,8 @@ mod tests {
             lines(&all),
             lines(&one)
         );
-        assert!(all.contains("fl blue, fr orange"));
-        assert!(!one.contains("fl blue"));
+        assert!(all.contains("fl black, fr brown, rl indigo, rr grey"));
+        assert!(!one.contains("fl black"));
     }
 
     /// With an overlay: the measurement cursors on the four time panels (A a line, B

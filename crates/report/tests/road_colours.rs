@@ -8,7 +8,7 @@
 //! under D65), independently of this code.
 
 use plotters::style::RGBColor;
-use roadid_report::plot::ROAD_COLOURS;
+use roadid_report::plot::{ROAD_COLOURS, WHEEL_COLOURS};
 
 /// Six times the just-noticeable difference (ΔE*ab ≈ 2.3), and twice the 7.3 of a
 /// red/green pair that a deuteranope confuses (see the last test).
@@ -138,4 +138,37 @@ fn a_red_green_pair_fails_for_deuteranopia() {
     let d = delta_e(red, green, &DEUTERANOPIA);
     assert!((d - 7.316).abs() < 0.05, "{d}");
     assert!(d < MIN_DELTA_E);
+}
+
+/// The case: overlaid, the front right wheel was the orange of wet asphalt. Each
+/// wheel colour is at least [`MIN_DELTA_E`] from every road colour of the paper's table and
+/// from the other wheels, in normal vision and for each dichromacy. (With the former
+/// Okabe–Ito wheel colours the closest wheel–road pair was 0 apart: the same colour.)
+#[test]
+fn wheel_colours_are_not_road_colours() {
+    for (name, vision) in [
+        ("normal vision", &IDENTITY),
+        ("protanopia", &PROTANOPIA),
+        ("deuteranopia", &DEUTERANOPIA),
+        ("tritanopia", &TRITANOPIA),
+    ] {
+        for (w, &wheel) in WHEEL_COLOURS.iter().enumerate() {
+            for (r, &road) in ROAD_COLOURS[..ROADS].iter().enumerate() {
+                let d = delta_e(wheel, road, vision);
+                assert!(
+                    d >= MIN_DELTA_E,
+                    "{name}: wheel {w} and road {r} only {d:.1} apart"
+                );
+            }
+            for (v, &other) in WHEEL_COLOURS.iter().enumerate().skip(w + 1) {
+                let d = delta_e(wheel, other, vision);
+                assert!(
+                    d >= MIN_DELTA_E,
+                    "{name}: wheels {w} and {v} only {d:.1} apart"
+                );
+            }
+        }
+    }
+    let former = RGBColor(230, 159, 0);
+    assert_eq!(delta_e(former, ROAD_COLOURS[3], &IDENTITY), 0.0);
 }

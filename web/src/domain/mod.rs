@@ -3,6 +3,8 @@
 //!
 //! - [`log`]: the loaded log, where it came from and how its file was mapped.
 //! - [`channels`]: the channel panels and the measurement cursors' table.
+//! - [`fields`]: the configuration's numbers as the page names them, and errors in those
+//!   words.
 //! - [`parameters`]: the gate every edit goes through, and the stored configurations.
 //! - [`history`]: undo and redo.
 //! - [`run`]: which identification is on show while runs start, preview and finish.
@@ -13,6 +15,7 @@
 //! - [`truth`]: truth the engineer marks on the log.
 
 pub mod channels;
+pub mod fields;
 pub mod history;
 pub mod log;
 pub mod parameters;

@@ -5,6 +5,31 @@ use roadid_core::{SampleFlags, Wheel};
 use roadid_report::format::fixed;
 use roadid_report::Analysis;
 
+/// The plot's drawing width \[px\] for the width its column offers \[CSS px\]: drawn 1:1,
+/// so that its 14 px text stays 14 px on any screen, between [`MIN_PLOT_WIDTH_PX`] (below,
+/// the browser scales it down) and [`MAX_PLOT_WIDTH_PX`]; 1000 while the column is not laid
+/// out (zero, or not a number). The channel panels share it, so their time axes line up.
+pub fn plot_width_px(column_css_px: f64) -> u32 {
+    if column_css_px.is_nan() || column_css_px < 1.0 {
+        return 1000;
+    }
+    column_css_px
+        .floor()
+        .clamp(f64::from(MIN_PLOT_WIDTH_PX), f64::from(MAX_PLOT_WIDTH_PX)) as u32
+}
+
+/// The plot's height for its width: 4 : 5, and never under 800 px, where each of its five
+/// time panels holds six road names in 12 px text.
+pub fn plot_height_px(width: u32) -> u32 {
+    (width * 4 / 5).max(800)
+}
+
+/// The narrowest the plot is drawn \[px\]: its four time panels and the μ-s plane side by
+/// side still hold their labels.
+pub const MIN_PLOT_WIDTH_PX: u32 = 640;
+/// The widest \[px\].
+pub const MAX_PLOT_WIDTH_PX: u32 = 1600;
+
 /// The narrowest time range the plot zooms to \[s\].
 pub const MIN_SPAN_S: f64 = 0.01;
 
@@ -94,6 +119,19 @@ pub fn readout(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_plot_is_drawn_at_its_columns_width_within_limits() {
+        // 1024×768: an 18rem side panel, gaps and paddings leave about 670 px.
+        assert_eq!(plot_width_px(670.6), 670);
+        assert_eq!(plot_height_px(670), 800);
+        assert_eq!(plot_height_px(1500), 1200);
+        assert_eq!(plot_width_px(300.0), MIN_PLOT_WIDTH_PX);
+        assert_eq!(plot_width_px(4000.0), MAX_PLOT_WIDTH_PX);
+        for unknown in [0.0, -5.0, f64::NAN] {
+            assert_eq!(plot_width_px(unknown), 1000);
+        }
+    }
 
     #[test]
     fn zoom_keeps_the_time_under_the_mouse_and_stays_inside() {

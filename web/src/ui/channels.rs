@@ -179,6 +179,8 @@ fn ChannelCanvas() -> impl IntoView {
         let layout = workbench.channel_layout.get();
         let analysis = workbench.whole_result();
         let cursors = [workbench.cursor_a.get(), workbench.cursor_b.get()];
+        // Drawn as wide as the plot, so that the time axes line up.
+        element.set_width(workbench.plot_width.get());
         element.set_height(PANEL_HEIGHT_PX * layout.panels.len().max(1) as u32);
         draw(&element, &log, analysis.as_ref(), &layout, view, cursors);
     });

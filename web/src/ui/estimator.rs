@@ -5,83 +5,17 @@
 use leptos::prelude::*;
 use roadid_core::Config;
 
+use crate::domain::fields::ESTIMATOR;
 use crate::domain::parameters::edit;
-use crate::ui::number::{number_fields, Field};
+use crate::ui::number::number_fields;
 use crate::ui::workbench::use_workbench;
-
-const FIELDS: [Field; 8] = [
-    Field {
-        id: "forgetting-time",
-        label: "forgetting time τ (0: λ per sample below)",
-        unit: "s",
-        key: "forgetting_time_s",
-        get: |c| c.estimator.forgetting_time_s,
-        set: |c, v| c.estimator.forgetting_time_s = v,
-    },
-    Field {
-        id: "forgetting-factor",
-        label: "forgetting factor λ",
-        unit: "",
-        key: "forgetting_factor",
-        get: |c| c.estimator.forgetting_factor,
-        set: |c, v| c.estimator.forgetting_factor = v,
-    },
-    Field {
-        id: "window",
-        label: "window T",
-        unit: "s",
-        key: "window_s",
-        get: |c| c.estimator.window_s,
-        set: |c, v| c.estimator.window_s = v,
-    },
-    Field {
-        id: "min-slip",
-        label: "minimum slip",
-        unit: "",
-        key: "min_slip",
-        get: |c| c.estimator.min_slip,
-        set: |c, v| c.estimator.min_slip = v,
-    },
-    Field {
-        id: "min-confidence",
-        label: "ambiguity gate (min. confidence)",
-        unit: "",
-        key: "min_confidence",
-        get: |c| c.estimator.min_confidence,
-        set: |c, v| c.estimator.min_confidence = v,
-    },
-    Field {
-        id: "min-speed",
-        label: "minimum speed",
-        unit: "m/s",
-        key: "min_speed_m_s",
-        get: |c| c.estimator.min_speed_m_s,
-        set: |c, v| c.estimator.min_speed_m_s = v,
-    },
-    Field {
-        id: "max-band-width",
-        label: "widest μmax band identified (0: any)",
-        unit: "",
-        key: "max_band_width",
-        get: |c| c.estimator.max_band_width,
-        set: |c, v| c.estimator.max_band_width = v,
-    },
-    Field {
-        id: "force-balance",
-        label: "force-balance tolerance (0: off)",
-        unit: "",
-        key: "force_balance_tolerance",
-        get: |c| c.estimator.force_balance_tolerance,
-        set: |c, v| c.estimator.force_balance_tolerance = v,
-    },
-];
 
 #[component]
 pub fn EstimatorPanel() -> impl IntoView {
     view! {
         <fieldset>
             <legend>"Estimator"</legend>
-            {number_fields("estimator", &FIELDS)}
+            {number_fields("estimator", &ESTIMATOR)}
             <Switch id="continuous" label="continuous μmax (k·μmax)"
                 get=|c| c.estimator.continuous_mu_max set=|c, on| c.estimator.continuous_mu_max = on />
             <Switch id="full-window" label="identify from a full window only"

@@ -4,13 +4,16 @@ use leptos::prelude::*;
 use roadid_core::bounds::{bounds_of, Bounds};
 use roadid_core::Config;
 
+use crate::domain::fields::{in_page_words, Field};
 use crate::domain::parameters::edit_number;
 use crate::ui::workbench::use_workbench;
 
 /// A number of the configuration, typed as text. It is written only if it is a number
 /// within `bounds` (the core's for its field, [`roadid_core::bounds::bounds_of`]) and
 /// the configuration it makes passes the core's validation; otherwise the field is marked
-/// invalid, the error shows, and the configuration in use stays. Once the configuration
+/// invalid, the reason shows beside it in the page's words
+/// ([`crate::domain::fields::in_page_words`]), and the configuration in use stays. Each
+/// field keeps its own reason, so two refused fields both say why. Once the configuration
 /// changes (any edit, undo, an import) the field shows its value and is no longer marked.
 #[component]
 pub fn NumberField(
@@ -21,35 +24,33 @@ pub fn NumberField(
     set: impl Fn(&mut Config, f64) + Copy + 'static,
 ) -> impl IntoView {
     let workbench = use_workbench();
-    let invalid = RwSignal::new(false);
+    let refused = RwSignal::new(None::<String>);
     let name = label.clone();
     let on_change = move |ev: leptos::ev::Event| {
         let config = workbench.config.get_untracked();
-        let next = edit_number(&config, &name, &event_target_value(&ev), bounds, set);
-        invalid.set(!workbench.apply(next));
+        match edit_number(&config, &name, &event_target_value(&ev), bounds, set) {
+            Ok(next) => {
+                workbench.apply(Ok(next));
+            }
+            Err(e) => refused.set(Some(in_page_words(&e))),
+        }
     };
     // Any change of the configuration shows its value here, which is valid.
     Effect::new(move |_| {
         workbench.config.track();
-        invalid.set(false);
+        refused.set(None);
     });
     let value = move || workbench.config.with(|c| get(c)).to_string();
+    let invalid = move || refused.with(Option::is_some);
+    let reason_id = format!("{id}-error");
     view! {
         <input id=id type="text" inputmode="decimal" prop:value=value aria-label=label
-            aria-invalid=move || invalid.get().to_string() class:invalid=move || invalid.get()
-            on:change=on_change />
+            aria-invalid=move || invalid().to_string() class:invalid=invalid
+            aria-describedby=reason_id.clone() on:change=on_change />
+        <span class="field-error" id=reason_id role="alert" hidden=move || !invalid()>
+            {move || refused.get()}
+        </span>
     }
-}
-
-/// One number of a configuration section, as a panel lists it: its element id, its label
-/// and unit, its key in the section (for the core's bounds), and how to read and write it.
-pub struct Field {
-    pub id: &'static str,
-    pub label: &'static str,
-    pub unit: &'static str,
-    pub key: &'static str,
-    pub get: fn(&Config) -> f64,
-    pub set: fn(&mut Config, f64),
 }
 
 /// `fields` of the configuration's `section`, each a label and a [`NumberField`].

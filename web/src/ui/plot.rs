@@ -14,7 +14,7 @@ use roadid_report::plot::{full_range, Plotted};
 use roadid_report::Analysis;
 
 use crate::browser::canvas::{time_under, Canvas};
-use crate::domain::view::{pan, readout, zoom};
+use crate::domain::view::{pan, plot_height_px, plot_width_px, readout, zoom};
 use crate::ui::workbench::use_workbench;
 
 /// What the plot shows and the engineer's view of it.
@@ -48,6 +48,7 @@ struct Picture {
     view: (f64, f64),
     cursor: Option<f64>,
     measure: [Option<f64>; 2],
+    width: u32,
 }
 
 impl Picture {
@@ -59,12 +60,51 @@ impl Picture {
         };
         Arc::ptr_eq(&self.analysis, &other.analysis)
             && before
-            && (self.plotted, self.view, self.cursor, self.measure)
-                == (other.plotted, other.view, other.cursor, other.measure)
+            && (
+                self.plotted,
+                self.view,
+                self.cursor,
+                self.measure,
+                self.width,
+            ) == (
+                other.plotted,
+                other.view,
+                other.cursor,
+                other.measure,
+                other.width,
+            )
     }
 }
 
 impl PlotState {
+    /// Keeps `width` at what the plot's column offers: once laid out, and on every resize
+    /// of the window.
+    fn follow_the_column_width(self, width: RwSignal<u32>) {
+        let measure = move || {
+            let column = self.canvas.get_untracked()?.parent_element()?;
+            // The column's content box: its width less its padding (0.5rem each side).
+            let style = web_sys::window()?.get_computed_style(&column).ok()??;
+            let padding = |side: &str| {
+                let text = style.get_property_value(side).unwrap_or_default();
+                text.trim_end_matches("px").parse::<f64>().unwrap_or(0.0)
+            };
+            let inner = f64::from(column.client_width())
+                - padding("padding-left")
+                - padding("padding-right");
+            let next = plot_width_px(inner);
+            (width.get_untracked() != next).then(|| width.set(next))
+        };
+        Effect::new(move |_| {
+            if self.canvas.get().is_some() {
+                measure();
+            }
+        });
+        let resized = window_event_listener(leptos::ev::resize, move |_| {
+            measure();
+        });
+        on_cleanup(move || resized.remove());
+    }
+
     fn full(self) -> (f64, f64) {
         untrack(|| self.shown.get()).map_or((0.0, 1.0), |a| full_range(&a))
     }
@@ -158,9 +198,14 @@ impl PlotState {
                 view: self.view(),
                 cursor: self.cursor_s.get(),
                 measure: [self.cursor_a.get(), self.reference_s.get()],
+                width: use_workbench().plot_width.get(),
             };
             if drawn.with_value(|d| d.as_ref().is_some_and(|d| d.same(&picture))) {
                 return;
+            }
+            if element.width() != picture.width {
+                element.set_width(picture.width);
+                element.set_height(plot_height_px(picture.width));
             }
             let Some(backend) = Canvas::new(element.clone()) else {
                 return;
@@ -231,6 +276,7 @@ pub fn PlotPanel() -> impl IntoView {
     };
     state.keep_view_if_it_fits();
     state.draw_on_change();
+    state.follow_the_column_width(workbench.plot_width);
     // The options' values are their places in `Plotted::ALL`: 0–3 a wheel, 4 all four.
     let choose = move |ev: leptos::ev::Event| {
         let at = event_target_value(&ev).parse().unwrap_or(0);

@@ -3,6 +3,7 @@
 //! validation.
 
 use leptos::prelude::*;
+use roadid_core::bounds::bounds_of;
 use roadid_core::{paper_road_table, Config, Road};
 
 use crate::domain::parameters::edit;
@@ -66,7 +67,7 @@ fn coefficient(i: usize, name: &'static str) -> impl IntoView {
     let n = i + 1;
     view! {
         <td><NumberField id=format!("road-{i}-{name}") label=format!("road {n} {name}")
-            bounds=None get=get set=set /></td>
+            bounds=bounds_of("road", name) get=get set=set /></td>
     }
 }
 

@@ -47,6 +47,9 @@ pub struct Workbench {
     /// The channel panels under the plot ([`crate::domain::channels`]), kept in
     /// `localStorage`.
     pub channel_layout: RwSignal<Layout>,
+    /// The width the plot and the channel panels are drawn at \[px\]
+    /// ([`crate::domain::view::plot_width_px`]).
+    pub plot_width: RwSignal<u32>,
     /// The truth marked on the open log ([`crate::domain::truth`]).
     pub marks: RwSignal<TruthMarks>,
     /// A note for the engineer that stays until a log is opened (what a share link did
@@ -83,6 +86,7 @@ impl Workbench {
             view_s: RwSignal::new(None),
             cursor_a: RwSignal::new(None),
             cursor_b: RwSignal::new(None),
+            plot_width: RwSignal::new(1000),
             channel_layout: RwSignal::new(
                 storage::load(LAYOUT_KEY)
                     .and_then(|text| Layout::from_json(&text))
