@@ -596,7 +596,7 @@ test('truth marked on an own log: three segments marked from the segment table, 
   await page.close();
 });
 
-test('the result exported from the page is the file roadid identify writes, byte for byte', async () => {
+test('the result exported from the page, as CSV and as MF4, is the file roadid identify writes, byte for byte', async () => {
   const { page, errors } = await openWorkbench();
   const { dir, log } = await openJoint(page);
   // A parameter the CLI then reads from a file too: T = 0.3 s.
@@ -614,6 +614,14 @@ test('the result exported from the page is the file roadid identify writes, byte
   roadid('identify', log, '--config', config, '--out', cli);
   const [a, b] = [await readFile(exported), await readFile(cli)];
   assert.ok(a.length > 100_000 && a.equals(b), `${a.length} bytes exported, ${b.length} from the CLI`);
+  // As MF4, the file `--out NAME.mf4` writes.
+  await page.selectOption('#export-format', 'mf4');
+  const [mf4] = await Promise.all([page.waitForEvent('download'), page.click('#export-result')]);
+  assert.equal(mf4.suggestedFilename(), 'joint.result.mf4');
+  await mf4.saveAs(join(dir, 'exported.mf4'));
+  roadid('identify', log, '--config', config, '--out', join(dir, 'cli.mf4'));
+  const [c, d] = [await readFile(join(dir, 'exported.mf4')), await readFile(join(dir, 'cli.mf4'))];
+  assert.ok(c.length > 100_000 && c.equals(d), `${c.length} MF4 bytes exported, ${d.length} from the CLI`);
   assert.deepEqual(errors, []);
   await page.close();
 });

@@ -7,6 +7,7 @@
 use js_sys::{Array, Float64Array, Object, Reflect};
 use roadid_core::{Config, Log, Wheel};
 use roadid_report::WheelSeries;
+use roadid_web::domain::export::ExportFormat;
 use roadid_web::workers::message::{ParseInput, Reply, Request, Spares, MAX_SPARES};
 use roadid_web::workers::worker::Worker;
 use wasm_bindgen::{JsCast, JsValue};
@@ -676,16 +677,22 @@ fn a_worker_exports_the_identification_as_the_cli_writes_it() {
         .handle(Request::decode(&log.encode().message).unwrap())
         .is_none());
     let config_json = roadid_io::write_config(&Config::default());
-    let request = Request::Export {
-        job: 8,
-        generation: 5,
-        config_json: config_json.clone(),
+    let mut export = |job, format| {
+        let request = Request::Export {
+            job,
+            generation: 5,
+            config_json: config_json.clone(),
+            format,
+        };
+        let reply = worker.handle(Request::decode(&request.encode().message).unwrap());
+        let out = reply.expect("an answer").encode();
+        match Reply::decode(&out.message) {
+            Ok(Reply::Exported { job: j, bytes }) if j == job => bytes,
+            _ => panic!("not exported"),
+        }
     };
-    let reply = worker.handle(Request::decode(&request.encode().message).unwrap());
-    let out = reply.expect("an answer").encode();
-    let Ok(Reply::Exported { job: 8, csv }) = Reply::decode(&out.message) else {
-        panic!("not exported")
-    };
+    let csv = export(8, ExportFormat::Csv);
+    let mf4 = export(10, ExportFormat::Mf4);
     let want = roadid_results::csv::identification_csv(
         &demo.log,
         &Config::default(),
@@ -694,10 +701,20 @@ fn a_worker_exports_the_identification_as_the_cli_writes_it() {
     .unwrap();
     assert!(csv == want, "{} bytes, {} wanted", csv.len(), want.len());
     assert!(csv.starts_with(b"time,wheel,"));
+    let (want, _) =
+        roadid_results::mf4::identification_mf4(&demo.log, &Config::default(), &mut |_, _| {})
+            .unwrap();
+    assert!(
+        mf4 == want,
+        "{} MF4 bytes, {} wanted",
+        mf4.len(),
+        want.len()
+    );
     let gone = worker.handle(Request::Export {
         job: 9,
         generation: 6,
         config_json,
+        format: ExportFormat::Csv,
     });
     assert!(
         matches!(&gone, Some(Reply::Error { job: 9, message }) if message.contains("does not hold log 6"))

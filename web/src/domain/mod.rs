@@ -3,6 +3,7 @@
 //!
 //! - [`log`]: the loaded log, where it came from and how its file was mapped.
 //! - [`channels`]: the channel panels and the measurement cursors' table.
+//! - [`export`]: the result files the page exports, the CLI's bytes.
 //! - [`fields`]: the configuration's numbers as the page names them, and errors in those
 //!   words.
 //! - [`parameters`]: the gate every edit goes through, and the stored configurations.
@@ -15,6 +16,7 @@
 //! - [`truth`]: truth the engineer marks on the log.
 
 pub mod channels;
+pub mod export;
 pub mod fields;
 pub mod history;
 pub mod log;

@@ -3,6 +3,7 @@
 use leptos::prelude::*;
 
 use crate::browser::{download, url};
+use crate::domain::export::{self, ExportFormat};
 use crate::domain::log::report_html;
 use crate::domain::share;
 use crate::ui::workbench::use_workbench;
@@ -35,27 +36,26 @@ pub fn ReportButton() -> impl IntoView {
     }
 }
 
-/// "Export result": the identification of the log on show as CSV, the file `roadid
-/// identify LOG` writes with the same parameters, made in a worker.
+/// "Export result" in the format chosen beside it: the identification of the log on show
+/// as the file `roadid identify LOG --out NAME.csv` (or `.mf4`) writes with the same
+/// parameters, made in a worker.
 #[component]
 pub fn ExportResultButton() -> impl IntoView {
     let workbench = use_workbench();
     let busy = RwSignal::new(false);
+    let format = RwSignal::new(ExportFormat::Csv);
     let export = move |_| {
         let Some(log) = workbench.log.get_untracked() else {
             return;
         };
-        let stem = log.source.strip_prefix("scenario ").unwrap_or(&log.source);
-        let stem = stem
-            .rsplit_once('.')
-            .map_or(stem, |(s, _)| s)
-            .replace(' ', "-");
-        let name = format!("{stem}.result.csv");
+        let format = format.get_untracked();
+        let name = export::file_name(&log.source, format);
         busy.set(true);
-        let done: ExportDone = Box::new(move |csv| {
+        let done: ExportDone = Box::new(move |file| {
             busy.set(false);
-            let offered =
-                csv.and_then(|bytes| download::download_bytes("result", &name, &bytes, "text/csv"));
+            let offered = file.and_then(|bytes| {
+                download::download_bytes("result", &name, &bytes, format.media_type())
+            });
             if let Err(e) = offered {
                 workbench.fail(e);
             }
@@ -63,11 +63,18 @@ pub fn ExportResultButton() -> impl IntoView {
         let config = workbench.config.get_untracked();
         workbench
             .analyser
-            .with_value(|a| a.export(&log, &config, done));
+            .with_value(|a| a.export(&log, &config, format, done));
     };
+    let choose = move |ev: leptos::ev::Event| {
+        let chosen = ExportFormat::from_extension(&event_target_value(&ev));
+        format.set(chosen.unwrap_or(ExportFormat::Csv));
+    };
+    let options =
+        ExportFormat::ALL.map(|f| view! { <option value=f.extension()>{f.label()}</option> });
     view! {
         <button type="button" id="export-result" disabled=move || busy.get() || workbench.log.with(Option::is_none)
-            on:click=export>{move || if busy.get() { "Exporting…" } else { "Export result (CSV)" }}</button>
+            on:click=export>{move || if busy.get() { "Exporting…" } else { "Export result" }}</button>
+        <select id="export-format" aria-label="result file format" on:change=choose>{options}</select>
     }
 }
 

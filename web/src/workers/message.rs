@@ -14,8 +14,9 @@
 //! - `score` (page → worker): a job number, a log generation and a configuration: one
 //!   cell of a sweep, scored against the truth that came with the log (`scored` back:
 //!   five figures).
-//! - `export` (page → worker): a job number, a log generation and a configuration: the
-//!   log's identification as the CLI's CSV (`exported` back: its bytes, transferred).
+//! - `export` (page → worker): a job number, a log generation, a configuration and a
+//!   format (`csv` or `mf4`): the log's identification as the CLI's file (`exported`
+//!   back: its bytes, transferred).
 //! - `forget` (page → worker): a log generation the worker may drop. A worker holds every
 //!   log it is sent until then; the page decides which (see `pool`).
 //! - `ready`, `result`, `parsed`, `error` (worker → page): the worker is listening; one
@@ -39,6 +40,7 @@ use roadid_report::{WheelMetrics, WheelSeries};
 use roadid_tune::Figures;
 use wasm_bindgen::{JsCast, JsValue};
 
+use crate::domain::export::ExportFormat;
 use crate::domain::log::DbcFile;
 use crate::error::MessageError;
 
@@ -71,10 +73,10 @@ pub enum Reply {
         job: u32,
         figures: Figures,
     },
-    /// A held log's identification as CSV.
+    /// A held log's identification as a result file's bytes.
     Exported {
         job: u32,
-        csv: Vec<u8>,
+        bytes: Vec<u8>,
     },
     Error {
         job: u32,
@@ -108,11 +110,12 @@ pub enum Request {
         generation: u32,
         config_json: String,
     },
-    /// The held log's identification as `roadid identify` writes it (CSV).
+    /// The held log's identification as `roadid identify` writes it.
     Export {
         job: u32,
         generation: u32,
         config_json: String,
+        format: ExportFormat,
     },
     /// Drop a held log.
     Forget { generation: u32 },
@@ -319,6 +322,12 @@ fn unpack<const N: usize>(object: &JsValue) -> Result<[Vec<f64>; N], MessageErro
         *slot = column.to_vec();
     }
     Ok(out)
+}
+
+/// An export's `format`: the extension of a format the page writes.
+fn export_format(object: &JsValue) -> Result<ExportFormat, MessageError> {
+    let name = text(object, "format")?;
+    ExportFormat::from_extension(&name).ok_or_else(|| wrong(field("format"), "csv or mf4"))
 }
 
 fn text(object: &JsValue, key: &str) -> Result<String, MessageError> {
@@ -640,11 +649,13 @@ impl Request {
                 job,
                 generation,
                 config_json,
+                format,
             } => {
                 let object = message("export");
                 set(&object, "job", &(*job).into());
                 set(&object, "generation", &(*generation).into());
                 set(&object, "config", &JsValue::from_str(config_json));
+                set(&object, "format", &JsValue::from_str(format.extension()));
                 object
             }
             Request::Forget { generation } => {
@@ -721,6 +732,7 @@ impl Request {
                 job: index(object, "job")?,
                 generation: index(object, "generation")?,
                 config_json: text(object, "config")?,
+                format: export_format(object)?,
             }),
             "forget" => Ok(Request::Forget {
                 generation: index(object, "generation")?,
@@ -815,12 +827,12 @@ impl Reply {
                 set(&object, "figures", &pack(&[&values], &transfer).get(0));
                 object
             }
-            Reply::Exported { job, csv } => {
+            Reply::Exported { job, bytes } => {
                 let object = message("exported");
                 set(&object, "job", &(*job).into());
-                let array = Uint8Array::from(csv.as_slice());
+                let array = Uint8Array::from(bytes.as_slice());
                 transfer.push(&array.buffer());
-                set(&object, "csv", &array);
+                set(&object, "bytes", &array);
                 object
             }
             Reply::Error { job, message: text } => {
@@ -891,7 +903,7 @@ impl Reply {
             }
             "exported" => Ok(Reply::Exported {
                 job: index(object, "job")?,
-                csv: bytes(object, "csv")?,
+                bytes: bytes(object, "bytes")?,
             }),
             "error" => Ok(Reply::Error {
                 job: index(object, "job")?,

@@ -22,7 +22,7 @@
 //! - [`Analyser::sweep`] scores each (cell, log) pair of a sweep as one job, in
 //!   [`sweep_workers`] workers, each with one job at a time; [`Analyser::cancel_sweep`]
 //!   sends no more and drops the answers still on their way.
-//! - [`Analyser::export`] writes a log's identification as the CLI's CSV in the first
+//! - [`Analyser::export`] writes a log's identification as the CLI's CSV or MF4 in the first
 //!   worker, which holds the log already; its bytes come back transferred.
 //! - If a worker cannot start (its script is missing, say on a page served without it),
 //!   the pool falls back to the main thread for good and says so in [`Finished::place`].
@@ -48,6 +48,7 @@ use roadid_report::{analyse, Analysis, WheelMetrics, WheelSeries};
 use roadid_tune::Figures;
 use wasm_bindgen::prelude::*;
 
+use crate::domain::export::{identification_file, ExportFormat};
 use crate::domain::log::{parse_file, DbcFile, LoadedLog};
 use crate::error::{MessageError, WebError};
 use crate::workers::message::{
@@ -205,16 +206,18 @@ impl Analyser {
         }
     }
 
-    /// `log`'s identification under `config` as the CSV `roadid identify` writes, made in
+    /// `log`'s identification under `config` as the file `roadid identify` writes, made in
     /// a worker (on the main thread without one); `done` is called once, on the main thread.
-    pub fn export(&self, log: &Arc<LoadedLog>, config: &Config, done: ExportDone) {
+    pub fn export(
+        &self,
+        log: &Arc<LoadedLog>,
+        config: &Config,
+        format: ExportFormat,
+        done: ExportDone,
+    ) {
         match self.pool() {
-            Some(pool) => Pool::with(pool, |p| p.export(log, config, done)),
-            None => {
-                let options = roadid_results::OutputOptions::default();
-                let csv = roadid_results::csv::identification_csv(&log.log, config, options);
-                done(csv.map_err(WebError::from));
-            }
+            Some(pool) => Pool::with(pool, |p| p.export(log, config, format, done)),
+            None => done(identification_file(&log.log, config, format).map_err(WebError::from)),
         }
     }
 
@@ -714,9 +717,9 @@ impl Pool {
                 }
             }
             Ok(Reply::Scored { job, figures }) => self.cell_done(job, Ok(figures)),
-            Ok(Reply::Exported { job, csv }) => {
+            Ok(Reply::Exported { job, bytes }) => {
                 if let Some(done) = take(&mut self.exporting, job) {
-                    self.calls.push(Call::Exported(done, Ok(csv)));
+                    self.calls.push(Call::Exported(done, Ok(bytes)));
                 }
             }
             Ok(Reply::Error { job, message }) => self.job_failed(job, WebError::Worker(message)),
@@ -793,7 +796,13 @@ impl Pool {
     }
 
     /// Sends `log`'s export under `config` to the first worker.
-    fn export(&mut self, log: &Arc<LoadedLog>, config: &Config, done: ExportDone) {
+    fn export(
+        &mut self,
+        log: &Arc<LoadedLog>,
+        config: &Config,
+        format: ExportFormat,
+        done: ExportDone,
+    ) {
         let generation = self.ship(log);
         self.next_id += 1;
         let job = self.next_id;
@@ -805,6 +814,7 @@ impl Pool {
                 job,
                 generation,
                 config_json,
+                format,
             },
         );
     }

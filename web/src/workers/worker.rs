@@ -9,8 +9,8 @@
 //! file parsed by the same [`roadid_io::parse_log`] (a big plain MDF4 `File` read only in
 //! its mapped channels, [`roadid_io::parse_selected`]), and each `score` with a sweep
 //! cell's figures by the same [`roadid_tune::score_log`] as `roadid sweep`, and each
-//! `export` with the log's identification as the CSV `roadid identify` writes
-//! ([`roadid_results::csv::identification_csv`]). A job that
+//! `export` with the log's identification as the file `roadid identify` writes
+//! ([`crate::domain::export::identification_file`]). A job that
 //! fails is answered with its error's text. [`Worker::handle`] is the logic, free of the
 //! messaging, so the page's tests drive it directly.
 
@@ -19,6 +19,7 @@ use roadid_io::Truth;
 use roadid_report::{analyse_wheel, wheel_metrics, WheelParts};
 
 use crate::browser::blob_source::BlobSource;
+use crate::domain::export::{identification_file, ExportFormat};
 use crate::domain::log::{parse_file, parse_source, DbcFile, READ_CHANNELS_FROM_BYTES};
 use crate::error::WebError;
 use crate::workers::message::{Outgoing, ParseInput, Reply, Request, Spares};
@@ -116,7 +117,8 @@ impl Worker {
                 job,
                 generation,
                 config_json,
-            } => Some(self.export(job, generation, &config_json)),
+                format,
+            } => Some(self.export(job, generation, &config_json, format)),
         }
     }
 
@@ -135,15 +137,11 @@ impl Worker {
         }
     }
 
-    fn export(&self, job: u32, generation: u32, json: &str) -> Reply {
+    fn export(&self, job: u32, generation: u32, json: &str, format: ExportFormat) -> Reply {
         let (_, log, _) = or_answer!(job, self.held(generation));
         let config = or_answer!(job, roadid_io::read_config(json, "the worker's job"));
-        let options = roadid_results::OutputOptions::default();
-        let csv = or_answer!(
-            job,
-            roadid_results::csv::identification_csv(log, &config, options)
-        );
-        Reply::Exported { job, csv }
+        let bytes = or_answer!(job, identification_file(log, &config, format));
+        Reply::Exported { job, bytes }
     }
 
     fn held(&self, generation: u32) -> Result<&(u32, Log, Truth), NotHeld> {

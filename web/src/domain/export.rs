@@ -1,0 +1,127 @@
+//! The result files the page exports: the bytes `roadid identify LOG --out FILE` writes.
+//!
+//! Contract: [`ExportFormat`] is a format the browser writes on one thread with no file
+//! system (CSV with the CLI's default options, and MF4); [`identification_file`] makes
+//! its bytes from the same writers as the CLI's, so the file is the CLI's byte for byte.
+//! Parquet stays with the CLI (`roadid_results`' Parquet writer runs the estimator and the
+//! writer on two threads, and the `parquet` crate is not built for the page).
+
+use roadid_core::{Config, ConfigError, Log};
+
+/// A result file's format, as the page offers it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExportFormat {
+    Csv,
+    Mf4,
+}
+
+impl ExportFormat {
+    pub const ALL: [ExportFormat; 2] = [ExportFormat::Csv, ExportFormat::Mf4];
+
+    /// The file extension, which is also the format's name in a worker's message.
+    pub fn extension(self) -> &'static str {
+        match self {
+            ExportFormat::Csv => "csv",
+            ExportFormat::Mf4 => "mf4",
+        }
+    }
+
+    /// The format an extension names, if the page writes it.
+    pub fn from_extension(text: &str) -> Option<ExportFormat> {
+        Self::ALL.into_iter().find(|f| f.extension() == text)
+    }
+
+    /// The media type the download is offered as.
+    pub fn media_type(self) -> &'static str {
+        match self {
+            ExportFormat::Csv => "text/csv",
+            ExportFormat::Mf4 => "application/octet-stream",
+        }
+    }
+
+    /// What the page's choice says.
+    pub fn label(self) -> &'static str {
+        match self {
+            ExportFormat::Csv => "CSV",
+            ExportFormat::Mf4 => "MF4 (asammdf, CANape)",
+        }
+    }
+}
+
+/// `log`'s identification under `config` as a `format` file's bytes.
+pub fn identification_file(
+    log: &Log,
+    config: &Config,
+    format: ExportFormat,
+) -> Result<Vec<u8>, ConfigError> {
+    match format {
+        ExportFormat::Csv => roadid_results::csv::identification_csv(
+            log,
+            config,
+            roadid_results::OutputOptions::default(),
+        ),
+        ExportFormat::Mf4 => {
+            Ok(roadid_results::mf4::identification_mf4(log, config, &mut |_, _| {})?.0)
+        }
+    }
+}
+
+/// The download's name for a log's result: `joint.csv` gives `joint.result.mf4`; a
+/// scenario's name without its prefix, spaces as dashes.
+pub fn file_name(source: &str, format: ExportFormat) -> String {
+    let stem = source.strip_prefix("scenario ").unwrap_or(source);
+    let stem = stem
+        .rsplit_once('.')
+        .map_or(stem, |(s, _)| s)
+        .replace(' ', "-");
+    format!("{stem}.result.{}", format.extension())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_and_extensions_read_back() {
+        for f in ExportFormat::ALL {
+            assert_eq!(ExportFormat::from_extension(f.extension()), Some(f));
+        }
+        assert_eq!(ExportFormat::from_extension("parquet"), None);
+        assert_eq!(
+            file_name("joint.csv", ExportFormat::Mf4),
+            "joint.result.mf4"
+        );
+        assert_eq!(
+            file_name("scenario paper-joint-braking", ExportFormat::Csv),
+            "paper-joint-braking.result.csv"
+        );
+    }
+
+    /// The MF4 bytes are those of the CLI's writer for the same log (roadid_results::write
+    /// through a file), and asammdf's reading of them is tested in the CLI's tests.
+    #[test]
+    fn the_mf4_is_the_writers_file() {
+        let sim = roadid_sim::simulate(
+            &roadid_sim::scenario("paper-braking").expect("a scenario"),
+            roadid_sim::SimOptions::default(),
+        );
+        let config = Config::default();
+        let bytes = identification_file(&sim.log, &config, ExportFormat::Mf4).expect("written");
+        let dir = std::env::temp_dir().join(format!("roadid-export-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("a folder");
+        let path = dir.join("r.mf4");
+        let options = roadid_results::OutputOptions::default();
+        let format = roadid_results::ResultFormat::Mf4;
+        roadid_results::write_file(&sim.log, &config, format, &options, &path, &mut |_, _| {})
+            .expect("written");
+        let file = std::fs::read(&path).expect("read back");
+        std::fs::remove_dir_all(&dir).ok();
+        assert!(
+            bytes.len() > 10_000 && bytes == file,
+            "{} against {}",
+            bytes.len(),
+            file.len()
+        );
+        assert_eq!(&bytes[..3], b"MDF");
+    }
+}
