@@ -596,6 +596,59 @@ test('truth marked on an own log: three segments marked from the segment table, 
   await page.close();
 });
 
+test('a mark of μmax only, the ends of a mark edited, and marks kept with a parameter set for their file', async () => {
+  const { page, errors } = await openWorkbench();
+  const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
+  const full = join(dir, 'full.csv');
+  simulateJoint(full, 500);
+  const bare = join(dir, 'own.csv');
+  await writeWithoutTruth(full, bare);
+  await page.setInputFiles('#log-file', bare);
+  await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('own.csv'));
+  await page.waitForSelector('#metrics tbody tr');
+  assert.equal(await page.evaluate(() => [...document.querySelectorAll('#metrics tbody tr')]
+    .find((r) => r.querySelector('th').textContent === 'μmax error, median')?.querySelector('td.now').textContent), '–');
+  // The whole log (not zoomed) as μmax 0.8 only: the field for it shows once chosen.
+  assert.equal(await page.isVisible('#mark-mu-max'), false);
+  await page.selectOption('#mark-road', 'mu');
+  await page.fill('#mark-mu-max', '0.8');
+  await page.click('#mark-view');
+  await page.waitForFunction(() => document.querySelectorAll('#marks li').length === 1);
+  assert.match(await page.textContent('#marks li'), /^0\.\d{3}–\d+\.\d{3} s · μmax 0\.8 · all wheels/);
+  // Scored against it: the μmax error's median is a number where it was "–".
+  const median = () => page.evaluate(() => [...document.querySelectorAll('#metrics tbody tr')]
+    .find((r) => r.querySelector('th').textContent === 'μmax error, median')?.querySelector('td.now').textContent);
+  await page.waitForFunction(() => [...document.querySelectorAll('#metrics tbody tr')]
+    .some((r) => r.querySelector('th').textContent === 'μmax error, median' && /^\d/.test(r.querySelector('td.now').textContent)));
+  assert.match(await median(), /^0\.\d{3}$/);
+  // Its end moved to 2 s; a start after its end is refused, and the mark stays.
+  await page.fill('#mark-0-to', '2');
+  await page.press('#mark-0-to', 'Enter');
+  await page.waitForFunction(() => /–2\.000 s · μmax 0\.8/.test(document.querySelector('#marks li')?.textContent ?? ''));
+  await page.fill('#mark-0-from', '3');
+  await page.press('#mark-0-from', 'Enter');
+  await page.waitForSelector('#error:not([hidden])');
+  assert.match(await page.textContent('#error'), /mark 1: from 3 s to 2 s/);
+  assert.match(await page.textContent('#marks li'), /–2\.000 s · μmax 0\.8/);
+  // Saved with a parameter set, deleted, and back when the set is loaded on this file.
+  await page.fill('#set-name', 'track day');
+  await page.click('#save-set');
+  await page.click('#marks li button');
+  await page.waitForFunction(() => document.querySelectorAll('#marks li').length === 0);
+  await page.selectOption('#sets', 'track day');
+  await page.click('#load-set');
+  await page.waitForFunction(() => document.querySelectorAll('#marks li').length === 1);
+  assert.match(await page.textContent('#marks li'), /–2\.000 s · μmax 0\.8/);
+  // On another log the set loads its parameters and leaves that log's marks alone.
+  await page.selectOption('#scenario', { index: 1 });
+  await page.waitForFunction(() => !document.querySelector('#log-source')?.textContent.startsWith('own.csv'));
+  await page.selectOption('#sets', 'track day');
+  await page.click('#load-set');
+  assert.equal(await page.$$eval('#marks li', (l) => l.length), 0);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('the result exported from the page, as CSV and as MF4, is the file roadid identify writes, byte for byte', async () => {
   const { page, errors } = await openWorkbench();
   const { dir, log } = await openJoint(page);

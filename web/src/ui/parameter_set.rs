@@ -1,4 +1,5 @@
-//! Undo and redo, named parameter sets in `localStorage`, and the parameter set as a
+//! Undo and redo, named parameter sets in `localStorage` (each with the truth marks of the
+//! open file, restored when the set is loaded on that file), and the parameter set as a
 //! file: JSON (the format of `roadid config default`), DCM or CDFX, exported by the same
 //! code as `roadid config export`. An imported DCM or CDFX file changes the parameters it
 //! names; a report gives the configuration it was made with.
@@ -8,6 +9,7 @@ use roadid_exchange::Format;
 
 use crate::browser::{download, files, storage};
 use crate::domain::parameters::set_key;
+use crate::domain::truth::SetMarks;
 use crate::error::WebError;
 use crate::ui::workbench::{use_workbench, Workbench};
 
@@ -80,11 +82,16 @@ fn NamedSets() -> impl IntoView {
         };
         let text = storage::load(&key).unwrap_or_default();
         let source = format!("parameter set {:?}", chosen.get_untracked());
-        workbench.apply(roadid_io::read_config(&text, &source).map_err(WebError::from));
+        let loaded =
+            workbench.apply(roadid_io::read_config(&text, &source).map_err(WebError::from));
+        if loaded {
+            restore_marks(workbench, &chosen.get_untracked());
+        }
     };
     let delete = move |_| {
         if let Some(key) = set_key(&chosen.get_untracked()) {
             storage::remove(&key);
+            storage::remove(&SetMarks::storage_key(&chosen.get_untracked()));
         }
         names.set(storage::stored_set_names());
         chosen.set(String::new());
@@ -113,7 +120,8 @@ fn NamedSets() -> impl IntoView {
     }
 }
 
-/// Saves the configuration in use under `name`.
+/// Saves the configuration in use under `name`, and the open file's truth marks with it
+/// (a scenario's, which has no file, are not kept).
 fn save_set(workbench: Workbench, name: &str) -> Result<(), WebError> {
     let key = set_key(name).ok_or(WebError::UnnamedSet)?;
     // Where storage refuses, the set is not kept; the list below shows what is.
@@ -121,5 +129,32 @@ fn save_set(workbench: Workbench, name: &str) -> Result<(), WebError> {
         &key,
         &roadid_io::write_config(&workbench.config.get_untracked()),
     );
+    let sha = workbench
+        .log
+        .with_untracked(|l| l.as_ref().and_then(|l| l.sha256.clone()));
+    let marks = workbench.marks.get_untracked();
+    let marks_key = SetMarks::storage_key(name);
+    match sha {
+        Some(log_sha256) if !marks.marks.is_empty() => {
+            let saved = SetMarks { log_sha256, marks };
+            storage::save(
+                &marks_key,
+                &serde_json::to_string(&saved).unwrap_or_default(),
+            );
+        }
+        _ => storage::remove(&marks_key),
+    }
     Ok(())
+}
+
+/// The marks saved with the set `name`, if the open file is the one they were marked on.
+fn restore_marks(workbench: Workbench, name: &str) {
+    let saved = storage::load(&SetMarks::storage_key(name))
+        .and_then(|text| serde_json::from_str::<SetMarks>(&text).ok());
+    let sha = workbench
+        .log
+        .with_untracked(|l| l.as_ref().and_then(|l| l.sha256.clone()));
+    if let Some(marks) = saved.and_then(|s| s.for_log(sha.as_deref())) {
+        workbench.set_marks(marks);
+    }
 }

@@ -1,18 +1,21 @@
-//! Truth the engineer knows about the open log: time ranges of a known road, marked from
-//! the plot's view, listed, deleted, opened from and saved to a `STEM.truth.json` file
-//! (what `roadid --truth FILE` reads). The metrics and the tuning panel score against them.
+//! Truth the engineer knows about the open log: time ranges of a known road, or of a known
+//! μmax only, marked from the plot's view, listed, their ends edited, deleted, opened from
+//! and saved to a `STEM.truth.json` file (what `roadid --truth FILE` reads). The metrics and
+//! the tuning panel score against them.
 
 use leptos::prelude::*;
 use roadid_io::{read_truth_marks, write_truth_marks};
 
 use crate::browser::{download, files};
-use crate::domain::truth::describe;
+use crate::domain::truth::{describe, with_times, Known};
+use crate::error::WebError;
 use crate::ui::workbench::{use_workbench, Workbench};
 
 #[component]
 pub fn TruthPanel() -> impl IntoView {
     let workbench = use_workbench();
     let road = RwSignal::new(String::new());
+    let mu_max = RwSignal::new(String::new());
     let roads = move || {
         workbench
             .config
@@ -21,18 +24,28 @@ pub fn TruthPanel() -> impl IntoView {
     let options = move || {
         roads()
             .into_iter()
-            .map(|r| view! { <option value=r.clone()>{r.clone()}</option> })
+            .map(|r| view! { <option value=Known::choice(Some(&r))>{r.clone()}</option> })
             .collect_view()
     };
-    let mark = move |_| {
-        let chosen = road.get_untracked();
-        let name = if chosen.is_empty() {
-            roads().into_iter().next().unwrap_or_default()
+    let chosen = move || {
+        let chosen = road.get();
+        if chosen.is_empty() {
+            Known::choice(roads().first().map(String::as_str))
         } else {
             chosen
-        };
-        workbench.mark_view(&name);
+        }
     };
+    let mark = move |_| {
+        let typed = mu_max.get_untracked();
+        match Known::of_choice(&chosen(), &typed) {
+            Some(known) => workbench.mark_view(&known),
+            None => workbench.fail(WebError::NotANumber {
+                label: "known μmax".into(),
+                text: typed,
+            }),
+        }
+    };
+    let by_mu = move || chosen() == Known::choice(None);
     let list = move || {
         let marks = workbench.marks.get().marks;
         marks
@@ -41,6 +54,7 @@ pub fn TruthPanel() -> impl IntoView {
             .map(|(i, m)| {
                 view! {
                     <li>{describe(m)} " "
+                        {end_field(workbench, i, m.from_s, false)} "–" {end_field(workbench, i, m.to_s, true)} " s "
                         <button type="button" aria-label=format!("delete mark {}", i + 1)
                             on:click=move |_| delete(workbench, i)>"Delete"</button>
                     </li>
@@ -52,7 +66,13 @@ pub fn TruthPanel() -> impl IntoView {
         <fieldset id="truth">
             <legend>"Known roads"</legend>
             <label for="mark-road">"The plot's view (zoom to it, or pick a segment) is"</label>
-            <select id="mark-road" on:change=move |ev| road.set(event_target_value(&ev))>{options}</select>
+            <select id="mark-road" on:change=move |ev| road.set(event_target_value(&ev))>
+                {options}
+                <option value=Known::choice(None)>"a μmax only (no road of the table)"</option>
+            </select>
+            <label for="mark-mu-max" hidden=move || !by_mu()>"its μmax"</label>
+            <input id="mark-mu-max" type="text" inputmode="decimal" hidden=move || !by_mu()
+                prop:value=move || mu_max.get() on:input=move |ev| mu_max.set(event_target_value(&ev)) />
             <button type="button" id="mark-view" on:click=mark>"Mark"</button>
             <ul id="marks" aria-label="Time ranges of known road">{list}</ul>
             <div class="buttons">
@@ -61,6 +81,33 @@ pub fn TruthPanel() -> impl IntoView {
                 <button type="button" id="save-truth" on:click=move |_| save(workbench)>"Save truth file"</button>
             </div>
         </fieldset>
+    }
+}
+
+/// A mark's start (or, `end`, its end) as a field: a new time moves it.
+fn end_field(workbench: Workbench, index: usize, at_s: f64, end: bool) -> impl IntoView {
+    let (id, what) = if end {
+        ("to", "end")
+    } else {
+        ("from", "start")
+    };
+    let change = move |ev: leptos::ev::Event| {
+        let text = event_target_value(&ev);
+        let Ok(t) = text.trim().parse::<f64>() else {
+            let label = format!("mark {} {what} [s]", index + 1);
+            return workbench.fail(WebError::NotANumber { label, text });
+        };
+        let marks = workbench.marks.get_untracked();
+        let Some(m) = marks.marks.get(index) else {
+            return;
+        };
+        let (from_s, to_s) = if end { (m.from_s, t) } else { (t, m.to_s) };
+        workbench.set_marks(with_times(&marks, index, from_s, to_s));
+    };
+    view! {
+        <input class="mark-time" id=format!("mark-{index}-{id}") type="text" inputmode="decimal"
+            aria-label=format!("mark {} {what} [s]", index + 1) prop:value=format!("{at_s:.3}")
+            on:change=change />
     }
 }
 

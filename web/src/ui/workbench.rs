@@ -169,9 +169,9 @@ impl Workbench {
         self.clear_error();
     }
 
-    /// Marks the plot's view (the whole log when it is not zoomed) as `road`; it wins over
-    /// the marks it overlaps.
-    pub fn mark_view(self, road: &str) {
+    /// Marks the plot's view (the whole log when it is not zoomed) as what is `known`; it
+    /// wins over the marks it overlaps.
+    pub fn mark_view(self, known: &truth::Known) {
         let Some(log) = self.log.get_untracked() else {
             return;
         };
@@ -180,7 +180,7 @@ impl Workbench {
             t.first().copied().unwrap_or(0.0),
             t.last().copied().unwrap_or(0.0),
         );
-        let mark = truth::view_mark(self.view_s.get_untracked(), span, road);
+        let mark = truth::view_mark(self.view_s.get_untracked(), span, known);
         let marks = self.marks.with_untracked(|m| truth::with_mark(m, mark));
         self.set_marks(marks);
     }
