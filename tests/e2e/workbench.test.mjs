@@ -573,6 +573,15 @@ test('truth marked on an own log: three segments marked from the segment table, 
   const report = join(dir, 'own.html');
   roadid('report', bare, '--truth', saved, '--out', report);
   assert.match(await readFile(report, 'utf8'), /"correct_road_share":0\.[89]/);
+  // The result exported with the marks is `roadid identify --truth` of the same file:
+  // the truth columns included, byte for byte.
+  const [result] = await Promise.all([page.waitForEvent('download'), page.click('#export-result')]);
+  await result.saveAs(join(dir, 'exported.csv'));
+  const cli = join(dir, 'cli.csv');
+  roadid('identify', bare, '--truth', saved, '--out', cli);
+  const [a, b] = [await readFile(join(dir, 'exported.csv')), await readFile(cli)];
+  assert.ok(a.length > 100_000 && a.equals(b), `${a.length} bytes exported, ${b.length} from the CLI`);
+  assert.match(a.toString('latin1', 0, 300), /,road_true,mu_max_true\n/);
   // Tuned against the marks: the sweep in the workers scores the log as the CLI does
   // with the same file beside the log.
   await download.saveAs(join(dir, 'own.truth.json'));

@@ -683,6 +683,7 @@ fn a_worker_exports_the_identification_as_the_cli_writes_it() {
             generation: 5,
             config_json: config_json.clone(),
             format,
+            with_truth: false,
         };
         let reply = worker.handle(Request::decode(&request.encode().message).unwrap());
         let out = reply.expect("an answer").encode();
@@ -701,9 +702,13 @@ fn a_worker_exports_the_identification_as_the_cli_writes_it() {
     .unwrap();
     assert!(csv == want, "{} bytes, {} wanted", csv.len(), want.len());
     assert!(csv.starts_with(b"time,wheel,"));
-    let (want, _) =
-        roadid_results::mf4::identification_mf4(&demo.log, &Config::default(), &mut |_, _| {})
-            .unwrap();
+    let (want, _) = roadid_results::mf4::identification_mf4(
+        &demo.log,
+        &Config::default(),
+        None,
+        &mut |_, _| {},
+    )
+    .unwrap();
     assert!(
         mf4 == want,
         "{} MF4 bytes, {} wanted",
@@ -715,6 +720,7 @@ fn a_worker_exports_the_identification_as_the_cli_writes_it() {
         generation: 6,
         config_json,
         format: ExportFormat::Csv,
+        with_truth: false,
     });
     assert!(
         matches!(&gone, Some(Reply::Error { job: 9, message }) if message.contains("does not hold log 6"))

@@ -19,6 +19,9 @@
 //! - `DIR/summary.csv` is written at the end, and with `--format parquet`
 //!   `DIR/summary.parquet` too, the same rows.
 //! - Progress (logs done, rate, time left) goes to stderr on a terminal only.
+//! - A log's truth marks, from a `--truth STEM.truth.json` given for it (paired by stem;
+//!   one that names no log is a usage error) or else its sidecar beside it, go in its
+//!   result file as `road_true` and `mu_max_true`.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -43,6 +46,8 @@ pub struct Batch<'a> {
     pub format: ResultFormat,
     pub csv: &'a CsvArgs,
     pub jobs: usize,
+    /// Truth files given for some of the logs, each `STEM.truth.json` for the log `STEM`.
+    pub truth: &'a [PathBuf],
 }
 
 /// A batch in which some logs could not be identified (exit status 1); the summary says
@@ -76,6 +81,7 @@ pub fn run(batch: &Batch<'_>) -> anyhow::Result<()> {
         batch.csv.refuse_for_mf4(Path::new("--format mf4"))?;
     }
     batch.config.validate()?;
+    crate::truth::check_files(batch.truth, &batch.logs)?;
     prepare_directory(batch.out)?;
     let results = result_paths(&batch.logs, batch.out, batch.format);
     let roads: Vec<String> = batch.config.roads.iter().map(|r| r.name.clone()).collect();
@@ -232,12 +238,14 @@ fn identify_one(
     batch: &Batch<'_>,
     options: &OutputOptions,
 ) -> anyhow::Result<[WheelSummary; 4]> {
-    let loaded = crate::load_log_quietly(log, batch.dbcs, batch.config)?;
+    let given = crate::truth::file_for(log, batch.truth);
+    let (loaded, marks) = crate::read_log(log, batch.dbcs, batch.config, given)?;
+    let options = crate::output::with_marks(options.clone(), &loaded, marks.as_deref())?;
     Ok(identify_to_file(
         &loaded.log,
         batch.config,
         batch.format,
-        options,
+        &options,
         result,
     )?)
 }

@@ -32,7 +32,9 @@
 //!
 //! A log's truth sidecar `STEM.truth.json` beside it (marks of known road or μmax,
 //! `roadid_io::truth_marks`), when there is one, is its truth in every command (said on
-//! stderr); `report` and `segments` take another with `--truth FILE`.
+//! stderr); `identify`, `report` and `segments` take another with `--truth FILE`, `batch`
+//! and `sweep` one per log (`--truth STEM.truth.json` for the log STEM). `identify` and
+//! `batch` write the marks in the result as `road_true` and `mu_max_true`.
 //!
 //! Errors go to stderr, naming the file (and line and column where there is one),
 //! with exit status 2 (1 and 130 only for `batch`, as above). Warnings (a log's implausible samples, flagged results) go to
@@ -51,6 +53,7 @@ use roadid_io::Database;
 
 mod batch;
 mod output;
+mod truth;
 use output::CsvArgs;
 use roadid_results::ResultFormat;
 
@@ -79,11 +82,14 @@ enum Command {
     },
     /// Identify mu_max and s_op over a log: CSV, one row per sample per wheel; with
     /// `--out result.parquet` the same rows as Parquet; with `--out result.mf4` an MDF
-    /// 4.10 file of the same results, per wheel a channel.
+    /// 4.10 file of the same results, per wheel a channel. With truth marks (--truth, or
+    /// the log's sidecar) the result also carries road_true and mu_max_true.
     Identify {
         log: PathBuf,
         #[command(flatten)]
         dbc: DbcArgs,
+        #[command(flatten)]
+        truth: TruthArgs,
         #[arg(long)]
         config: Option<PathBuf>,
         /// The result file: CSV, or by its extension Parquet (.parquet) or MF4 (.mf4);
@@ -186,6 +192,10 @@ enum Command {
         /// Leave the header out (for rows to be concatenated).
         #[arg(long)]
         no_header: bool,
+        /// A truth file for one of the logs, `STEM.truth.json` for the log STEM, instead
+        /// of its sidecar or truth columns; give it again for each further log.
+        #[arg(long = "truth", value_name = "FILE")]
+        truth: Vec<PathBuf>,
     },
     /// Identify many logs: one result file each in DIR, and DIR/summary.csv with a row
     /// per log and wheel (time on each road, mu_max quantiles, flag counts, or the
@@ -210,6 +220,11 @@ enum Command {
         jobs: Option<usize>,
         #[command(flatten)]
         csv: CsvArgs,
+        /// A truth file for one of the logs, `STEM.truth.json` for the log STEM, instead
+        /// of its sidecar; give it again for each further log. Its marks go in the log's
+        /// result as road_true and mu_max_true.
+        #[arg(long = "truth", value_name = "FILE")]
+        truth: Vec<PathBuf>,
     },
     /// Draw the identification plot of a log as SVG.
     Plot {
@@ -317,12 +332,13 @@ fn run(command: Command) -> CliResult {
         Command::Identify {
             log,
             dbc,
+            truth,
             config,
             out,
             csv,
         } => identify(
             &log,
-            &dbc.read()?,
+            (&dbc.read()?, truth.file.as_deref()),
             &load_config(config.as_deref())?,
             out.as_deref(),
             &csv,
@@ -382,6 +398,7 @@ fn run(command: Command) -> CliResult {
             format,
             jobs,
             csv,
+            truth,
         } => batch::run(&batch::Batch {
             logs: log_files(&logs)?,
             out: &out,
@@ -390,6 +407,7 @@ fn run(command: Command) -> CliResult {
             format,
             csv: &csv,
             jobs: jobs.unwrap_or_else(cores),
+            truth: &truth,
         }),
         Command::Sweep {
             logs,
@@ -401,12 +419,14 @@ fn run(command: Command) -> CliResult {
             jobs,
             cell,
             no_header,
+            truth,
         } => {
             let options = SweepOptions {
                 objective,
                 jobs,
                 cell,
                 header: !no_header,
+                truth,
             };
             sweep(
                 &logs,
@@ -487,26 +507,28 @@ fn load_log_with_truth(
     config: &Config,
     truth: Option<&Path>,
 ) -> anyhow::Result<roadid_io::LoadedLog> {
-    let (loaded, marks) = read_log(path, dbcs, config, truth)?;
-    warn_about(path, &loaded.summary);
-    if let Some(marks) = marks {
-        eprintln!("roadid: {}: truth from {}", path.display(), marks.display());
-    }
-    Ok(loaded)
+    Ok(load_marked_log(path, dbcs, config, truth)?.0)
 }
 
-/// [`load_log`] without the warnings on stderr (`roadid batch`: the summary's flag
-/// counts say where samples were implausible).
-fn load_log_quietly(
+/// [`load_log_with_truth`], and the file of the marks its truth came from, if any.
+fn load_marked_log(
     path: &Path,
     dbcs: &[Database],
     config: &Config,
-) -> anyhow::Result<roadid_io::LoadedLog> {
-    Ok(read_log(path, dbcs, config, None)?.0)
+    truth: Option<&Path>,
+) -> anyhow::Result<(roadid_io::LoadedLog, Option<PathBuf>)> {
+    let (loaded, marks) = read_log(path, dbcs, config, truth)?;
+    warn_about(path, &loaded.summary);
+    if let Some(marks) = &marks {
+        eprintln!("roadid: {}: truth from {}", path.display(), marks.display());
+    }
+    Ok((loaded, marks))
 }
 
 /// A log parsed and mapped, its truth from the marks in `truth`, else in its sidecar
 /// `STEM.truth.json` if there is one (replacing its truth columns); and the marks' file.
+/// Nothing is said on stderr (`roadid batch`: the summary's flag counts say where samples
+/// were implausible).
 fn read_log(
     path: &Path,
     dbcs: &[Database],
@@ -609,6 +631,8 @@ struct SweepOptions {
     jobs: Option<usize>,
     cell: Option<usize>,
     header: bool,
+    /// Truth files for some of the logs ([`truth`]).
+    truth: Vec<PathBuf>,
 }
 
 /// The log files named: files as given, folders' logs (CSV, MDF, CAN traces) in name
@@ -657,9 +681,13 @@ fn sweep(
     let text = fs::read_to_string(grid).map_err(|e| anyhow!("{}: {e}", grid.display()))?;
     let grid = roadid_tune::Grid::from_json(&text, &grid.display().to_string())?;
     let files = log_files(paths)?;
+    truth::check_files(&o.truth, &files)?;
     let loaded = files
         .iter()
-        .map(|f| load_log(f, dbcs, base).map(|l| (f.display().to_string(), l)))
+        .map(|f| {
+            let given = truth::file_for(f, &o.truth);
+            load_log_with_truth(f, dbcs, base, given).map(|l| (f.display().to_string(), l))
+        })
         .collect::<Result<Vec<_>, _>>()?;
     let logs: Vec<_> = loaded
         .iter()
@@ -795,9 +823,11 @@ fn csv_text(s: &str) -> String {
     roadid_io::csv_field(s).into_owned()
 }
 
+/// `roadid identify`: the log's result, with its truth marks (`truth`, else its sidecar)
+/// as `road_true` and `mu_max_true` where it has them.
 fn identify(
     path: &Path,
-    dbcs: &[Database],
+    (dbcs, truth): (&[Database], Option<&Path>),
     config: &Config,
     out: Option<&Path>,
     csv: &CsvArgs,
@@ -807,7 +837,8 @@ fn identify(
     if let (Some(out), ResultFormat::Mf4) = (out, format) {
         csv.refuse_for_mf4(out)?;
     }
-    let loaded = load_log(path, dbcs, config)?;
+    let (loaded, marks) = load_marked_log(path, dbcs, config, truth)?;
+    let options = output::with_marks(options, &loaded, marks.as_deref())?;
     let ignore = &mut |_: usize, _: &[roadid_core::WheelEstimate; 4]| {};
     let counts = match out {
         Some(file) => {

@@ -1,7 +1,9 @@
 //! The options that shape `roadid identify`'s and `roadid batch`'s CSV and Parquet
-//! results ([`CsvArgs`]); the writing is `roadid_results::write`'s.
+//! results ([`CsvArgs`]), and the truth marks they carry ([`with_marks`]); the writing is
+//! `roadid_results::write`'s.
 
 use std::path::Path;
+use std::sync::Arc;
 
 use anyhow::{anyhow, bail};
 use roadid_results::{parse_columns, Column, OutputOptions, Precision, Rows};
@@ -27,6 +29,22 @@ pub struct CsvArgs {
     changes: bool,
 }
 
+/// `options` with the log's truth when it came from marks (`marks` names their file): a
+/// result then carries `road_true` and `mu_max_true`. A truth column asked for by
+/// `--columns` without marks is an error.
+pub fn with_marks(
+    options: OutputOptions,
+    loaded: &roadid_io::LoadedLog,
+    marks: Option<&Path>,
+) -> anyhow::Result<OutputOptions> {
+    let options = match marks {
+        Some(_) => options.with_truth(Arc::new(loaded.truth.clone())),
+        None => options,
+    };
+    options.check_truth()?;
+    Ok(options)
+}
+
 impl CsvArgs {
     /// The options these arguments ask for, checked.
     pub fn options(&self) -> anyhow::Result<OutputOptions> {
@@ -49,6 +67,7 @@ impl CsvArgs {
             columns,
             precision,
             rows,
+            truth: None,
         })
     }
 

@@ -1120,6 +1120,33 @@ fn truth_marked_beside_a_log_scores_it_as_its_truth_columns() {
     };
     let from_columns = sweep(&full);
     assert_eq!(sweep(&bare_log), from_columns);
+    // The marks given with --truth from another folder, paired with the log by its stem:
+    // the same figures; a truth file that names no log is refused.
+    let (alone, given) = (dir.join("alone"), dir.join("given"));
+    std::fs::create_dir_all(&alone).unwrap();
+    std::fs::create_dir_all(&given).unwrap();
+    let alone_log = alone.join("joint.csv");
+    std::fs::copy(&bare_log, &alone_log).unwrap();
+    std::fs::write(given.join("joint.truth.json"), &sidecar).unwrap();
+    let given_sweep = |truth: &std::path::Path| {
+        let args = [
+            "sweep",
+            "--logs",
+            arg(&alone_log),
+            "--grid",
+            arg(&grid),
+            "--truth",
+            arg(truth),
+        ];
+        roadid(&args)
+    };
+    let rows = csv_rows(&stdout(&given_sweep(&given.join("joint.truth.json"))));
+    let figures: Vec<_> = (rows.iter().skip(1))
+        .map(|r| (r[7].clone(), r[10].clone(), r[11].clone()))
+        .collect();
+    assert_eq!(figures, from_columns);
+    let err = stderr_of_failure(&given_sweep(&dir.join("other.truth.json")));
+    assert!(err.contains("no log given is named \"other\""), "{err}");
     // Named with --truth, for a report: its truth figures are there.
     let other = scratch("other-name.json", &sidecar);
     let report = dir.join("report.html");
@@ -1147,4 +1174,86 @@ fn truth_marked_beside_a_log_scores_it_as_its_truth_columns() {
         err.contains("bad.truth.json: mark 1: from 3 s to 1 s"),
         "{err}"
     );
+}
+
+/// Truth marks travel with the result: `identify --truth FILE` (or the sidecar) adds
+/// `road_true` and `mu_max_true`, each row the mark's road and its table μmax, or the
+/// marked μmax, and empty where no mark covers the sample or the wheel; `batch` pairs a
+/// `--truth STEM.truth.json` with the log STEM, and refuses one that names no log. Without
+/// marks, asking for a truth column is an error that says where truth comes from.
+#[test]
+fn identify_and_batch_carry_the_truth_marks() {
+    let log = simulated_log("marked.csv");
+    assert!(
+        !log.with_file_name("marked.truth.json").exists(),
+        "no sidecar"
+    );
+    let marks = scratch(
+        "elsewhere.truth.json",
+        r#"{"roadid_truth": 1, "marks": [{"from_s": 1, "to_s": 2, "road": "wet asphalt"}, {"from_s": 2.5, "to_s": 3, "mu_max": 0.3, "wheels": ["rl"]}]}"#,
+    );
+    let out = stdout(&roadid(&["identify", arg(&log), "--truth", arg(&marks)]));
+    let rows = csv_rows(&out);
+    let header = &rows[0];
+    assert_eq!(&header[header.len() - 2..], ["road_true", "mu_max_true"]);
+    let wet = roadid_core::paper_road_table()
+        .into_iter()
+        .find(|r| r.name == "wet asphalt")
+        .unwrap()
+        .peak()
+        .mu_max;
+    let mut seen = [0usize; 3];
+    for row in &rows[1..] {
+        let (t, wheel): (f64, &str) = (row[0].parse().unwrap(), &row[1]);
+        let truth = (row[row.len() - 2].as_str(), row[row.len() - 1].as_str());
+        if (1.0..2.0).contains(&t) {
+            let mu: f64 = truth.1.parse().unwrap();
+            assert!(
+                truth.0 == "wet asphalt" && (mu - wet).abs() <= 5e-6 * wet,
+                "{row:?}"
+            );
+            seen[0] += 1;
+        } else if (2.5..3.0).contains(&t) && wheel == "rl" {
+            assert_eq!(truth, ("", "0.3"), "{row:?}");
+            seen[1] += 1;
+        } else if !(0.999..=2.0).contains(&t) && !(2.499..=3.0).contains(&t) {
+            assert_eq!(truth, ("", ""), "{row:?}");
+            seen[2] += 1;
+        }
+    }
+    // 200 Hz over 3.2 s: 1 s of four wheels, 0.5 s of one wheel, and the rest.
+    assert!(
+        seen[0] >= 795 && seen[1] >= 99 && seen[2] > 1000,
+        "{seen:?}"
+    );
+
+    let without = roadid(&["identify", arg(&log), "--columns", "time,road_true"]);
+    let err = stderr_of_failure(&without);
+    assert!(
+        err.contains("road_true") && err.contains("--truth FILE"),
+        "{err}"
+    );
+
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("batch-truth");
+    let _ = std::fs::remove_dir_all(&dir);
+    // Not beside the log, where it would be the log's sidecar for every command.
+    let folder = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("batch-truth-marks");
+    std::fs::create_dir_all(&folder).unwrap();
+    let for_log = folder.join("marked.truth.json");
+    std::fs::copy(&marks, &for_log).unwrap();
+    let batch = |truth: &std::path::Path| {
+        roadid(&[
+            "batch",
+            arg(&log),
+            "--out",
+            arg(&dir),
+            "--truth",
+            arg(truth),
+        ])
+    };
+    stdout(&batch(&for_log));
+    let result = std::fs::read_to_string(dir.join("marked.csv")).unwrap();
+    assert_eq!(result, out, "batch's result is identify's");
+    let err = stderr_of_failure(&batch(&marks));
+    assert!(err.contains("no log given is named \"elsewhere\""), "{err}");
 }

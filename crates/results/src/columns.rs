@@ -3,6 +3,8 @@
 //! Contract:
 //! - [`Column::ALL`] is every column in the order the CSV output writes them by default;
 //!   its first nine are roadid's result contract, the rest are extras.
+//! - [`Column::TRUTH`] (`road_true`, `mu_max_true`) are the truth the engineer marked on
+//!   the log, written only with it ([`crate::OutputOptions::with_truth`]).
 //! - [`parse_columns`] reads a `--columns a,b,c` list: the named columns in that order,
 //!   each once. An unknown or repeated name, or an empty list, is an error that names it
 //!   and lists the known columns.
@@ -53,6 +55,10 @@ pub enum Column {
     TargetSlip,
     /// The sample's quality flags, joined by `|`.
     Flags,
+    /// The road the truth marks give the sample (empty where no mark covers it).
+    RoadTrue,
+    /// The μmax the truth marks give the sample: the marked value, or the marked road's.
+    MuMaxTrue,
 }
 
 impl Column {
@@ -79,6 +85,9 @@ impl Column {
         Column::Flags,
     ];
 
+    /// The truth's columns, after [`Column::ALL`] where a log has marks.
+    pub const TRUTH: [Column; 2] = [Column::RoadTrue, Column::MuMaxTrue];
+
     /// The column's name in the CSV header.
     pub fn name(self) -> &'static str {
         match self {
@@ -101,15 +110,22 @@ impl Column {
             Column::ScaleStd => "scale_std",
             Column::TargetSlip => "target_slip",
             Column::Flags => "flags",
+            Column::RoadTrue => "road_true",
+            Column::MuMaxTrue => "mu_max_true",
         }
     }
 
     /// Whether the column is an estimate's number ([`Column::number`]); `time`, `wheel`,
-    /// `road` and `flags` are not.
+    /// `road`, `flags` and the truth's are not.
     pub fn is_number(self) -> bool {
         !matches!(
             self,
-            Column::Time | Column::Wheel | Column::Road | Column::Flags
+            Column::Time
+                | Column::Wheel
+                | Column::Road
+                | Column::Flags
+                | Column::RoadTrue
+                | Column::MuMaxTrue
         )
     }
 
@@ -134,22 +150,26 @@ impl Column {
             Column::Scale => id.map(|d| d.scale),
             Column::ScaleStd => id.map(|d| d.scale_std()),
             Column::TargetSlip => Some(e.target_slip),
-            Column::Time | Column::Wheel | Column::Road | Column::Flags => None,
+            Column::Time
+            | Column::Wheel
+            | Column::Road
+            | Column::Flags
+            | Column::RoadTrue
+            | Column::MuMaxTrue => None,
         };
         v.filter(|v| v.is_finite())
     }
 
     /// The column named `name` (as in the header, any case).
     pub fn from_name(name: &str) -> Option<Column> {
-        Column::ALL
-            .into_iter()
-            .find(|c| c.name().eq_ignore_ascii_case(name))
+        (Column::ALL.into_iter().chain(Column::TRUTH)).find(|c| c.name().eq_ignore_ascii_case(name))
     }
 }
 
-/// The header line's names of every column, joined by commas.
+/// The header line's names of every column, the truth's last, joined by commas.
 pub fn all_names() -> String {
-    Column::ALL.map(Column::name).join(",")
+    let all = Column::ALL.into_iter().chain(Column::TRUTH);
+    all.map(Column::name).collect::<Vec<_>>().join(",")
 }
 
 /// The columns a `--columns` list names, in its order.
@@ -176,7 +196,7 @@ mod tests {
 
     #[test]
     fn names_read_back_and_lists_keep_their_order() {
-        for c in Column::ALL {
+        for c in Column::ALL.into_iter().chain(Column::TRUTH) {
             assert_eq!(Column::from_name(c.name()), Some(c));
         }
         assert_eq!(

@@ -78,7 +78,7 @@ impl CsvRows {
         estimates: &[WheelEstimate; 4],
     ) {
         let keep = self.filter.keep(i, estimates);
-        self.format.sample(out, time, estimates, keep);
+        self.format.sample(out, i, time, estimates, keep);
     }
 }
 
@@ -94,10 +94,11 @@ impl CsvFormat {
         out.push(b'\n');
     }
 
-    /// A sample's rows for the wheels `keep` names, at `time` \[s\].
+    /// Sample `i`'s rows for the wheels `keep` names, at `time` \[s\].
     pub fn sample(
         &self,
         out: &mut Vec<u8>,
+        i: usize,
         time: f64,
         estimates: &[WheelEstimate; 4],
         keep: [bool; 4],
@@ -106,15 +107,16 @@ impl CsvFormat {
         let mut time_text: Option<std::ops::Range<usize>> = None;
         for ((wheel, e), keep) in Wheel::ALL.iter().zip(estimates).zip(keep) {
             if keep {
-                self.row(out, *wheel, e, time, &mut time_text);
+                self.row(out, (*wheel, i), e, time, &mut time_text);
             }
         }
     }
 
+    /// The row of `(wheel, sample)`.
     fn row(
         &self,
         out: &mut Vec<u8>,
-        wheel: Wheel,
+        (wheel, i): (Wheel, usize),
         e: &WheelEstimate,
         time: f64,
         time_text: &mut Option<std::ops::Range<usize>>,
@@ -145,6 +147,15 @@ impl CsvFormat {
                             out.push(b'|');
                         }
                         out.extend_from_slice(name.as_bytes());
+                    }
+                }
+                Column::RoadTrue => {
+                    let road = self.options.road_true(wheel.index(), i);
+                    out.extend_from_slice(csv_field(road.unwrap_or("")).as_bytes());
+                }
+                Column::MuMaxTrue => {
+                    if let Some(v) = self.options.mu_max_true(wheel.index(), i) {
+                        push_number(out, v, p);
                     }
                 }
                 numeric => {

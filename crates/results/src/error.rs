@@ -10,4 +10,6 @@ pub enum ResultsError {
     RepeatedColumn { name: &'static str },
     #[error("--every {every}: keep every Nth sample with N of 1 or more")]
     ZeroEvery { every: usize },
+    #[error("the column {column:?} is the truth marked on the log, and there is none: give a truth file (--truth FILE, or STEM.truth.json beside the log)")]
+    NoTruth { column: &'static str },
 }

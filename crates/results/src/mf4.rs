@@ -7,10 +7,14 @@
 //! value-to-text conversion to its name; "not identified" where none is), `mu_max`,
 //! `s_op`, `confidence`, the band `mu_max_lo` and `mu_max_hi`, `mu_seen`, `mu_sliding`, and `flags`
 //! (the quality flags' bits, `roadid_core::SampleFlags`). A sample without a value is NaN,
-//! each number as [`ResultColumn::number`] gives it (the CSV's and Parquet's too).
+//! each number as [`ResultColumn::number`] gives it (the CSV's and Parquet's too). With
+//! truth marked on the log, each wheel also has `road_true` (the table's index, with the
+//! names as text; "none" where no mark covers the sample or its road is not the table's)
+//! and `mu_max_true`.
 
 use roadid_core::{Config, Log, Wheel, WheelEstimate};
 use roadid_io::mdf_write::{write_mf4, Column, ColumnGroup};
+use roadid_io::Truth;
 
 use crate::columns::Column as ResultColumn;
 
@@ -84,11 +88,45 @@ impl WheelColumns {
     }
 }
 
-/// The identification of `log` as an MF4 file's bytes, each sample's estimates also
-/// shown to `observe`, and the estimator (its flag counts).
+/// Wheel `w`'s truth columns over `samples` samples: `road_true_w` as the table's index,
+/// `mu_max_true_w`; NaN where the truth says nothing.
+fn truth_columns(truth: &Truth, w: Wheel, roads: &[(i64, String)], samples: usize) -> Vec<Column> {
+    let labels = truth.road[w.index()].as_ref();
+    let index_of = |i: usize| {
+        let road = labels.and_then(|l| l.get(i))?;
+        roads
+            .iter()
+            .find(|(_, name)| name == road)
+            .map(|(k, _)| *k as f64)
+    };
+    let mu = truth.mu_max[w.index()].as_deref().unwrap_or(&[]);
+    let c = w.code();
+    vec![
+        Column {
+            name: format!("road_true_{c}"),
+            values: (0..samples)
+                .map(|i| index_of(i).unwrap_or(f64::NAN))
+                .collect(),
+            labels: roads.to_vec(),
+            default: "none".into(),
+            ..Column::default()
+        },
+        Column {
+            name: format!("mu_max_true_{c}"),
+            values: (0..samples)
+                .map(|i| mu.get(i).copied().unwrap_or(f64::NAN))
+                .collect(),
+            ..Column::default()
+        },
+    ]
+}
+
+/// The identification of `log` as an MF4 file's bytes, with the marked `truth` if any,
+/// each sample's estimates also shown to `observe`, and the estimator (its flag counts).
 pub fn identification_mf4(
     log: &Log,
     config: &Config,
+    truth: Option<&Truth>,
     observe: &mut dyn FnMut(usize, &[WheelEstimate; 4]),
 ) -> Result<(Vec<u8>, roadid_core::Estimator), roadid_core::ConfigError> {
     let mut wheels: [WheelColumns; 4] = Default::default();
@@ -104,7 +142,12 @@ pub fn identification_mf4(
     let columns = Wheel::ALL
         .into_iter()
         .zip(wheels)
-        .flat_map(|(w, c)| c.columns(w, &roads))
+        .flat_map(|(w, c)| {
+            let marked = truth.map(|t| truth_columns(t, w, &roads, log.len()));
+            c.columns(w, &roads)
+                .into_iter()
+                .chain(marked.into_iter().flatten())
+        })
         .collect();
     let group = ColumnGroup {
         name: "roadid identification".into(),

@@ -100,7 +100,7 @@ fn schema_line(column: Column, precision: Precision) -> String {
     match column {
         Column::Time => format!("REQUIRED DOUBLE {name};"),
         Column::Wheel => format!("REQUIRED INT32 {name} (INTEGER(8,true));"),
-        Column::Road => format!("OPTIONAL BYTE_ARRAY {name} (STRING);"),
+        Column::Road | Column::RoadTrue => format!("OPTIONAL BYTE_ARRAY {name} (STRING);"),
         Column::Flags => format!("REQUIRED INT32 {name} (INTEGER(16,false));"),
         Column::TargetSlip => format!("REQUIRED {number} {name};"),
         _ => format!("OPTIONAL {number} {name};"),
@@ -110,6 +110,8 @@ fn schema_line(column: Column, precision: Precision) -> String {
 /// Writes an identification's rows as its samples arrive, a row group at a time.
 pub struct ParquetRows<W: Write + Send> {
     filter: RowFilter,
+    /// The options, for the truth marked on the log.
+    options: OutputOptions,
     roads: Vec<ByteArray>,
     buffers: Vec<Buffer>,
     rows: usize,
@@ -151,7 +153,7 @@ impl<W: Write + Send> ParquetRows<W> {
                 values: match column {
                     Column::Time => Values::Double(Vec::new()),
                     Column::Wheel | Column::Flags => Values::Int(Vec::new()),
-                    Column::Road => Values::Text(Vec::new()),
+                    Column::Road | Column::RoadTrue => Values::Text(Vec::new()),
                     _ if double => Values::Double(Vec::new()),
                     _ => Values::Float(Vec::new()),
                 },
@@ -163,6 +165,7 @@ impl<W: Write + Send> ParquetRows<W> {
             .collect();
         Ok(ParquetRows {
             filter: RowFilter::new(options, roads, samples),
+            options: options.clone(),
             roads: roads.iter().map(|r| ByteArray::from(r.as_str())).collect(),
             buffers,
             rows: 0,
@@ -180,7 +183,7 @@ impl<W: Write + Send> ParquetRows<W> {
         let keep = self.filter.keep(i, estimates);
         for (k, (e, keep)) in estimates.iter().zip(keep).enumerate() {
             if keep {
-                self.row(k, time, e);
+                self.row((k, i), time, e);
             }
         }
         if self.rows >= ROW_GROUP_ROWS {
@@ -189,7 +192,8 @@ impl<W: Write + Send> ParquetRows<W> {
         Ok(())
     }
 
-    fn row(&mut self, wheel: usize, time: f64, e: &WheelEstimate) {
+    /// The row of `(wheel, sample)`.
+    fn row(&mut self, (wheel, i): (usize, usize), time: f64, e: &WheelEstimate) {
         let id = e.identification;
         for buffer in &mut self.buffers {
             match buffer.column {
@@ -213,6 +217,16 @@ impl<W: Write + Send> ParquetRows<W> {
                         values.push(road.clone());
                     }
                 }
+                Column::RoadTrue => {
+                    let road = self.options.road_true(wheel, i);
+                    if let Some(defined) = &mut buffer.defined {
+                        defined.push(i16::from(road.is_some()));
+                    }
+                    if let (Values::Text(values), Some(road)) = (&mut buffer.values, road) {
+                        values.push(ByteArray::from(road));
+                    }
+                }
+                Column::MuMaxTrue => buffer.number(self.options.mu_max_true(wheel, i)),
                 numeric => buffer.number(numeric.number(e)),
             }
         }

@@ -1,14 +1,19 @@
 //! Which samples and columns a result file holds, whatever its format.
 //!
 //! Contract:
-//! - [`OutputOptions`]: the columns in order, the precision of numbers, and the rows.
+//! - [`OutputOptions`]: the columns in order, the precision of numbers, the rows, and the
+//!   truth marked on the log, if any ([`OutputOptions::with_truth`]): its columns are
+//!   written from it, a sample no mark covers left empty.
 //! - [`Rows::Every`]`(n)` keeps samples 0, n, 2n, …. [`Rows::Changes`] keeps, per wheel,
 //!   the first sample, every sample whose identification as written differs from the
 //!   wheel's last kept row (road, μmax, s_op and flags, μmax and s_op at the options'
 //!   precision), and the last sample, so that each row holds until the next.
 //! - [`RowFilter::keep`] says, sample by sample, which wheels' rows are kept.
 
+use std::sync::Arc;
+
 use roadid_core::WheelEstimate;
+use roadid_io::Truth;
 
 use crate::columns::Column;
 use crate::error::ResultsError;
@@ -40,6 +45,8 @@ pub struct OutputOptions {
     pub columns: Vec<Column>,
     pub precision: Precision,
     pub rows: Rows,
+    /// The truth marked on the log, written in [`Column::TRUTH`].
+    pub truth: Option<Arc<Truth>>,
 }
 
 impl Default for OutputOptions {
@@ -48,7 +55,47 @@ impl Default for OutputOptions {
             columns: Column::ALL.to_vec(),
             precision: Precision::DEFAULT,
             rows: Rows::All,
+            truth: None,
         }
+    }
+}
+
+impl OutputOptions {
+    /// These options with the marked `truth`; the default columns gain the truth's.
+    pub fn with_truth(mut self, truth: Arc<Truth>) -> OutputOptions {
+        if self.columns == Column::ALL {
+            self.columns.extend(Column::TRUTH);
+        }
+        self.truth = Some(truth);
+        self
+    }
+
+    /// A truth column chosen without truth to write it from.
+    pub fn check_truth(&self) -> Result<(), ResultsError> {
+        let asked = self.columns.iter().find(|c| Column::TRUTH.contains(c));
+        match (asked, &self.truth) {
+            (Some(c), None) => Err(ResultsError::NoTruth { column: c.name() }),
+            _ => Ok(()),
+        }
+    }
+
+    /// The marked road of `wheel` at sample `i`; `None` where no mark covers it.
+    pub fn road_true(&self, wheel: usize, i: usize) -> Option<&str> {
+        let road = self.truth.as_ref()?.road.get(wheel)?.as_ref()?.get(i)?;
+        (!road.is_empty()).then_some(road)
+    }
+
+    /// The marked μmax of `wheel` at sample `i`; `None` where no mark covers it.
+    pub fn mu_max_true(&self, wheel: usize, i: usize) -> Option<f64> {
+        let mu = self
+            .truth
+            .as_ref()?
+            .mu_max
+            .get(wheel)?
+            .as_ref()?
+            .get(i)
+            .copied()?;
+        mu.is_finite().then_some(mu)
     }
 }
 

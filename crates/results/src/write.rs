@@ -176,7 +176,8 @@ fn format_jobs(
         let Ok(job) = job else { return };
         let mut out = Vec::with_capacity(job.block.len() * 4 * 128);
         for (k, (e, keep)) in job.block.iter().zip(&job.keep).enumerate() {
-            format.sample(&mut out, time_s[job.start + k], e, *keep);
+            let i = job.start + k;
+            format.sample(&mut out, i, time_s[i], e, *keep);
         }
         if formatted.send((job.seq, out)).is_err() {
             return;
@@ -278,7 +279,8 @@ fn write_to(
         source,
     };
     if format == ResultFormat::Mf4 {
-        let (bytes, estimator) = crate::mf4::identification_mf4(log, config, observe)?;
+        let truth = options.truth.as_deref();
+        let (bytes, estimator) = crate::mf4::identification_mf4(log, config, truth, observe)?;
         std::fs::write(path, bytes).map_err(in_file)?;
         return Ok(estimator.flag_counts());
     }

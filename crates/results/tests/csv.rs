@@ -128,12 +128,17 @@ fn the_one_thread_csv_is_the_threaded_one_byte_for_byte() {
     let run = common::identified("paper-joint-braking", 3, 1000.0);
     let config = roadid_core::Config::default();
     let chosen = OutputOptions {
-        columns: roadid_results::parse_columns("time,wheel,road,mu_max,flags").unwrap(),
+        columns: roadid_results::parse_columns(
+            "time,wheel,road,mu_max,flags,road_true,mu_max_true",
+        )
+        .unwrap(),
         precision: roadid_results::Precision::Significant(3),
         rows: roadid_results::Rows::Changes,
+        truth: Some(std::sync::Arc::new(run.sim.truth())),
     };
     assert!(run.sim.log.len() > 4096, "more than one block");
-    for options in [OutputOptions::default(), chosen] {
+    let truth = OutputOptions::default().with_truth(std::sync::Arc::new(run.sim.truth()));
+    for options in [OutputOptions::default(), chosen, truth] {
         let mut threaded = Vec::new();
         roadid_results::write::write_csv(
             &run.sim.log,

@@ -39,13 +39,24 @@ fn csv(options: OutputOptions) -> Vec<Vec<String>> {
         .collect()
 }
 
+/// The simulator's truth as the marks' would be: the truth columns of both writers.
+fn with_truth(options: OutputOptions) -> OutputOptions {
+    let sim = common::identified("split-mu-braking", 4, 500.0).sim;
+    options.with_truth(std::sync::Arc::new(sim.truth()))
+}
+
 #[test]
 fn parquet_rows_are_the_csv_rows() {
-    for rows in [Rows::All, Rows::Changes] {
-        let options = OutputOptions {
-            rows,
-            ..OutputOptions::default()
-        };
+    let all = OutputOptions::default();
+    for options in [
+        all.clone(),
+        OutputOptions {
+            rows: Rows::Changes,
+            ..all.clone()
+        },
+        with_truth(all),
+    ] {
+        let rows = options.rows;
         let file =
             SerializedFileReader::new(bytes::Bytes::from(parquet(&options))).expect("a file");
         let want = csv(options.clone());
@@ -90,6 +101,7 @@ fn full_precision_stores_doubles_and_columns_can_be_chosen() {
         columns: roadid_results::parse_columns("road,mu_max,time").unwrap(),
         precision: Precision::Full,
         rows: Rows::every(5).unwrap(),
+        truth: None,
     };
     let file = SerializedFileReader::new(bytes::Bytes::from(parquet(&options))).expect("a file");
     let schema = file.metadata().file_metadata().schema_descr();

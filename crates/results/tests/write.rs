@@ -52,3 +52,47 @@ fn a_result_appears_whole_and_a_failed_write_leaves_nothing() {
     assert!(names.iter().all(|n| !n.ends_with(".partial")), "{names:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// With truth, the MF4 file has each wheel's `road_true` (the table's index, NaN where
+/// there is none) and `mu_max_true`, read back by roadid's MDF reader: the truth's own
+/// values, sample by sample. (asammdf reads the same channels: `crates/cli/tests`.)
+#[test]
+fn an_mf4_result_carries_the_truth_channels() {
+    let run = common::identified("split-mu-braking", 2, 200.0);
+    let config = roadid_core::Config::default();
+    let truth = run.sim.truth();
+    let (bytes, _) = roadid_results::mf4::identification_mf4(
+        &run.sim.log,
+        &config,
+        Some(&truth),
+        &mut |_, _| {},
+    )
+    .unwrap();
+    let table = roadid_io::mdf::read_mdf(bytes, "result.mf4", &[]).unwrap();
+    let channel = |name: &str| {
+        let c =
+            (table.channels.iter().find(|c| c.name == name)).unwrap_or_else(|| panic!("{name}"));
+        c.values.clone()
+    };
+    for w in roadid_core::Wheel::ALL {
+        let roadid_io::Values::Number(mu) = channel(&format!("mu_max_true_{}", w.code())) else {
+            panic!("mu_max_true_{} is not numbers", w.code())
+        };
+        let want = truth.mu_max[w.index()].as_ref().unwrap();
+        assert_eq!(mu.len(), want.len());
+        assert!(mu
+            .iter()
+            .zip(want)
+            .all(|(a, b)| a == b || (a.is_nan() && b.is_nan())));
+        // The road's index, read back through its value-to-text conversion.
+        let roadid_io::Values::Text(road) = channel(&format!("road_true_{}", w.code())) else {
+            panic!("road_true_{} is not text", w.code())
+        };
+        let labels = truth.road[w.index()].as_ref().unwrap();
+        assert_eq!(road.len(), labels.len());
+        for (i, name) in road.iter().enumerate() {
+            let want = labels.get(i).filter(|l| !l.is_empty()).unwrap_or("none");
+            assert!(name == want, "{} sample {i}: {name} for {want}", w.code());
+        }
+    }
+}

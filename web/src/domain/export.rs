@@ -3,10 +3,15 @@
 //! Contract: [`ExportFormat`] is a format the browser writes on one thread with no file
 //! system (CSV with the CLI's default options, and MF4); [`identification_file`] makes
 //! its bytes from the same writers as the CLI's, so the file is the CLI's byte for byte.
+//! With truth marked on the log, the file carries it as `roadid identify LOG --truth
+//! MARKS` writes it (`road_true`, `mu_max_true`).
 //! Parquet stays with the CLI (`roadid_results`' Parquet writer runs the estimator and the
 //! writer on two threads, and the `parquet` crate is not built for the page).
 
+use std::sync::Arc;
+
 use roadid_core::{Config, ConfigError, Log};
+use roadid_io::Truth;
 
 /// A result file's format, as the page offers it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -48,20 +53,24 @@ impl ExportFormat {
     }
 }
 
-/// `log`'s identification under `config` as a `format` file's bytes.
+/// `log`'s identification under `config` as a `format` file's bytes, with the truth
+/// `marked` on it if any.
 pub fn identification_file(
     log: &Log,
     config: &Config,
     format: ExportFormat,
+    marked: Option<Arc<Truth>>,
 ) -> Result<Vec<u8>, ConfigError> {
+    let options = roadid_results::OutputOptions::default();
+    let options = match marked {
+        Some(truth) => options.with_truth(truth),
+        None => options,
+    };
     match format {
-        ExportFormat::Csv => roadid_results::csv::identification_csv(
-            log,
-            config,
-            roadid_results::OutputOptions::default(),
-        ),
+        ExportFormat::Csv => roadid_results::csv::identification_csv(log, config, options),
         ExportFormat::Mf4 => {
-            Ok(roadid_results::mf4::identification_mf4(log, config, &mut |_, _| {})?.0)
+            let truth = options.truth.as_deref();
+            Ok(roadid_results::mf4::identification_mf4(log, config, truth, &mut |_, _| {})?.0)
         }
     }
 }
@@ -106,7 +115,8 @@ mod tests {
             roadid_sim::SimOptions::default(),
         );
         let config = Config::default();
-        let bytes = identification_file(&sim.log, &config, ExportFormat::Mf4).expect("written");
+        let bytes =
+            identification_file(&sim.log, &config, ExportFormat::Mf4, None).expect("written");
         let dir = std::env::temp_dir().join(format!("roadid-export-{}", std::process::id()));
         std::fs::create_dir_all(&dir).expect("a folder");
         let path = dir.join("r.mf4");

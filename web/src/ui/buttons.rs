@@ -61,9 +61,10 @@ pub fn ExportResultButton() -> impl IntoView {
             }
         });
         let config = workbench.config.get_untracked();
+        let with_truth = workbench.marks.with_untracked(|m| !m.marks.is_empty());
         workbench
             .analyser
-            .with_value(|a| a.export(&log, &config, format, done));
+            .with_value(|a| a.export(&log, &config, (format, with_truth), done));
     };
     let choose = move |ev: leptos::ev::Event| {
         let chosen = ExportFormat::from_extension(&event_target_value(&ev));

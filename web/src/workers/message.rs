@@ -116,6 +116,8 @@ pub enum Request {
         generation: u32,
         config_json: String,
         format: ExportFormat,
+        /// Whether the held log's truth is the engineer's marks, which the file carries.
+        with_truth: bool,
     },
     /// Drop a held log.
     Forget { generation: u32 },
@@ -650,8 +652,10 @@ impl Request {
                 generation,
                 config_json,
                 format,
+                with_truth,
             } => {
                 let object = message("export");
+                set(&object, "with_truth", &(*with_truth).into());
                 set(&object, "job", &(*job).into());
                 set(&object, "generation", &(*generation).into());
                 set(&object, "config", &JsValue::from_str(config_json));
@@ -733,6 +737,9 @@ impl Request {
                 generation: index(object, "generation")?,
                 config_json: text(object, "config")?,
                 format: export_format(object)?,
+                with_truth: get(object, "with_truth")?
+                    .as_bool()
+                    .ok_or_else(|| wrong(field("with_truth"), "a boolean"))?,
             }),
             "forget" => Ok(Request::Forget {
                 generation: index(object, "generation")?,

@@ -208,16 +208,21 @@ impl Analyser {
 
     /// `log`'s identification under `config` as the file `roadid identify` writes, made in
     /// a worker (on the main thread without one); `done` is called once, on the main thread.
+    /// With `with_truth`, the log's truth (the engineer's marks) goes in the file too.
     pub fn export(
         &self,
         log: &Arc<LoadedLog>,
         config: &Config,
-        format: ExportFormat,
+        (format, with_truth): (ExportFormat, bool),
         done: ExportDone,
     ) {
         match self.pool() {
-            Some(pool) => Pool::with(pool, |p| p.export(log, config, format, done)),
-            None => done(identification_file(&log.log, config, format).map_err(WebError::from)),
+            Some(pool) => Pool::with(pool, |p| p.export(log, config, (format, with_truth), done)),
+            None => {
+                let marked = with_truth.then(|| log.truth.clone());
+                let file = identification_file(&log.log, config, format, marked);
+                done(file.map_err(WebError::from))
+            }
         }
     }
 
@@ -800,7 +805,7 @@ impl Pool {
         &mut self,
         log: &Arc<LoadedLog>,
         config: &Config,
-        format: ExportFormat,
+        (format, with_truth): (ExportFormat, bool),
         done: ExportDone,
     ) {
         let generation = self.ship(log);
@@ -815,6 +820,7 @@ impl Pool {
                 generation,
                 config_json,
                 format,
+                with_truth,
             },
         );
     }

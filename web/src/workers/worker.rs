@@ -14,6 +14,8 @@
 //! fails is answered with its error's text. [`Worker::handle`] is the logic, free of the
 //! messaging, so the page's tests drive it directly.
 
+use std::sync::Arc;
+
 use roadid_core::{Log, Wheel};
 use roadid_io::Truth;
 use roadid_report::{analyse_wheel, wheel_metrics, WheelParts};
@@ -118,7 +120,8 @@ impl Worker {
                 generation,
                 config_json,
                 format,
-            } => Some(self.export(job, generation, &config_json, format)),
+                with_truth,
+            } => Some(self.export(job, generation, &config_json, (format, with_truth))),
         }
     }
 
@@ -137,10 +140,18 @@ impl Worker {
         }
     }
 
-    fn export(&self, job: u32, generation: u32, json: &str, format: ExportFormat) -> Reply {
-        let (_, log, _) = or_answer!(job, self.held(generation));
+    /// The held log's file in `format`, with its truth when `with_truth` (the marks).
+    fn export(
+        &self,
+        job: u32,
+        generation: u32,
+        json: &str,
+        (format, with_truth): (ExportFormat, bool),
+    ) -> Reply {
+        let (_, log, truth) = or_answer!(job, self.held(generation));
         let config = or_answer!(job, roadid_io::read_config(json, "the worker's job"));
-        let bytes = or_answer!(job, identification_file(log, &config, format));
+        let marked = with_truth.then(|| Arc::new(truth.clone()));
+        let bytes = or_answer!(job, identification_file(log, &config, format, marked));
         Reply::Exported { job, bytes }
     }
 
