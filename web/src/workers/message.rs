@@ -190,6 +190,15 @@ fn message(kind: &str) -> Object {
     object
 }
 
+/// A job on a held log under a configuration: its kind, job, generation and config.
+fn job_message(kind: &str, job: u32, generation: u32, config_json: &str) -> Object {
+    let object = message(kind);
+    set(&object, "job", &job.into());
+    set(&object, "generation", &generation.into());
+    set(&object, "config", &JsValue::from_str(config_json));
+    object
+}
+
 /// Columns copied out of wasm memory into `Float64Array`s, with their buffers listed for
 /// transfer.
 fn pack(columns: &[&[f64]], transfer: &Array) -> Array {
@@ -640,13 +649,7 @@ impl Request {
                 job,
                 generation,
                 config_json,
-            } => {
-                let object = message("score");
-                set(&object, "job", &(*job).into());
-                set(&object, "generation", &(*generation).into());
-                set(&object, "config", &JsValue::from_str(config_json));
-                object
-            }
+            } => job_message("score", *job, *generation, config_json),
             Request::Export {
                 job,
                 generation,
@@ -654,11 +657,8 @@ impl Request {
                 format,
                 with_truth,
             } => {
-                let object = message("export");
+                let object = job_message("export", *job, *generation, config_json);
                 set(&object, "with_truth", &(*with_truth).into());
-                set(&object, "job", &(*job).into());
-                set(&object, "generation", &(*generation).into());
-                set(&object, "config", &JsValue::from_str(config_json));
                 set(&object, "format", &JsValue::from_str(format.extension()));
                 object
             }
@@ -673,11 +673,8 @@ impl Request {
                 wheel,
                 config_json,
             } => {
-                let object = message("run");
-                set(&object, "job", &(*job).into());
-                set(&object, "generation", &(*generation).into());
+                let object = job_message("run", *job, *generation, config_json);
                 set(&object, "wheel", &(*wheel as u32).into());
-                set(&object, "config", &JsValue::from_str(config_json));
                 object
             }
             Request::Parse {
