@@ -86,15 +86,15 @@ async fn the_demo_is_identified_and_drawn() {
 }
 
 async fn an_invalid_lambda_keeps_the_result() {
-    // An invalid λ: an inline error, the input flagged, the old result kept.
+    // An invalid λ: its reason beside it, the input flagged, the old result kept.
     set_input("forgetting-factor", "1.5");
     settle().await;
-    let error = document().get_element_by_id("error").expect("error box");
-    assert!(!error.has_attribute("hidden"));
-    assert!(error
-        .text_content()
-        .unwrap_or_default()
-        .contains("1.5 is outside"));
+    let reason = (document().get_element_by_id("forgetting-factor-error")).expect("its reason");
+    assert!(!reason.has_attribute("hidden"));
+    assert_eq!(
+        reason.text_content().unwrap_or_default(),
+        "forgetting factor λ: 1.5 is outside (0, 1]"
+    );
     assert_eq!(texts("#results tbody td.road"), ["snow"; 4]);
 }
 
@@ -149,14 +149,15 @@ async fn the_metrics_and_the_road_table_follow_edits() {
 }
 
 async fn an_invalid_c1_changes_nothing() {
-    // An invalid c1: the core's message names the road and the field; nothing changes.
+    // An invalid c1: beside it, the road as the table counts it and its range; nothing
+    // changes.
     let before = texts("#results tbody td.road");
     set_input("road-1-c1", "-1");
     settle().await;
-    let error = document().get_element_by_id("error").expect("error box");
-    let message = error.text_content().unwrap_or_default();
+    let reason = (document().get_element_by_id("road-1-c1-error")).expect("its reason");
+    let message = reason.text_content().unwrap_or_default();
     assert!(
-        message.contains("roads[1]") && message.contains("c1"),
+        message.starts_with("road 2 c1: -1 is outside (0, 5]"),
         "{message}"
     );
     assert_eq!(texts("#results tbody td.road"), before);
