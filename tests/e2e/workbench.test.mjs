@@ -658,6 +658,65 @@ test('a mark of μmax only, the ends of a mark edited, and marks kept with a par
   await page.close();
 });
 
+test('a second log overlaid: lined up at the starts, at the first braking or by a shift, drawn dotted, removed', async () => {
+  const { page, errors } = await openWorkbench();
+  const { dir } = await openJoint(page);
+  // The same run with another seed, its clock 5 s later: what a second lap's log is.
+  const other = join(dir, 'lap2.csv');
+  simulateJoint(other, 500);
+  const lines = (await readFile(other, 'utf8')).trimEnd().split('\n');
+  const later = lines.map((l, i) => (i === 0 ? l : [String(Number(l.split(',')[0]) + 5), ...l.split(',').slice(1)].join(',')));
+  await writeFile(other, later.join('\n') + '\n');
+  /** Pixels near the second log's purple (117, 112, 179) on the plot: its dotted line,
+   * anti-aliased, and its legend's mark. */
+  const purple = () => page.$eval('#plot', (c) => {
+    const { data } = c.getContext('2d').getImageData(0, 0, c.width, c.height);
+    let n = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      if (Math.abs(data[i] - 117) + Math.abs(data[i + 1] - 112) + Math.abs(data[i + 2] - 179) < 40) n++;
+    }
+    return n;
+  });
+  // Blends of other colours that come near it, before any second log.
+  const base = await purple();
+  await page.setInputFiles('#second-file', other);
+  await page.waitForSelector('#plot[data-second="-5.000"]');
+  assert.match(await page.textContent('#second-status'), /^lap2\.csv: its μmax dotted, shifted -5\.000 s$/);
+  const over = await purple();
+  // At the first braking: the same run, so the same shift to within a sample.
+  await page.selectOption('#second-align', 'braking');
+  await page.waitForFunction(() => /^-5\.00\d|^-4\.99\d/.test(document.querySelector('#plot').dataset.second));
+  // By a typed shift; a word is refused and the shift stays.
+  await page.selectOption('#second-align', 'shift');
+  await page.fill('#second-shift', '1.5');
+  await page.press('#second-shift', 'Enter');
+  await page.waitForSelector('#plot[data-second="1.500"]');
+  // Shifted past the open log's end, only the legend's mark is left of it.
+  await page.fill('#second-shift', '100');
+  await page.press('#second-shift', 'Enter');
+  await page.waitForSelector('#plot[data-second="100.000"]');
+  const legendOnly = await purple();
+  assert.ok(legendOnly > base && over > legendOnly + 100, `${over} purple pixels drawn over, ${legendOnly} for the legend, ${base} before`);
+  await page.fill('#second-shift', '1.5');
+  await page.press('#second-shift', 'Enter');
+  await page.waitForSelector('#plot[data-second="1.500"]');
+  await page.fill('#second-shift', 'later');
+  await page.press('#second-shift', 'Enter');
+  await page.waitForSelector('#error:not([hidden])');
+  assert.match(await page.textContent('#error'), /second log's shift \[s\]: "later" is not a number/);
+  assert.equal(await page.getAttribute('#plot', 'data-second'), '1.500');
+  // An edit identifies the second log again with the new parameters: still drawn.
+  await page.fill('#window', '0.3');
+  await page.press('#window', 'Enter');
+  await page.waitForFunction(() => document.querySelector('#plot').dataset.second === '1.500');
+  await page.click('#second-remove');
+  await page.waitForSelector('#plot[data-second="none"]');
+  assert.equal(await purple(), base);
+  assert.equal(await page.textContent('#second-status'), '');
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('the result exported from the page, as CSV and as MF4, is the file roadid identify writes, byte for byte', async () => {
   const { page, errors } = await openWorkbench();
   const { dir, log } = await openJoint(page);

@@ -296,12 +296,50 @@ fn number(y: &f64) -> String {
 }
 
 /// What the identification plot draws beside its analysis: the measurement cursors A
-/// (solid) and B (dashed) on the time panels, and the identification before the last
-/// edit, its μmax dashed (drawn only where it is of the same log: the same time axis).
+/// (solid) and B (dashed) on the time panels, the identification before the last
+/// edit, its μmax dashed (drawn only where it is of the same log: the same time axis),
+/// and a second log's μmax, dotted, with a legend naming it.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Overlay<'a> {
     pub cursors: [Option<f64>; 2],
     pub before: Option<&'a Analysis>,
+    pub second: Option<SecondLog<'a>>,
+}
+
+/// Another log's identification drawn over this one's: its times plus `shift_s` on this
+/// log's time axis, its μmax of the same wheels.
+#[derive(Debug, Clone, Copy)]
+pub struct SecondLog<'a> {
+    pub analysis: &'a Analysis,
+    pub shift_s: f64,
+    /// Its name for the legend.
+    pub name: &'a str,
+}
+
+/// The second log's colour: a purple neither a road nor a wheel has.
+pub const SECOND: RGBColor = RGBColor(117, 112, 179);
+
+/// The second log's μmax of wheel `w` over `view` (this log's times), dotted, in
+/// `columns` pixel columns.
+fn draw_second<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    second: &SecondLog<'_>,
+    w: Wheel,
+    view: (f64, f64),
+    columns: usize,
+) -> Result<(), PlotError> {
+    let other = second.analysis;
+    let (s, ix) = (&other.wheels[w.index()], other.block_indexes(w));
+    let shift = second.shift_s;
+    let t = &other.time_s;
+    let bins = Columns::new(t, view.0 - shift, view.1 - shift, columns);
+    let points = min_max_columns(t, |i| s.mu_max[i], s.mu_max.len(), &ix[4], &bins);
+    for run in runs(points) {
+        let shifted: Vec<(f64, f64)> = run.into_iter().map(|(t, y)| (t + shift, y)).collect();
+        let dotted = DashedLineSeries::new(shifted, 2, 3, SECOND.stroke_width(2));
+        chart.draw_series(dotted).map_err(err)?;
+    }
+    Ok(())
 }
 
 /// The colour of the measurement cursors A and B (the hover cursor is [`CURSOR`]'s).
@@ -394,13 +432,13 @@ pub fn draw_identification_over<DB: DrawingBackend>(
     v_top = v_top.max(top(vx_index, &analysis.vehicle_speed_m_s)) * 1.05;
     mu_top *= 1.15;
     let x = view.0..view.1;
-    let legend = if overlay {
+    let wheels_named = if overlay {
         " · fl black, fr brown, rl indigo, rr grey"
     } else {
         ""
     };
 
-    let caption = format!("vehicle speed (grey) and rim speed ω·R [m/s]{legend}");
+    let caption = format!("vehicle speed (grey) and rim speed ω·R [m/s]{wheels_named}");
     let mut speed = panel(&panels[0], Axes::over_time(&caption, x.clone(), 0.0..v_top))?;
     cursor_line(&mut speed, cursor, 0.0..v_top)?;
     measurement_cursors(&mut speed, extra.cursors, 0.0..v_top)?;
@@ -490,6 +528,10 @@ pub fn draw_identification_over<DB: DrawingBackend>(
             decimate(&s.mu_max, &ix[4]),
             colour(w, ROAD_COLOURS[0]).stroke_width(2),
         )?;
+        // On top, so that a second log as good as this one still shows.
+        if let Some(second) = &extra.second {
+            draw_second(&mut mu_max, second, w, view, left_width as usize)?;
+        }
         // Overlaid, the wheels' road lines sit side by side within each road's row.
         let offset = if overlay {
             (k as f64 - 1.5) * 0.15
@@ -497,6 +539,14 @@ pub fn draw_identification_over<DB: DrawingBackend>(
             0.0
         };
         roads.push((decimate(&s.road, &ix[3]), offset));
+    }
+    if let Some(second) = &extra.second {
+        let label = format!("{}, shifted {:+.3} s", second.name, second.shift_s);
+        legend(
+            &mu_max,
+            SeriesLabelPosition::UpperRight,
+            &[(&label, Mark::Line(SECOND))],
+        )?;
     }
     draw_roads(&panels[3], analysis, &roads, x, cursor)?;
 
@@ -925,7 +975,7 @@ mod tests {
         let cursors = [Some(t[t.len() / 4]), Some(t[t.len() / 2])];
         let with_cursors = draw(Overlay {
             cursors,
-            before: None,
+            ..Overlay::default()
         });
         let measure = |svg: &str| svg.matches("#282828").count();
         assert_eq!(measure(&plain), 0);
@@ -937,8 +987,8 @@ mod tests {
         // The dashed μmax adds its dashes (segments) to the plot; another log's adds none.
         let segments = |svg: &str| svg.matches("<polyline").count() + svg.matches("<line").count();
         let dashed = draw(Overlay {
-            cursors: [None; 2],
             before: Some(&before),
+            ..Overlay::default()
         });
         assert!(
             segments(&dashed) > segments(&plain) + 10,
@@ -947,10 +997,28 @@ mod tests {
             segments(&plain)
         );
         let elsewhere = draw(Overlay {
-            cursors: [None; 2],
             before: Some(&other),
+            ..Overlay::default()
         });
         assert_eq!(segments(&elsewhere), segments(&plain));
+        // A second log: its μmax dotted in its own colour, and a legend naming it; shifted
+        // out of the view, only the legend's mark is left.
+        let second = |shift_s| {
+            draw(Overlay {
+                second: Some(SecondLog {
+                    analysis: &other,
+                    shift_s,
+                    name: "lap 2",
+                }),
+                ..Overlay::default()
+            })
+        };
+        let purple = |svg: &str| svg.matches("#7570B3").count();
+        let (over, away) = (second(0.0), second(1e4));
+        assert_eq!(purple(&plain), 0);
+        assert!(purple(&over) > 10, "{}", purple(&over));
+        assert!(over.contains("lap 2, shifted +0.000 s"));
+        assert_eq!(purple(&away), 1, "the legend's line only");
     }
 
     #[test]

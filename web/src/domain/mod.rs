@@ -12,6 +12,7 @@
 //! - [`view`]: the plot's time view.
 //! - [`replay`]: the log through the streaming estimator, as in the car.
 //! - [`sweep`]: the tuning panel's grid, answers and results table.
+//! - [`second`]: a second log overlaid, and how it lines up.
 //! - [`share`]: the state a share link carries.
 //! - [`truth`]: truth the engineer marks on the log.
 
@@ -23,6 +24,7 @@ pub mod log;
 pub mod parameters;
 pub mod replay;
 pub mod run;
+pub mod second;
 pub mod share;
 pub mod sweep;
 pub mod truth;

@@ -15,6 +15,7 @@ pub mod plot;
 pub mod replay;
 pub mod results;
 pub mod roads;
+pub mod second;
 pub mod segments;
 pub mod sweep_results;
 pub mod truth;

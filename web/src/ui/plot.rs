@@ -9,12 +9,13 @@ use std::sync::Arc;
 use leptos::html;
 use leptos::prelude::*;
 use plotters::prelude::IntoDrawingArea;
-use roadid_report::plot::{draw_identification_over, Overlay};
+use roadid_report::plot::{draw_identification_over, Overlay, SecondLog};
 use roadid_report::plot::{full_range, Plotted};
 use roadid_report::Analysis;
 
 use crate::browser::canvas::{time_under, Canvas};
 use crate::domain::view::{pan, plot_height_px, plot_width_px, readout, zoom};
+use crate::ui::second::SecondLogControls;
 use crate::ui::workbench::use_workbench;
 
 /// What the plot shows and the engineer's view of it.
@@ -25,6 +26,8 @@ struct PlotState {
     shown: Signal<Option<Arc<Analysis>>>,
     /// The identification before the last edit, drawn dashed.
     before: Signal<Option<Arc<Analysis>>>,
+    /// A second log's identification, its shift and name, drawn dotted.
+    second: Signal<Option<Second>>,
     plotted: RwSignal<Plotted>,
     /// The zoomed time range; `None`: the whole log.
     view_s: RwSignal<Option<(f64, f64)>>,
@@ -38,12 +41,17 @@ struct PlotState {
     down_view: StoredValue<Option<(f64, f64)>>,
 }
 
+/// A second log on the plot: its analysis, its shift onto the open log's axis \[s\] and
+/// its name.
+type Second = (Arc<Analysis>, f64, String);
+
 /// What was drawn last, to skip a redraw of the same picture (a preview's result in). It
 /// holds the analyses, so that no other can take their addresses.
 #[derive(Clone)]
 struct Picture {
     analysis: Arc<Analysis>,
     before: Option<Arc<Analysis>>,
+    second: Option<Second>,
     plotted: Plotted,
     view: (f64, f64),
     cursor: Option<f64>,
@@ -58,8 +66,14 @@ impl Picture {
             (None, None) => true,
             _ => false,
         };
+        let second = match (&self.second, &other.second) {
+            (Some(a), Some(b)) => Arc::ptr_eq(&a.0, &b.0) && a.1 == b.1,
+            (None, None) => true,
+            _ => false,
+        };
         Arc::ptr_eq(&self.analysis, &other.analysis)
             && before
+            && second
             && (
                 self.plotted,
                 self.view,
@@ -194,6 +208,7 @@ impl PlotState {
             let picture = Picture {
                 analysis,
                 before: self.before.get(),
+                second: self.second.get(),
                 plotted: self.plotted.get(),
                 view: self.view(),
                 cursor: self.cursor_s.get(),
@@ -212,9 +227,18 @@ impl PlotState {
             };
             let root = backend.into_drawing_area();
             let p = &picture;
+            let second = p
+                .second
+                .as_ref()
+                .map(|(analysis, shift_s, name)| SecondLog {
+                    analysis,
+                    shift_s: *shift_s,
+                    name,
+                });
             let overlay = Overlay {
                 cursors: p.measure,
                 before: p.before.as_deref(),
+                second,
             };
             match draw_identification_over(&root, &p.analysis, p.plotted, p.view, p.cursor, overlay)
             {
@@ -226,6 +250,11 @@ impl PlotState {
                         .ok();
                     let before = p.before.is_some().to_string();
                     element.set_attribute("data-before", &before).ok();
+                    let second = p
+                        .second
+                        .as_ref()
+                        .map_or("none".into(), |s| format!("{:.3}", s.1));
+                    element.set_attribute("data-second", &second).ok();
                     drawn.set_value(Some(picture));
                     element.set_attribute("data-drawn", "true").ok()
                 }
@@ -266,6 +295,7 @@ pub fn PlotPanel() -> impl IntoView {
             runs.with(|r| r.figures(plotted.get()).and_then(|(_, before)| before))
                 .filter(|_| shown)
         }),
+        second: Signal::derive(move || workbench.second_overlay()),
         plotted,
         view_s: workbench.view_s,
         cursor_s: RwSignal::new(None),
@@ -309,6 +339,7 @@ pub fn PlotPanel() -> impl IntoView {
                 on:click=move |ev| state.on_click(ev)
                 on:keydown=move |ev| state.on_key(ev)></canvas>
             <p id="readout" class="readout">{move || state.readout()}</p>
+            <SecondLogControls />
         </div>
     }
 }

@@ -24,6 +24,7 @@ use crate::domain::history::Undo;
 use crate::domain::log::{open_parsed, scenario_log, with_dbc, DbcFile, LoadedLog, DEMO_SCENARIO};
 use crate::domain::parameters::{stored_config, STORAGE_KEY};
 use crate::domain::run::{RunId, Runs};
+use crate::domain::second::{self, Align};
 use crate::domain::share;
 use crate::domain::truth;
 use crate::error::WebError;
@@ -60,6 +61,11 @@ pub struct Workbench {
     /// The DBC files given while the page is open: they decode the raw CAN frames of the
     /// logs opened after them.
     pub dbcs: RwSignal<Vec<DbcFile>>,
+    /// A second log overlaid on the plot, and how it lines up ([`crate::domain::second`]).
+    pub second: RwSignal<Option<Arc<LoadedLog>>>,
+    pub second_align: RwSignal<Align>,
+    /// The second log identified with the configuration in use, on the main thread.
+    pub second_analysis: RwSignal<Option<Arc<roadid_report::Analysis>>>,
 }
 
 /// Where the channel panels are kept.
@@ -96,7 +102,53 @@ impl Workbench {
             notice: RwSignal::new(None),
             status: RwSignal::new(None),
             dbcs: RwSignal::new(Vec::new()),
+            second: RwSignal::new(None),
+            second_align: RwSignal::new(Align::Start),
+            second_analysis: RwSignal::new(None),
         }
+    }
+
+    /// Reads `file` as the second log (in a worker, as the open log is read) and overlays
+    /// it; the open log stays.
+    pub fn load_second(self, file: web_sys::File) {
+        let name = file.name();
+        let config = self.config.get_untracked();
+        let mapping = config.clone();
+        let open: ParseDone = Box::new(move |parsed| {
+            let loaded =
+                parsed.and_then(|(parsed, sha256)| open_parsed(&name, parsed, sha256, &mapping));
+            match loaded {
+                Ok(l) => self.second.set(Some(Arc::new(l))),
+                Err(e) => self.fail(e),
+            }
+        });
+        let dbcs = self.dbcs.get_untracked();
+        self.analyser
+            .with_value(|a| a.parse_file(file, &dbcs, &config, open));
+    }
+
+    /// Keeps the second log's identification up to date with the configuration in use.
+    fn identify_the_second_log(self) {
+        Effect::new(move |_| {
+            let config = self.config.get();
+            let analysis = self.second.get().and_then(|l| {
+                roadid_report::analyse(&l.log, &l.truth, &config)
+                    .ok()
+                    .map(Arc::new)
+            });
+            self.second_analysis.set(analysis);
+        });
+    }
+
+    /// The second log as the plot draws it: its identification, its shift onto the open
+    /// log's time axis and its name; `None` without one, or where the alignment's event is
+    /// missing from either log.
+    pub fn second_overlay(self) -> Option<(Arc<roadid_report::Analysis>, f64, String)> {
+        let analysis = self.second_analysis.get()?;
+        let second = self.second.get()?;
+        let open = self.log.get()?;
+        let shift = second::shift_s(&open.log, &second.log, self.second_align.get())?;
+        Some((analysis, shift, second.source.clone()))
     }
 
     /// Gives the workbench to every component below.
@@ -379,6 +431,7 @@ impl Workbench {
     /// The page's rules over time: the configuration is stored and recorded for undo as it
     /// changes, and every change of the log or the configuration starts a run.
     pub fn connect(self) {
+        self.identify_the_second_log();
         Effect::new(move |_| {
             let config = self.config.get();
             // Where storage refuses, the configuration lasts as long as the page.
