@@ -1148,6 +1148,13 @@ test('any channel plotted: found by search, in panels on the plot\'s time axis, 
   await page.waitForSelector('#cursor-table[data-b]');
   const [a, b] = await page.$eval('#cursor-table', (t) => [Number(t.dataset.a), Number(t.dataset.b)]);
   assert.ok(a < b, `A ${a} before B ${b}`);
+  // The range between the cursors marked as a known road: the mark runs from A to B.
+  await page.selectOption('#mark-road', 'wet asphalt');
+  await page.click('#mark-cursors');
+  await page.waitForFunction(() => document.querySelectorAll('#marks li').length === 1);
+  assert.deepEqual([await page.inputValue('#mark-0-from'), await page.inputValue('#mark-0-to')], [a.toFixed(3), b.toFixed(3)]);
+  await page.click('#marks li button');
+  await page.waitForFunction(() => document.querySelectorAll('#marks li').length === 0);
   const cells = await page.$$eval('#cursor-table tbody tr', (rs) => rs.map((r) => [...r.querySelectorAll('th, td')].map((c) => c.textContent)));
   assert.deepEqual(cells.map((r) => r[0]), ['brake_pressure_fl', 'vx', 'slip_fl']);
   // Against the file's own samples, by hand: the value of the last sample at or before

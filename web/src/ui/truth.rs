@@ -35,10 +35,10 @@ pub fn TruthPanel() -> impl IntoView {
             chosen
         }
     };
-    let mark = move |_| {
+    let mark = move |between_cursors: bool| {
         let typed = mu_max.get_untracked();
         match Known::of_choice(&chosen(), &typed) {
-            Some(known) => workbench.mark_view(&known),
+            Some(known) => workbench.mark_view(&known, between_cursors),
             None => workbench.fail(WebError::NotANumber {
                 label: "known μmax".into(),
                 text: typed,
@@ -65,7 +65,7 @@ pub fn TruthPanel() -> impl IntoView {
     view! {
         <fieldset id="truth">
             <legend>"Known roads"</legend>
-            <label for="mark-road">"The plot's view (zoom to it, or pick a segment) is"</label>
+            <label for="mark-road">"The plot's view (zoom to it, or pick a segment), or A–B, is"</label>
             <select id="mark-road" on:change=move |ev| road.set(event_target_value(&ev))>
                 {options}
                 <option value=Known::choice(None)>"a μmax only (no road of the table)"</option>
@@ -73,7 +73,10 @@ pub fn TruthPanel() -> impl IntoView {
             <label for="mark-mu-max" hidden=move || !by_mu()>"its μmax"</label>
             <input id="mark-mu-max" type="text" inputmode="decimal" hidden=move || !by_mu()
                 prop:value=move || mu_max.get() on:input=move |ev| mu_max.set(event_target_value(&ev)) />
-            <button type="button" id="mark-view" on:click=mark>"Mark"</button>
+            <button type="button" id="mark-view" on:click=move |_| mark(false)>"Mark"</button>
+            <button type="button" id="mark-cursors" on:click=move |_| mark(true)
+                disabled=move || workbench.cursor_a.get().is_none() || workbench.cursor_b.get().is_none()
+                title="the range from cursor A (click) to cursor B (shift-click)">"Mark A–B"</button>
             <ul id="marks" aria-label="Time ranges of known road">{list}</ul>
             <div class="buttons">
                 <label for="truth-file">"Open a truth file"</label>

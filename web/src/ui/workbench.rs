@@ -221,9 +221,10 @@ impl Workbench {
         self.clear_error();
     }
 
-    /// Marks the plot's view (the whole log when it is not zoomed) as what is `known`; it
-    /// wins over the marks it overlaps.
-    pub fn mark_view(self, known: &truth::Known) {
+    /// Marks the plot's view (the whole log when it is not zoomed), or with `between_cursors`
+    /// the range from cursor A to cursor B, as what is `known`; it wins over the marks it
+    /// overlaps.
+    pub fn mark_view(self, known: &truth::Known, between_cursors: bool) {
         let Some(log) = self.log.get_untracked() else {
             return;
         };
@@ -232,7 +233,15 @@ impl Workbench {
             t.first().copied().unwrap_or(0.0),
             t.last().copied().unwrap_or(0.0),
         );
-        let mark = truth::view_mark(self.view_s.get_untracked(), span, known);
+        let range = if between_cursors {
+            match (self.cursor_a.get_untracked(), self.cursor_b.get_untracked()) {
+                (Some(a), Some(b)) if a != b => Some((a.min(b), a.max(b))),
+                _ => return,
+            }
+        } else {
+            self.view_s.get_untracked()
+        };
+        let mark = truth::view_mark(range, span, known);
         let marks = self.marks.with_untracked(|m| truth::with_mark(m, mark));
         self.set_marks(marks);
     }
