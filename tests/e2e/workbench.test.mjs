@@ -717,7 +717,7 @@ test('a second log overlaid: lined up at the starts, at the first braking or by 
   await page.close();
 });
 
-test('the result exported from the page, as CSV and as MF4, is the file roadid identify writes, byte for byte', async () => {
+test('the result exported from the page, as CSV, MF4 and Parquet, is the file roadid identify writes, byte for byte', async () => {
   const { page, errors } = await openWorkbench();
   const { dir, log } = await openJoint(page);
   // A parameter the CLI then reads from a file too: T = 0.3 s.
@@ -743,6 +743,14 @@ test('the result exported from the page, as CSV and as MF4, is the file roadid i
   roadid('identify', log, '--config', config, '--out', join(dir, 'cli.mf4'));
   const [c, d] = [await readFile(join(dir, 'exported.mf4')), await readFile(join(dir, 'cli.mf4'))];
   assert.ok(c.length > 100_000 && c.equals(d), `${c.length} MF4 bytes exported, ${d.length} from the CLI`);
+  // As Parquet, made in the worker: the file `--out NAME.parquet` writes.
+  await page.selectOption('#export-format', 'parquet');
+  const [parquet] = await Promise.all([page.waitForEvent('download'), page.click('#export-result')]);
+  assert.equal(parquet.suggestedFilename(), 'joint.result.parquet');
+  await parquet.saveAs(join(dir, 'exported.parquet'));
+  roadid('identify', log, '--config', config, '--out', join(dir, 'cli.parquet'));
+  const [e, f] = [await readFile(join(dir, 'exported.parquet')), await readFile(join(dir, 'cli.parquet'))];
+  assert.ok(e.length > 50_000 && e.equals(f), `${e.length} Parquet bytes exported, ${f.length} from the CLI`);
   assert.deepEqual(errors, []);
   await page.close();
 });

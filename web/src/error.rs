@@ -48,6 +48,8 @@ pub enum WebError {
     Download { what: String, why: &'static str },
     #[error("export: {0}")]
     Export(Box<ExchangeError>),
+    #[error(transparent)]
+    ExportResult(Box<crate::domain::export::ExportFailure>),
     #[error("channel panel {panel}: its y range needs two numbers, the first below the second (or neither, for automatic)")]
     YRange { panel: usize },
     #[error("parameter set: give it a name")]
@@ -117,6 +119,7 @@ boxed_from! {
     Truth: roadid_io::TruthFileError,
     List: ListError,
     Message: MessageError,
+    ExportResult: crate::domain::export::ExportFailure,
 }
 
 impl WebError {

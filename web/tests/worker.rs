@@ -667,7 +667,8 @@ fn an_outbox_sends_one_log_per_task_in_order() {
 #[wasm_bindgen_test]
 fn a_worker_exports_the_identification_as_the_cli_writes_it() {
     let demo = demo();
-    let mut worker = Worker::default();
+    // The export worker's: the pool's with the Parquet writer.
+    let mut worker = Worker::with_parquet(roadid_web::domain::export::identification_parquet);
     let log = Request::Log {
         generation: 5,
         log: Box::new(demo.log.clone()),
@@ -694,6 +695,7 @@ fn a_worker_exports_the_identification_as_the_cli_writes_it() {
     };
     let csv = export(8, ExportFormat::Csv);
     let mf4 = export(10, ExportFormat::Mf4);
+    let parquet = export(11, ExportFormat::Parquet);
     let want = roadid_results::csv::identification_csv(
         &demo.log,
         &Config::default(),
@@ -715,6 +717,15 @@ fn a_worker_exports_the_identification_as_the_cli_writes_it() {
         mf4.len(),
         want.len()
     );
+    let options = roadid_results::OutputOptions::default();
+    let want =
+        roadid_results::write::identification_parquet(&demo.log, &Config::default(), &options)
+            .unwrap();
+    assert!(
+        parquet == want && parquet.starts_with(b"PAR1"),
+        "{} Parquet bytes",
+        parquet.len()
+    );
     let gone = worker.handle(Request::Export {
         job: 9,
         generation: 6,
@@ -724,5 +735,29 @@ fn a_worker_exports_the_identification_as_the_cli_writes_it() {
     });
     assert!(
         matches!(&gone, Some(Reply::Error { job: 9, message }) if message.contains("does not hold log 6"))
+    );
+}
+
+/// The pool's worker has no Parquet writer (the export worker has), and says where
+/// Parquet is written.
+#[wasm_bindgen_test]
+fn the_pools_worker_leaves_parquet_to_the_export_worker() {
+    let demo = demo();
+    let mut pool_worker = Worker::default();
+    pool_worker.handle(Request::Log {
+        generation: 5,
+        log: Box::new(demo.log.clone()),
+        truth: Box::new((*demo.truth).clone()),
+    });
+    let refused = pool_worker.handle(Request::Export {
+        job: 12,
+        generation: 5,
+        config_json: roadid_io::write_config(&Config::default()),
+        format: ExportFormat::Parquet,
+        with_truth: false,
+    });
+    assert!(
+        matches!(&refused, Some(Reply::Error { job: 12, message }) if message.contains("Parquet is written in")),
+        "{refused:?}"
     );
 }

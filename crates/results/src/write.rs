@@ -231,6 +231,29 @@ pub fn write_parquet<W: Write + Send>(
     Ok(counts)
 }
 
+/// `log`'s identification as Parquet's bytes, on this thread: the bytes [`write_parquet`]
+/// writes with the same options (it runs the estimator on a thread of its own), for the
+/// browser, which has one.
+#[cfg(feature = "parquet")]
+pub fn identification_parquet(
+    log: &Log,
+    config: &Config,
+    options: &OutputOptions,
+) -> Result<Vec<u8>, WriteError> {
+    let roads: Vec<String> = config.roads.iter().map(|r| r.name.clone()).collect();
+    let mut rows = crate::parquet::ParquetRows::new(options, &roads, log.len(), Vec::new())?;
+    let mut failed = None;
+    identify_log(log, config, |i, e| {
+        if failed.is_none() {
+            failed = rows.sample(i, log.time_s[i], e).err();
+        }
+    })?;
+    match failed {
+        Some(e) => Err(e.into()),
+        None => Ok(rows.finish()?),
+    }
+}
+
 /// `log`'s identification as `format` into the file at `path` (options shape CSV and
 /// Parquet); each wheel's flag counts. The file is written under a temporary name
 /// ([`partial_path`]) and renamed to `path` once whole: a write that fails leaves

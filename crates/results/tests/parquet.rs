@@ -125,3 +125,34 @@ fn full_precision_stores_doubles_and_columns_can_be_chosen() {
         }
     }
 }
+
+/// The one-thread writer (the browser's) writes the bytes the CLI's two-thread one does,
+/// with and without truth, on a log longer than a block and a row group's share.
+#[test]
+fn the_one_thread_parquet_is_the_threaded_one_byte_for_byte() {
+    let run = common::identified("paper-joint-braking", 3, 1000.0);
+    let config = roadid_core::Config::default();
+    let truth = std::sync::Arc::new(run.sim.truth());
+    for options in [
+        OutputOptions::default(),
+        OutputOptions::default().with_truth(truth),
+    ] {
+        let mut threaded = Vec::new();
+        roadid_results::write::write_parquet(
+            &run.sim.log,
+            &config,
+            &options,
+            &mut threaded,
+            &mut |_, _| {},
+        )
+        .expect("written");
+        let one = roadid_results::write::identification_parquet(&run.sim.log, &config, &options)
+            .expect("written");
+        assert!(
+            one.len() > 100_000 && one == threaded,
+            "{} against {} bytes",
+            one.len(),
+            threaded.len()
+        );
+    }
+}

@@ -1,12 +1,12 @@
 //! The result files the page exports: the bytes `roadid identify LOG --out FILE` writes.
 //!
 //! Contract: [`ExportFormat`] is a format the browser writes on one thread with no file
-//! system (CSV with the CLI's default options, and MF4); [`identification_file`] makes
-//! its bytes from the same writers as the CLI's, so the file is the CLI's byte for byte.
-//! With truth marked on the log, the file carries it as `roadid identify LOG --truth
-//! MARKS` writes it (`road_true`, `mu_max_true`).
-//! Parquet stays with the CLI (`roadid_results`' Parquet writer runs the estimator and the
-//! writer on two threads, and the `parquet` crate is not built for the page).
+//! system (CSV with the CLI's default options, MF4, and Parquet); [`identification_file`]
+//! makes its bytes from the same writers as the CLI's, so the file is the CLI's byte for
+//! byte. With truth marked on the log, the file carries it as `roadid identify LOG --truth
+//! MARKS` writes it (`road_true`, `mu_max_true`). Parquet is written by the export worker
+//! only ([`ExportFormat::in_worker_only`], [`crate::workers::export_worker`]): neither the
+//! page nor the pool's workers carry the `parquet` crate's writer.
 
 use std::sync::Arc;
 
@@ -18,17 +18,25 @@ use roadid_io::Truth;
 pub enum ExportFormat {
     Csv,
     Mf4,
+    Parquet,
 }
 
 impl ExportFormat {
-    pub const ALL: [ExportFormat; 2] = [ExportFormat::Csv, ExportFormat::Mf4];
+    pub const ALL: [ExportFormat; 3] =
+        [ExportFormat::Csv, ExportFormat::Mf4, ExportFormat::Parquet];
 
     /// The file extension, which is also the format's name in a worker's message.
     pub fn extension(self) -> &'static str {
         match self {
             ExportFormat::Csv => "csv",
             ExportFormat::Mf4 => "mf4",
+            ExportFormat::Parquet => "parquet",
         }
+    }
+
+    /// Whether only the worker writes it (see the module's contract).
+    pub fn in_worker_only(self) -> bool {
+        self == ExportFormat::Parquet
     }
 
     /// The format an extension names, if the page writes it.
@@ -40,7 +48,7 @@ impl ExportFormat {
     pub fn media_type(self) -> &'static str {
         match self {
             ExportFormat::Csv => "text/csv",
-            ExportFormat::Mf4 => "application/octet-stream",
+            ExportFormat::Mf4 | ExportFormat::Parquet => "application/octet-stream",
         }
     }
 
@@ -49,30 +57,60 @@ impl ExportFormat {
         match self {
             ExportFormat::Csv => "CSV",
             ExportFormat::Mf4 => "MF4 (asammdf, CANape)",
+            ExportFormat::Parquet => "Parquet (pandas, DuckDB, Spark)",
         }
     }
 }
 
 /// `log`'s identification under `config` as a `format` file's bytes, with the truth
-/// `marked` on it if any.
+/// `marked` on it if any; Parquet is [`identification_parquet`]'s.
 pub fn identification_file(
     log: &Log,
     config: &Config,
     format: ExportFormat,
     marked: Option<Arc<Truth>>,
-) -> Result<Vec<u8>, ConfigError> {
-    let options = roadid_results::OutputOptions::default();
-    let options = match marked {
-        Some(truth) => options.with_truth(truth),
-        None => options,
-    };
+) -> Result<Vec<u8>, ExportFailure> {
+    let options = options(marked);
     match format {
-        ExportFormat::Csv => roadid_results::csv::identification_csv(log, config, options),
+        ExportFormat::Csv => Ok(roadid_results::csv::identification_csv(
+            log, config, options,
+        )?),
         ExportFormat::Mf4 => {
             let truth = options.truth.as_deref();
             Ok(roadid_results::mf4::identification_mf4(log, config, truth, &mut |_, _| {})?.0)
         }
+        ExportFormat::Parquet => Err(ExportFailure::WorkerOnly),
     }
+}
+
+/// `log`'s identification under `config` as Parquet's bytes, with the truth `marked` on it
+/// if any: the worker's (see the module's contract).
+pub fn identification_parquet(
+    log: &Log,
+    config: &Config,
+    marked: Option<Arc<Truth>>,
+) -> Result<Vec<u8>, roadid_results::WriteError> {
+    roadid_results::write::identification_parquet(log, config, &options(marked))
+}
+
+/// The CLI's default options, with the marked truth if any.
+fn options(marked: Option<Arc<Truth>>) -> roadid_results::OutputOptions {
+    let options = roadid_results::OutputOptions::default();
+    match marked {
+        Some(truth) => options.with_truth(truth),
+        None => options,
+    }
+}
+
+/// Why the page could not make a result file.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ExportFailure {
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    #[error(
+        "export: Parquet is written in the page's export worker (roadid-export-worker), not here"
+    )]
+    WorkerOnly,
 }
 
 /// The download's name for a log's result: `joint.csv` gives `joint.result.mf4`; a
@@ -95,7 +133,7 @@ mod tests {
         for f in ExportFormat::ALL {
             assert_eq!(ExportFormat::from_extension(f.extension()), Some(f));
         }
-        assert_eq!(ExportFormat::from_extension("parquet"), None);
+        assert_eq!(ExportFormat::from_extension("xlsx"), None);
         assert_eq!(
             file_name("joint.csv", ExportFormat::Mf4),
             "joint.result.mf4"
@@ -133,5 +171,8 @@ mod tests {
             file.len()
         );
         assert_eq!(&bytes[..3], b"MDF");
+        // Parquet is the worker's; asked of the page's own writer, it says so.
+        let parquet = identification_file(&sim.log, &config, ExportFormat::Parquet, None);
+        assert_eq!(parquet, Err(ExportFailure::WorkerOnly));
     }
 }

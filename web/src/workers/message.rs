@@ -338,7 +338,7 @@ fn unpack<const N: usize>(object: &JsValue) -> Result<[Vec<f64>; N], MessageErro
 /// An export's `format`: the extension of a format the page writes.
 fn export_format(object: &JsValue) -> Result<ExportFormat, MessageError> {
     let name = text(object, "format")?;
-    ExportFormat::from_extension(&name).ok_or_else(|| wrong(field("format"), "csv or mf4"))
+    ExportFormat::from_extension(&name).ok_or_else(|| wrong(field("format"), "csv, mf4 or parquet"))
 }
 
 fn text(object: &JsValue, key: &str) -> Result<String, MessageError> {

@@ -51,6 +51,7 @@ use wasm_bindgen::prelude::*;
 use crate::domain::export::{identification_file, ExportFormat};
 use crate::domain::log::{parse_file, DbcFile, LoadedLog};
 use crate::error::{MessageError, WebError};
+use crate::workers::export_worker;
 use crate::workers::message::{
     log_request, parse_file_request, parse_request, Outgoing, Reply, Request, Spares,
 };
@@ -78,8 +79,7 @@ pub type Done = Box<dyn FnOnce(Result<Finished, WebError>)>;
 pub type Preview = (Wheel, Box<dyn FnOnce(Analysis)>);
 /// A parsed file and its SHA-256, or why not.
 pub type ParseDone = Box<dyn FnOnce(Result<(ParsedLog, String), WebError>)>;
-/// A log's identification as the CLI's CSV, or why not.
-pub type ExportDone = Box<dyn FnOnce(Result<Vec<u8>, WebError>)>;
+pub use crate::workers::export_worker::ExportDone;
 /// One (cell, log) pair of a sweep scored, by their indexes, or why not.
 pub type CellDone = Rc<dyn Fn(usize, usize, Result<Figures, WebError>)>;
 /// The four wheels' series, shared by a run's preview and its complete analysis.
@@ -216,6 +216,9 @@ impl Analyser {
         (format, with_truth): (ExportFormat, bool),
         done: ExportDone,
     ) {
+        if format.in_worker_only() {
+            return export_worker::export_parquet(&log.log, &log.truth, config, with_truth, done);
+        }
         match self.pool() {
             Some(pool) => Pool::with(pool, |p| p.export(log, config, (format, with_truth), done)),
             None => {

@@ -21,7 +21,9 @@ use roadid_io::Truth;
 use roadid_report::{analyse_wheel, wheel_metrics, WheelParts};
 
 use crate::browser::blob_source::BlobSource;
-use crate::domain::export::{identification_file, ExportFormat};
+use crate::domain::export::{
+    identification_file, identification_parquet, ExportFailure, ExportFormat,
+};
 use crate::domain::log::{parse_file, parse_source, DbcFile, READ_CHANNELS_FROM_BYTES};
 use crate::error::WebError;
 use crate::workers::message::{Outgoing, ParseInput, Reply, Request, Spares};
@@ -54,7 +56,16 @@ macro_rules! or_answer {
 #[derive(Debug, Default)]
 pub struct Worker {
     logs: Vec<(u32, Log, Truth)>,
+    /// The Parquet writer, in the export worker only ([`start_exporting`]).
+    parquet: Option<ParquetWriter>,
 }
+
+/// A log's identification as Parquet's bytes, with the marked truth if any.
+pub type ParquetWriter = fn(
+    &Log,
+    &roadid_core::Config,
+    Option<Arc<Truth>>,
+) -> Result<Vec<u8>, roadid_results::WriteError>;
 
 /// A `parse` job: the bytes parsed, or the `File` read piece by piece with the mapping of
 /// the configuration that came with it.
@@ -82,6 +93,14 @@ fn parse(job: u32, name: &str, input: ParseInput, dbcs: &[DbcFile]) -> Reply {
 }
 
 impl Worker {
+    /// A worker that also writes Parquet (the export worker).
+    pub fn with_parquet(writer: ParquetWriter) -> Worker {
+        Worker {
+            parquet: Some(writer),
+            ..Worker::default()
+        }
+    }
+
     /// Answers one request; a log is kept and needs no answer.
     pub fn handle(&mut self, request: Request) -> Option<Reply> {
         match request {
@@ -151,7 +170,14 @@ impl Worker {
         let (_, log, truth) = or_answer!(job, self.held(generation));
         let config = or_answer!(job, roadid_io::read_config(json, "the worker's job"));
         let marked = with_truth.then(|| Arc::new(truth.clone()));
-        let bytes = or_answer!(job, identification_file(log, &config, format, marked));
+        let bytes = if format.in_worker_only() {
+            let Some(write) = self.parquet else {
+                return failed(job, &ExportFailure::WorkerOnly);
+            };
+            or_answer!(job, write(log, &config, marked))
+        } else {
+            or_answer!(job, identification_file(log, &config, format, marked))
+        };
         Reply::Exported { job, bytes }
     }
 
@@ -178,8 +204,19 @@ impl Worker {
     }
 }
 
-/// The worker's program: listen, answer, and say when it is listening.
+/// The pool's worker program: listen, answer, and say when it is listening.
 pub fn start() {
+    serve(Worker::default());
+}
+
+/// The export worker's program (the `roadid-export-worker` binary): the pool's, with the
+/// Parquet writer, which only this binary links.
+pub fn start_exporting() {
+    serve(Worker::with_parquet(identification_parquet));
+}
+
+/// Serves `worker`'s answers to the page's requests.
+fn serve(mut worker: Worker) {
     use wasm_bindgen::prelude::*;
     console_error_panic_hook::set_once();
     let scope: web_sys::DedicatedWorkerGlobalScope = js_sys::global().unchecked_into();
@@ -193,7 +230,6 @@ pub fn start() {
         }
     };
     let post_ready = post.clone();
-    let mut worker = Worker::default();
     // The page's emptied result buffers, filled again by the next results.
     let mut spares = Spares::default();
     let on_message =
