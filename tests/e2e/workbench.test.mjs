@@ -51,6 +51,23 @@ async function writeWithoutTruth(from, to) {
   await writeFile(to, lines.map((l) => l.split(',').slice(0, 11).join(',')).join('\n'));
 }
 
+/** The joint braking at 500 Hz without its truth columns (what an engineer's own log is),
+ * written to a new folder as `own.csv` and opened in `page`: the folder and the log. */
+async function openOwnJoint(page) {
+  const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
+  const full = join(dir, 'full.csv');
+  simulateJoint(full, 500);
+  const bare = join(dir, 'own.csv');
+  await writeWithoutTruth(full, bare);
+  await page.setInputFiles('#log-file', bare);
+  await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('own.csv'));
+  return { dir, bare };
+}
+
+/** The metrics panel's "now" figure of the row `label`, as shown. */
+const metricNow = (page, label) => page.evaluate((label) => [...document.querySelectorAll('#metrics tbody tr')]
+  .find((r) => r.querySelector('th').textContent === label)?.querySelector('td.now').textContent, label);
+
 async function openWorkbench(viewport = { width: 1400, height: 1000 }) {
   const page = await browser.newPage({ viewport });
   const errors = [];
@@ -539,14 +556,7 @@ test('the segment table says when the road changed, as roadid segments does, and
 
 test('truth marked on an own log: three segments marked from the segment table, scored, kept for the file, saved for the CLI, deleted', async () => {
   const { page, errors } = await openWorkbench();
-  const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
-  const full = join(dir, 'full.csv');
-  simulateJoint(full, 500);
-  // The log without its truth columns: what an engineer's own log is.
-  const bare = join(dir, 'own.csv');
-  await writeWithoutTruth(full, bare);
-  await page.setInputFiles('#log-file', bare);
-  await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('own.csv'));
+  const { dir, bare } = await openOwnJoint(page);
   const correct = () => page.$eval('#results tbody tr td:nth-child(6)', (td) => td.textContent);
   await page.waitForFunction(() => document.querySelector('#segments tbody tr') !== null);
   assert.equal(await correct(), '–', 'no truth yet');
@@ -607,16 +617,9 @@ test('truth marked on an own log: three segments marked from the segment table, 
 
 test('a mark of μmax only, the ends of a mark edited, and marks kept with a parameter set for their file', async () => {
   const { page, errors } = await openWorkbench();
-  const dir = await mkdtemp(join(tmpdir(), 'roadid-'));
-  const full = join(dir, 'full.csv');
-  simulateJoint(full, 500);
-  const bare = join(dir, 'own.csv');
-  await writeWithoutTruth(full, bare);
-  await page.setInputFiles('#log-file', bare);
-  await page.waitForFunction(() => document.querySelector('#log-source')?.textContent.startsWith('own.csv'));
+  const { bare } = await openOwnJoint(page);
   await page.waitForSelector('#metrics tbody tr');
-  assert.equal(await page.evaluate(() => [...document.querySelectorAll('#metrics tbody tr')]
-    .find((r) => r.querySelector('th').textContent === 'μmax error, median')?.querySelector('td.now').textContent), '–');
+  assert.equal(await metricNow(page, 'μmax error, median'), '–');
   // The whole log (not zoomed) as μmax 0.8 only: the field for it shows once chosen.
   assert.equal(await page.isVisible('#mark-mu-max'), false);
   await page.selectOption('#mark-road', 'mu');
@@ -625,11 +628,9 @@ test('a mark of μmax only, the ends of a mark edited, and marks kept with a par
   await page.waitForFunction(() => document.querySelectorAll('#marks li').length === 1);
   assert.match(await page.textContent('#marks li'), /^0\.\d{3}–\d+\.\d{3} s · μmax 0\.8 · all wheels/);
   // Scored against it: the μmax error's median is a number where it was "–".
-  const median = () => page.evaluate(() => [...document.querySelectorAll('#metrics tbody tr')]
-    .find((r) => r.querySelector('th').textContent === 'μmax error, median')?.querySelector('td.now').textContent);
   await page.waitForFunction(() => [...document.querySelectorAll('#metrics tbody tr')]
     .some((r) => r.querySelector('th').textContent === 'μmax error, median' && /^\d/.test(r.querySelector('td.now').textContent)));
-  assert.match(await median(), /^0\.\d{3}$/);
+  assert.match(await metricNow(page, 'μmax error, median'), /^0\.\d{3}$/);
   // Its end moved to 2 s; a start after its end is refused, and the mark stays.
   await page.fill('#mark-0-to', '2');
   await page.press('#mark-0-to', 'Enter');
