@@ -187,7 +187,7 @@ fn read_rows_above(bytes: &[u8], file: &str, parallel_above: usize) -> Result<Cs
             header = Some(parse_header(&fields, file, line)?);
             continue;
         };
-        format.check_width(&fields, names, line)?;
+        format.check_width(fields.len(), names, line)?;
         let columns: Vec<Values> = fields
             .iter()
             .map(|f| first_cell(f, format.decimal_comma()))
@@ -258,18 +258,19 @@ impl Format<'_> {
             .from_reader(bytes)
     }
 
+    /// A row of `found` fields against the header's `names`.
     fn check_width(
         &self,
-        fields: &[std::borrow::Cow<'_, str>],
+        found: usize,
         names: &[(String, String)],
         line: u64,
     ) -> Result<(), LogError> {
-        if fields.len() != names.len() {
+        if found != names.len() {
             return Err(LogError::Ragged {
                 file: self.file.to_string(),
                 line,
                 expected: names.len(),
-                found: fields.len(),
+                found,
             });
         }
         Ok(())
@@ -345,17 +346,21 @@ impl Format<'_> {
             offset: 0,
             line: first_line,
         };
-        for record in self.reader(bytes).byte_records() {
-            let record = record.map_err(|e| malformed(self.file, &e, &mut counter))?;
+        // One record, read into again and again: no allocation per row.
+        let mut reader = self.reader(bytes);
+        let mut record = csv::ByteRecord::new();
+        while reader
+            .read_byte_record(&mut record)
+            .map_err(|e| malformed(self.file, &e, &mut counter))?
+        {
             let line = counter.line_at(record.position().map_or(0, |p| p.byte()));
             if record.iter().all(|f| f.iter().all(u8::is_ascii_whitespace)) {
                 continue;
             }
             check_fields(&record, self.file, line)?;
-            let fields = text_fields(&record);
-            self.check_width(&fields, names, line)?;
+            self.check_width(record.len(), names, line)?;
             let row = Row {
-                fields: &fields,
+                record: &record,
                 file: self.file,
                 line,
                 decimal_comma: self.decimal_comma(),
@@ -447,15 +452,17 @@ fn check_fields(record: &csv::ByteRecord, file: &str, line: u64) -> Result<(), L
     Ok(())
 }
 
-/// The record's fields as text: UTF-8 where it is, Latin-1 where it is not.
+/// The record's fields as text ([`text_field`]).
 fn text_fields(record: &csv::ByteRecord) -> Vec<std::borrow::Cow<'_, str>> {
-    record
-        .iter()
-        .map(|f| match std::str::from_utf8(f) {
-            Ok(text) => std::borrow::Cow::Borrowed(text),
-            Err(_) => std::borrow::Cow::Owned(f.iter().map(|&b| char::from(b)).collect()),
-        })
-        .collect()
+    record.iter().map(text_field).collect()
+}
+
+/// A field as text: UTF-8 where it is, Latin-1 where it is not.
+fn text_field(field: &[u8]) -> std::borrow::Cow<'_, str> {
+    match std::str::from_utf8(field) {
+        Ok(text) => std::borrow::Cow::Borrowed(text),
+        Err(_) => std::borrow::Cow::Owned(field.iter().map(|&b| char::from(b)).collect()),
+    }
 }
 
 fn parse_header(
@@ -497,7 +504,7 @@ fn first_cell(text: &str, decimal_comma: bool) -> Values {
 
 /// One data row, where it is in the file, and how its numbers are written.
 struct Row<'a> {
-    fields: &'a [std::borrow::Cow<'a, str>],
+    record: &'a csv::ByteRecord,
     file: &'a str,
     line: u64,
     decimal_comma: bool,
@@ -509,10 +516,11 @@ impl Row<'_> {
         columns: &mut [Values],
         names: &[(String, String)],
     ) -> Result<(), LogError> {
-        for (i, (column, text)) in columns.iter_mut().zip(self.fields).enumerate() {
+        let fields = self.record.iter().map(text_field);
+        for (i, (column, text)) in columns.iter_mut().zip(fields).enumerate() {
             match column {
                 Values::Number(v) => {
-                    v.push(parse_number(text, self.decimal_comma).ok_or_else(|| {
+                    v.push(parse_number(&text, self.decimal_comma).ok_or_else(|| {
                         LogError::NotANumber {
                             file: self.file.to_string(),
                             line: self.line,
