@@ -92,12 +92,20 @@ impl WheelColumns {
 /// `mu_max_true_w`; NaN where the truth says nothing.
 fn truth_columns(truth: &Truth, w: Wheel, roads: &[(i64, String)], samples: usize) -> Vec<Column> {
     let labels = truth.road[w.index()].as_ref();
+    // Each distinct label's index in the table, looked up once; then a sample is its code's.
+    let table_index: Vec<f64> = (labels.map_or(&[][..], |l| l.labels()).iter())
+        .map(|label| {
+            let k = roads
+                .iter()
+                .find(|(_, name)| name == label)
+                .map(|(k, _)| *k);
+            k.map_or(f64::NAN, |k| k as f64)
+        })
+        .collect();
+    let codes = labels.map_or(&[][..], |l| l.codes());
     let index_of = |i: usize| {
-        let road = labels.and_then(|l| l.get(i))?;
-        roads
-            .iter()
-            .find(|(_, name)| name == road)
-            .map(|(k, _)| *k as f64)
+        let code = *codes.get(i)? as usize;
+        table_index.get(code).copied()
     };
     let mu = truth.mu_max[w.index()].as_deref().unwrap_or(&[]);
     let c = w.code();
