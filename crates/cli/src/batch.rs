@@ -239,8 +239,8 @@ fn identify_one(
     options: &OutputOptions,
 ) -> anyhow::Result<[WheelSummary; 4]> {
     let given = crate::truth::file_for(log, batch.truth);
-    let (loaded, marks) = crate::read_log(log, batch.dbcs, batch.config, given)?;
-    let options = crate::output::with_marks(options.clone(), &loaded, marks.as_deref())?;
+    let (mut loaded, marks) = crate::read_log(log, batch.dbcs, batch.config, given)?;
+    let options = crate::output::with_marks(options.clone(), &mut loaded, marks.as_deref())?;
     Ok(identify_to_file(
         &loaded.log,
         batch.config,

@@ -837,8 +837,8 @@ fn identify(
     if let (Some(out), ResultFormat::Mf4) = (out, format) {
         csv.refuse_for_mf4(out)?;
     }
-    let (loaded, marks) = load_marked_log(path, dbcs, config, truth)?;
-    let options = output::with_marks(options, &loaded, marks.as_deref())?;
+    let (mut loaded, marks) = load_marked_log(path, dbcs, config, truth)?;
+    let options = output::with_marks(options, &mut loaded, marks.as_deref())?;
     let ignore = &mut |_: usize, _: &[roadid_core::WheelEstimate; 4]| {};
     let counts = match out {
         Some(file) => {

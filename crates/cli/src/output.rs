@@ -30,15 +30,16 @@ pub struct CsvArgs {
 }
 
 /// `options` with the log's truth when it came from marks (`marks` names their file): a
-/// result then carries `road_true` and `mu_max_true`. A truth column asked for by
-/// `--columns` without marks is an error.
+/// result then carries `road_true` and `mu_max_true`. The truth is moved out of `loaded`
+/// (the writing needs only its log), not copied. A truth column asked for by `--columns`
+/// without marks is an error.
 pub fn with_marks(
     options: OutputOptions,
-    loaded: &roadid_io::LoadedLog,
+    loaded: &mut roadid_io::LoadedLog,
     marks: Option<&Path>,
 ) -> anyhow::Result<OutputOptions> {
     let options = match marks {
-        Some(_) => options.with_truth(Arc::new(loaded.truth.clone())),
+        Some(_) => options.with_truth(Arc::new(std::mem::take(&mut loaded.truth))),
         None => options,
     };
     options.check_truth()?;
