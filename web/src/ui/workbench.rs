@@ -64,6 +64,9 @@ pub struct Workbench {
     /// A second log overlaid on the plot, and how it lines up ([`crate::domain::second`]).
     pub second: RwSignal<Option<Arc<LoadedLog>>>,
     pub second_align: RwSignal<Align>,
+    /// Its shift onto the open log's time axis \[s\], found once per change of either log
+    /// or of the alignment (a first braking is a search of both logs), not per redraw.
+    pub second_shift: Memo<Option<f64>>,
     /// The second log identified with the configuration in use, on the main thread.
     pub second_analysis: RwSignal<Option<Arc<roadid_report::Analysis>>>,
 }
@@ -81,9 +84,16 @@ impl Workbench {
     pub fn new(analyser: Analyser) -> Workbench {
         let demo = scenario_log(DEMO_SCENARIO).ok().map(Arc::new);
         let config = stored_config(storage::load(STORAGE_KEY).as_deref()).unwrap_or_default();
+        let log = RwSignal::new(demo);
+        let second: RwSignal<Option<Arc<LoadedLog>>> = RwSignal::new(None);
+        let second_align = RwSignal::new(Align::Start);
+        let second_shift = Memo::new(move |_| {
+            let (open, other) = (log.get()?, second.get()?);
+            second::shift_s(&open.log, &other.log, second_align.get())
+        });
         Workbench {
             analyser: StoredValue::new_local(analyser),
-            log: RwSignal::new(demo),
+            log,
             undo: RwSignal::new(Undo::new(config.clone())),
             config: RwSignal::new(config),
             runs: RwSignal::new(Runs::default()),
@@ -102,8 +112,9 @@ impl Workbench {
             notice: RwSignal::new(None),
             status: RwSignal::new(None),
             dbcs: RwSignal::new(Vec::new()),
-            second: RwSignal::new(None),
-            second_align: RwSignal::new(Align::Start),
+            second,
+            second_align,
+            second_shift,
             second_analysis: RwSignal::new(None),
         }
     }
@@ -145,10 +156,9 @@ impl Workbench {
     /// missing from either log.
     pub fn second_overlay(self) -> Option<(Arc<roadid_report::Analysis>, f64, String)> {
         let analysis = self.second_analysis.get()?;
-        let second = self.second.get()?;
-        let open = self.log.get()?;
-        let shift = second::shift_s(&open.log, &second.log, self.second_align.get())?;
-        Some((analysis, shift, second.source.clone()))
+        let shift = self.second_shift.get()?;
+        let name = self.second.with(|s| s.as_ref().map(|l| l.source.clone()))?;
+        Some((analysis, shift, name))
     }
 
     /// Gives the workbench to every component below.
