@@ -113,14 +113,17 @@ pub enum ExportFailure {
     WorkerOnly,
 }
 
+/// The stem of a download named after the log `source`: its file name without the
+/// extension (`joint` of `joint.csv`), or a scenario's name without the `scenario ` prefix.
+pub fn download_stem(source: &str) -> &str {
+    let name = source.strip_prefix("scenario ").unwrap_or(source);
+    name.rsplit_once('.').map_or(name, |(stem, _)| stem)
+}
+
 /// The download's name for a log's result: `joint.csv` gives `joint.result.mf4`; a
 /// scenario's name without its prefix, spaces as dashes.
 pub fn file_name(source: &str, format: ExportFormat) -> String {
-    let stem = source.strip_prefix("scenario ").unwrap_or(source);
-    let stem = stem
-        .rsplit_once('.')
-        .map_or(stem, |(s, _)| s)
-        .replace(' ', "-");
+    let stem = download_stem(source).replace(' ', "-");
     format!("{stem}.result.{}", format.extension())
 }
 

@@ -37,8 +37,8 @@ pub fn ReportButton() -> impl IntoView {
 }
 
 /// "Export result" in the format chosen beside it: the identification of the log on show
-/// as the file `roadid identify LOG --out NAME.csv` (or `.mf4`) writes with the same
-/// parameters, made in a worker.
+/// as the file `roadid identify LOG --out NAME.csv` (or `.mf4`, `.parquet`) writes with the
+/// same parameters, made in a worker (Parquet in the export worker).
 #[component]
 pub fn ExportResultButton() -> impl IntoView {
     let workbench = use_workbench();

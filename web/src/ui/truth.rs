@@ -7,6 +7,7 @@ use leptos::prelude::*;
 use roadid_io::{read_truth_marks, write_truth_marks};
 
 use crate::browser::{download, files};
+use crate::domain::export::download_stem;
 use crate::domain::truth::{describe, with_times, Known};
 use crate::error::WebError;
 use crate::ui::workbench::{use_workbench, Workbench};
@@ -145,8 +146,7 @@ fn save(workbench: Workbench) {
         .log
         .with_untracked(|l| l.as_ref().map(|l| l.source.clone()));
     let source = source.unwrap_or_default();
-    let name = source.strip_prefix("scenario ").unwrap_or(&source);
-    let stem = name.rsplit_once('.').map_or(name, |(stem, _)| stem);
+    let stem = download_stem(&source);
     let text = workbench.marks.with_untracked(write_truth_marks);
     if let Err(e) = download::download(
         "truth file",

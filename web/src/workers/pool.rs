@@ -23,7 +23,8 @@
 //!   [`sweep_workers`] workers, each with one job at a time; [`Analyser::cancel_sweep`]
 //!   sends no more and drops the answers still on their way.
 //! - [`Analyser::export`] writes a log's identification as the CLI's CSV or MF4 in the first
-//!   worker, which holds the log already; its bytes come back transferred.
+//!   worker, which holds the log already, or as its Parquet in a worker started for it
+//!   ([`export_worker`]); its bytes come back transferred.
 //! - If a worker cannot start (its script is missing, say on a page served without it),
 //!   the pool falls back to the main thread for good and says so in [`Finished::place`].
 //! - A result's column buffers, once decoded (copied into the page's memory), go back
