@@ -19,3 +19,14 @@ wait_tools() {
   fi
   grep -E '^(==>|install-tools:)' "$root/.tools/install-tools.log" || true
 }
+
+# Warns when the disk under the checkout has less than $1 GB free, before a build that
+# needs about that much fills it and fails halfway with "No space left on device".
+warn_if_disk_short() {
+  local free_gb
+  free_gb=$(df -Pk "$root" | awk 'NR == 2 { printf "%d", $4 / 1048576 }')
+  if [ "$free_gb" -lt "$1" ]; then
+    echo "warning: $free_gb GB free under $root; a build from nothing needs about $1 GB" \
+      "(docs/benchmarks.md, \"Disk\"). Free some, or 'cargo clean' an old target/." >&2
+  fi
+}

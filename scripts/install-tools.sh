@@ -7,7 +7,7 @@
 # They are build tools, not what ships, so they are built light: no LTO, 16 codegen units,
 # opt-level 1, and without the TLS stacks (trunk and wasm-bindgen work offline here, and
 # TLS would only serve downloads and https proxies). Both builds share one target folder
-# in .tools/, so their common dependencies are built once and a re-install is quick.
+# in .tools/, so their common dependencies are built once; it is removed after.
 # docs/benchmarks.md ("A fresh machine") has the figures.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,4 +33,7 @@ if [ "$(trunk --version 2>/dev/null || true)" != "trunk $TRUNK_VERSION" ]; then
   echo "==> cargo install trunk $TRUNK_VERSION"
   (cd / && cargo install trunk --version "$TRUNK_VERSION" --locked --no-default-features --force)
 fi
+# The shared target folder served only these two builds (about 1.2 GB); a version change
+# rebuilds from the registry's sources.
+rm -rf "$CARGO_TARGET_DIR"
 echo "install-tools: done in ${SECONDS}s"

@@ -9,6 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh --no-tools
 source scripts/env.sh
+warn_if_disk_short 3
 
 # On a new machine trunk and wasm-bindgen-cli build from source in the background while
 # the page and the worker build here, with the arguments trunk passes (index.html's

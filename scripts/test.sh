@@ -9,6 +9,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh --no-tools
 source scripts/env.sh
+# A test run builds each graph once: incremental caches would only fill the disk (about
+# 1.5 GB from nothing, and growing with every run; docs/benchmarks.md, "Disk").
+export CARGO_INCREMENTAL=0
+warn_if_disk_short 8
 # trunk and wasm-bindgen-cli build in the background until the wasm tests need them.
 start_tools
 WASM_CRATES=(-p roadid-core -p roadid-sim -p roadid-io -p roadid-report -p roadid-web)
