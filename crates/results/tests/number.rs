@@ -87,8 +87,11 @@ proptest! {
             let exact: f64 = format!("{:.*e}", usize::from(p) - 1, x).parse().expect("a number");
             prop_assert_eq!(back.is_finite(), exact.is_finite(), "{} {}", x, text);
             if exact.is_finite() {
+                // One unit of the p-th digit (a near-tie may round the other way: the
+                // contract), and the f64 spacing of the two texts read back.
                 let unit = exact.abs() * 10f64.powi(1 - i32::from(p));
-                prop_assert!((back - exact).abs() <= unit, "{x}: {text}");
+                let spacing = 2.0 * exact.abs() * f64::EPSILON;
+                prop_assert!((back - exact).abs() <= unit + spacing, "{x}: {text}");
             }
         } else {
             prop_assert_eq!(back.is_nan(), x.is_nan());
