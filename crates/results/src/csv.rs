@@ -8,19 +8,22 @@
 //!   shortest round-trip text): rounding it would merge samples of a long log.
 //! - The rows are those [`crate::rows::RowFilter`] keeps.
 //! - Nothing is allocated per field: numbers go straight into the buffer
-//!   ([`crate::number`]).
+//!   ([`crate::number`]). A wheel's number equal to its previous row's in the same column
+//!   (a held identification's μmax, s_op, scale) is copied as text, not formatted again
+//!   ([`RepeatedText`]).
 
 use roadid_core::{Config, ConfigError, Log, Wheel, WheelEstimate};
 use roadid_io::csv_field;
 
 use crate::columns::Column;
-use crate::number::{push_number, Precision};
+use crate::number::{push_number, push_number_in_room, Precision, ROOM};
 use crate::rows::{OutputOptions, RowFilter};
 
 /// Writes an identification's rows as its samples arrive.
 pub struct CsvRows {
     pub(crate) format: CsvFormat,
     pub(crate) filter: RowFilter,
+    repeated: RepeatedText,
 }
 
 /// How the kept rows are written: immutable, so that blocks of samples can be formatted
@@ -54,6 +57,7 @@ impl CsvRows {
     pub fn new(options: OutputOptions, roads: &[String], samples: usize) -> CsvRows {
         CsvRows {
             filter: RowFilter::new(&options, roads, samples),
+            repeated: RepeatedText::default(),
             format: CsvFormat {
                 options,
                 roads: roads
@@ -78,7 +82,8 @@ impl CsvRows {
         estimates: &[WheelEstimate; 4],
     ) {
         let keep = self.filter.keep(i, estimates);
-        self.format.sample(out, i, time, estimates, keep);
+        self.format
+            .sample(out, (i, time), estimates, keep, &mut self.repeated);
     }
 }
 
@@ -94,32 +99,34 @@ impl CsvFormat {
         out.push(b'\n');
     }
 
-    /// Sample `i`'s rows for the wheels `keep` names, at `time` \[s\].
+    /// Sample `i`'s rows for the wheels `keep` names, at `time` \[s\]; `repeated` holds
+    /// the numbers' text of each wheel's previous row written with it.
     pub fn sample(
         &self,
         out: &mut Vec<u8>,
-        i: usize,
-        time: f64,
+        (i, time): (usize, f64),
         estimates: &[WheelEstimate; 4],
         keep: [bool; 4],
+        repeated: &mut RepeatedText,
     ) {
         // The time's text, written once and copied for the sample's other rows.
         let mut time_text: Option<std::ops::Range<usize>> = None;
         for ((wheel, e), keep) in Wheel::ALL.iter().zip(estimates).zip(keep) {
             if keep {
-                self.row(out, (*wheel, i), e, time, &mut time_text);
+                let previous = repeated.of(*wheel, self.options.columns.len());
+                self.row(out, (*wheel, i), e, (time, &mut time_text), previous);
             }
         }
     }
 
-    /// The row of `(wheel, sample)`.
+    /// The row of `(wheel, sample)`; `previous` the wheel's last numbers' text by column.
     fn row(
         &self,
         out: &mut Vec<u8>,
         (wheel, i): (Wheel, usize),
         e: &WheelEstimate,
-        time: f64,
-        time_text: &mut Option<std::ops::Range<usize>>,
+        (time, time_text): (f64, &mut Option<std::ops::Range<usize>>),
+        previous: &mut [NumberText],
     ) {
         let p = self.options.precision;
         let id = e.identification;
@@ -160,11 +167,61 @@ impl CsvFormat {
                 }
                 numeric => {
                     if let Some(v) = numeric.number(e) {
-                        push_number(out, v, p);
+                        previous[k].push(out, v, p);
                     }
                 }
             }
         }
         out.push(b'\n');
+    }
+}
+
+/// Each wheel's last number text by column, for the rows a writer writes in order.
+#[derive(Default)]
+pub struct RepeatedText {
+    wheels: [Vec<NumberText>; 4],
+}
+
+impl RepeatedText {
+    /// `wheel`'s texts, one per column of `columns`.
+    fn of(&mut self, wheel: Wheel, columns: usize) -> &mut [NumberText] {
+        let texts = &mut self.wheels[wheel.index()];
+        texts.resize(columns, NumberText::default());
+        texts
+    }
+}
+
+/// A number and its text as last written in one column of one wheel's rows.
+#[derive(Clone, Copy)]
+pub struct NumberText {
+    bits: u64,
+    len: usize,
+    room: [u8; ROOM],
+}
+
+impl Default for NumberText {
+    fn default() -> NumberText {
+        NumberText {
+            bits: 0,
+            len: 0,
+            room: [0; ROOM],
+        }
+    }
+}
+
+impl NumberText {
+    /// Appends `x` at `precision`: the kept text where `x` is the number last written
+    /// (same bits), else newly formatted, and kept. Both copies move the whole room, a
+    /// fixed size, and cut to the text's length after.
+    fn push(&mut self, out: &mut Vec<u8>, x: f64, precision: Precision) {
+        let start = out.len();
+        if self.len == 0 || self.bits != x.to_bits() {
+            self.len = push_number_in_room(out, x, precision);
+            self.bits = x.to_bits();
+            self.room.copy_from_slice(&out[start..start + ROOM]);
+        } else {
+            out.extend_from_slice(&self.room);
+        }
+        out.truncate(start + self.len);
     }
 }

@@ -51,26 +51,44 @@ const POW10: [f64; 23] = [
 
 /// Appends `x` written at `precision`.
 pub fn push_number(out: &mut Vec<u8>, x: f64, precision: Precision) {
+    let start = out.len();
+    let len = push_number_in_room(out, x, precision);
+    out.truncate(start + len);
+}
+
+/// Bytes made room for after `out`'s end by [`push_number_in_room`]: more than any
+/// number's text (24 bytes).
+pub(crate) const ROOM: usize = Placed::ROOM;
+
+/// Writes `x` at `precision` into [`ROOM`] bytes appended to `out`, and gives its length:
+/// the text is `out[start..start + len]`, then filler. The caller truncates; meanwhile it
+/// may copy the whole room at once, a fixed-size copy where the text's length varies.
+pub(crate) fn push_number_in_room(out: &mut Vec<u8>, x: f64, precision: Precision) -> usize {
+    let start = out.len();
+    out.resize(start + ROOM, 0);
+    let mut text = Placed {
+        bytes: &mut out[start..],
+        len: 0,
+    };
     if !x.is_finite() {
-        out.extend_from_slice(match x {
+        text.extend(match x {
             x if x.is_nan() => b"NaN",
             x if x > 0.0 => b"inf",
             _ => b"-inf",
         });
-        return;
+    } else if x == 0.0 {
+        text.push(b'0');
+    } else {
+        match precision {
+            Precision::Full => text.extend(ryu::Buffer::new().format_finite(x).as_bytes()),
+            Precision::Significant(p) => place_significant(&mut text, x, u32::from(p.clamp(1, 17))),
+        }
     }
-    if x == 0.0 {
-        out.push(b'0');
-        return;
-    }
-    match precision {
-        Precision::Full => out.extend_from_slice(ryu::Buffer::new().format_finite(x).as_bytes()),
-        Precision::Significant(p) => push_significant(out, x, u32::from(p.clamp(1, 17))),
-    }
+    text.len
 }
 
 /// `x` (finite, not zero) rounded to `p` significant digits, `%g`-style.
-fn push_significant(out: &mut Vec<u8>, x: f64, p: u32) {
+fn place_significant(text: &mut Placed<'_>, x: f64, p: u32) {
     let (mut mantissa, exponent) = match scaled(x.abs(), p) {
         Some(parts) => parts,
         None => exact_digits(x.abs(), p),
@@ -79,25 +97,11 @@ fn push_significant(out: &mut Vec<u8>, x: f64, p: u32) {
         mantissa /= 10; // trailing zeros are dropped
     }
     let mut digits = itoa::Buffer::new();
-    // Written in place in `out`, in room made for the longest text, then cut to length:
-    // no copy through the stack.
-    let start = out.len();
-    out.resize(start + Placed::ROOM, 0);
-    let mut text = Placed {
-        bytes: &mut out[start..],
-        len: 0,
-    };
+    // Written in place in the room made for the longest text: no copy through the stack.
     if x < 0.0 {
         text.push(b'-');
     }
-    place(
-        &mut text,
-        digits.format(mantissa).as_bytes(),
-        exponent,
-        p as i32,
-    );
-    let len = text.len;
-    out.truncate(start + len);
+    place(text, digits.format(mantissa).as_bytes(), exponent, p as i32);
 }
 
 /// `a` as `m · 10^(e - p + 1)` with `m` a `p`-digit integer, by one scaled product; `None`

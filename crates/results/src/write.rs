@@ -20,7 +20,7 @@ use std::sync::mpsc;
 use roadid_core::{identify_log, Config, ConfigError, FlagCounts, Log, Wheel, WheelEstimate};
 use thiserror::Error;
 
-use crate::csv::{CsvFormat, CsvRows};
+use crate::csv::{CsvFormat, CsvRows, RepeatedText};
 use crate::rows::OutputOptions;
 use crate::summary::{WheelSummary, WheelTally};
 
@@ -108,7 +108,9 @@ pub fn write_csv(
     observe: &mut dyn FnMut(usize, &[WheelEstimate; 4]),
 ) -> Result<[FlagCounts; 4], WriteError> {
     let roads: Vec<String> = config.roads.iter().map(|r| r.name.clone()).collect();
-    let CsvRows { format, mut filter } = CsvRows::new(options, &roads, log.len());
+    let CsvRows {
+        format, mut filter, ..
+    } = CsvRows::new(options, &roads, log.len());
     let mut header = Vec::new();
     format.header(&mut header);
     w.write_all(&header)?;
@@ -175,9 +177,11 @@ fn format_jobs(
         };
         let Ok(job) = job else { return };
         let mut out = Vec::with_capacity(job.block.len() * 4 * 128);
+        // A block's first rows format every number; the rest copy the repeated ones.
+        let mut repeated = RepeatedText::default();
         for (k, (e, keep)) in job.block.iter().zip(&job.keep).enumerate() {
             let i = job.start + k;
-            format.sample(&mut out, i, time_s[i], e, *keep);
+            format.sample(&mut out, (i, time_s[i]), e, *keep, &mut repeated);
         }
         if formatted.send((job.seq, out)).is_err() {
             return;
