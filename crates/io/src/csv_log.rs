@@ -132,7 +132,13 @@ fn utf16_text(bytes: &[u8]) -> Option<Vec<u8>> {
 /// Refuses bytes that are not text before any parsing: a NUL byte, and a header line
 /// over [`MAX_HEADER_BYTES`].
 fn check_text(bytes: &[u8], file: &str) -> Result<(), LogError> {
-    if let Some(offset) = bytes.iter().position(|&b| b == 0) {
+    // `contains` on bytes is a memchr: the whole file at memory speed, the offset only
+    // where there is a NUL.
+    if let Some(offset) = bytes
+        .contains(&0)
+        .then(|| bytes.iter().position(|&b| b == 0))
+        .flatten()
+    {
         return Err(LogError::NotText {
             file: file.to_string(),
             offset,
@@ -206,9 +212,16 @@ fn read_rows_above(bytes: &[u8], file: &str, parallel_above: usize) -> Result<Cs
         bytes,
         (records.reader().position().byte() as usize).min(bytes.len()),
     );
-    let mut lines = vec![line];
     let rest_line = counter.line_at(rest_at as u64);
-    for (chunk, chunk_lines) in format.rest(&bytes[rest_at..], rest_line, &names, &columns)? {
+    let chunks = format.rest(&bytes[rest_at..], rest_line, &names, &columns)?;
+    // Each column grown once to its length, not doubled as the chunks arrive.
+    let rows = 1 + chunks.iter().map(|(_, l)| l.len()).sum::<usize>();
+    let mut lines = Vec::with_capacity(rows);
+    lines.push(line);
+    for column in &mut columns {
+        column.reserve(rows - column.len());
+    }
+    for (chunk, chunk_lines) in chunks {
         for (column, more) in columns.iter_mut().zip(chunk) {
             column.append(more);
         }
@@ -339,8 +352,10 @@ impl Format<'_> {
         names: &[(String, String)],
         kinds: &[Values],
     ) -> Result<Parsed, LogError> {
-        let mut columns: Vec<Values> = kinds.iter().map(Values::empty_like).collect();
-        let mut lines = Vec::new();
+        // At most one row per line: room for all, so that no column is copied as it grows.
+        let room = line_ends(bytes) as usize + 1;
+        let mut columns: Vec<Values> = kinds.iter().map(|k| k.empty_like(room)).collect();
+        let mut lines = Vec::with_capacity(room);
         let mut counter = LineCounter {
             bytes,
             offset: 0,
@@ -413,10 +428,15 @@ fn record_start(bytes: &[u8], mut at: usize) -> usize {
 
 /// How many line ends `bytes` holds: `\n`, `\r\n` and a lone `\r` count one each.
 fn line_ends(bytes: &[u8]) -> u64 {
-    let lone_cr = |i: usize| bytes[i] == b'\r' && bytes.get(i + 1) != Some(&b'\n');
-    (0..bytes.len())
-        .filter(|&i| bytes[i] == b'\n' || lone_cr(i))
-        .count() as u64
+    // The `\n`s in one pass the compiler vectorises; the rarer `\r`s only where any is.
+    let newlines = bytes.iter().filter(|&&b| b == b'\n').count();
+    let lone_crs = if bytes.contains(&b'\r') {
+        let inner = bytes.windows(2).filter(|w| w[0] == b'\r' && w[1] != b'\n');
+        inner.count() + usize::from(bytes.last() == Some(&b'\r'))
+    } else {
+        0
+    };
+    (newlines + lone_crs) as u64
 }
 
 fn malformed(file: &str, e: &csv::Error, counter: &mut LineCounter) -> LogError {
@@ -431,6 +451,12 @@ fn malformed(file: &str, e: &csv::Error, counter: &mut LineCounter) -> LogError 
 /// A record's fields within [`MAX_FIELD_BYTES`] and none running over a line end, which
 /// only an unclosed quote does in a log.
 fn check_fields(record: &csv::ByteRecord, file: &str, line: u64) -> Result<(), LogError> {
+    // The record's fields lie end to end in one slice: one look at it clears them all.
+    let all = record.as_slice();
+    let line_end = all.iter().any(|&b| b == b'\n' || b == b'\r');
+    if !line_end && all.len() <= MAX_FIELD_BYTES {
+        return Ok(());
+    }
     for (i, field) in record.iter().enumerate() {
         if field.contains(&b'\n') || field.contains(&b'\r') {
             return Err(LogError::UnclosedQuote {

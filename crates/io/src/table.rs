@@ -11,11 +11,19 @@ pub enum Values {
 }
 
 impl Values {
-    /// No values, of the same kind.
-    pub(crate) fn empty_like(&self) -> Values {
+    /// No values, of the same kind, with room for `capacity`.
+    pub(crate) fn empty_like(&self, capacity: usize) -> Values {
         match self {
-            Values::Number(_) => Values::Number(Vec::new()),
-            Values::Text(_) => Values::Text(Vec::new()),
+            Values::Number(_) => Values::Number(Vec::with_capacity(capacity)),
+            Values::Text(_) => Values::Text(Vec::with_capacity(capacity)),
+        }
+    }
+
+    /// How many values there are.
+    pub(crate) fn len(&self) -> usize {
+        match self {
+            Values::Number(v) => v.len(),
+            Values::Text(v) => v.len(),
         }
     }
 
@@ -25,6 +33,14 @@ impl Values {
             (Values::Number(v), Values::Number(m)) => v.extend(m),
             (Values::Text(v), Values::Text(m)) => v.extend(m),
             _ => {}
+        }
+    }
+
+    /// Room for `more` values beyond those there.
+    pub(crate) fn reserve(&mut self, more: usize) {
+        match self {
+            Values::Number(v) => v.reserve_exact(more),
+            Values::Text(v) => v.reserve_exact(more),
         }
     }
 }
