@@ -64,6 +64,47 @@ def test_identify_a_path_or_bytes_is_the_cli_bit_for_bit(log):
     assert sum(1 for r in rows if r["road"]) > len(rows) // 2, "the log identifies"
 
 
+def burckhardt_peak(c1, c2, c3):
+    """μmax of c1·(1 − e^(−c2·s)) − c3·s, by hand: at s_op = ln(c1·c2/c3)/c2."""
+    s_op = math.log(c1 * c2 / c3) / c2
+    return c1 * (1 - math.exp(-c2 * s_op)) - c3 * s_op
+
+
+def test_truth_marks_give_the_clis_truth_columns(log, tmp_path):
+    drive = tmp_path / "drive.csv"
+    drive.write_bytes(log.read_bytes())
+    marks = {"roadid_truth": 1, "marks": [
+        {"from_s": 1.0, "to_s": 3.0, "road": "wet asphalt"},
+        {"from_s": 4.0, "to_s": 5.0, "mu_max": 0.42, "wheels": ["fl"]},
+    ]}
+    sidecar = tmp_path / "drive.truth.json"
+    sidecar.write_text(json.dumps(marks))
+    # The CLI takes the sidecar beside the log, as the package does for a path.
+    rows = list(csv.DictReader(cli("identify", drive, "--precision", "full").splitlines()))
+    assert list(rows[0].keys()) == list(roadid.COLUMNS) + ["road_true", "mu_max_true"]
+    given = [roadid.identify(drive), roadid.identify(drive.read_bytes(), truth=marks),
+             roadid.identify(drive.read_bytes(), truth=sidecar),
+             roadid.identify(drive.read_bytes(), truth=json.dumps(marks))]
+    want_mu = np.array([float(r["mu_max_true"]) if r["mu_max_true"] else math.nan for r in rows])
+    for result in given:
+        assert [r or "" for r in result["road_true"]] == [r["road_true"] for r in rows]
+        np.testing.assert_array_equal(result["mu_max_true"], want_mu)
+    # By hand: the marks are [from, to); a road's μmax is its Burckhardt curve's peak.
+    result = given[0]
+    t, wheel = result["time"], result["wheel"]
+    wet = (t >= 1.0) & (t < 3.0)
+    assert set(result["road_true"][wet]) == {"wet asphalt"}
+    assert set(result["road_true"][~wet]) == {None}
+    road = next(r for r in roadid.default_config()["roads"] if r["name"] == "wet asphalt")
+    np.testing.assert_allclose(result["mu_max_true"][wet], burckhardt_peak(road["c1"], road["c2"], road["c3"]), rtol=1e-6)
+    fl = (wheel == "fl") & (t >= 4.0) & (t < 5.0)
+    assert abs(fl.sum() - 500) <= 1, "a second of fl samples at 500 Hz"
+    assert np.all(result["mu_max_true"][fl] == 0.42)
+    assert np.all(np.isnan(result["mu_max_true"][~(wet | fl)]))
+    # Without marks, no truth columns.
+    assert "road_true" not in roadid.identify(drive.read_bytes())
+
+
 def test_a_dataframe_or_dict_of_columns_is_read_as_the_file_is(log):
     pd = pytest.importorskip("pandas")
     frame = pd.read_csv(log)

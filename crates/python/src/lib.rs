@@ -9,17 +9,21 @@
 //! - A log is bytes with a file name (CSV, MDF, CAN trace, told by content as in the
 //!   CLI), a list of signals each on its own time axis (name, unit, times, values), or a
 //!   list of columns on one time axis (`name [unit]`, values).
+//! - `truth` is a truth file's text (`STEM.truth.json`, as the page saves it); where it is
+//!   given, the result carries `road_true` and `mu_max_true` as the CLI's `--truth` writes
+//!   them ([`roadid_results::arrays::TruthArrays`]).
 //! - Every error is a Python `ValueError` with the CLI's message; nothing panics across
 //!   the boundary. The computation runs with the GIL released.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 use roadid_core::{Config, Wheel};
 use roadid_io::{Channel, Database, LoadedLog, Signal, Table};
-use roadid_results::arrays::ResultArrays;
+use roadid_results::arrays::{ResultArrays, TruthArrays};
 use roadid_results::summary::{summary_fields, Figure};
 use roadid_results::{OutputOptions, ResultFormat};
 
@@ -65,13 +69,28 @@ fn mapped(table: &Table, lines: &[u64], name: &str, config: &Config) -> PyResult
     roadid_io::log_from_table(table, lines, name, config).map_err(value_error)
 }
 
+/// The output options for the marks in `truth` (a truth file's text) on `loaded`'s time,
+/// checked against `config`'s roads as the CLI checks a `--truth FILE`; the default
+/// options without marks.
+fn marked(loaded: &mut LoadedLog, truth: Option<&str>, config: &Config) -> PyResult<OutputOptions> {
+    let Some(text) = truth else {
+        return Ok(OutputOptions::default());
+    };
+    let marks = roadid_io::read_truth_marks(text, "truth", &config.roads).map_err(value_error)?;
+    loaded.truth = marks.truth(&loaded.log.time_s, &config.roads);
+    let truth = Arc::new(std::mem::take(&mut loaded.truth));
+    Ok(OutputOptions::default().with_truth(truth))
+}
+
 /// The identification's columns as a dict of bytes, with the roads' names and the log's
-/// warnings.
+/// warnings; with marks in `truth`, their columns too.
 fn result_dict<'py>(
     py: Python<'py>,
-    loaded: &LoadedLog,
+    mut loaded: LoadedLog,
     config: &Config,
+    truth: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let options = marked(&mut loaded, truth, config)?;
     let arrays = py
         .detach(|| ResultArrays::identify(&loaded.log, config))
         .map_err(value_error)?
@@ -89,18 +108,35 @@ fn result_dict<'py>(
     let roads: Vec<&str> = config.roads.iter().map(|r| r.name.as_str()).collect();
     out.set_item("road_names", roads)?;
     out.set_item("warnings", loaded.summary.warnings())?;
+    if options.truth.is_some() {
+        let truth = TruthArrays::of(&options, loaded.log.len());
+        let codes: Vec<u8> = truth
+            .road_true
+            .iter()
+            .flat_map(|v| v.to_le_bytes())
+            .collect();
+        out.set_item("road_true", PyBytes::new(py, &codes))?;
+        out.set_item("road_true_names", truth.road_names)?;
+        let mu: Vec<u8> = truth
+            .mu_max_true
+            .iter()
+            .flat_map(|v| v.to_le_bytes())
+            .collect();
+        out.set_item("mu_max_true", PyBytes::new(py, &mu))?;
+    }
     Ok(out)
 }
 
 /// A log file's bytes (`name` for messages and its format), identified.
 #[pyfunction]
-#[pyo3(signature = (data, name, config=None, dbcs=Vec::new()))]
+#[pyo3(signature = (data, name, config=None, dbcs=Vec::new(), truth=None))]
 fn identify_bytes<'py>(
     py: Python<'py>,
     data: Vec<u8>,
     name: &str,
     config: Option<&str>,
     dbcs: Vec<(String, Vec<u8>)>,
+    truth: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let config = config_of(config)?;
     let databases = databases(&dbcs)?;
@@ -108,16 +144,17 @@ fn identify_bytes<'py>(
         .detach(|| roadid_io::parse_log(data, name, &databases))
         .map_err(value_error)?;
     let loaded = mapped(&parsed.table, &parsed.lines, name, &config)?;
-    result_dict(py, &loaded, &config)
+    result_dict(py, loaded, &config, truth)
 }
 
 /// Signals, each `(name, unit, times, values)` on its own time axis, identified.
 #[pyfunction]
-#[pyo3(signature = (signals, config=None))]
+#[pyo3(signature = (signals, config=None, truth=None))]
 fn identify_signals<'py>(
     py: Python<'py>,
     signals: Vec<(String, String, Vec<u8>, Vec<u8>)>,
     config: Option<&str>,
+    truth: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let config = config_of(config)?;
     let signals = signals
@@ -133,16 +170,17 @@ fn identify_signals<'py>(
         .collect::<PyResult<Vec<_>>>()?;
     let table = roadid_io::signals_table(signals, "signals").map_err(value_error)?;
     let loaded = mapped(&table, &[], "signals", &config)?;
-    result_dict(py, &loaded, &config)
+    result_dict(py, loaded, &config, truth)
 }
 
 /// Columns on one time axis, each `("name [unit]", values)`, identified.
 #[pyfunction]
-#[pyo3(signature = (columns, config=None))]
+#[pyo3(signature = (columns, config=None, truth=None))]
 fn identify_columns<'py>(
     py: Python<'py>,
     columns: Vec<(String, Vec<u8>)>,
     config: Option<&str>,
+    truth: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let config = config_of(config)?;
     let channels = columns
@@ -167,7 +205,7 @@ fn identify_columns<'py>(
         unread: Vec::new(),
     };
     let loaded = mapped(&table, &[], "columns", &config)?;
-    result_dict(py, &loaded, &config)
+    result_dict(py, loaded, &config, truth)
 }
 
 /// A log file's channels on its one time base, as roadid reads them: a list of
@@ -201,10 +239,13 @@ fn read_log(
 }
 
 /// One job of a fleet run: a log file's bytes identified, its result written at `result`
-/// in `format` (`csv`, `parquet`, `mf4`), and each wheel's summary as a dict with the
-/// columns of `roadid batch`'s summary.
+/// in `format` (`csv`, `parquet`, `mf4`), with the marks in `truth` as `roadid batch`
+/// writes a log's sidecar, and each wheel's summary as a dict with the columns of `roadid
+/// batch`'s summary.
 #[pyfunction]
-#[pyo3(signature = (data, name, result, format, config=None, dbcs=Vec::new()))]
+#[pyo3(signature = (data, name, result, format, config=None, dbcs=Vec::new(), truth=None))]
+// Each argument is a keyword argument of the Python function.
+#[allow(clippy::too_many_arguments)]
 fn identify_to_file<'py>(
     py: Python<'py>,
     data: Vec<u8>,
@@ -213,14 +254,15 @@ fn identify_to_file<'py>(
     format: &str,
     config: Option<&str>,
     dbcs: Vec<(String, Vec<u8>)>,
+    truth: Option<&str>,
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
     let config = config_of(config)?;
     let format: ResultFormat = format.parse().map_err(value_error)?;
     let databases = databases(&dbcs)?;
-    let options = OutputOptions::default();
     let wheels = py.detach(|| {
         let parsed = roadid_io::parse_log(data, name, &databases).map_err(value_error)?;
-        let loaded = mapped(&parsed.table, &parsed.lines, name, &config)?;
+        let mut loaded = mapped(&parsed.table, &parsed.lines, name, &config)?;
+        let options = marked(&mut loaded, truth, &config)?;
         roadid_results::identify_to_file(&loaded.log, &config, format, &options, &result)
             .map_err(value_error)
     })?;

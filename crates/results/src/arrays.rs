@@ -6,10 +6,13 @@
 //! available at a sample is NaN; `wheel` holds 0 to 3 (`fl`, `fr`, `rl`, `rr`); `road`
 //! the road's index in the table, -1 where none is identified; `flags` the bits of
 //! `roadid_core::SampleFlags`. The numbers are the estimator's `f64`s, unrounded.
+//! - [`TruthArrays`] are the marked truth's two columns in the same row order, as the
+//!   CSV's `road_true` and `mu_max_true` give them ([`OutputOptions::road_true`]).
 
 use roadid_core::{identify_log, Config, ConfigError, Estimator, Log, WheelEstimate};
 
 use crate::columns::Column;
+use crate::rows::OutputOptions;
 
 /// The identification's columns.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -71,5 +74,40 @@ impl ResultArrays {
             .iter()
             .find(|(c, _)| *c == column)
             .map(|(_, v)| v.as_slice())
+    }
+}
+
+/// The truth's columns: `road_true` as an index into `road_names` (-1 where no mark gives
+/// a road), `mu_max_true` (NaN where no mark gives one).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct TruthArrays {
+    pub road_names: Vec<String>,
+    pub road_true: Vec<i32>,
+    pub mu_max_true: Vec<f64>,
+}
+
+impl TruthArrays {
+    /// The truth `options` carry, for a log of `samples` samples.
+    pub fn of(options: &OutputOptions, samples: usize) -> TruthArrays {
+        let mut arrays = TruthArrays::default();
+        for i in 0..samples {
+            for wheel in 0..4 {
+                let road = options.road_true(wheel, i).map(|name| arrays.code(name));
+                arrays.road_true.push(road.unwrap_or(-1));
+                let mu = options.mu_max_true(wheel, i);
+                arrays.mu_max_true.push(mu.unwrap_or(f64::NAN));
+            }
+        }
+        arrays
+    }
+
+    /// `name`'s index in the names, added at its first sample.
+    fn code(&mut self, name: &str) -> i32 {
+        let known = self.road_names.iter().position(|n| n == name);
+        let index = known.unwrap_or_else(|| {
+            self.road_names.push(name.to_string());
+            self.road_names.len() - 1
+        });
+        i32::try_from(index).unwrap_or(-1)
     }
 }

@@ -13,6 +13,12 @@
   (``"vx [km/h]"``); a time column, or a DataFrame's float index, gives the time.
 - ``config`` is a dict (as ``default_config()`` gives), a path to a JSON configuration,
   or None for the default.
+- ``truth`` is the engineer's marks of known road or μmax (a ``STEM.truth.json`` file, as
+  the workbench saves it and the CLI reads it with ``--truth``): a path, the file's text,
+  or its dict. For a log given as a path without ``truth``, its sidecar
+  ``STEM.truth.json`` beside it is used where there is one, as the CLI does. With marks
+  the result gains ``road_true`` (the marked road's name, None where no mark gives one)
+  and ``mu_max_true`` (NaN where none), the CLI's ``road_true`` and ``mu_max_true``.
 - ``read_log(log, dbc=())`` gives a log's channels on its one time base as roadid reads
   them: ``{name: (unit, array)}``.
 - A log or configuration roadid cannot read is a ``ValueError`` with the CLI's message;
@@ -23,6 +29,7 @@ from __future__ import annotations
 
 import json
 import os
+from pathlib import Path
 from typing import Any, Iterable, Mapping
 
 import numpy as np
@@ -51,6 +58,24 @@ def _config_json(config: Any) -> str | None:
         with open(config, encoding="utf-8") as f:
             return f.read()
     return json.dumps(config)
+
+
+def _truth_json(truth: Any, log: Any) -> str | None:
+    """A truth file's text: ``truth`` as a path, text or dict, else ``log``'s sidecar."""
+    if truth is None:
+        if not isinstance(log, (str, os.PathLike)):
+            return None
+        path = os.fspath(log)
+        sidecar = os.path.join(os.path.dirname(path), Path(path).stem + ".truth.json")
+        if not os.path.exists(sidecar):
+            return None
+        truth = sidecar
+    if isinstance(truth, os.PathLike) or (isinstance(truth, str) and not truth.lstrip().startswith("{")):
+        with open(truth, encoding="utf-8") as f:
+            return f.read()
+    if isinstance(truth, str):
+        return truth
+    return json.dumps(truth)
 
 
 def _dbcs(dbc: Iterable[Any]) -> list[tuple[str, bytes]]:
@@ -95,25 +120,26 @@ def _columns_of(table: Any) -> list[tuple[str, bytes]]:
     return columns
 
 
-def _raw(log: Any, config: str | None, dbc: Iterable[Any]) -> dict:
+def _raw(log: Any, config: str | None, dbc: Iterable[Any], truth: str | None) -> dict:
     if isinstance(log, (str, os.PathLike)):
         with open(log, "rb") as f:
             data = f.read()
-        return _roadid.identify_bytes(data, os.fspath(log), config, _dbcs(dbc))
+        return _roadid.identify_bytes(data, os.fspath(log), config, _dbcs(dbc), truth)
     if isinstance(log, (bytes, bytearray, memoryview)):
-        return _roadid.identify_bytes(bytes(log), "log", config, _dbcs(dbc))
+        return _roadid.identify_bytes(bytes(log), "log", config, _dbcs(dbc), truth)
     if hasattr(log, "iter_channels"):
-        return _roadid.identify_signals(_signals_of_mdf(log), config)
+        return _roadid.identify_signals(_signals_of_mdf(log), config, truth)
     if isinstance(log, Mapping) or hasattr(log, "items"):
-        return _roadid.identify_columns(_columns_of(log), config)
+        return _roadid.identify_columns(_columns_of(log), config, truth)
     raise ValueError(
         f"a log is a path, bytes, an asammdf MDF, a DataFrame or a dict of arrays, not {type(log).__name__}"
     )
 
 
-def identify(log: Any, config: Any = None, dbc: Iterable[Any] = (), frame: bool = False):
+def identify(log: Any, config: Any = None, dbc: Iterable[Any] = (), frame: bool = False,
+             truth: Any = None):
     """Identifies ``log`` (see the module's help): a dict of numpy arrays, or a DataFrame."""
-    raw = _raw(log, _config_json(config), dbc)
+    raw = _raw(log, _config_json(config), dbc, _truth_json(truth, log))
     roads = np.array(list(raw["road_names"]) + [None], dtype=object)
     out: dict[str, np.ndarray] = {}
     for name in COLUMNS:
@@ -125,6 +151,10 @@ def identify(log: Any, config: Any = None, dbc: Iterable[Any] = (), frame: bool 
             out[name] = np.frombuffer(raw["flags"], "<u2").copy()
         else:
             out[name] = np.frombuffer(raw[name], "<f8").copy()
+    if "road_true" in raw:
+        marked = np.array(list(raw["road_true_names"]) + [None], dtype=object)
+        out["road_true"] = marked[np.frombuffer(raw["road_true"], "<i4")]
+        out["mu_max_true"] = np.frombuffer(raw["mu_max_true"], "<f8").copy()
     if frame:
         import pandas as pd
 

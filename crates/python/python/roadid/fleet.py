@@ -3,7 +3,8 @@
 
 ``run(logs, out_dir, config=None, dbc=(), format="parquet", client=None)`` identifies each
 log as ``roadid batch`` does (the same result files, named the same way: the log's stem,
-``-2``, ``-3``, ... where stems repeat) and gives the summary as a pandas DataFrame, one
+``-2``, ``-3``, ... where stems repeat; a log's sidecar ``STEM.truth.json`` gives its truth
+columns, as in ``roadid batch``) and gives the summary as a pandas DataFrame, one
 row per log and wheel with ``roadid batch``'s summary columns, also written to
 ``out_dir/summary.parquet``. A log that fails gives one row with ``status`` "failed" and
 its ``error``; it never stops the run. ``client`` is a ``dask.distributed.Client`` (a
@@ -17,7 +18,7 @@ import os
 from pathlib import Path
 from typing import Any, Iterable
 
-from . import _config_json, _dbcs, _roadid
+from . import _config_json, _dbcs, _roadid, _truth_json
 
 
 def result_names(logs: Iterable[Any], out_dir: Any, format: str) -> list[Path]:
@@ -31,7 +32,8 @@ def summarise_log(log: Any, result: Any, config_json: str | None, dbcs: list, fo
     try:
         with open(log, "rb") as f:
             data = f.read()
-        wheels = _roadid.identify_to_file(data, log, result, format, config_json, dbcs)
+        wheels = _roadid.identify_to_file(data, log, result, format, config_json, dbcs,
+                                          _truth_json(None, log))
     except (OSError, ValueError) as e:
         if os.path.exists(result):
             os.remove(result)
