@@ -98,9 +98,13 @@ fn from_can_dbc(d: &can_dbc::Dbc) -> Dbc {
     }
 }
 
+fn cantools_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures/dbc/cantools")
+}
+
 fn dbc_files() -> Vec<PathBuf> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(root.join("tests/fixtures/dbc/cantools"))
+    let mut files: Vec<PathBuf> = std::fs::read_dir(cantools_dir())
         .expect("tests/fixtures/dbc/cantools")
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("dbc")))
@@ -159,7 +163,13 @@ fn without_ids(mut dbc: Dbc) -> Dbc {
 #[test]
 fn roadid_reads_every_dbc_as_can_dbc_does() {
     let files = dbc_files();
-    assert!(files.len() >= 90, "{} DBC files", files.len());
+    // cantools' 89 test files are in the repository; the MDF corpus's, where it is beside
+    // the checkout, come on top.
+    let ours = files
+        .iter()
+        .filter(|p| p.starts_with(cantools_dir()))
+        .count();
+    assert!(ours >= 89, "{ours} of cantools' DBC files");
     let (mut same, mut messages, mut differ) = (0, 0, Vec::new());
     for path in &files {
         let bytes = std::fs::read(path).unwrap();
