@@ -20,8 +20,14 @@
 //! - A μ that does not measure the road is reported, flagged and kept out of the
 //!   recognition window ([`SampleFlags::NO_MU`]): beyond the physical
 //!   ([`SignalLimits::max_abs_mu`]), a wheel braked at a slip ≥ [`LOCK_SLIP`] (locked:
-//!   the torque is the brake's), or a broken force balance (the sample's
-//!   `vehicle` verdict, from [`crate::checks`]).
+//!   the torque is the brake's), a broken force balance (the sample's
+//!   `vehicle` verdict, from [`crate::checks`]), or an interval whose force from the
+//!   wheel model, (T − J·ω̇)/R, the RLS's measurement, is beyond [`OUTLIER_LIMIT`] × the
+//!   largest physical force (`force_outlier`): a dropout or a spike, not the tyre's. The
+//!   RLS is not updated with it, so one such sample does not bend the force for the
+//!   RLS's memory after it. (The bound is on the measurement, not on the innovation
+//!   y − φ·F̂: after a run of refused samples, a bound on the innovation would go on
+//!   refusing a plausible force for as long as the estimate stayed off.)
 //! - Below `min_speed_m_s` there is no slip (`low_speed`), hence no window sample and no
 //!   new identification (the RLS keeps tracking). A normal load below
 //!   [`MIN_LOAD_FRACTION`] of the static load gives no μ (lifted wheel).
@@ -74,6 +80,11 @@ pub const BAND_MIN_HALF_WIDTH: f64 = 0.02;
 /// A held identification is dropped once the window's largest |μ| exceeds its band's
 /// top by this: the road gives more friction than the identification allows.
 pub const CONTRADICTION_MARGIN: f64 = 0.05;
+/// The largest interval force (T − J·ω̇)/R the RLS takes, in physical forces (|μ| bound
+/// × max(Fz, static Fz)): twice the bound leaves an encoder's noise in J·ω̇/R, a few
+/// hundred newtons at 1 kHz, far inside the 10–20 kN limit, while a wheel-speed dropout
+/// (ω to 0 for one sample) makes about 10⁵ N.
+pub const OUTLIER_LIMIT: f64 = 2.0;
 
 /// What one wheel's estimator needs of one log sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -204,6 +215,9 @@ pub struct WheelEstimator {
     /// Fz as a line in a_x, and the floor below which there is no μ [N].
     load: WheelLoad,
     min_load_n: f64,
+    /// [`OUTLIER_LIMIT`] × the physical |μ| bound: × max(Fz, static Fz), the largest
+    /// interval force the RLS takes [N].
+    outlier_per_load: f64,
     model: WheelModel,
     /// Rolling-resistance coefficient × wheel radius [m]: T_f = this × Fz.
     rolling_lever_m: f64,
@@ -236,6 +250,7 @@ impl WheelEstimator {
             default_target_slip,
             load,
             min_load_n: MIN_LOAD_FRACTION * load.static_n,
+            outlier_per_load: OUTLIER_LIMIT * SignalLimits::new(config).max_abs_mu,
             model: WheelModel::new(v.wheel_radius_m, v.wheel_inertia_kg_m2),
             rolling_lever_m: v.rolling_resistance_coeff * v.wheel_radius_m,
             rls: ForceRls::new(
@@ -351,7 +366,9 @@ impl WheelEstimator {
         let fz_n = self.load.at(sample.longitudinal_accel_m_s2);
         let rolling_torque_nm =
             self.rolling_lever_m * non_negative(fz_n) * sample.wheel_speed_rad_s.signum();
-        let fx_n = self.previous.map(|prev| self.update_force(&prev, sample));
+        let outlier_n = self.outlier_per_load * fz_n.max(self.load.static_n);
+        let force = (self.previous).map(|prev| self.update_force(&prev, sample, outlier_n));
+        let fx_n = force.map(|(fx, _)| fx);
         self.previous = Some(Previous {
             time_s: sample.time_s,
             wheel_speed_rad_s: sample.wheel_speed_rad_s,
@@ -365,6 +382,9 @@ impl WheelEstimator {
             self.params.min_speed_m_s,
         );
         let mut flags = sample.vehicle.flags & SampleFlags::VEHICLE;
+        if force.is_some_and(|(_, taken)| !taken) {
+            flags |= SampleFlags::FORCE_OUTLIER;
+        }
         match slip {
             None => flags |= SampleFlags::LOW_SPEED,
             Some(s) if s.mode == SlipMode::Braking && s.ratio >= LOCK_SLIP => {
@@ -420,8 +440,16 @@ impl WheelEstimator {
         }
     }
 
+    /// The RLS force after the interval from `prev` to `sample`, and whether the interval
+    /// was taken: with the plausibility rules on, one whose own force is beyond
+    /// `outlier_n` leaves the RLS as it was (it is flagged either way).
     #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
-    fn update_force(&mut self, prev: &Previous, sample: &WheelSample) -> f64 {
+    fn update_force(
+        &mut self,
+        prev: &Previous,
+        sample: &WheelSample,
+        outlier_n: f64,
+    ) -> (f64, bool) {
         let interval = WheelInterval {
             wheel_speed_start_rad_s: prev.wheel_speed_rad_s,
             wheel_speed_end_rad_s: sample.wheel_speed_rad_s,
@@ -430,14 +458,22 @@ impl WheelEstimator {
             rolling_torque_nm: prev.rolling_torque_nm,
         };
         let (phi, y) = self.model.regression(&interval);
+        // y/φ: the interval's own force, which the innovation y − φ·F̂ compares with F̂. A
+        // NaN (non-finite inputs) is taken: the update itself leaves the state alone.
+        let outlier = (y / phi).abs() > outlier_n;
+        let taken = !outlier;
+        if !taken && self.params.plausibility_rules {
+            return (self.rls.force_n(), false);
+        }
         let tau = self.params.forgetting_time_s;
-        if tau > 0.0 {
+        let fx = if tau > 0.0 {
             let lambda = self.forgetting.at(interval.dt_s, tau);
             self.correlation_samples = (tau / interval.dt_s).max(1.0);
             self.rls.update_forgetting(phi, y, lambda)
         } else {
             self.rls.update(phi, y)
-        }
+        };
+        (fx, taken)
     }
 
     /// Window bookkeeping and the identification update: whether it was updated, and

@@ -12,7 +12,10 @@
 //!   ([`crate::limits::SignalLimits::max_abs_mu`]); `wheel_locked`: the wheel is locked
 //!   or near lock, so the logged torque is the brake's, not the tyre's; `force_balance`:
 //!   the four tyre forces do not add up to M·a_x + drag ([`crate::checks`]), so a torque
-//!   gain, the mass or the wheel radius is wrong.
+//!   gain, the mass or the wheel radius is wrong; `force_outlier`: the interval's
+//!   force from the wheel model, (T − J·ω̇)/R, the measurement the RLS's innovation is
+//!   made of, is beyond twice any tyre force (a wheel-speed dropout, a torque spike),
+//!   so the RLS was not updated with it.
 //! - The flags in [`SampleFlags::NO_IDENTIFICATION`] keep the sample from identifying
 //!   but leave its μ in the window: `low_speed` (below `min_speed_m_s`: no slip),
 //!   `stale_input` (the vehicle speed has not changed for longer than a sensor that
@@ -56,11 +59,14 @@ bitflags! {
         /// The torques were scaled by the force balance's fitted gain, more than the
         /// tolerance from 1.
         const TORQUE_SCALED = 1 << 11;
+        /// The wheel model's force over the interval, the RLS's measurement, is beyond
+        /// twice any tyre force: the RLS was not updated with it.
+        const FORCE_OUTLIER = 1 << 12;
     }
 }
 
 /// Each flag and its name, in the order [`SampleFlags::names`] gives them.
-pub const FLAG_NAMES: [(SampleFlags, &str); 12] = [
+pub const FLAG_NAMES: [(SampleFlags, &str); 13] = [
     (SampleFlags::MISSING_INPUT, "missing_input"),
     (SampleFlags::OUT_OF_RANGE, "out_of_range"),
     (SampleFlags::TIME_NOT_INCREASING, "time_not_increasing"),
@@ -73,6 +79,7 @@ pub const FLAG_NAMES: [(SampleFlags, &str); 12] = [
     (SampleFlags::LOW_RATE, "low_rate"),
     (SampleFlags::LOW_EXCITATION, "low_excitation"),
     (SampleFlags::TORQUE_SCALED, "torque_scaled"),
+    (SampleFlags::FORCE_OUTLIER, "force_outlier"),
 ];
 
 /// The flags that are counted ([`FlagCounts`]): all but `held`, in [`FLAG_NAMES`] order.
@@ -98,7 +105,8 @@ impl SampleFlags {
     /// The flags that mean μ does not measure the road: kept out of the window.
     pub const NO_MU: SampleFlags = SampleFlags::MU_IMPLAUSIBLE
         .union(SampleFlags::WHEEL_LOCKED)
-        .union(SampleFlags::FORCE_BALANCE);
+        .union(SampleFlags::FORCE_BALANCE)
+        .union(SampleFlags::FORCE_OUTLIER);
 
     /// The flags that keep a sample from identifying.
     pub const NO_IDENTIFICATION: SampleFlags = SampleFlags::SKIPPED

@@ -564,21 +564,28 @@ fn wheel_speeds_of_the_wrong_sign_are_flagged_not_identified() {
 }
 
 /// A μ beyond the physical (a torque within range but far from what the wheel's motion
-/// needs) is reported, flagged and kept out of the window; the flag counts add up.
+/// needs) is reported, flagged and kept out of the window; the flag counts add up. The
+/// torque rises over 0.1 s, so the RLS follows it up to the largest interval force it
+/// takes (`force_outlier` beyond, where μ is about 3.5: still beyond the physical 1.75);
+/// once the torque is back, the RLS takes every interval again.
 #[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn an_unphysical_mu_is_flagged_and_counted() {
     use roadid_core::{SampleFlags, SignalLimits};
     let config = Config::default();
     let limits = SignalLimits::new(&config);
     let mut log = braking_log(&config, 3, 0.02, 0.2, 1000, |_| 1e-3);
-    // 90 % of the plausible torque, braking, for 20 samples.
-    for k in 300..320 {
-        log.wheel_torque_nm[0][k] = -0.9 * limits.wheel_torque_nm.high;
+    // Up to 90 % of the plausible torque, braking, over 100 samples, then held for 20.
+    let from = log.wheel_torque_nm[0][300];
+    let to = -0.9 * limits.wheel_torque_nm.high;
+    for k in 300..420 {
+        let share = ((k - 300) as f64 / 100.0).min(1.0);
+        log.wheel_torque_nm[0][k] = from + share * (to - from);
     }
     let mut estimator = Estimator::new(&config).unwrap();
-    let mut implausible = 0;
+    let (mut implausible, mut outliers_after) = (0, 0);
     for k in 0..log.len() {
         let e = estimator.push(&log.sample(k).unwrap())[0];
+        outliers_after += usize::from(k > 420 && e.flags.contains(SampleFlags::FORCE_OUTLIER));
         let beyond = e.mu.is_some_and(|mu| mu.abs() > limits.max_abs_mu);
         assert_eq!(
             beyond,
@@ -594,6 +601,10 @@ fn an_unphysical_mu_is_flagged_and_counted() {
     assert_eq!(
         estimator.flag_counts()[0].of(SampleFlags::MU_IMPLAUSIBLE),
         implausible
+    );
+    assert_eq!(
+        outliers_after, 0,
+        "the RLS takes the intervals after the ramp"
     );
 }
 
@@ -702,5 +713,61 @@ proptest::proptest! {
         }
         let log = braking_log(&base, 4, 0.02, 0.2, 800, |_| 1e-3);
         assert_trustworthy(&log, &config);
+    }
+}
+
+/// A plausible-looking but impossible sample: a wheel-speed dropout to 0 for one sample,
+/// or a braking torque spike at 0.9 of the plausible range for one sample. Each value is
+/// inside its range, so only the RLS's measurement can tell: the wheel model's force over
+/// the interval is about 10⁵ N (the dropout: J·ω̇/R with ω̇ = ω/Δt) or 2·μ·M·g (the spike),
+/// far beyond what a tyre gives. The interval is flagged `force_outlier` and not taken,
+/// so the force afterwards is the clean log's to 20 N, and the clean log raises no such
+/// flag. With the plausibility rules off (the paper's method) it is flagged but taken,
+/// and the force is bent by more than 500 N.
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
+fn an_in_range_dropout_or_spike_does_not_bend_the_force() {
+    use roadid_core::{SampleFlags, SignalLimits};
+    let config = Config::default();
+    let limits = SignalLimits::new(&config);
+    let road = 3; // wet asphalt
+    let top = config.roads[road].peak().optimal_slip * 1.5;
+    let clean = braking_log(&config, road, 0.02, top, 2000, |_| 1e-3);
+    let reference = run(&clean, &config);
+    let outliers = |out: &[[WheelEstimate; 4]]| {
+        (out.iter().enumerate())
+            .filter(|(_, e)| e[0].flags.contains(SampleFlags::FORCE_OUTLIER))
+            .map(|(k, _)| k)
+            .collect::<Vec<_>>()
+    };
+    assert!(outliers(&reference).is_empty(), "no flag on the clean log");
+    let at = 1000;
+    let cases = [
+        (Spiked::WheelSpeedFrontLeft, 0.0, vec![at, at + 1]),
+        (
+            Spiked::TorqueFrontLeft,
+            -0.9 * limits.wheel_torque_nm.high,
+            vec![at + 1],
+        ),
+    ];
+    for (signal, value, flagged) in cases {
+        let mut log = clean.clone();
+        spike(&mut log, signal, at, value);
+        let out = run(&log, &config);
+        assert_eq!(outliers(&out), flagged, "{signal:?} = {value}");
+        let bent = |out: &[[WheelEstimate; 4]]| {
+            (at + 2..out.len())
+                .map(|k| (out[k][0].fx_n.unwrap() - reference[k][0].fx_n.unwrap()).abs())
+                .fold(0.0, f64::max)
+        };
+        assert!(bent(&out) <= 20.0, "{signal:?}: {} N", bent(&out));
+        let mut rules_off = config.clone();
+        rules_off.estimator.plausibility_rules = false;
+        let taken = run(&log, &rules_off);
+        assert_eq!(outliers(&taken), flagged, "{signal:?}, rules off");
+        let clean_off = run(&clean, &rules_off);
+        let off_bent = (at + 2..at + 5)
+            .map(|k| (taken[k][0].fx_n.unwrap() - clean_off[k][0].fx_n.unwrap()).abs())
+            .fold(0.0, f64::max);
+        assert!(off_bent > 500.0, "{signal:?}, rules off: {off_bent} N");
     }
 }

@@ -16,7 +16,8 @@
 //! - `band`: of those, the share whose [mu_max_lo, mu_max_hi] holds the true μmax;
 //! - `hit`: where the true slip over the last T reached half the true s_op, the share
 //!   identified within 0.1 of the truth (`-` where it never did);
-//! - `lock`, `fbal`: the shares of samples flagged `wheel_locked` and `force_balance`;
+//! - `lock`, `fbal`, `outl`: the shares of samples flagged `wheel_locked`,
+//!   `force_balance` and `force_outlier`;
 //! - `cal`: the calibration curve, over the whole set: for confidence in [0.3, 0.5),
 //!   [0.5, 0.7), [0.7, 0.9) and [0.9, 1], the share of shown identifications within 0.1;
 //! - `lat`: the worst latency after a road change [s], from the change under a wheel to
@@ -40,6 +41,7 @@ struct Tally {
     hits: usize,
     locked: usize,
     balance: usize,
+    outliers: usize,
     latency: Option<f64>,
     changes: usize,
     missed: usize,
@@ -73,6 +75,7 @@ impl Tally {
                 self.samples += 1;
                 self.locked += usize::from(e.flags.contains(SampleFlags::WHEEL_LOCKED));
                 self.balance += usize::from(e.flags.contains(SampleFlags::FORCE_BALANCE));
+                self.outliers += usize::from(e.flags.contains(SampleFlags::FORCE_OUTLIER));
                 let right = e
                     .identification
                     .is_some_and(|id| (id.mu_max - mu_true).abs() <= TOLERANCE);
@@ -112,6 +115,7 @@ impl Tally {
             (&mut self.hits, other.hits),
             (&mut self.locked, other.locked),
             (&mut self.balance, other.balance),
+            (&mut self.outliers, other.outliers),
         ] {
             *a += b;
         }
@@ -152,13 +156,14 @@ impl Tally {
             _ => "never".to_string(),
         };
         format!(
-            "shown {} wrong {} band {} hit {} lock {} fbal {} lat {latency}",
+            "shown {} wrong {} band {} hit {} lock {} fbal {} outl {} lat {latency}",
             share(self.shown, self.samples),
             share(self.wrong, self.shown),
             share(self.in_band, self.shown),
             share(self.hits, self.excited),
             share(self.locked, self.samples),
             share(self.balance, self.samples),
+            share(self.outliers, self.samples),
         )
     }
 }
