@@ -467,6 +467,17 @@ fn spike(log: &mut Log, signal: Spiked, at: usize, value: f64) {
     }
 }
 
+/// A braking on wet asphalt, up to 1.5 × its s_op, at 1 kHz: the default configuration,
+/// the road's index, the log and its estimates, for the tests that spoil one sample.
+fn wet_braking() -> (Config, usize, Log, Vec<[WheelEstimate; 4]>) {
+    let config = Config::default();
+    let road = 3; // wet asphalt
+    let top = config.roads[road].peak().optimal_slip * 1.5;
+    let clean = braking_log(&config, road, 0.02, top, 2000, |_| 1e-3);
+    let reference = run(&clean, &config);
+    (config, road, clean, reference)
+}
+
 /// One finite but impossible sample (float32's largest, the usual "invalid" marker, or a
 /// 1e20 spike) in any signal is skipped and flagged at that sample, on the wheels that
 /// read it; afterwards every wheel is identified as on the clean log, and no μ beyond
@@ -474,12 +485,8 @@ fn spike(log: &mut Log, signal: Spiked, at: usize, value: f64) {
 #[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn one_implausible_sample_does_not_ruin_a_wheel() {
     use roadid_core::{SampleFlags, SignalLimits};
-    let config = Config::default();
+    let (config, road, clean, reference) = wet_braking();
     let limits = SignalLimits::new(&config);
-    let road = 3; // wet asphalt
-    let top = config.roads[road].peak().optimal_slip * 1.5;
-    let clean = braking_log(&config, road, 0.02, top, 2000, |_| 1e-3);
-    let reference = run(&clean, &config);
     let cases = [
         (
             Spiked::TorqueFrontLeft,
@@ -727,12 +734,8 @@ proptest::proptest! {
 #[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn an_in_range_dropout_or_spike_does_not_bend_the_force() {
     use roadid_core::{SampleFlags, SignalLimits};
-    let config = Config::default();
+    let (config, _, clean, reference) = wet_braking();
     let limits = SignalLimits::new(&config);
-    let road = 3; // wet asphalt
-    let top = config.roads[road].peak().optimal_slip * 1.5;
-    let clean = braking_log(&config, road, 0.02, top, 2000, |_| 1e-3);
-    let reference = run(&clean, &config);
     let outliers = |out: &[[WheelEstimate; 4]]| {
         (out.iter().enumerate())
             .filter(|(_, e)| e[0].flags.contains(SampleFlags::FORCE_OUTLIER))

@@ -31,6 +31,12 @@ fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
 
+/// `values` as the little-endian bytes numpy reads them from (`to_le` is the type's
+/// `to_le_bytes`).
+fn le_bytes<T: Copy, const N: usize>(values: &[T], to_le: fn(T) -> [u8; N]) -> Vec<u8> {
+    values.iter().flat_map(|&v| to_le(v)).collect()
+}
+
 /// `f64`s from little-endian bytes.
 fn floats(bytes: &[u8], what: &str) -> PyResult<Vec<f64>> {
     if !bytes.len().is_multiple_of(8) {
@@ -97,31 +103,22 @@ fn result_dict<'py>(
         .0;
     let out = PyDict::new(py);
     for (name, values) in arrays.numbers() {
-        let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
-        out.set_item(name, PyBytes::new(py, &bytes))?;
+        out.set_item(name, PyBytes::new(py, &le_bytes(values, f64::to_le_bytes)))?;
     }
     out.set_item("wheel", PyBytes::new(py, &arrays.wheel))?;
-    let road: Vec<u8> = arrays.road.iter().flat_map(|v| v.to_le_bytes()).collect();
+    let road = le_bytes(&arrays.road, i32::to_le_bytes);
     out.set_item("road", PyBytes::new(py, &road))?;
-    let flags: Vec<u8> = arrays.flags.iter().flat_map(|v| v.to_le_bytes()).collect();
+    let flags = le_bytes(&arrays.flags, u16::to_le_bytes);
     out.set_item("flags", PyBytes::new(py, &flags))?;
     let roads: Vec<&str> = config.roads.iter().map(|r| r.name.as_str()).collect();
     out.set_item("road_names", roads)?;
     out.set_item("warnings", loaded.summary.warnings())?;
     if options.truth.is_some() {
         let truth = TruthArrays::of(&options, loaded.log.len());
-        let codes: Vec<u8> = truth
-            .road_true
-            .iter()
-            .flat_map(|v| v.to_le_bytes())
-            .collect();
+        let codes = le_bytes(&truth.road_true, i32::to_le_bytes);
         out.set_item("road_true", PyBytes::new(py, &codes))?;
         out.set_item("road_true_names", truth.road_names)?;
-        let mu: Vec<u8> = truth
-            .mu_max_true
-            .iter()
-            .flat_map(|v| v.to_le_bytes())
-            .collect();
+        let mu = le_bytes(&truth.mu_max_true, f64::to_le_bytes);
         out.set_item("mu_max_true", PyBytes::new(py, &mu))?;
     }
     Ok(out)
@@ -228,7 +225,7 @@ fn read_log(
         .iter()
         .filter_map(|c| {
             let values = c.numbers()?;
-            let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
+            let bytes = le_bytes(values, f64::to_le_bytes);
             Some((
                 c.name.clone(),
                 c.unit.clone(),
