@@ -196,6 +196,9 @@ impl WheelEstimate {
 struct Previous {
     time_s: f64,
     wheel_speed_rad_s: f64,
+    /// When the wheel speed took this value: a sensor held at a bus's rate (100 Hz CAN
+    /// in a 1 kHz log) changes only at its updates.
+    speed_since_s: f64,
     torque_nm: f64,
     rolling_torque_nm: f64,
 }
@@ -369,9 +372,14 @@ impl WheelEstimator {
         let outlier_n = self.outlier_per_load * fz_n.max(self.load.static_n);
         let force = (self.previous).map(|prev| self.update_force(&prev, sample, outlier_n));
         let fx_n = force.map(|(fx, _)| fx);
+        let speed_since_s = match self.previous {
+            Some(p) if p.wheel_speed_rad_s == sample.wheel_speed_rad_s => p.speed_since_s,
+            _ => sample.time_s,
+        };
         self.previous = Some(Previous {
             time_s: sample.time_s,
             wheel_speed_rad_s: sample.wheel_speed_rad_s,
+            speed_since_s,
             torque_nm: sample.torque_nm * self.torque_gain(sample),
             rolling_torque_nm,
         });
@@ -458,9 +466,15 @@ impl WheelEstimator {
             rolling_torque_nm: prev.rolling_torque_nm,
         };
         let (phi, y) = self.model.regression(&interval);
-        // y/φ: the interval's own force, which the innovation y − φ·F̂ compares with F̂. A
-        // NaN (non-finite inputs) is taken: the update itself leaves the state alone.
-        let outlier = (y / phi).abs() > outlier_n;
+        // y/φ: the interval's own force, which the innovation y − φ·F̂ compares with F̂;
+        // checked with ω̇ over the time since the speed's last update, where a held speed
+        // makes the whole update's change in one interval. A NaN (non-finite inputs) is
+        // taken: the update itself leaves the state alone.
+        let (_, y_update) = self.model.regression(&WheelInterval {
+            dt_s: sample.time_s - prev.speed_since_s,
+            ..interval
+        });
+        let outlier = (y_update / phi).abs() > outlier_n;
         let taken = !outlier;
         if !taken && self.params.plausibility_rules {
             return (self.rls.force_n(), false);

@@ -774,3 +774,39 @@ fn an_in_range_dropout_or_spike_does_not_bend_the_force() {
         assert!(off_bent > 500.0, "{signal:?}, rules off: {off_bent} N");
     }
 }
+
+/// A wheel speed held between a slow sensor's updates (here 5 Hz in a 1 kHz log) makes
+/// each update's whole change in one interval: ω̇ over that one sample is beyond the
+/// outlier bound (checked here by hand), but over the time since the last update it is
+/// the wheel's real deceleration. No interval is refused as `force_outlier`.
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
+fn a_held_wheel_speed_is_not_an_outlier() {
+    use roadid_core::load::WheelLoad;
+    use roadid_core::{SampleFlags, SignalLimits};
+    let (config, _, mut log, _) = wet_braking();
+    let hold = 200;
+    let speeds = &mut log.wheel_speed_rad_s[0];
+    for k in 0..speeds.len() {
+        speeds[k] = speeds[k - k % hold];
+    }
+    let v = &config.vehicle;
+    let bound = 2.0
+        * SignalLimits::new(&config).max_abs_mu
+        * WheelLoad::new(v, Wheel::FrontLeft).static_n
+        * 1.6; // the front load at most 1.6 × static under this braking
+    let jump = (1..speeds.len())
+        .map(|k| {
+            let accel = (speeds[k] - speeds[k - 1]) / (log.time_s[k] - log.time_s[k - 1]);
+            v.wheel_inertia_kg_m2 * accel.abs() / v.wheel_radius_m
+        })
+        .fold(0.0, f64::max);
+    assert!(
+        jump > bound,
+        "the test's hold must make a one-sample jump: {jump} N"
+    );
+    let out = run(&log, &config);
+    let outliers = (out.iter())
+        .filter(|e| e[0].flags.contains(SampleFlags::FORCE_OUTLIER))
+        .count();
+    assert_eq!(outliers, 0);
+}
