@@ -8,7 +8,9 @@
 //!   hands the writer blocks of samples through a bounded channel: identification and
 //!   formatting overlap on two cores, and memory stays at a few blocks whatever the log's
 //!   length. Each sample's estimates are also shown to `observe`.
-//! - [`write_file`] writes under a temporary name and renames the file once whole.
+//! - [`write_file`] writes under a temporary name and renames the file once whole; a
+//!   path that is not a file (`/dev/null`, a named pipe, a terminal) is written in place,
+//!   never replaced, and a symbolic link's target is the file renamed over.
 //! - [`identify_to_file`] writes one log's result file and gives each wheel's
 //!   [`WheelSummary`]: one job of a batch, a pure function of (log, configuration).
 //! - Errors are [`WriteError`]s: the configuration, the file, the writer.
@@ -261,7 +263,10 @@ pub fn identification_parquet(
 /// `log`'s identification as `format` into the file at `path` (options shape CSV and
 /// Parquet); each wheel's flag counts. The file is written under a temporary name
 /// ([`partial_path`]) and renamed to `path` once whole: a write that fails leaves
-/// nothing under the final name, and no temporary file.
+/// nothing under the final name, and no temporary file. A `path` that exists and is not
+/// a file (a device such as `/dev/null`, a named pipe) is written straight into: a
+/// rename would replace it (as root, `/dev/null` itself) with a regular file. Through a
+/// symbolic link, the link's target is written and renamed over; the link stays.
 pub fn write_file(
     log: &Log,
     config: &Config,
@@ -270,6 +275,13 @@ pub fn write_file(
     path: &Path,
     observe: &mut dyn FnMut(usize, &[WheelEstimate; 4]),
 ) -> Result<[FlagCounts; 4], WriteError> {
+    // `/dev/stdout` and `/proc/self/fd/N` name whatever a descriptor is, even a file:
+    // written into, so that the shell's redirection gets the result.
+    let in_place = path.starts_with("/dev") || path.starts_with("/proc");
+    let path = &std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+    if in_place || std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
+        return write_to(log, config, format, options, path, observe);
+    }
     let partial = partial_path(path);
     let written = write_to(log, config, format, options, &partial, observe).and_then(|counts| {
         std::fs::rename(&partial, path).map_err(|source| WriteError::File {

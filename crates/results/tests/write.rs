@@ -96,3 +96,68 @@ fn an_mf4_result_carries_the_truth_channels() {
         }
     }
 }
+
+/// A path that is not a file is written into, never renamed over: a named pipe stays a
+/// pipe and its reader gets the whole CSV (as `/dev/null` stays a device: a rename over
+/// it, as root, left a regular file there). Through a symbolic link, the target gets the
+/// result and the link stays a link.
+#[cfg(unix)]
+#[test]
+fn a_pipe_or_a_link_is_written_through_not_replaced() {
+    use std::os::unix::fs::FileTypeExt;
+    let run = common::identified("paper-braking", 1, 200.0);
+    let config = roadid_core::Config::default();
+    let options = OutputOptions::default();
+    let want =
+        roadid_results::csv::identification_csv(&run.sim.log, &config, options.clone()).unwrap();
+    let dir = std::env::temp_dir().join(format!("roadid-special-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let write = |path: &std::path::Path| {
+        write_file(
+            &run.sim.log,
+            &config,
+            ResultFormat::Csv,
+            &options,
+            path,
+            &mut |_, _| {},
+        )
+        .map(|_| ())
+    };
+    let pipe = dir.join("pipe.csv");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&pipe)
+        .status()
+        .unwrap();
+    assert!(made.success(), "mkfifo");
+    // The result is written on a thread, which waits in the pipe's open for a reader. A
+    // writer that finished without one renamed a file over the pipe: checked before the
+    // read, which would wait for ever.
+    std::thread::scope(|scope| {
+        let writer = scope.spawn(|| write(&pipe));
+        std::thread::sleep(std::time::Duration::from_secs(1));
+        assert!(
+            !writer.is_finished(),
+            "written without a reader: not into the pipe"
+        );
+        assert_eq!(
+            std::fs::read(&pipe).unwrap(),
+            want,
+            "the reader gets the result"
+        );
+        writer.join().unwrap().unwrap();
+    });
+    let kind = std::fs::symlink_metadata(&pipe).unwrap().file_type();
+    assert!(kind.is_fifo(), "still a pipe: {kind:?}");
+    let target = dir.join("target.csv");
+    std::fs::write(&target, b"old").unwrap();
+    let link = dir.join("link.csv");
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    write(&link).unwrap();
+    assert!(std::fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert_eq!(std::fs::read(&target).unwrap(), want);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
