@@ -7,10 +7,6 @@
 #   and the end-to-end tests in tests/e2e (a real Chromium against that build on loopback).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# Nothing here reads its input: cargo's probe of the wasm32 target once ran `rustc -` on
-# whatever the run's stdin held (a Dask worker's log, in a run from nothing), not on
-# nothing. Every step reads /dev/null.
-exec </dev/null
 bash scripts/setup.sh --no-tools
 source scripts/env.sh
 # A test run builds each graph once: incremental caches would only fill the disk (about
