@@ -25,7 +25,9 @@
 //!   wheel model, (T − J·ω̇)/R, the RLS's measurement, is beyond [`OUTLIER_LIMIT`] × the
 //!   largest physical force (`force_outlier`): a dropout or a spike, not the tyre's. The
 //!   RLS is not updated with it, so one such sample does not bend the force for the
-//!   RLS's memory after it. (The bound is on the measurement, not on the innovation
+//!   RLS's memory after it. ω̇ is taken over the time since the wheel speed last changed,
+//!   so a speed held between a slow bus's updates, whose change comes in one interval,
+//!   is not an outlier. (The bound is on the measurement, not on the innovation
 //!   y − φ·F̂: after a run of refused samples, a bound on the innovation would go on
 //!   refusing a plausible force for as long as the estimate stayed off.)
 //! - Below `min_speed_m_s` there is no slip (`low_speed`), hence no window sample and no
@@ -240,6 +242,7 @@ impl WheelEstimator {
         let p = &config.estimator;
         let v = &config.vehicle;
         let load = WheelLoad::new(v, wheel);
+        let limits = SignalLimits::new(config);
         let peaks: Vec<RoadPeak> = config.roads.iter().map(Road::peak).collect();
         let default_target_slip =
             grippiest_road(&config.roads).map_or(0.0, |j| peaks[j].optimal_slip);
@@ -253,7 +256,7 @@ impl WheelEstimator {
             default_target_slip,
             load,
             min_load_n: MIN_LOAD_FRACTION * load.static_n,
-            outlier_per_load: OUTLIER_LIMIT * SignalLimits::new(config).max_abs_mu,
+            outlier_per_load: OUTLIER_LIMIT * limits.max_abs_mu,
             model: WheelModel::new(v.wheel_radius_m, v.wheel_inertia_kg_m2),
             rolling_lever_m: v.rolling_resistance_coeff * v.wheel_radius_m,
             rls: ForceRls::new(
@@ -263,7 +266,7 @@ impl WheelEstimator {
                 p.max_gain,
             ),
             window: RecognitionWindow::new(&config.roads, p.window_s),
-            limits: SignalLimits::new(config),
+            limits,
             previous: None,
             identification: None,
             seen_since_update: 0.0,
