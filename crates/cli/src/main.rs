@@ -540,19 +540,11 @@ fn read_log(
     let mut loaded = roadid_io::log_from_table(&parsed.table, &parsed.lines, &name, config)?;
     let marks = truth
         .map(Path::to_path_buf)
-        .or_else(|| Some(sidecar(path)).filter(|p| p.exists()));
+        .or_else(|| Some(roadid_io::sidecar_path(path)).filter(|p| p.exists()));
     if let Some(file) = &marks {
         loaded.truth = read_marks(file, config)?.truth(&loaded.log.time_s, &config.roads);
     }
     Ok((loaded, marks))
-}
-
-/// A log's truth sidecar: `drive.truth.json` beside `drive.mf4`.
-fn sidecar(log: &Path) -> PathBuf {
-    let stem = log
-        .file_stem()
-        .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
-    log.with_file_name(format!("{stem}.truth.json"))
 }
 
 /// The truth marks in `path`, checked against `config`'s road table.

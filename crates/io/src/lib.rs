@@ -47,4 +47,6 @@ pub use roadid_can::{Database, DbcError};
 pub use screen::SignalCheck;
 pub use source::{Source, SourceError};
 pub use table::{Channel, Table, UnreadChannel, Values};
-pub use truth_marks::{read_truth_marks, write_truth_marks, Mark, TruthFileError, TruthMarks};
+pub use truth_marks::{
+    read_truth_marks, sidecar_path, write_truth_marks, Mark, TruthFileError, TruthMarks,
+};

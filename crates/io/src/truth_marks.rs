@@ -14,8 +14,10 @@
 //!   with `to_s` not after `from_s` or a time that is not finite; neither a road nor a μmax;
 //!   a road the table does not have; a μmax outside (0, 2]; an unknown wheel; two marks
 //!   that overlap on one wheel.
+//! - [`sidecar_path`] names a log's sidecar: `drive.truth.json` beside `drive.mf4`.
 
 use std::fmt;
+use std::path::{Path, PathBuf};
 
 use roadid_core::{Road, Wheel};
 use serde::{Deserialize, Serialize};
@@ -159,6 +161,15 @@ pub fn read_truth_marks(
     }
     marks.check(file, roads)?;
     Ok(marks)
+}
+
+/// A log's truth sidecar: `drive.truth.json` beside `drive.mf4` (the CLI's and the
+/// Python package's default truth for a log).
+pub fn sidecar_path(log: &Path) -> PathBuf {
+    let stem = log
+        .file_stem()
+        .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+    log.with_file_name(format!("{stem}.truth.json"))
 }
 
 /// The sidecar's text.

@@ -78,25 +78,24 @@ fn mapped(table: &Table, lines: &[u64], name: &str, config: &Config) -> PyResult
 /// The output options for the marks in `truth` (a truth file's text) on `loaded`'s time,
 /// checked against `config`'s roads as the CLI checks a `--truth FILE`; the default
 /// options without marks.
-fn marked(loaded: &mut LoadedLog, truth: Option<&str>, config: &Config) -> PyResult<OutputOptions> {
+fn marked(loaded: &LoadedLog, truth: Option<&str>, config: &Config) -> PyResult<OutputOptions> {
     let Some(text) = truth else {
         return Ok(OutputOptions::default());
     };
     let marks = roadid_io::read_truth_marks(text, "truth", &config.roads).map_err(value_error)?;
-    loaded.truth = marks.truth(&loaded.log.time_s, &config.roads);
-    let truth = Arc::new(std::mem::take(&mut loaded.truth));
-    Ok(OutputOptions::default().with_truth(truth))
+    let truth = marks.truth(&loaded.log.time_s, &config.roads);
+    Ok(OutputOptions::default().with_truth(Arc::new(truth)))
 }
 
 /// The identification's columns as a dict of bytes, with the roads' names and the log's
 /// warnings; with marks in `truth`, their columns too.
 fn result_dict<'py>(
     py: Python<'py>,
-    mut loaded: LoadedLog,
+    loaded: &LoadedLog,
     config: &Config,
     truth: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let options = marked(&mut loaded, truth, config)?;
+    let options = marked(loaded, truth, config)?;
     let arrays = py
         .detach(|| ResultArrays::identify(&loaded.log, config))
         .map_err(value_error)?
@@ -141,7 +140,7 @@ fn identify_bytes<'py>(
         .detach(|| roadid_io::parse_log(data, name, &databases))
         .map_err(value_error)?;
     let loaded = mapped(&parsed.table, &parsed.lines, name, &config)?;
-    result_dict(py, loaded, &config, truth)
+    result_dict(py, &loaded, &config, truth)
 }
 
 /// Signals, each `(name, unit, times, values)` on its own time axis, identified.
@@ -167,7 +166,7 @@ fn identify_signals<'py>(
         .collect::<PyResult<Vec<_>>>()?;
     let table = roadid_io::signals_table(signals, "signals").map_err(value_error)?;
     let loaded = mapped(&table, &[], "signals", &config)?;
-    result_dict(py, loaded, &config, truth)
+    result_dict(py, &loaded, &config, truth)
 }
 
 /// Columns on one time axis, each `("name [unit]", values)`, identified.
@@ -202,7 +201,7 @@ fn identify_columns<'py>(
         unread: Vec::new(),
     };
     let loaded = mapped(&table, &[], "columns", &config)?;
-    result_dict(py, loaded, &config, truth)
+    result_dict(py, &loaded, &config, truth)
 }
 
 /// A log file's channels on its one time base, as roadid reads them: a list of
@@ -258,8 +257,8 @@ fn identify_to_file<'py>(
     let databases = databases(&dbcs)?;
     let wheels = py.detach(|| {
         let parsed = roadid_io::parse_log(data, name, &databases).map_err(value_error)?;
-        let mut loaded = mapped(&parsed.table, &parsed.lines, name, &config)?;
-        let options = marked(&mut loaded, truth, &config)?;
+        let loaded = mapped(&parsed.table, &parsed.lines, name, &config)?;
+        let options = marked(&loaded, truth, &config)?;
         roadid_results::identify_to_file(&loaded.log, &config, format, &options, &result)
             .map_err(value_error)
     })?;
@@ -279,6 +278,13 @@ fn identify_to_file<'py>(
             Ok(row)
         })
         .collect()
+}
+
+/// A log's truth sidecar, named as the CLI looks for it (`drive.truth.json` beside
+/// `drive.mf4`).
+#[pyfunction]
+fn sidecar_path(log: PathBuf) -> PathBuf {
+    roadid_io::sidecar_path(&log)
 }
 
 /// Each log's result file in `dir` for `format`, named as `roadid batch` names them.
@@ -316,5 +322,6 @@ fn _roadid(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(read_log, m)?)?;
     m.add_function(wrap_pyfunction!(identify_to_file, m)?)?;
     m.add_function(wrap_pyfunction!(result_paths, m)?)?;
+    m.add_function(wrap_pyfunction!(sidecar_path, m)?)?;
     Ok(())
 }

@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import json
 import os
-from pathlib import Path
 from typing import Any, Iterable, Mapping
 
 import numpy as np
@@ -65,8 +64,7 @@ def _truth_json(truth: Any, log: Any) -> str | None:
     if truth is None:
         if not isinstance(log, (str, os.PathLike)):
             return None
-        path = os.fspath(log)
-        sidecar = os.path.join(os.path.dirname(path), Path(path).stem + ".truth.json")
+        sidecar = _roadid.sidecar_path(os.fspath(log))
         if not os.path.exists(sidecar):
             return None
         truth = sidecar
