@@ -471,15 +471,20 @@ impl WheelEstimator {
         let (phi, y) = self.model.regression(&interval);
         // y/φ: the interval's own force, which the innovation y − φ·F̂ compares with F̂;
         // checked with ω̇ over the time since the speed's last update, where a held speed
-        // makes the whole update's change in one interval. A NaN (non-finite inputs) is
-        // taken: the update itself leaves the state alone.
-        let (_, y_update) = self.model.regression(&WheelInterval {
-            dt_s: sample.time_s - prev.speed_since_s,
-            ..interval
-        });
+        // makes the whole update's change in one interval (y itself where the speed
+        // changed at the previous sample). A NaN (non-finite inputs) is taken: the update
+        // itself leaves the state alone.
+        let y_update = if prev.speed_since_s < prev.time_s {
+            let since_update = WheelInterval {
+                dt_s: sample.time_s - prev.speed_since_s,
+                ..interval
+            };
+            self.model.regression(&since_update).1
+        } else {
+            y
+        };
         let outlier = (y_update / phi).abs() > outlier_n;
-        let taken = !outlier;
-        if !taken && self.params.plausibility_rules {
+        if outlier && self.params.plausibility_rules {
             return (self.rls.force_n(), false);
         }
         let tau = self.params.forgetting_time_s;
@@ -490,7 +495,7 @@ impl WheelEstimator {
         } else {
             self.rls.update(phi, y)
         };
-        (fx, taken)
+        (fx, !outlier)
     }
 
     /// Window bookkeeping and the identification update: whether it was updated, and
