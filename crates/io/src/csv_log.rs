@@ -132,16 +132,12 @@ fn utf16_text(bytes: &[u8]) -> Option<Vec<u8>> {
 /// Refuses bytes that are not text before any parsing: a NUL byte, and a header line
 /// over [`MAX_HEADER_BYTES`].
 fn check_text(bytes: &[u8], file: &str) -> Result<(), LogError> {
-    // `contains` on bytes is a memchr: the whole file at memory speed, the offset only
-    // where there is a NUL.
-    if let Some(offset) = bytes
-        .contains(&0)
-        .then(|| bytes.iter().position(|&b| b == 0))
-        .flatten()
-    {
+    // `contains` on bytes is a memchr: the whole file at memory speed; the offset is
+    // looked for only where there is a NUL.
+    if bytes.contains(&0) {
         return Err(LogError::NotText {
             file: file.to_string(),
-            offset,
+            offset: bytes.iter().position(|&b| b == 0).unwrap_or(0),
         });
     }
     let header_len = header_line(bytes).len();
@@ -302,7 +298,8 @@ impl Format<'_> {
         if bytes.len() > self.parallel_above && !bytes.contains(&b'"') {
             return self.rest_in_parallel(bytes, first_line, names, kinds);
         }
-        Ok(vec![self.rows(bytes, first_line, names, kinds)?])
+        let lines = (first_line, line_ends(bytes));
+        Ok(vec![self.rows(bytes, lines, names, kinds)?])
     }
 
     /// [`Format::rest`] in one chunk of whole lines per core (one in wasm).
@@ -322,15 +319,16 @@ impl Format<'_> {
                 Some(n) if k < threads => aim + n + 1,
                 _ => bytes.len(),
             };
-            chunks.push((&bytes[start..end], line));
-            line += line_ends(&bytes[start..end]);
+            let count = line_ends(&bytes[start..end]);
+            chunks.push((&bytes[start..end], (line, count)));
+            line += count;
             start = end;
         }
         #[cfg(not(target_arch = "wasm32"))]
         return std::thread::scope(|scope| {
             let jobs: Vec<_> = chunks
                 .into_iter()
-                .map(|(chunk, line)| scope.spawn(move || self.rows(chunk, line, names, kinds)))
+                .map(|(chunk, lines)| scope.spawn(move || self.rows(chunk, lines, names, kinds)))
                 .collect();
             jobs.into_iter()
                 .map(|job| job.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
@@ -339,21 +337,21 @@ impl Format<'_> {
         #[cfg(target_arch = "wasm32")]
         chunks
             .into_iter()
-            .map(|(chunk, line)| self.rows(chunk, line, names, kinds))
+            .map(|(chunk, lines)| self.rows(chunk, lines, names, kinds))
             .collect()
     }
 
-    /// Every data row of `bytes` (lines from `first_line`), into empty columns of the
-    /// kinds `kinds` has.
+    /// Every data row of `bytes` (its lines numbered from `first_line`, `line_count` line
+    /// ends in all), into empty columns of the kinds `kinds` has.
     fn rows(
         &self,
         bytes: &[u8],
-        first_line: u64,
+        (first_line, line_count): (u64, u64),
         names: &[(String, String)],
         kinds: &[Values],
     ) -> Result<Parsed, LogError> {
         // At most one row per line: room for all, so that no column is copied as it grows.
-        let room = line_ends(bytes) as usize + 1;
+        let room = line_count as usize + 1;
         let mut columns: Vec<Values> = kinds.iter().map(|k| k.empty_like(room)).collect();
         let mut lines = Vec::with_capacity(room);
         let mut counter = LineCounter {

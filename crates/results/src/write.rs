@@ -278,13 +278,13 @@ pub fn write_file(
     // `/dev/stdout` and `/proc/self/fd/N` name whatever a descriptor is, even a file:
     // written into, so that the shell's redirection gets the result.
     let in_place = path.starts_with("/dev") || path.starts_with("/proc");
-    let path = &std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
-    if in_place || std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
-        return write_to(log, config, format, options, path, observe);
+    let target = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+    if in_place || std::fs::metadata(&target).is_ok_and(|m| !m.is_file()) {
+        return write_to(log, config, format, options, &target, observe);
     }
-    let partial = partial_path(path);
+    let partial = partial_path(&target);
     let written = write_to(log, config, format, options, &partial, observe).and_then(|counts| {
-        std::fs::rename(&partial, path).map_err(|source| WriteError::File {
+        std::fs::rename(&partial, &target).map_err(|source| WriteError::File {
             file: path.display().to_string(),
             source,
         })?;
