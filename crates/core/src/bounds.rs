@@ -340,7 +340,7 @@ pub const PARAMETERS: [ParameterBounds; 34] = [
 ];
 
 /// The configuration's yes/no settings: section, key and name.
-pub const SWITCHES: [(&str, &str, &str); 3] = [
+pub const SWITCHES: [(&str, &str, &str); 4] = [
     ("estimator", "continuous_mu_max", "continuous μmax (k·μmax)"),
     (
         "estimator",
@@ -351,6 +351,11 @@ pub const SWITCHES: [(&str, &str, &str); 3] = [
         "estimator",
         "plausibility_rules",
         "act on the plausibility flags",
+    ),
+    (
+        "estimator",
+        "adapt_torque_timing",
+        "the torque's timing from the log",
     ),
 ];
 

@@ -110,6 +110,11 @@ pub struct EstimatorParams {
     /// a larger |μ| contradicts, scale the torques by the balance's gain. Off, the flags
     /// are only reported (the paper's method).
     pub plausibility_rules: bool,
+    /// Take each interval's torque between its two samples' as the log's own timing
+    /// says ([`crate::torque_timing`]), not at the interval's start as Eq. (4) does.
+    /// Configurations from before it read as they did.
+    #[serde(default)]
+    pub adapt_torque_timing: bool,
 }
 
 /// The default minimum speed: below 3 m/s a wheel-speed sensor's noise (0.05 rad/s on a
@@ -133,6 +138,7 @@ impl Default for EstimatorParams {
             force_balance_tolerance: 0.1,
             max_band_width: 0.2,
             plausibility_rules: true,
+            adapt_torque_timing: true,
             min_speed_m_s: DEFAULT_MIN_SPEED_M_S,
             forgetting_time_s: DEFAULT_FORGETTING_TIME_S,
             ..Self::paper()
@@ -160,6 +166,7 @@ impl EstimatorParams {
             force_balance_tolerance: 0.0,
             max_band_width: 0.0,
             plausibility_rules: false,
+            adapt_torque_timing: false,
         }
     }
 }

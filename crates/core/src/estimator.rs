@@ -30,6 +30,9 @@
 //!   is not an outlier. (The bound is on the measurement, not on the innovation
 //!   y − φ·F̂: after a run of refused samples, a bound on the innovation would go on
 //!   refusing a plausible force for as long as the estimate stayed off.)
+//! - With `adapt_torque_timing` each interval's torque lies between its two samples'
+//!   as the log's own timing says ([`crate::torque_timing`]); without, Eq. (4)'s T(k).
+//!   An interval refused as an outlier is not weighed by the timing either.
 //! - Below `min_speed_m_s` there is no slip (`low_speed`), hence no window sample and no
 //!   new identification (the RLS keeps tracking). A normal load below
 //!   [`MIN_LOAD_FRACTION`] of the static load gives no μ (lifted wheel).
@@ -66,6 +69,7 @@ use crate::rls::{ForceRls, WheelInterval, WheelModel};
 use crate::road::{grippiest_road, Road, RoadPeak};
 use crate::sliding::LOCK_SLIP;
 use crate::slip::{slip_ratio, SlipMode};
+use crate::torque_timing::TorqueTiming;
 use crate::wheel::Wheel;
 use crate::window::{MuMaxBand, RecognitionWindow, ScaleSpread};
 
@@ -205,6 +209,18 @@ struct Previous {
     rolling_torque_nm: f64,
 }
 
+/// An interval with its torque placed by the timing ([`WheelEstimator::timed`]).
+#[derive(Debug, Clone, Copy)]
+struct TimedInterval {
+    interval: WheelInterval,
+    /// α: the share of the way from the start's torque to the end's.
+    share: f64,
+    /// The end's torque less the start's, as a force (ΔT/R) [N].
+    step_n: f64,
+    /// The interval's force with the start's torque [N].
+    force_start_n: f64,
+}
+
 /// Streaming estimator of one wheel. Build it from a validated [`Config`].
 #[derive(Debug, Clone)]
 pub struct WheelEstimator {
@@ -227,6 +243,8 @@ pub struct WheelEstimator {
     /// Rolling-resistance coefficient × wheel radius [m]: T_f = this × Fz.
     rolling_lever_m: f64,
     rls: ForceRls,
+    /// Where within each interval the logged torque acts, with `adapt_torque_timing`.
+    timing: TorqueTiming,
     window: RecognitionWindow,
     limits: SignalLimits,
     previous: Option<Previous>,
@@ -265,6 +283,7 @@ impl WheelEstimator {
                 p.forgetting_factor,
                 p.max_gain,
             ),
+            timing: TorqueTiming::default(),
             window: RecognitionWindow::new(&config.roads, p.window_s),
             limits,
             previous: None,
@@ -373,7 +392,9 @@ impl WheelEstimator {
         let rolling_torque_nm =
             self.rolling_lever_m * non_negative(fz_n) * sample.wheel_speed_rad_s.signum();
         let outlier_n = self.outlier_per_load * fz_n.max(self.load.static_n);
-        let force = (self.previous).map(|prev| self.update_force(&prev, sample, outlier_n));
+        let torque_nm = sample.torque_nm * self.torque_gain(sample);
+        let force =
+            (self.previous).map(|prev| self.update_force(&prev, sample, torque_nm, outlier_n));
         let fx_n = force.map(|(fx, _)| fx);
         let speed_since_s = match self.previous {
             Some(p) if p.wheel_speed_rad_s == sample.wheel_speed_rad_s => p.speed_since_s,
@@ -383,7 +404,7 @@ impl WheelEstimator {
             time_s: sample.time_s,
             wheel_speed_rad_s: sample.wheel_speed_rad_s,
             speed_since_s,
-            torque_nm: sample.torque_nm * self.torque_gain(sample),
+            torque_nm,
             rolling_torque_nm,
         });
         let slip = slip_ratio(
@@ -451,29 +472,34 @@ impl WheelEstimator {
         }
     }
 
-    /// The RLS force after the interval from `prev` to `sample`, and whether the interval
-    /// was taken: with the plausibility rules on, one whose own force is beyond
-    /// `outlier_n` leaves the RLS as it was (it is flagged either way).
+    /// The RLS force after the interval from `prev` to `sample`, whose (gain-scaled)
+    /// torque is `torque_nm`, and whether the interval was taken: with the plausibility
+    /// rules on, one whose own force is beyond `outlier_n` leaves the RLS as it was (it
+    /// is flagged either way).
     #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
     fn update_force(
         &mut self,
         prev: &Previous,
         sample: &WheelSample,
+        torque_nm: f64,
         outlier_n: f64,
     ) -> (f64, bool) {
-        let interval = WheelInterval {
+        let start = WheelInterval {
             wheel_speed_start_rad_s: prev.wheel_speed_rad_s,
             wheel_speed_end_rad_s: sample.wheel_speed_rad_s,
             dt_s: sample.time_s - prev.time_s,
             torque_nm: prev.torque_nm,
             rolling_torque_nm: prev.rolling_torque_nm,
         };
+        let timed = self.timed(start, torque_nm);
+        let interval = timed.interval;
         let (phi, y) = self.model.regression(&interval);
         // y/φ: the interval's own force, which the innovation y − φ·F̂ compares with F̂;
         // checked with ω̇ over the time since the speed's last update, where a held speed
         // makes the whole update's change in one interval (y itself where the speed
-        // changed at the previous sample). A NaN (non-finite inputs) is taken: the update
-        // itself leaves the state alone.
+        // changed at the previous sample), and with either end's torque, each of which
+        // the interval's takes a share of. A NaN (non-finite inputs) is taken: the
+        // update itself leaves the state alone.
         let y_update = if prev.speed_since_s < prev.time_s {
             let since_update = WheelInterval {
                 dt_s: sample.time_s - prev.speed_since_s,
@@ -483,9 +509,16 @@ impl WheelEstimator {
         } else {
             y
         };
-        let outlier = (y_update / phi).abs() > outlier_n;
+        let force_n = y_update / phi;
+        let outlier = (force_n - timed.share * timed.step_n).abs() > outlier_n
+            || (force_n + (1.0 - timed.share) * timed.step_n).abs() > outlier_n;
         if outlier && self.params.plausibility_rules {
+            self.timing.break_chain();
             return (self.rls.force_n(), false);
+        }
+        if self.params.adapt_torque_timing {
+            self.timing
+                .push(interval.dt_s, timed.force_start_n, timed.step_n);
         }
         let tau = self.params.forgetting_time_s;
         let fx = if tau > 0.0 {
@@ -496,6 +529,32 @@ impl WheelEstimator {
             self.rls.update(phi, y)
         };
         (fx, !outlier)
+    }
+
+    /// `start` (Eq. (4): the torque at the interval's start) with its torque moved by
+    /// the timing's share towards `torque_end_nm`, with `adapt_torque_timing`; without,
+    /// `start` itself (a share and a step of 0).
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    fn timed(&self, start: WheelInterval, torque_end_nm: f64) -> TimedInterval {
+        if !self.params.adapt_torque_timing {
+            return TimedInterval {
+                interval: start,
+                share: 0.0,
+                step_n: 0.0,
+                force_start_n: f64::NAN,
+            };
+        }
+        let (phi, y) = self.model.regression(&start);
+        let share = self.timing.share();
+        TimedInterval {
+            interval: WheelInterval {
+                torque_nm: start.torque_nm + share * (torque_end_nm - start.torque_nm),
+                ..start
+            },
+            share,
+            step_n: (torque_end_nm - start.torque_nm) / self.wheel_radius_m,
+            force_start_n: y / phi,
+        }
     }
 
     /// Window bookkeeping and the identification update: whether it was updated, and

@@ -34,6 +34,7 @@ pub mod rls;
 pub mod road;
 pub mod sliding;
 pub mod slip;
+pub mod torque_timing;
 pub mod vehicle;
 pub mod wheel;
 pub mod window;

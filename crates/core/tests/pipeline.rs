@@ -727,10 +727,12 @@ proptest::proptest! {
 /// or a braking torque spike at 0.9 of the plausible range for one sample. Each value is
 /// inside its range, so only the RLS's measurement can tell: the wheel model's force over
 /// the interval is about 10⁵ N (the dropout: J·ω̇/R with ω̇ = ω/Δt) or 2·μ·M·g (the spike),
-/// far beyond what a tyre gives. The interval is flagged `force_outlier` and not taken,
-/// so the force afterwards is the clean log's to 20 N, and the clean log raises no such
-/// flag. With the plausibility rules off (the paper's method) it is flagged but taken,
-/// and the force is bent by more than 500 N.
+/// far beyond what a tyre gives. The intervals it touches are flagged `force_outlier` and
+/// not taken: the dropout's two; the spike's two as well, since the torque's timing
+/// (`adapt_torque_timing`) gives each interval a share of both ends' torques, and only
+/// the one after it with Eq. (4)'s torque at the start. The force afterwards is the clean
+/// log's to 20 N, and the clean log raises no such flag. With the plausibility rules off
+/// they are flagged but taken, and the force is bent by more than 500 N.
 #[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
 fn an_in_range_dropout_or_spike_does_not_bend_the_force() {
     use roadid_core::{SampleFlags, SignalLimits};
@@ -744,18 +746,29 @@ fn an_in_range_dropout_or_spike_does_not_bend_the_force() {
     };
     assert!(outliers(&reference).is_empty(), "no flag on the clean log");
     let at = 1000;
+    let spike_torque = -0.9 * limits.wheel_torque_nm.high;
+    let mut at_start = config.clone();
+    at_start.estimator.adapt_torque_timing = false;
     let cases = [
-        (Spiked::WheelSpeedFrontLeft, 0.0, vec![at, at + 1]),
+        (Spiked::WheelSpeedFrontLeft, 0.0, &config, vec![at, at + 1]),
         (
             Spiked::TorqueFrontLeft,
-            -0.9 * limits.wheel_torque_nm.high,
+            spike_torque,
+            &config,
+            vec![at, at + 1],
+        ),
+        (
+            Spiked::TorqueFrontLeft,
+            spike_torque,
+            &at_start,
             vec![at + 1],
         ),
     ];
-    for (signal, value, flagged) in cases {
+    for (signal, value, config, flagged) in cases {
+        let reference = run(&clean, config);
         let mut log = clean.clone();
         spike(&mut log, signal, at, value);
-        let out = run(&log, &config);
+        let out = run(&log, config);
         assert_eq!(outliers(&out), flagged, "{signal:?} = {value}");
         let bent = |out: &[[WheelEstimate; 4]]| {
             (at + 2..out.len())

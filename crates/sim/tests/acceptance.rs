@@ -248,3 +248,49 @@ fn a_locked_wheel_reports_its_sliding_friction_not_mu_max() {
             .all(|e| e.mu_sliding.is_none() || e.flags.contains(SampleFlags::WHEEL_LOCKED)));
     }
 }
+
+/// Issue 21, rate independence: under ABS at 100 Hz the brake torque moves by hundreds of
+/// N·m between samples, and the simulator's controller sets it at each sample, so a
+/// logged sample is the torque of the interval before it. Eq. (4) takes the interval's
+/// start (the paper's method); the torque's timing found from the log takes its end. The
+/// RLS force's RMS error against the simulator's tyre force (the interval's mean of it),
+/// all wheels while above 5 m/s, seeds 1–3: at 100 Hz the timing must cut it by more
+/// than 1.6× (measured: 320 → 162 N; the wheel model's own interval force, before the
+/// RLS, 616 → 65 N on the front left); at 1 kHz, where the choice hardly matters, not
+/// raise it by 2 % (136 → 132 N).
+#[test]
+fn the_torques_timing_found_from_the_log_keeps_the_force_at_100_hz() {
+    let rms = |rate_hz: f64, adapt: bool| {
+        let (mut sum, mut n) = (0.0, 0usize);
+        for seed in SEEDS {
+            let sim = simulate(
+                &scenario("paper-braking").expect("a preset"),
+                SimOptions { seed, rate_hz },
+            );
+            let mut config = Config {
+                vehicle: sim.vehicle.clone(),
+                ..Config::default()
+            };
+            config.estimator.adapt_torque_timing = adapt;
+            let mut out = Vec::new();
+            identify_log(&sim.log, &config, |_, e| out.push(*e)).expect("a valid configuration");
+            for i in 1..out.len() {
+                if sim.log.vehicle_speed_m_s[i] < 5.0 {
+                    continue;
+                }
+                for (estimate, truth) in out[i].iter().zip(&sim.truth) {
+                    let truth = &truth.fx_n;
+                    if let Some(fx) = estimate.fx_n {
+                        sum += (fx - 0.5 * (truth[i] + truth[i - 1])).powi(2);
+                        n += 1;
+                    }
+                }
+            }
+        }
+        (sum / n as f64).sqrt()
+    };
+    let (paper_100, timed_100) = (rms(100.0, false), rms(100.0, true));
+    assert!(timed_100 < paper_100 / 1.6, "{paper_100} → {timed_100} N");
+    let (paper_1k, timed_1k) = (rms(1000.0, false), rms(1000.0, true));
+    assert!(timed_1k < 1.02 * paper_1k, "{paper_1k} → {timed_1k} N");
+}

@@ -1,6 +1,6 @@
 //! The estimator's parameters: the RLS's forgetting (τ, or λ per sample where τ is 0), T,
 //! the minimum slip, the ambiguity gate, the minimum speed, the plausibility rules' band
-//! width and force-balance tolerance, and the switches.
+//! width and force-balance tolerance, and the switches (the torque's timing among them).
 
 use leptos::prelude::*;
 use roadid_core::Config;
@@ -22,6 +22,8 @@ pub fn EstimatorPanel() -> impl IntoView {
                 get=|c| c.estimator.require_full_window set=|c, on| c.estimator.require_full_window = on />
             <Switch id="plausibility" label="act on the plausibility flags"
                 get=|c| c.estimator.plausibility_rules set=|c, on| c.estimator.plausibility_rules = on />
+            <Switch id="torque-timing" label="the torque's timing from the log"
+                get=|c| c.estimator.adapt_torque_timing set=|c, on| c.estimator.adapt_torque_timing = on />
         </fieldset>
     }
 }
