@@ -3,6 +3,8 @@
 //! - `pipeline/10min_1kHz`: a 10-minute, 1 kHz, four-wheel log (2.4 M wheel-samples),
 //!   0.2 s window, default configuration, through `identify_log` (one thread).
 //!   Throughput is in wheel-samples.
+//! - `pipeline/10min_1kHz_torque_at_start`: the same with `adapt_torque_timing` off
+//!   (Eq. (4)'s torque at the interval's start): what the torque's timing costs.
 //! - `pipeline/10min_1kHz_by_wheel/{1,N}`: the same through `identify_wheels` (each wheel
 //!   its own sink) on one thread and on one per core, up to four.
 //! - `window/incremental` vs `window/naive`: the same 0.2 s window of samples scored
@@ -29,6 +31,11 @@ fn pipeline(c: &mut Criterion) {
     group.sample_size(10);
     group.throughput(Throughput::Elements(4 * log.len() as u64));
     group.bench_function("10min_1kHz", |b| b.iter(|| count_identified(&log, &config)));
+    let mut at_start = config.clone();
+    at_start.estimator.adapt_torque_timing = false;
+    group.bench_function("10min_1kHz_torque_at_start", |b| {
+        b.iter(|| count_identified(&log, &at_start))
+    });
     let cores = std::thread::available_parallelism().map_or(1, usize::from);
     for threads in [1, cores.min(4)] {
         group.bench_function(BenchmarkId::new("10min_1kHz_by_wheel", threads), |b| {
