@@ -26,11 +26,11 @@
 
 use crate::numeric::Decay;
 
-/// The memory of the roughness sums [s]: the timing is the logging chain's, not the
+/// The memory of the roughness sums, in seconds: the timing is the logging chain's, not the
 /// road's, so it is weighed over many ABS cycles.
 pub const MEMORY_S: f64 = 5.0;
 
-/// The prior's weight [N²]: the roughness of one pair of intervals with a 100 N step,
+/// The prior's weight, in N²: the roughness of one pair of intervals with a 100 N step,
 /// pulling α to ½ only while the torque has hardly moved.
 pub const PRIOR_N2: f64 = 1.0e4;
 
