@@ -618,8 +618,9 @@ test('truth marked on an own log: three segments marked from the segment table, 
 test('a mark of μmax only, the ends of a mark edited, and marks kept with a parameter set for their file', async () => {
   const { page, errors } = await openWorkbench();
   const { bare } = await openOwnJoint(page);
-  await page.waitForSelector('#metrics tbody tr');
-  assert.equal(await metricNow(page, 'μmax error, median'), '–');
+  // The own log has no truth: once its metrics replace the demo's, no μmax error.
+  await page.waitForFunction(() => [...document.querySelectorAll('#metrics tbody tr')]
+    .some((r) => r.querySelector('th').textContent === 'μmax error, median' && r.querySelector('td.now').textContent === '–'));
   // The whole log (not zoomed) as μmax 0.8 only: the field for it shows once chosen.
   assert.equal(await page.isVisible('#mark-mu-max'), false);
   await page.selectOption('#mark-road', 'mu');
