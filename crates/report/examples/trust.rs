@@ -1,16 +1,17 @@
 //! Whether an identification can be trusted: the measurement behind issue 21's figures
 //! in `docs/method.md` ("Knowing when it does not know").
 //!
-//! `cargo run --release -p roadid-report --example trust [held-out | held-out-v2 | held-out-v1]`
+//! `cargo run --release -p roadid-report --example trust [held-out | held-out-v3 | held-out-v2 | held-out-v1]`
 //!
 //! Runs every simulator scenario (the paper's and the imperfect-data ones) at 1 kHz and
 //! at 100 Hz, over seeds 1–3, each log read as a file of it would be (its channels mapped
 //! by name, a slow or late speed fused with a_x: `roadid_core::fusion`), or with
 //! `held-out` the held-out set: scenarios on tyres and sensors no default was tuned on,
-//! seeds 3001–3003. Those scenarios with seeds 2001–2003 (`held-out-v2`) were the
-//! held-out set until a rule (the `force_outlier` bound's update interval) was chosen
-//! after a look at them, and `held-out-v1` (other scenarios, seeds 1001–1003) was looked
-//! at once while the first rules were made: both are development data now (see
+//! seeds 4001–4003. The same scenarios with seeds 3001–3003 (`held-out-v3`) were the
+//! held-out set until a rule (a `force_lag` flag) was dropped after a look at them, and
+//! with seeds 2001–2003 (`held-out-v2`) until the `force_outlier` bound's update interval
+//! was chosen after a look at them; `held-out-v1` (other scenarios, seeds 1001–1003) was
+//! looked at once while the first rules were made: all are development data now (see
 //! `docs/method.md`). For the default configuration and
 //! the paper's plain method, side by side on the same logs, it prints per scenario and
 //! over all four wheels:
@@ -313,7 +314,8 @@ fn held_out_v1() -> Vec<Scenario> {
 
 fn main() {
     let (set, seeds): (Vec<Scenario>, [u64; 3]) = match std::env::args().nth(1).as_deref() {
-        Some("held-out") => (held_out(), [3001, 3002, 3003]),
+        Some("held-out") => (held_out(), [4001, 4002, 4003]),
+        Some("held-out-v3") => (held_out(), [3001, 3002, 3003]),
         Some("held-out-v2") => (held_out(), [2001, 2002, 2003]),
         Some("held-out-v1") => (held_out_v1(), [1001, 1002, 1003]),
         _ => (all_scenarios(), [1, 2, 3]),
