@@ -209,18 +209,6 @@ struct Previous {
     rolling_torque_nm: f64,
 }
 
-/// An interval with its torque placed by the timing ([`WheelEstimator::timed`]).
-#[derive(Debug, Clone, Copy)]
-struct TimedInterval {
-    interval: WheelInterval,
-    /// α: the share of the way from the start's torque to the end's.
-    share: f64,
-    /// The end's torque less the start's, as a force (ΔT/R) [N].
-    step_n: f64,
-    /// The interval's force with the start's torque [N].
-    force_start_n: f64,
-}
-
 /// Streaming estimator of one wheel. Build it from a validated [`Config`].
 #[derive(Debug, Clone)]
 pub struct WheelEstimator {
@@ -491,70 +479,50 @@ impl WheelEstimator {
             torque_nm: prev.torque_nm,
             rolling_torque_nm: prev.rolling_torque_nm,
         };
-        let timed = self.timed(start, torque_nm);
-        let interval = timed.interval;
-        let (phi, y) = self.model.regression(&interval);
+        let (phi, y_start) = self.model.regression(&start);
+        // With the timing, the interval's torque is T(k) + α·(T(k+1) − T(k)): as the
+        // regression is linear in the torque, its y is y_start − α·ΔT/J = y_start +
+        // φ·α·ΔT/R. Without, α and the step are 0: Eq. (4)'s T(k) alone.
+        let (share, step_n) = if self.params.adapt_torque_timing {
+            let step_n = (torque_nm - start.torque_nm) / self.wheel_radius_m;
+            (self.timing.share(), step_n)
+        } else {
+            (0.0, 0.0)
+        };
+        let y = y_start + phi * share * step_n;
         // y/φ: the interval's own force, which the innovation y − φ·F̂ compares with F̂;
         // checked with ω̇ over the time since the speed's last update, where a held speed
-        // makes the whole update's change in one interval (y itself where the speed
-        // changed at the previous sample), and with either end's torque, each of which
-        // the interval's takes a share of. A NaN (non-finite inputs) is taken: the
+        // makes the whole update's change in one interval (the interval's own where the
+        // speed changed at the previous sample), and with either end's torque, each of
+        // which the interval's takes a share of. A NaN (non-finite inputs) is taken: the
         // update itself leaves the state alone.
-        let y_update = if prev.speed_since_s < prev.time_s {
+        let y_update_start = if prev.speed_since_s < prev.time_s {
             let since_update = WheelInterval {
                 dt_s: sample.time_s - prev.speed_since_s,
-                ..interval
+                ..start
             };
             self.model.regression(&since_update).1
         } else {
-            y
+            y_start
         };
-        let force_n = y_update / phi;
-        let outlier = (force_n - timed.share * timed.step_n).abs() > outlier_n
-            || (force_n + (1.0 - timed.share) * timed.step_n).abs() > outlier_n;
+        let force_start_n = y_update_start / phi;
+        let outlier = force_start_n.abs() > outlier_n || (force_start_n + step_n).abs() > outlier_n;
         if outlier && self.params.plausibility_rules {
             self.timing.break_chain();
             return (self.rls.force_n(), false);
         }
         if self.params.adapt_torque_timing {
-            self.timing
-                .push(interval.dt_s, timed.force_start_n, timed.step_n);
+            self.timing.push(start.dt_s, y_start / phi, step_n);
         }
         let tau = self.params.forgetting_time_s;
         let fx = if tau > 0.0 {
-            let lambda = self.forgetting.at(interval.dt_s, tau);
-            self.correlation_samples = (tau / interval.dt_s).max(1.0);
+            let lambda = self.forgetting.at(start.dt_s, tau);
+            self.correlation_samples = (tau / start.dt_s).max(1.0);
             self.rls.update_forgetting(phi, y, lambda)
         } else {
             self.rls.update(phi, y)
         };
         (fx, !outlier)
-    }
-
-    /// `start` (Eq. (4): the torque at the interval's start) with its torque moved by
-    /// the timing's share towards `torque_end_nm`, with `adapt_torque_timing`; without,
-    /// `start` itself (a share and a step of 0).
-    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
-    fn timed(&self, start: WheelInterval, torque_end_nm: f64) -> TimedInterval {
-        if !self.params.adapt_torque_timing {
-            return TimedInterval {
-                interval: start,
-                share: 0.0,
-                step_n: 0.0,
-                force_start_n: f64::NAN,
-            };
-        }
-        let (phi, y) = self.model.regression(&start);
-        let share = self.timing.share();
-        TimedInterval {
-            interval: WheelInterval {
-                torque_nm: start.torque_nm + share * (torque_end_nm - start.torque_nm),
-                ..start
-            },
-            share,
-            step_n: (torque_end_nm - start.torque_nm) / self.wheel_radius_m,
-            force_start_n: y / phi,
-        }
     }
 
     /// Window bookkeeping and the identification update: whether it was updated, and
