@@ -9,12 +9,19 @@ use roadid_sim::{scenario, simulate, SimLog, SimOptions};
 const SEEDS: [u64; 3] = [1, 2, 3];
 
 fn run(name: &str, seed: u64, config: &Config) -> (SimLog, Vec<[WheelEstimate; 4]>) {
+    run_at(name, seed, SimOptions::default().rate_hz, config)
+}
+
+/// [`run`] with the log at `rate_hz`.
+fn run_at(
+    name: &str,
+    seed: u64,
+    rate_hz: f64,
+    config: &Config,
+) -> (SimLog, Vec<[WheelEstimate; 4]>) {
     let sim = simulate(
         &scenario(name).expect("a preset"),
-        SimOptions {
-            seed,
-            ..SimOptions::default()
-        },
+        SimOptions { seed, rate_hz },
     );
     let config = Config {
         vehicle: sim.vehicle.clone(),
@@ -262,18 +269,10 @@ fn a_locked_wheel_reports_its_sliding_friction_not_mu_max() {
 fn the_torques_timing_found_from_the_log_keeps_the_force_at_100_hz() {
     let rms = |rate_hz: f64, adapt: bool| {
         let (mut sum, mut n) = (0.0, 0usize);
+        let mut config = Config::default();
+        config.estimator.adapt_torque_timing = adapt;
         for seed in SEEDS {
-            let sim = simulate(
-                &scenario("paper-braking").expect("a preset"),
-                SimOptions { seed, rate_hz },
-            );
-            let mut config = Config {
-                vehicle: sim.vehicle.clone(),
-                ..Config::default()
-            };
-            config.estimator.adapt_torque_timing = adapt;
-            let mut out = Vec::new();
-            identify_log(&sim.log, &config, |_, e| out.push(*e)).expect("a valid configuration");
+            let (sim, out) = run_at("paper-braking", seed, rate_hz, &config);
             for i in 1..out.len() {
                 if sim.log.vehicle_speed_m_s[i] < 5.0 {
                     continue;
