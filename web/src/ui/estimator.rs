@@ -16,16 +16,22 @@ pub fn EstimatorPanel() -> impl IntoView {
         <fieldset>
             <legend>"Estimator"</legend>
             {number_fields("estimator", &ESTIMATOR)}
-            <Switch id="continuous" label="continuous μmax (k·μmax)"
+            <Switch id="continuous" label=switch_name("continuous_mu_max")
                 get=|c| c.estimator.continuous_mu_max set=|c, on| c.estimator.continuous_mu_max = on />
-            <Switch id="full-window" label="identify from a full window only"
+            <Switch id="full-window" label=switch_name("require_full_window")
                 get=|c| c.estimator.require_full_window set=|c, on| c.estimator.require_full_window = on />
-            <Switch id="plausibility" label="act on the plausibility flags"
+            <Switch id="plausibility" label=switch_name("plausibility_rules")
                 get=|c| c.estimator.plausibility_rules set=|c, on| c.estimator.plausibility_rules = on />
-            <Switch id="torque-timing" label="the torque's timing from the log"
+            <Switch id="torque-timing" label=switch_name("adapt_torque_timing")
                 get=|c| c.estimator.adapt_torque_timing set=|c, on| c.estimator.adapt_torque_timing = on />
         </fieldset>
     }
+}
+
+/// The name the core gives an estimator switch ([`roadid_core::bounds::SWITCHES`]), as
+/// its messages and the report say it; the key itself if the core has none.
+fn switch_name(key: &'static str) -> &'static str {
+    roadid_core::bounds::name_of("estimator", key).unwrap_or(key)
 }
 
 /// A yes/no parameter, edited through the core's validation as every edit is.
