@@ -9,7 +9,7 @@ import assert from 'node:assert/strict';
 import { mkdir, mkdtemp, readFile, rm, writeFile } from 'node:fs/promises';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
-import { execFileSync } from 'node:child_process';
+import { execFileSync, spawnSync } from 'node:child_process';
 import { launchChromium, root, serveDist } from './serve.mjs';
 import { csvColumns, writePlainMdf } from './plain-mdf.mjs';
 
@@ -113,6 +113,17 @@ test('the demo opens with an identification, a drawn plot and no console errors'
   const roads = await page.$$eval('#results tbody td.road', (tds) => tds.map((td) => td.textContent));
   // paper-joint-braking ends on snow under every wheel.
   assert.deepEqual(roads, ['snow', 'snow', 'snow', 'snow']);
+  // Each wheel's torque timing, as `roadid identify` tells it on stderr for the same run
+  // (the CLI reads the simulator's CSV at six digits: within 0.01).
+  const dir = await mkdtemp(join(tmpdir(), 'roadid-timing-'));
+  simulateJoint(join(dir, 'joint.csv'));
+  const told = spawnSync(join(root, 'target/debug/roadid'), ['identify', join(dir, 'joint.csv'), '--out', join(dir, 'id.csv')]).stderr.toString();
+  await rm(dir, { recursive: true, force: true });
+  const line = told.split('\n').find((l) => l.includes('torque timing')) ?? told;
+  const cli = ['fl', 'fr', 'rl', 'rr'].map((w) => Number(line.match(new RegExp(` ${w} ([0-9.]+)`))?.[1]));
+  const shown = await page.$$eval('#results tbody tr td:nth-child(7)', (tds) => tds.map((td) => Number(td.textContent)));
+  assert.equal(shown.length, 4);
+  shown.forEach((alpha, w) => assert.ok(Math.abs(alpha - cli[w]) <= 0.01, `${line} / ${shown}`));
   // The identification ran in the Web Workers, not on the page's main thread.
   const status = await page.textContent('#run-status');
   assert.match(status, /^identified in \d+ ms, in the background \(\d workers?\)$/);

@@ -51,6 +51,7 @@ fn same_series(a: &WheelSeries, b: &WheelSeries) -> bool {
         .iter()
         .zip(b.columns())
         .all(|(x, y)| same_bits(x, y))
+        && a.torque_timing.map(f64::to_bits) == b.torque_timing.map(f64::to_bits)
 }
 
 #[wasm_bindgen_test]
@@ -102,6 +103,8 @@ fn replies_survive_the_trip() {
     let log = demo();
     let (series, skipped) =
         roadid_report::analyse_wheel(&log.log, &Config::default(), Wheel::FrontRight).unwrap();
+    // Its braking torque moves: the run decides a torque timing, which travels too.
+    assert!(series.torque_timing.is_some());
     // The demo has truth: its metrics have every part (road changes and their latencies).
     let analysis = roadid_report::analyse(&log.log, &log.truth, &Config::default()).unwrap();
     let metrics = roadid_report::metrics(&analysis, Wheel::FrontRight);

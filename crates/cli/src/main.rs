@@ -832,30 +832,32 @@ fn identify(
     let (mut loaded, marks) = load_marked_log(path, dbcs, config, truth)?;
     let options = output::with_marks(options, &mut loaded, marks.as_deref())?;
     let ignore = &mut |_: usize, _: &[roadid_core::WheelEstimate; 4]| {};
-    let counts = match out {
+    let totals = match out {
         Some(file) => {
             roadid_results::write_file(&loaded.log, config, format, &options, file, ignore)?
         }
         None => {
-            let mut counts = Default::default();
+            let mut totals = Default::default();
             let mut result = Ok(());
             write_out(None, |w| {
                 result = roadid_results::write::write_csv(&loaded.log, config, options, w, ignore)
-                    .map(|c| counts = c);
+                    .map(|t| totals = t);
                 Ok(())
             })?;
             result?;
-            counts
+            totals
         }
     };
-    report_flags(path, counts);
+    report_totals(path, &totals);
     Ok(())
 }
 
-/// Each wheel's flagged samples, one line on stderr per wheel that has any.
-fn report_flags(path: &Path, counts: [roadid_core::FlagCounts; 4]) {
-    for (wheel, counts) in Wheel::ALL.iter().zip(counts) {
-        let flagged: Vec<String> = counts
+/// Each wheel's flagged samples, one line on stderr per wheel that has any; then the
+/// torque timing the log decided, where it decided one.
+fn report_totals(path: &Path, totals: &[roadid_core::WheelTotals; 4]) {
+    for (wheel, totals) in Wheel::ALL.iter().zip(totals) {
+        let flagged: Vec<String> = totals
+            .flags
             .named()
             .iter()
             .filter(|(_, n)| *n > 0)
@@ -870,6 +872,28 @@ fn report_flags(path: &Path, counts: [roadid_core::FlagCounts; 4]) {
             );
         }
     }
+    if let Some(line) = torque_timing_line(totals) {
+        eprintln!("roadid: {}: {line}", path.display());
+    }
+}
+
+/// The torque timing per wheel as one line, `None` where no wheel's log decided one.
+fn torque_timing_line(totals: &[roadid_core::WheelTotals; 4]) -> Option<String> {
+    totals.iter().any(|t| t.torque_timing.is_some()).then(|| {
+        let wheels: Vec<String> = Wheel::ALL
+            .iter()
+            .zip(totals)
+            .map(|(w, t)| match t.torque_timing {
+                Some(alpha) => format!("{} {alpha:.2}", w.code()),
+                None => format!("{} -", w.code()),
+            })
+            .collect();
+        format!(
+            "torque timing (where in each interval the logged torque acts: 0 its start sample, \
+             0.5 the mean of both, 1 its end): {}",
+            wheels.join(", ")
+        )
+    })
 }
 
 /// The machine's cores, for the runs that split the wheels across threads.

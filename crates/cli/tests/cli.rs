@@ -413,6 +413,43 @@ fn a_sentinel_sample_is_flagged_and_the_wheel_still_identified() {
     assert_eq!(last.split(',').nth(6), Some("snow"), "{last}");
 }
 
+/// Issue 21: the torque timing the log decided is told. The simulator's ABS sets its
+/// pressure at each logged sample for the interval before it, so at 100 Hz its torque is
+/// the interval's end (α = 1, `docs/method.md`); with the paper's method there is none.
+#[test]
+fn identify_tells_the_torque_timing_the_log_decided() {
+    let log = scratch(
+        "braking-100hz.csv",
+        &stdout(&roadid(&["simulate", "paper-braking", "--rate", "100"])),
+    );
+    let err = String::from_utf8_lossy(&roadid(&["identify", arg(&log)]).stderr).into_owned();
+    let line = err
+        .lines()
+        .find(|l| l.contains("torque timing"))
+        .unwrap_or_else(|| panic!("no torque timing in {err}"));
+    let alphas: Vec<f64> = ["fl", "fr", "rl", "rr"]
+        .iter()
+        .map(|w| {
+            let at = line.find(&format!(" {w} ")).expect("each wheel") + 4;
+            line[at..]
+                .split(&[',', ' '][..])
+                .next()
+                .unwrap()
+                .parse()
+                .unwrap()
+        })
+        .collect();
+    assert!(alphas.iter().all(|a| (0.9..=1.0).contains(a)), "{line}");
+    let paper = scratch("paper.json", &stdout(&roadid(&["config", "paper"])));
+    let out = roadid(&["identify", arg(&log), "--config", arg(&paper)]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("torque timing"));
+}
+
 /// Issue 24: a road name a spreadsheet would run as a formula is written as text.
 #[test]
 fn a_road_name_like_a_formula_is_written_as_text() {
@@ -885,6 +922,17 @@ fn batch_writes_a_result_per_log_and_a_summary_and_survives_a_bad_log() {
         assert!(on_roads <= number("duration_s") * (1.0 + 1e-5));
         assert!((0.0..=1.0).contains(&number("identified_share")));
         assert!(number("mu_max_p5") <= number("mu_max_median"));
+    }
+    // Each wheel's torque timing is the one `roadid identify` tells for the log.
+    let told = String::from_utf8_lossy(&roadid(&["identify", arg(&log)]).stderr).into_owned();
+    let line = told.lines().find(|l| l.contains("torque timing")).unwrap();
+    for row in &rows[1..5] {
+        let alpha: f64 = row[at("torque_timing")].parse().unwrap();
+        assert!((0.0..=1.0).contains(&alpha));
+        assert!(
+            line.contains(&format!(" {} {alpha:.2}", row[1])),
+            "{line} {row:?}"
+        );
     }
 }
 

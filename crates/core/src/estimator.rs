@@ -295,6 +295,16 @@ impl WheelEstimator {
         self.flag_counts
     }
 
+    /// Where within each interval the logged torque acts, as the log has decided it
+    /// ([`TorqueTiming::found`]: 0 at the interval's start sample, 1 at its end); `None`
+    /// without `adapt_torque_timing`, or while the torque has not moved enough to tell.
+    pub fn torque_timing(&self) -> Option<f64> {
+        self.params
+            .adapt_torque_timing
+            .then(|| self.timing.found())
+            .flatten()
+    }
+
     pub fn identification(&self) -> Option<Identification> {
         self.identification
     }

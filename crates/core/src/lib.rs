@@ -46,7 +46,7 @@ pub use estimator::{Identification, WheelEstimate, WheelEstimator, WheelSample};
 pub use flags::{FlagCounts, SampleFlags};
 pub use limits::SignalLimits;
 pub use road::{paper_road_table, Road, RoadPeak};
-pub use vehicle::{Estimator, Log, VehicleSample};
+pub use vehicle::{Estimator, Log, VehicleSample, WheelTotals};
 pub use wheel::Wheel;
 
 #[cfg(all(test, target_arch = "wasm32"))]

@@ -22,6 +22,11 @@
 //! - White torque noise alone gives α = ½ in expectation; a constant torque gives ½.
 //! - Causal: α for an interval comes from the intervals before it
 //!   ([`TorqueTiming::share`] then [`TorqueTiming::push`]).
+//! - [`TorqueTiming::found`] is the last α the log itself decided: the share at the
+//!   latest interval whose torque steps outweighed the prior a hundredfold (Σ g² ≥
+//!   [`DECIDED_N2`], so the prior moves it by under 1 % of its distance from ½); `None`
+//!   while they never have. It is what the user is told the log's timing was, and it outlasts
+//!   a quiet end of the log, over which the sums forget.
 //! - Nothing here is non-finite for finite input; a non-finite interval is not pushed.
 
 use crate::numeric::Decay;
@@ -34,6 +39,9 @@ pub const MEMORY_S: f64 = 5.0;
 /// pulling α to ½ only while the torque has hardly moved.
 pub const PRIOR_N2: f64 = 1.0e4;
 
+/// The roughness sum past which α is the log's own decision: a hundred times the prior.
+pub const DECIDED_N2: f64 = 100.0 * PRIOR_N2;
+
 /// The running estimate of α for one wheel; see the module docs.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct TorqueTiming {
@@ -43,6 +51,8 @@ pub struct TorqueTiming {
     /// The last interval pushed: its F₀ and its ΔT/R [N].
     last: Option<(f64, f64)>,
     decay: Decay,
+    /// See [`TorqueTiming::found`].
+    found: Option<f64>,
 }
 
 impl TorqueTiming {
@@ -67,8 +77,17 @@ impl TorqueTiming {
             let g = step_n - last_step;
             self.sum_dg = keep * self.sum_dg + d * g;
             self.sum_gg = keep * self.sum_gg + g * g;
+            if self.sum_gg >= DECIDED_N2 {
+                self.found = Some(self.share());
+            }
         }
         self.last = Some((force_start_n, step_n));
+    }
+
+    /// The last α the log decided, past the prior's pull; `None` while the torque has
+    /// not moved enough for that.
+    pub fn found(&self) -> Option<f64> {
+        self.found
     }
 
     /// Forgets the last interval, so the next is not paired with it (a refused one).
@@ -96,6 +115,14 @@ mod tests {
     /// that starts at `start`; `logged(within, end)` what the log holds at the interval's
     /// end, from the torque's values within it. Returns the timing's α after 3 s.
     fn alpha_for(acting: impl Fn(f64, f64) -> f64, logged: impl Fn(&[f64], f64) -> f64) -> f64 {
+        timing_for(acting, logged).share()
+    }
+
+    /// [`alpha_for`]'s timing itself.
+    fn timing_for(
+        acting: impl Fn(f64, f64) -> f64,
+        logged: impl Fn(&[f64], f64) -> f64,
+    ) -> TorqueTiming {
         const STEPS: usize = 1000;
         let force = -3000.0;
         let mut timing = TorqueTiming::default();
@@ -117,7 +144,7 @@ mod tests {
             timing.push(DT, f0, (logged_now - logged_prev) / R);
             logged_prev = logged_now;
         }
-        timing.share()
+        timing
     }
 
     fn mean(within: &[f64]) -> f64 {
@@ -154,6 +181,28 @@ mod tests {
         // two samples (α = 1.5), beyond the end, so α stops at 1.
         let alpha = alpha_for(|_, t| abs_torque(t), |_, end| abs_torque(end - DT));
         assert!((alpha - 1.0).abs() < 1e-12, "{alpha}");
+    }
+
+    #[wasm_bindgen_test(unsupported = test)]
+    fn what_the_log_decided_is_kept_and_a_still_torque_decides_nothing() {
+        let mut timing = timing_for(|_, t| abs_torque(t), |within, _| mean(within));
+        let found = timing.found().expect("3 s of ABS steps outweigh the prior");
+        assert!((found - timing.share()).abs() < 1e-12, "{found}");
+        // A minute of a still torque after the stop: the sums forget (e^−12), the last
+        // decision stays.
+        for _ in 0..6000 {
+            timing.push(DT, -3000.0, 0.0);
+        }
+        let kept = timing.found().unwrap_or(f64::NAN);
+        assert!(
+            (kept - found).abs() < 0.01 * (found - 0.5).abs(),
+            "{kept} {found}"
+        );
+        let mut still = TorqueTiming::default();
+        for _ in 0..1000 {
+            still.push(DT, -3000.0, 0.0);
+        }
+        assert_eq!(still.found(), None);
     }
 
     #[wasm_bindgen_test(unsupported = test)]

@@ -51,4 +51,22 @@ impl Estimator {
     pub fn flag_counts(&self) -> [FlagCounts; 4] {
         self.wheels.each_ref().map(WheelEstimator::flag_counts)
     }
+
+    /// What each wheel's run so far adds up to.
+    pub fn totals(&self) -> [WheelTotals; 4] {
+        self.wheels.each_ref().map(|w| WheelTotals {
+            flags: w.flag_counts(),
+            torque_timing: w.torque_timing(),
+        })
+    }
+}
+
+/// What one wheel's run over a log adds up to, beside its estimates.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct WheelTotals {
+    /// How many samples carried each flag.
+    pub flags: FlagCounts,
+    /// Where within each interval the logged torque acts, as the log decided it
+    /// ([`WheelEstimator::torque_timing`]).
+    pub torque_timing: Option<f64>,
 }

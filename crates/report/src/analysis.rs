@@ -9,7 +9,9 @@
 
 use std::sync::{Arc, OnceLock};
 
-use roadid_core::{identify_wheels, Config, ConfigError, Log, Road, Wheel, WheelEstimate};
+use roadid_core::{
+    identify_wheels, Config, ConfigError, Log, Road, Wheel, WheelEstimate, WheelTotals,
+};
 use roadid_io::Truth;
 
 use crate::downsample::BlockIndex;
@@ -50,6 +52,8 @@ pub struct WheelSummary {
     pub mu_max_error_median: Option<f64>,
     /// How many times the recognised road changed.
     pub road_switches: usize,
+    /// Where within each interval the logged torque acts ([`WheelSeries::torque_timing`]).
+    pub torque_timing: Option<f64>,
 }
 
 /// Runs the estimator over `log` and collects the per-wheel series, on one thread.
@@ -72,7 +76,11 @@ pub fn analyse_on(
     let [wfl, wfr, wrl, wrr] = Wheel::ALL;
     let sinks = [(fl, wfl), (fr, wfr), (rl, wrl), (rr, wrr)]
         .map(|(s, wheel)| series_sink(s, log, config, wheel));
-    let skipped = identify_wheels(threads, log, config, sinks)?.skipped();
+    let totals = identify_wheels(threads, log, config, sinks)?.totals();
+    let skipped = totals.map(|t| t.flags.skipped());
+    for (s, t) in series.iter_mut().zip(totals) {
+        s.torque_timing = t.torque_timing;
+    }
     let [fl, fr, rl, rr] = series;
     let wheels = [
         (Arc::new(*fl), skipped[0]),
@@ -132,17 +140,21 @@ impl AnalysisBuilder {
     }
 
     /// The analysis so far, with `truth` cut to the samples recorded (shared once they
-    /// are all of it).
-    pub fn snapshot(&self, truth: &Arc<Truth>, skipped: [u64; 4]) -> Analysis {
+    /// are all of it) and the estimator's `totals` so far.
+    pub fn snapshot(&self, truth: &Arc<Truth>, totals: [WheelTotals; 4]) -> Analysis {
+        let mut wheels = self.wheels.clone();
+        for (s, t) in wheels.iter_mut().zip(totals) {
+            s.torque_timing = t.torque_timing;
+        }
         Analysis {
             time_s: self.time_s.as_slice().into(),
             vehicle_speed_m_s: self.vehicle_speed_m_s.as_slice().into(),
-            wheels: self.wheels.clone().map(Arc::new),
+            wheels: wheels.map(Arc::new),
             roads: self.roads.clone(),
             window_s: self.window_s,
             derived: Derived::default(),
             truth: Truth::share_first(truth, self.len()),
-            skipped,
+            skipped: totals.map(|t| t.flags.skipped()),
         }
     }
 }
@@ -257,6 +269,7 @@ impl Analysis {
             correct_road_share: m.truth.as_ref().and_then(|t| t.correct_road_share),
             mu_max_error_median: m.truth.as_ref().and_then(|t| t.mu_max_error_median),
             road_switches: m.switches,
+            torque_timing: s.torque_timing,
         }
     }
 }

@@ -169,6 +169,7 @@ pub fn summary(analysis: &Analysis, config: &Config, log: &LogMeta) -> Value {
                     .map(|(road, t)| json!({"road": road, "seconds": number(*t)}))
                     .collect::<Vec<_>>(),
                 "skipped_samples": analysis.skipped[w.index()],
+                "torque_timing": sum.torque_timing.map(number),
                 "truth": truth,
             })
         })
@@ -366,6 +367,7 @@ fn results_section(out: &mut String, analysis: &Analysis) {
                 fmt(t.and_then(|t| t.mu_max_error_p95), 3),
                 t.and_then(|t| t.false_switches)
                     .map_or("–".into(), |n| n.to_string()),
+                fmt(s.torque_timing, 2),
             ]
         })
         .collect();
@@ -380,6 +382,7 @@ fn results_section(out: &mut String, analysis: &Analysis) {
         "|μmax error| median",
         "|μmax error| p95",
         "false switches",
+        "torque timing",
     ];
     table(
         out,

@@ -27,6 +27,10 @@ pub struct WheelSeries {
     pub mu_sliding: Vec<f64>,
     /// The sample's quality flags' bits.
     pub flags: Vec<f64>,
+    /// Where within each interval the logged torque acts, as the run's log decided it
+    /// ([`roadid_core::WheelEstimator::torque_timing`]): one figure for the run, not a
+    /// column.
+    pub torque_timing: Option<f64>,
 }
 
 /// How much a sample's flags say about its trust, for shading a plot.
@@ -92,6 +96,7 @@ impl WheelSeries {
             mu_max_hi: column(),
             mu_sliding: column(),
             flags: column(),
+            torque_timing: None,
         }
     }
 
@@ -118,7 +123,8 @@ impl WheelSeries {
     /// How many columns a series has.
     pub const COLUMNS: usize = 11;
 
-    /// The series from its columns in [`WheelSeries::columns`]' order.
+    /// The series from its columns in [`WheelSeries::columns`]' order, without a torque
+    /// timing (not a column).
     pub fn from_columns(columns: [Vec<f64>; Self::COLUMNS]) -> Self {
         let [slip, mu, mu_max, optimal_slip, road, confidence, rim_speed_m_s, mu_max_lo, mu_max_hi, mu_sliding, flags] =
             columns;
@@ -134,6 +140,7 @@ impl WheelSeries {
             mu_max_hi,
             mu_sliding,
             flags,
+            torque_timing: None,
         }
     }
 
@@ -175,6 +182,7 @@ pub fn analyse_wheel(
     let mut series = WheelSeries::with_capacity(log.len());
     let sink = series_sink(&mut series, log, config, wheel);
     let estimator = identify_wheel(log, config, wheel, sink)?;
+    series.torque_timing = estimator.torque_timing();
     Ok((series, estimator.skipped()))
 }
 

@@ -88,6 +88,7 @@ fn the_report_holds_what_an_engineer_shares() {
         assert_eq!(j["final_road"].as_str(), s.final_road.as_deref());
         assert_eq!(j["switches"].as_u64(), Some(s.road_switches as u64));
         assert_eq!(j["final_mu_max"].as_f64(), s.final_mu_max);
+        assert_eq!(j["torque_timing"].as_f64(), s.torque_timing);
     }
     assert_eq!(value["log"]["samples"].as_u64(), Some(log.len() as u64));
     // The flagged samples, per wheel, as the metrics count them (the joint braking run has
@@ -176,4 +177,33 @@ fn a_gallery_lists_reports_and_links_them_into_the_workbench() {
     assert!(page.contains(&format!("FL {last}")));
     assert!(page.contains("notes&lt;1&gt;.html</a></th><td>not a roadid report"));
     assert!(!page.contains("<script"));
+}
+
+/// Issue 21: the torque timing the run decided, per wheel, in the report's wheel table
+/// and its data, as one wheel's own run finds it. At 100 Hz the simulator's ABS torque
+/// acts over the interval before its sample (α = 1, `docs/method.md`); the paper's method
+/// has none.
+#[test]
+fn the_report_tells_the_torque_timing_each_wheel_decided() {
+    let scenario = roadid_sim::scenario("paper-braking").unwrap();
+    let options = roadid_sim::SimOptions {
+        rate_hz: 100.0,
+        ..Default::default()
+    };
+    let sim = roadid_sim::simulate(&scenario, options);
+    let config = Config::default();
+    let analysis = roadid_report::analyse(&sim.log, &sim.truth(), &config).unwrap();
+    let html = render(&analysis, &config, &meta(&sim.log), "2026-12-21T10:00:00Z");
+    assert!(html.contains("<th scope=\"col\">torque timing</th>"));
+    for wheel in roadid_core::Wheel::ALL {
+        let alpha = analysis.summary(wheel).torque_timing.expect("decided");
+        assert!((0.9..=1.0).contains(&alpha), "{wheel:?}: {alpha}");
+        let (alone, _) = roadid_report::analyse_wheel(&sim.log, &config, wheel).unwrap();
+        assert_eq!(alone.torque_timing, Some(alpha), "{wheel:?}");
+    }
+    let paper = roadid_core::Config::paper();
+    let analysis = roadid_report::analyse(&sim.log, &sim.truth(), &paper).unwrap();
+    assert!(roadid_core::Wheel::ALL
+        .iter()
+        .all(|&w| analysis.summary(w).torque_timing.is_none()));
 }

@@ -14,6 +14,8 @@
 //!   any.
 //! - `mu_sliding_median` is the median of `mu_sliding` over the samples that carry it
 //!   (a locked wheel's sliding friction); `None` where the wheel never locked.
+//! - `torque_timing` is the run's own (`roadid_core::WheelEstimator::torque_timing`),
+//!   not a sum over the estimates: [`WheelTally::summary`] is given it.
 //! - `flags` counts the samples that carry each flag.
 //! - [`summary_header`] and [`push_summary_rows`] write it as CSV, with a log's name, its
 //!   result file and, for a log that could not be identified, its error instead
@@ -37,13 +39,16 @@ pub struct WheelSummary {
     pub mu_max_median: Option<f64>,
     pub mu_max_p95: Option<f64>,
     pub mu_sliding_median: Option<f64>,
+    /// Where within each interval the logged torque acts, as the log decided it
+    /// (`roadid_core::WheelEstimator::torque_timing`).
+    pub torque_timing: Option<f64>,
     pub flags: FlagCounts,
 }
 
 impl WheelSummary {
     /// The summary of no samples, against `roads` roads.
     pub fn empty(roads: usize) -> WheelSummary {
-        WheelTally::new(roads).summary()
+        WheelTally::new(roads).summary(None)
     }
 }
 
@@ -93,8 +98,8 @@ impl WheelTally {
         }
     }
 
-    /// The summary of what was added.
-    pub fn summary(mut self) -> WheelSummary {
+    /// The summary of what was added, with the run's torque timing.
+    pub fn summary(mut self, torque_timing: Option<f64>) -> WheelSummary {
         let share = |n: u64| n as f64 / self.samples.max(1) as f64;
         self.mu_max.sort_by(f64::total_cmp);
         self.mu_sliding.sort_by(f64::total_cmp);
@@ -107,6 +112,7 @@ impl WheelTally {
             mu_max_median: quantile(&self.mu_max, 0.5),
             mu_max_p95: quantile(&self.mu_max, 0.95),
             mu_sliding_median: quantile(&self.mu_sliding, 0.5),
+            torque_timing,
             time_on_road_s: self.time_on_road_s,
             flags: self.flags,
         }
@@ -123,7 +129,7 @@ pub fn quantile(sorted: &[f64], q: f64) -> Option<f64> {
 }
 
 /// The summary's header: `log,wheel,status,result,samples,duration_s,identified_share,
-/// updated_share,mu_max_p5,mu_max_median,mu_max_p95,mu_sliding_median`, then `time_on:ROAD` for each road,
+/// updated_share,mu_max_p5,mu_max_median,mu_max_p95,mu_sliding_median,torque_timing`, then `time_on:ROAD` for each road,
 /// `flags:NAME` for each flag, and `error`.
 pub fn summary_header(roads: &[String]) -> String {
     let mut names: Vec<String> = [
@@ -139,6 +145,7 @@ pub fn summary_header(roads: &[String]) -> String {
         "mu_max_median",
         "mu_max_p95",
         "mu_sliding_median",
+        "torque_timing",
     ]
     .map(String::from)
     .to_vec();
@@ -180,6 +187,7 @@ pub fn summary_fields(s: &WheelSummary, roads: &[String]) -> Vec<(String, Figure
             "mu_sliding_median".into(),
             Figure::Value(s.mu_sliding_median),
         ),
+        ("torque_timing".into(), Figure::Value(s.torque_timing)),
     ];
     for (road, t) in roads.iter().zip(&s.time_on_road_s) {
         fields.push((format!("time_on:{road}"), value(*t)));

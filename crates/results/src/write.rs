@@ -19,7 +19,7 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 
-use roadid_core::{identify_log, Config, ConfigError, FlagCounts, Log, Wheel, WheelEstimate};
+use roadid_core::{identify_log, Config, ConfigError, Log, Wheel, WheelEstimate, WheelTotals};
 use thiserror::Error;
 
 use crate::csv::{CsvFormat, CsvRows, RepeatedText};
@@ -99,7 +99,7 @@ type Take<'a> = dyn FnMut(usize, Vec<[WheelEstimate; 4]>) -> Result<(), WriteErr
 /// Samples per block handed from the estimator to the writer.
 const BLOCK: usize = 4096;
 
-/// `log`'s identification as CSV into `w`; each wheel's flag counts. The rows kept are
+/// `log`'s identification as CSV into `w`; each wheel's totals (flag counts, torque timing). The rows kept are
 /// chosen sample by sample on this thread; blocks of them are formatted on one thread
 /// per core and written in order.
 pub fn write_csv(
@@ -108,7 +108,7 @@ pub fn write_csv(
     options: OutputOptions,
     w: &mut dyn Write,
     observe: &mut dyn FnMut(usize, &[WheelEstimate; 4]),
-) -> Result<[FlagCounts; 4], WriteError> {
+) -> Result<[WheelTotals; 4], WriteError> {
     let roads: Vec<String> = config.roads.iter().map(|r| r.name.clone()).collect();
     let CsvRows {
         format, mut filter, ..
@@ -130,7 +130,7 @@ pub fn write_csv(
         drop(formatted);
         let mut order = InOrder::default();
         let mut seq = 0;
-        let counts = identify_in_blocks(log, config, &mut |start, block| {
+        let totals = identify_in_blocks(log, config, &mut |start, block| {
             let keep = block
                 .iter()
                 .enumerate()
@@ -150,9 +150,9 @@ pub fn write_csv(
             order.take(done.try_iter(), w)
         });
         drop(jobs);
-        let counts = counts?;
+        let totals = totals?;
         order.take(done.iter(), w)?;
-        Ok(counts)
+        Ok(totals)
     })
 }
 
@@ -215,7 +215,7 @@ impl InOrder {
     }
 }
 
-/// `log`'s identification as Parquet into `w`; each wheel's flag counts.
+/// `log`'s identification as Parquet into `w`; each wheel's totals (flag counts, torque timing).
 #[cfg(feature = "parquet")]
 pub fn write_parquet<W: Write + Send>(
     log: &Log,
@@ -223,10 +223,10 @@ pub fn write_parquet<W: Write + Send>(
     options: &OutputOptions,
     w: W,
     observe: &mut dyn FnMut(usize, &[WheelEstimate; 4]),
-) -> Result<[FlagCounts; 4], WriteError> {
+) -> Result<[WheelTotals; 4], WriteError> {
     let roads: Vec<String> = config.roads.iter().map(|r| r.name.clone()).collect();
     let mut rows = crate::parquet::ParquetRows::new(options, &roads, log.len(), w)?;
-    let counts = identify_in_blocks(log, config, &mut |start, block| {
+    let totals = identify_in_blocks(log, config, &mut |start, block| {
         for (k, e) in block.iter().enumerate() {
             observe(start + k, e);
             rows.sample(start + k, log.time_s[start + k], e)?;
@@ -234,7 +234,7 @@ pub fn write_parquet<W: Write + Send>(
         Ok(())
     })?;
     rows.finish()?;
-    Ok(counts)
+    Ok(totals)
 }
 
 /// `log`'s identification as Parquet's bytes, on this thread: the bytes [`write_parquet`]
@@ -261,7 +261,7 @@ pub fn identification_parquet(
 }
 
 /// `log`'s identification as `format` into the file at `path` (options shape CSV and
-/// Parquet); each wheel's flag counts. The file is written under a temporary name
+/// Parquet); each wheel's totals (flag counts, torque timing). The file is written under a temporary name
 /// ([`partial_path`]) and renamed to `path` once whole: a write that fails leaves
 /// nothing under the final name, and no temporary file. A `path` that exists and is not
 /// a file (a device such as `/dev/null`, a named pipe) is written straight into: a
@@ -274,7 +274,7 @@ pub fn write_file(
     options: &OutputOptions,
     path: &Path,
     observe: &mut dyn FnMut(usize, &[WheelEstimate; 4]),
-) -> Result<[FlagCounts; 4], WriteError> {
+) -> Result<[WheelTotals; 4], WriteError> {
     // `/dev/stdout` and `/proc/self/fd/N` name whatever a descriptor is, even a file:
     // written into, so that the shell's redirection gets the result.
     let in_place = path.starts_with("/dev") || path.starts_with("/proc");
@@ -283,12 +283,12 @@ pub fn write_file(
         return write_to(log, config, format, options, &target, observe);
     }
     let partial = partial_path(&target);
-    let written = write_to(log, config, format, options, &partial, observe).and_then(|counts| {
+    let written = write_to(log, config, format, options, &partial, observe).and_then(|totals| {
         std::fs::rename(&partial, &target).map_err(|source| WriteError::File {
             file: path.display().to_string(),
             source,
         })?;
-        Ok(counts)
+        Ok(totals)
     });
     if written.is_err() {
         let _ = std::fs::remove_file(&partial);
@@ -312,7 +312,7 @@ fn write_to(
     options: &OutputOptions,
     path: &Path,
     observe: &mut dyn FnMut(usize, &[WheelEstimate; 4]),
-) -> Result<[FlagCounts; 4], WriteError> {
+) -> Result<[WheelTotals; 4], WriteError> {
     let in_file = |source| WriteError::File {
         file: path.display().to_string(),
         source,
@@ -321,16 +321,16 @@ fn write_to(
         let truth = options.truth.as_deref();
         let (bytes, estimator) = crate::mf4::identification_mf4(log, config, truth, observe)?;
         std::fs::write(path, bytes).map_err(in_file)?;
-        return Ok(estimator.flag_counts());
+        return Ok(estimator.totals());
     }
     let mut w = BufWriter::new(std::fs::File::create(path).map_err(in_file)?);
-    let counts = match format {
+    let totals = match format {
         #[cfg(feature = "parquet")]
         ResultFormat::Parquet => write_parquet(log, config, options, &mut w, observe)?,
         _ => write_csv(log, config, options.clone(), &mut w, observe)?,
     };
     w.flush().map_err(in_file)?;
-    Ok(counts)
+    Ok(totals)
 }
 
 /// Each log's result file in a batch: its stem in `dir` (`-2`, `-3`, … where stems
@@ -363,22 +363,24 @@ pub fn identify_to_file(
 ) -> Result<[WheelSummary; 4], WriteError> {
     let roads = config.roads.len();
     let mut tallies = Wheel::ALL.map(|_| WheelTally::new(roads));
-    write_file(log, config, format, options, path, &mut |i, estimates| {
+    let totals = write_file(log, config, format, options, path, &mut |i, estimates| {
         for (tally, e) in tallies.iter_mut().zip(estimates) {
             tally.add(log.time_s[i], e);
         }
     })?;
-    Ok(tallies.map(WheelTally::summary))
+    Ok(std::array::from_fn(|w| {
+        std::mem::take(&mut tallies[w]).summary(totals[w].torque_timing)
+    }))
 }
 
 /// Runs the estimator over `log` on its own thread, handing its estimates to `take` on
-/// this one in blocks of [`BLOCK`] samples; each wheel's flag counts. The first error
+/// this one in blocks of [`BLOCK`] samples; each wheel's totals (flag counts, torque timing). The first error
 /// `take` returns stops the writing and is returned.
 fn identify_in_blocks(
     log: &Log,
     config: &Config,
     take: &mut Take<'_>,
-) -> Result<[FlagCounts; 4], WriteError> {
+) -> Result<[WheelTotals; 4], WriteError> {
     config.validate()?;
     let (send, receive) = mpsc::sync_channel::<Vec<[WheelEstimate; 4]>>(4);
     std::thread::scope(|scope| {
@@ -406,6 +408,6 @@ fn identify_in_blocks(
             .join()
             .map_err(|_| WriteError::EstimatorStopped)??;
         written?;
-        Ok(estimator.flag_counts())
+        Ok(estimator.totals())
     })
 }

@@ -15,7 +15,7 @@ fn time_on_each_road_is_the_truths_within_the_latency() {
     for (i, e) in run.estimates.iter().enumerate() {
         tally.add(t[i], &e[0]);
     }
-    let summary = tally.summary();
+    let summary = tally.summary(None);
     assert_eq!(summary.samples as usize, t.len());
     assert_eq!(summary.duration_s, t[t.len() - 1] - t[0]);
     let truth = &sim.truth[0];

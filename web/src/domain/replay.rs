@@ -88,7 +88,7 @@ impl Replay {
 
     pub fn snapshot(&self) -> Analysis {
         self.builder
-            .snapshot(&self.log.truth, self.estimator.skipped())
+            .snapshot(&self.log.truth, self.estimator.totals())
     }
 }
 

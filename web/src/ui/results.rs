@@ -23,6 +23,7 @@ pub fn ResultTable() -> impl IntoView {
                     <td>{fixed(s.final_optimal_slip, 3)}</td>
                     <td>{percent(Some(s.identified_share), 0)}</td>
                     <td>{percent(s.correct_road_share, 0)}</td>
+                    <td>{fixed(s.torque_timing, 2)}</td>
                 </tr>
             }
         });
@@ -33,7 +34,7 @@ pub fn ResultTable() -> impl IntoView {
     view! {
         <table id="results" class="summary" data-ready=move || result().is_some().to_string()>
             <caption>{caption}</caption>
-            <thead><tr><th>"wheel"</th><th>"recognised road"</th><th>"μmax"</th><th>"s_op"</th><th>"identified"</th><th>"correct road"</th></tr></thead>
+            <thead><tr><th>"wheel"</th><th>"recognised road"</th><th>"μmax"</th><th>"s_op"</th><th>"identified"</th><th>"correct road"</th><th title="Where within each sample interval the logged torque acts, as the log decided it: 0 at the interval's start sample, 0.5 the mean of both ends, 1 at its end (a bus frame of the interval's mean); – with the paper's method or a torque that never moved">"torque timing"</th></tr></thead>
             <tbody>{rows}</tbody>
         </table>
     }

@@ -802,6 +802,8 @@ impl Reply {
                 set(&object, "job", &(*job).into());
                 set(&object, "wheel", &(*wheel as u32).into());
                 set(&object, "skipped", &(*skipped as f64).into());
+                let timing = s.torque_timing.unwrap_or(f64::NAN);
+                set(&object, "torque_timing", &timing.into());
                 // A few figures and names: as JSON (numbers round-trip exactly).
                 if let Some(json) = metrics.as_ref().and_then(|m| serde_json::to_string(m).ok()) {
                     set(&object, "metrics", &JsValue::from_str(&json));
@@ -857,6 +859,11 @@ impl Reply {
             "ready" => Ok(Reply::Ready),
             "result" => {
                 let columns = unpack::<{ WheelSeries::COLUMNS }>(object)?;
+                let mut series = WheelSeries::from_columns(columns);
+                // A number, or NaN for none (an older page's worker sends no field).
+                series.torque_timing = number(object, "torque_timing")
+                    .ok()
+                    .filter(|a| a.is_finite());
                 Ok(Reply::Result {
                     job: index(object, "job")?,
                     wheel: wheel(object)?,
@@ -864,7 +871,7 @@ impl Reply {
                     metrics: text(object, "metrics")
                         .ok()
                         .and_then(|json| serde_json::from_str(&json).ok()),
-                    series: Box::new(WheelSeries::from_columns(columns)),
+                    series: Box::new(series),
                 })
             }
             "parsed" => {
