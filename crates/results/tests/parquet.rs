@@ -156,3 +156,60 @@ fn the_one_thread_parquet_is_the_threaded_one_byte_for_byte() {
         );
     }
 }
+
+/// Rows buffered a block at a time (the CLI's) are the rows buffered a sample at a time
+/// (the browser's), byte for byte, and no row group holds more than
+/// [`roadid_results::parquet::ROW_GROUP_ROWS`] rows, on a log of more rows than a group:
+/// a 10 s identification repeated seven times (280 000 rows, two groups), all rows and
+/// every third sample's (one group).
+#[test]
+fn blocks_and_samples_give_the_same_file_and_row_groups_stay_bounded() {
+    use roadid_results::parquet::ROW_GROUP_ROWS;
+    let run = common::identified("paper-joint-braking", 1, 1000.0);
+    let n = run.estimates.len();
+    let estimates: Vec<[WheelEstimate; 4]> = run.estimates.repeat(7);
+    let time: Vec<f64> = (0..7 * n)
+        .map(|i| run.time[i % n] + 10.0 * (i / n) as f64)
+        .collect();
+    for rows in [Rows::All, Rows::Every(3)] {
+        let options = OutputOptions {
+            rows,
+            ..OutputOptions::default()
+        };
+        let new = || ParquetRows::new(&options, &run.roads, estimates.len(), Vec::new());
+        let mut by_sample = new().expect("a writer");
+        for (i, e) in estimates.iter().enumerate() {
+            by_sample.sample(i, time[i], e).expect("written");
+        }
+        let mut by_block = new().expect("a writer");
+        for start in (0..estimates.len()).step_by(4096) {
+            let end = (start + 4096).min(estimates.len());
+            by_block
+                .block(start, &time[start..end], &estimates[start..end])
+                .expect("written");
+        }
+        let (a, b) = (
+            by_sample.finish().expect("a footer"),
+            by_block.finish().expect("a footer"),
+        );
+        assert!(a == b, "{rows:?}: {} against {} bytes", a.len(), b.len());
+        let file = SerializedFileReader::new(bytes::Bytes::from(a)).expect("a file");
+        let groups: Vec<i64> = file
+            .metadata()
+            .row_groups()
+            .iter()
+            .map(|g| g.num_rows())
+            .collect();
+        let kept = match rows {
+            Rows::Every(k) => 4 * estimates.len().div_ceil(k),
+            _ => 4 * estimates.len(),
+        };
+        assert_eq!(groups.iter().sum::<i64>(), kept as i64, "{rows:?}");
+        let least = if rows == Rows::All { 2 } else { 1 };
+        assert!(groups.len() >= least, "{groups:?}");
+        assert!(
+            groups.iter().all(|&g| g <= ROW_GROUP_ROWS as i64),
+            "{groups:?}"
+        );
+    }
+}
