@@ -61,15 +61,6 @@ impl Buffer {
         }
     }
 
-    fn text(&mut self, v: Option<ByteArray>) {
-        if let Some(defined) = &mut self.defined {
-            defined.push(i16::from(v.is_some()));
-        }
-        if let (Values::Text(values), Some(v)) = (&mut self.values, v) {
-            values.push(v);
-        }
-    }
-
     fn clear(&mut self) {
         match &mut self.values {
             Values::Double(v) => v.clear(),
@@ -124,9 +115,6 @@ pub struct ParquetRows<W: Write + Send> {
     roads: Vec<ByteArray>,
     buffers: Vec<Buffer>,
     rows: usize,
-    /// The rows a block keeps, (sample within the block, wheel): kept between blocks
-    /// for its room.
-    kept: Vec<(usize, usize)>,
     writer: SerializedFileWriter<W>,
 }
 
@@ -181,7 +169,6 @@ impl<W: Write + Send> ParquetRows<W> {
             roads: roads.iter().map(|r| ByteArray::from(r.as_str())).collect(),
             buffers,
             rows: 0,
-            kept: Vec::new(),
             writer,
         })
     }
@@ -193,90 +180,57 @@ impl<W: Write + Send> ParquetRows<W> {
         time: f64,
         estimates: &[WheelEstimate; 4],
     ) -> Result<(), ParquetError> {
-        self.block(i, &[time], std::slice::from_ref(estimates))
-    }
-
-    /// The rows of samples `start..start + estimates.len()` (those the options keep),
-    /// `time_s[k]` the time of sample `start + k`: the same rows as [`ParquetRows::sample`]
-    /// for each in turn, buffered a column at a time.
-    pub fn block(
-        &mut self,
-        start: usize,
-        time_s: &[f64],
-        estimates: &[[WheelEstimate; 4]],
-    ) -> Result<(), ParquetError> {
-        let mut kept = std::mem::take(&mut self.kept);
-        kept.clear();
-        for (k, e) in estimates.iter().enumerate() {
-            let keep = self.filter.keep(start + k, e);
-            kept.extend((0..4).filter(|&w| keep[w]).map(|w| (k, w)));
-        }
-        let mut rest = kept.as_slice();
-        while !rest.is_empty() {
-            let room = ROW_GROUP_ROWS.saturating_sub(self.rows).max(1);
-            let (now, later) = rest.split_at(room.min(rest.len()));
-            self.rows_of(start, time_s, estimates, now);
-            rest = later;
-            if self.rows >= ROW_GROUP_ROWS {
-                self.flush()?;
+        let keep = self.filter.keep(i, estimates);
+        for (k, (e, keep)) in estimates.iter().zip(keep).enumerate() {
+            if keep {
+                self.row((k, i), time, e);
             }
         }
-        self.kept = kept;
+        if self.rows >= ROW_GROUP_ROWS {
+            self.flush()?;
+        }
         Ok(())
     }
 
-    /// Buffers the rows `rows` ((sample within the block, wheel)) of the block of samples
-    /// from `start`, one column after the other.
-    fn rows_of(
-        &mut self,
-        start: usize,
-        time_s: &[f64],
-        estimates: &[[WheelEstimate; 4]],
-        rows: &[(usize, usize)],
-    ) {
-        let estimate = |&(k, w): &(usize, usize)| &estimates[k][w];
+    /// The row of `(wheel, sample)`.
+    fn row(&mut self, (wheel, i): (usize, usize), time: f64, e: &WheelEstimate) {
+        let id = e.identification;
         for buffer in &mut self.buffers {
             match buffer.column {
-                Column::Time => {
-                    for &(k, _) in rows {
-                        buffer.number(time_s.get(k).copied());
-                    }
-                }
+                Column::Time => buffer.number(Some(time)),
                 Column::Wheel | Column::Flags => {
+                    let v = if buffer.column == Column::Wheel {
+                        wheel as i32
+                    } else {
+                        i32::from(e.flags.bits())
+                    };
                     if let Values::Int(values) = &mut buffer.values {
-                        if buffer.column == Column::Wheel {
-                            values.extend(rows.iter().map(|&(_, w)| w as i32));
-                        } else {
-                            values.extend(rows.iter().map(|r| i32::from(estimate(r).flags.bits())));
-                        }
+                        values.push(v);
                     }
                 }
                 Column::Road => {
-                    for r in rows {
-                        let id = estimate(r).identification;
-                        let road = id.and_then(|d| self.roads.get(d.road));
-                        buffer.text(road.cloned());
+                    let road = id.and_then(|d| self.roads.get(d.road));
+                    if let Some(defined) = &mut buffer.defined {
+                        defined.push(i16::from(road.is_some()));
+                    }
+                    if let (Values::Text(values), Some(road)) = (&mut buffer.values, road) {
+                        values.push(road.clone());
                     }
                 }
                 Column::RoadTrue => {
-                    for &(k, w) in rows {
-                        let road = self.options.road_true(w, start + k);
-                        buffer.text(road.map(ByteArray::from));
+                    let road = self.options.road_true(wheel, i);
+                    if let Some(defined) = &mut buffer.defined {
+                        defined.push(i16::from(road.is_some()));
+                    }
+                    if let (Values::Text(values), Some(road)) = (&mut buffer.values, road) {
+                        values.push(ByteArray::from(road));
                     }
                 }
-                Column::MuMaxTrue => {
-                    for &(k, w) in rows {
-                        buffer.number(self.options.mu_max_true(w, start + k));
-                    }
-                }
-                numeric => {
-                    for r in rows {
-                        buffer.number(numeric.number(estimate(r)));
-                    }
-                }
+                Column::MuMaxTrue => buffer.number(self.options.mu_max_true(wheel, i)),
+                numeric => buffer.number(numeric.number(e)),
             }
         }
-        self.rows += rows.len();
+        self.rows += 1;
     }
 
     /// The buffered rows as one row group.

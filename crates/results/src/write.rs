@@ -229,12 +229,9 @@ pub fn write_parquet<W: Write + Send>(
     let totals = identify_in_blocks(log, config, &mut |start, block| {
         for (k, e) in block.iter().enumerate() {
             observe(start + k, e);
+            rows.sample(start + k, log.time_s[start + k], e)?;
         }
-        let times = log
-            .time_s
-            .get(start..start + block.len())
-            .unwrap_or_default();
-        Ok(rows.block(start, times, &block)?)
+        Ok(())
     })?;
     rows.finish()?;
     Ok(totals)
