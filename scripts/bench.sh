@@ -90,10 +90,18 @@ trap 'rm -f "$native" "$wasm" "$sim_native" "$sim_wasm" "$csv_native" "$csv_wasm
 target/release/roadid simulate paper-joint-braking --out "$long/jb.csv"
 python3 scripts/bench/long_log.py "$long/jb.csv" "$long/long.csv"
 target/release/roadid config default >"$long/config.json"
+# numpy for the reference, in the tests' venv (the system's python3 may have none).
+bash scripts/setup-python.sh >/dev/null
+# The wall seconds of one run of a command; a run that fails stops the benchmark (a
+# command substitution does not inherit `set -e`, and a failure's time is no figure).
 seconds() {
   local start end
   start=$(date +%s.%N)
-  "$@" >/dev/null 2>&1
+  if ! "$@" >/dev/null 2>&1; then
+    echo "bench.sh: failed: $*" >&2
+    kill -TERM $$
+    exit 1
+  fi
   end=$(date +%s.%N)
   awk -v a="$start" -v b="$end" 'BEGIN { printf "%.2f", b - a }'
 }
@@ -104,7 +112,7 @@ for run in 1 2 3; do
   csv=$(seconds target/release/roadid identify "$long/long.csv" --out "$long/out.csv")
   parquet=$(seconds target/release/roadid identify "$long/long.csv" --out "$long/out.parquet")
   some=$(seconds target/release/roadid identify "$long/long.csv" --out "$long/some.csv" --columns "$identification")
-  numpy=$(seconds python3 scripts/bench/paper_numpy.py "$long/long.csv" "$long/config.json" "$long/numpy.csv")
+  numpy=$(seconds .tools/venv/bin/python scripts/bench/paper_numpy.py "$long/long.csv" "$long/config.json" "$long/numpy.csv")
   echo "  run $run: CSV $csv s, Parquet $parquet s ($(awk -v t="$parquet" 'BEGIN { printf "%.2f", 2.4 / t }') M wheel-samples/s), CSV of the identification columns $some s, numpy reference $numpy s; numpy/CSV $(awk -v a="$numpy" -v b="$csv" 'BEGIN { printf "%.1f", a / b }')"
 done
 target/release/roadid identify "$long/long.csv" --out "$long/some.parquet" --columns "$identification" 2>/dev/null
@@ -114,6 +122,5 @@ for f in out.csv out.parquet some.csv some.parquet changes.csv; do
 done
 echo
 echo "fleet runs on Dask (roadid.fleet on a LocalCluster; the wheel from scripts/setup-python.sh):"
-bash scripts/setup-python.sh >/dev/null
 target/release/roadid simulate paper-braking --rate 1000 --out "$long/short.csv"
 .tools/venv/bin/python scripts/bench/fleet_scaling.py "$long/long.csv" "$long/short.csv" "$long/fleet"
