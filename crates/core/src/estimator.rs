@@ -209,6 +209,16 @@ struct Previous {
     rolling_torque_nm: f64,
 }
 
+/// What one wheel's run over a log adds up to, beside its estimates.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct WheelTotals {
+    /// How many samples carried each flag.
+    pub flags: FlagCounts,
+    /// Where within each interval the logged torque acts, as the log decided it
+    /// ([`WheelEstimator::torque_timing`]).
+    pub torque_timing: Option<f64>,
+}
+
 /// Streaming estimator of one wheel. Build it from a validated [`Config`].
 #[derive(Debug, Clone)]
 pub struct WheelEstimator {
@@ -293,6 +303,14 @@ impl WheelEstimator {
     /// How many samples so far carried each flag.
     pub fn flag_counts(&self) -> FlagCounts {
         self.flag_counts
+    }
+
+    /// What this wheel's run so far adds up to: its flag counts and torque timing.
+    pub fn totals(&self) -> WheelTotals {
+        WheelTotals {
+            flags: self.flag_counts,
+            torque_timing: self.torque_timing(),
+        }
     }
 
     /// Where within each interval the logged torque acts, as the log has decided it

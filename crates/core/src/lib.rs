@@ -42,11 +42,11 @@ pub mod window;
 pub use batch::{identify_log, identify_wheel, identify_wheels};
 pub use config::{Config, EstimatorParams, VehicleParams};
 pub use error::ConfigError;
-pub use estimator::{Identification, WheelEstimate, WheelEstimator, WheelSample};
+pub use estimator::{Identification, WheelEstimate, WheelEstimator, WheelSample, WheelTotals};
 pub use flags::{FlagCounts, SampleFlags};
 pub use limits::SignalLimits;
 pub use road::{paper_road_table, Road, RoadPeak};
-pub use vehicle::{Estimator, Log, VehicleSample, WheelTotals};
+pub use vehicle::{Estimator, Log, VehicleSample};
 pub use wheel::Wheel;
 
 #[cfg(all(test, target_arch = "wasm32"))]

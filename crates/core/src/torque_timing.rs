@@ -25,8 +25,8 @@
 //! - [`TorqueTiming::found`] is the last α the log itself decided: the share at the
 //!   latest interval whose torque steps outweighed the prior a hundredfold (Σ g² ≥
 //!   [`DECIDED_N2`], so the prior moves it by under 1 % of its distance from ½); `None`
-//!   while they never have. It is what the user is told the log's timing was, and it outlasts
-//!   a quiet end of the log, over which the sums forget.
+//!   while they never have. It is what the user is told the log's timing was, and it
+//!   outlasts a quiet end of the log, over which the sums forget.
 //! - Nothing here is non-finite for finite input; a non-finite interval is not pushed.
 
 use crate::numeric::Decay;
@@ -51,16 +51,16 @@ pub struct TorqueTiming {
     /// The last interval pushed: its F₀ and its ΔT/R [N].
     last: Option<(f64, f64)>,
     decay: Decay,
-    /// See [`TorqueTiming::found`].
-    found: Option<f64>,
+    /// `(Σ d·g, Σ g²)` at the latest interval past [`DECIDED_N2`]: [`TorqueTiming::found`]'s
+    /// α is computed from them when asked, not at every interval.
+    decided: Option<(f64, f64)>,
 }
 
 impl TorqueTiming {
     /// α for the next interval, from the intervals pushed so far.
     #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
     pub fn share(&self) -> f64 {
-        let alpha = (0.5 * PRIOR_N2 - self.sum_dg) / (self.sum_gg + PRIOR_N2);
-        alpha.clamp(0.0, 1.0)
+        alpha(self.sum_dg, self.sum_gg)
     }
 
     /// Weighs an interval of `dt_s` whose force with T(k) is `force_start_n` and whose
@@ -78,7 +78,7 @@ impl TorqueTiming {
             self.sum_dg = keep * self.sum_dg + d * g;
             self.sum_gg = keep * self.sum_gg + g * g;
             if self.sum_gg >= DECIDED_N2 {
-                self.found = Some(self.share());
+                self.decided = Some((self.sum_dg, self.sum_gg));
             }
         }
         self.last = Some((force_start_n, step_n));
@@ -87,13 +87,19 @@ impl TorqueTiming {
     /// The last α the log decided, past the prior's pull; `None` while the torque has
     /// not moved enough for that.
     pub fn found(&self) -> Option<f64> {
-        self.found
+        self.decided.map(|(sum_dg, sum_gg)| alpha(sum_dg, sum_gg))
     }
 
     /// Forgets the last interval, so the next is not paired with it (a refused one).
     pub fn break_chain(&mut self) {
         self.last = None;
     }
+}
+
+/// The closed form's α from the decayed sums `Σ d·g` and `Σ g²`, clamped to [0, 1].
+#[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+fn alpha(sum_dg: f64, sum_gg: f64) -> f64 {
+    ((0.5 * PRIOR_N2 - sum_dg) / (sum_gg + PRIOR_N2)).clamp(0.0, 1.0)
 }
 
 #[cfg(test)]

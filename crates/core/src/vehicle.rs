@@ -8,7 +8,7 @@
 use crate::checks::VehicleChecks;
 use crate::config::Config;
 use crate::error::ConfigError;
-use crate::estimator::{WheelEstimate, WheelEstimator};
+use crate::estimator::{WheelEstimate, WheelEstimator, WheelTotals};
 use crate::flags::FlagCounts;
 pub use crate::log::{Log, VehicleSample};
 use crate::wheel::Wheel;
@@ -54,19 +54,6 @@ impl Estimator {
 
     /// What each wheel's run so far adds up to.
     pub fn totals(&self) -> [WheelTotals; 4] {
-        self.wheels.each_ref().map(|w| WheelTotals {
-            flags: w.flag_counts(),
-            torque_timing: w.torque_timing(),
-        })
+        self.wheels.each_ref().map(WheelEstimator::totals)
     }
-}
-
-/// What one wheel's run over a log adds up to, beside its estimates.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct WheelTotals {
-    /// How many samples carried each flag.
-    pub flags: FlagCounts,
-    /// Where within each interval the logged torque acts, as the log decided it
-    /// ([`WheelEstimator::torque_timing`]).
-    pub torque_timing: Option<f64>,
 }

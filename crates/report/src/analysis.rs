@@ -77,10 +77,7 @@ pub fn analyse_on(
     let sinks = [(fl, wfl), (fr, wfr), (rl, wrl), (rr, wrr)]
         .map(|(s, wheel)| series_sink(s, log, config, wheel));
     let totals = identify_wheels(threads, log, config, sinks)?.totals();
-    let skipped = totals.map(|t| t.flags.skipped());
-    for (s, t) in series.iter_mut().zip(totals) {
-        s.torque_timing = t.torque_timing;
-    }
+    let skipped: [u64; 4] = std::array::from_fn(|w| series[w].record_totals(totals[w]));
     let [fl, fr, rl, rr] = series;
     let wheels = [
         (Arc::new(*fl), skipped[0]),
@@ -143,9 +140,7 @@ impl AnalysisBuilder {
     /// are all of it) and the estimator's `totals` so far.
     pub fn snapshot(&self, truth: &Arc<Truth>, totals: [WheelTotals; 4]) -> Analysis {
         let mut wheels = self.wheels.clone();
-        for (s, t) in wheels.iter_mut().zip(totals) {
-            s.torque_timing = t.torque_timing;
-        }
+        let skipped: [u64; 4] = std::array::from_fn(|w| wheels[w].record_totals(totals[w]));
         Analysis {
             time_s: self.time_s.as_slice().into(),
             vehicle_speed_m_s: self.vehicle_speed_m_s.as_slice().into(),
@@ -154,7 +149,7 @@ impl AnalysisBuilder {
             window_s: self.window_s,
             derived: Derived::default(),
             truth: Truth::share_first(truth, self.len()),
-            skipped: totals.map(|t| t.flags.skipped()),
+            skipped,
         }
     }
 }

@@ -8,7 +8,9 @@
 
 use std::sync::Arc;
 
-use roadid_core::{identify_wheel, Config, ConfigError, Log, SampleFlags, Wheel, WheelEstimate};
+use roadid_core::{
+    identify_wheel, Config, ConfigError, Log, SampleFlags, Wheel, WheelEstimate, WheelTotals,
+};
 
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct WheelSeries {
@@ -100,6 +102,13 @@ impl WheelSeries {
         }
     }
 
+    /// Records the run's `totals` that a series keeps (its torque timing) and gives its
+    /// skipped samples, which the analysis keeps beside it.
+    pub(crate) fn record_totals(&mut self, totals: WheelTotals) -> u64 {
+        self.torque_timing = totals.torque_timing;
+        totals.flags.skipped()
+    }
+
     /// Records one sample's estimate and the wheel's rim speed ω·R.
     pub fn push(&mut self, e: &WheelEstimate, rim_speed_m_s: f64) {
         let id = e.identification;
@@ -181,9 +190,9 @@ pub fn analyse_wheel(
 ) -> Result<(WheelSeries, u64), ConfigError> {
     let mut series = WheelSeries::with_capacity(log.len());
     let sink = series_sink(&mut series, log, config, wheel);
-    let estimator = identify_wheel(log, config, wheel, sink)?;
-    series.torque_timing = estimator.torque_timing();
-    Ok((series, estimator.skipped()))
+    let totals = identify_wheel(log, config, wheel, sink)?.totals();
+    let skipped = series.record_totals(totals);
+    Ok((series, skipped))
 }
 
 /// What records one wheel's estimates into `series`.

@@ -129,8 +129,8 @@ pub fn quantile(sorted: &[f64], q: f64) -> Option<f64> {
 }
 
 /// The summary's header: `log,wheel,status,result,samples,duration_s,identified_share,
-/// updated_share,mu_max_p5,mu_max_median,mu_max_p95,mu_sliding_median,torque_timing`, then `time_on:ROAD` for each road,
-/// `flags:NAME` for each flag, and `error`.
+/// updated_share,mu_max_p5,mu_max_median,mu_max_p95,mu_sliding_median,torque_timing`,
+/// then `time_on:ROAD` for each road, `flags:NAME` for each flag, and `error`.
 pub fn summary_header(roads: &[String]) -> String {
     let mut names: Vec<String> = [
         "log",

@@ -99,9 +99,9 @@ type Take<'a> = dyn FnMut(usize, Vec<[WheelEstimate; 4]>) -> Result<(), WriteErr
 /// Samples per block handed from the estimator to the writer.
 const BLOCK: usize = 4096;
 
-/// `log`'s identification as CSV into `w`; each wheel's totals (flag counts, torque timing). The rows kept are
-/// chosen sample by sample on this thread; blocks of them are formatted on one thread
-/// per core and written in order.
+/// `log`'s identification as CSV into `w`; each wheel's totals (flag counts, torque
+/// timing). The rows kept are chosen sample by sample on this thread; blocks of them are
+/// formatted on one thread per core and written in order.
 pub fn write_csv(
     log: &Log,
     config: &Config,
@@ -215,7 +215,8 @@ impl InOrder {
     }
 }
 
-/// `log`'s identification as Parquet into `w`; each wheel's totals (flag counts, torque timing).
+/// `log`'s identification as Parquet into `w`; each wheel's totals (flag counts, torque
+/// timing).
 #[cfg(feature = "parquet")]
 pub fn write_parquet<W: Write + Send>(
     log: &Log,
@@ -261,12 +262,13 @@ pub fn identification_parquet(
 }
 
 /// `log`'s identification as `format` into the file at `path` (options shape CSV and
-/// Parquet); each wheel's totals (flag counts, torque timing). The file is written under a temporary name
-/// ([`partial_path`]) and renamed to `path` once whole: a write that fails leaves
-/// nothing under the final name, and no temporary file. A `path` that exists and is not
-/// a file (a device such as `/dev/null`, a named pipe) is written straight into: a
-/// rename would replace it (as root, `/dev/null` itself) with a regular file. Through a
-/// symbolic link, the link's target is written and renamed over; the link stays.
+/// Parquet); each wheel's totals (flag counts, torque timing). The file is written under
+/// a temporary name ([`partial_path`]) and renamed to `path` once whole: a write that
+/// fails leaves nothing under the final name, and no temporary file. A `path` that exists
+/// and is not a file (a device such as `/dev/null`, a named pipe) is written straight
+/// into: a rename would replace it (as root, `/dev/null` itself) with a regular file.
+/// Through a symbolic link, the link's target is written and renamed over; the link
+/// stays.
 pub fn write_file(
     log: &Log,
     config: &Config,
@@ -374,8 +376,8 @@ pub fn identify_to_file(
 }
 
 /// Runs the estimator over `log` on its own thread, handing its estimates to `take` on
-/// this one in blocks of [`BLOCK`] samples; each wheel's totals (flag counts, torque timing). The first error
-/// `take` returns stops the writing and is returned.
+/// this one in blocks of [`BLOCK`] samples; each wheel's totals (flag counts, torque
+/// timing). The first error `take` returns stops the writing and is returned.
 fn identify_in_blocks(
     log: &Log,
     config: &Config,
