@@ -1,25 +1,31 @@
 //! Whether an identification can be trusted: the measurement behind issue 21's figures
 //! in `docs/method.md` ("Knowing when it does not know").
 //!
-//! `cargo run --release -p roadid-report --example trust [held-out | held-out-v3 | held-out-v2 | held-out-v1]`
+//! `cargo run --release -p roadid-report --example trust [held-out | held-out-b | held-out-v3 | held-out-v2 | held-out-v1]`
 //!
 //! Runs every simulator scenario (the paper's and the imperfect-data ones) at 1 kHz and
 //! at 100 Hz, over seeds 1–3, each log read as a file of it would be (its channels mapped
-//! by name, a slow or late speed fused with a_x: `roadid_core::fusion`), or with
-//! `held-out` the held-out set: scenarios on tyres and sensors no default was tuned on,
-//! seeds 4001–4003. The same scenarios with seeds 3001–3003 (`held-out-v3`) were the
-//! held-out set until a rule (a `force_lag` flag) was dropped after a look at them, and
-//! with seeds 2001–2003 (`held-out-v2`) until the `force_outlier` bound's update interval
-//! was chosen after a look at them; `held-out-v1` (other scenarios, seeds 1001–1003) was
-//! looked at once while the first rules were made: all are development data now (see
-//! `docs/method.md`). For the default configuration and
-//! the paper's plain method, side by side on the same logs, it prints per scenario and
-//! over all four wheels:
+//! by name, a slow or late speed fused with a_x: `roadid_core::fusion`), or a held-out
+//! set: with `held-out` seven scenarios on tyres and sensors no default was tuned on,
+//! seeds 4001–4003; with `held-out-b` seven more of other tyres and sensors, seeds
+//! 5001–5003, defined before their first run. The first set's scenarios with seeds
+//! 3001–3003 (`held-out-v3`) were the held-out set until a rule (a `force_lag` flag) was
+//! dropped after a look at them, and with seeds 2001–2003 (`held-out-v2`) until the
+//! `force_outlier` bound's update interval was chosen after a look at them;
+//! `held-out-v1` (other scenarios, seeds 1001–1003) was looked at once while the first
+//! rules were made: all are development data now (see `docs/method.md`). For the
+//! default configuration and the paper's plain method, side by side on the same logs, it
+//! prints per scenario and over all four wheels:
 //! - `shown`: the share of samples that carry an identification (held or new);
 //! - `wrong`: of those, the share more than 0.1 off the true μmax (confident-wrong);
 //! - `band`: of those, the share whose [mu_max_lo, mu_max_hi] holds the true μmax;
 //! - `hit`: where the true slip over the last T reached half the true s_op, the share
-//!   identified within 0.1 of the truth (`-` where it never did);
+//!   identified within 0.1 of the truth (`-` where it never did); `rolling` the same
+//!   over those samples whose wheel is not truly locked (braked at a true slip of
+//!   `LOCK_SLIP` or more), since a locked wheel's torque is the brake's and no μmax can
+//!   be identified from it;
+//! - `missed`: the excited samples not identified right, as shares of them, by why:
+//!   shown but wrong, or the first flag of `MISS_REASONS` they carry;
 //! - `lock`, `fbal`, `outl`: the shares of samples flagged `wheel_locked`,
 //!   `force_balance` and `force_outlier`;
 //! - `cal`: the calibration curve, over the whole set: for confidence in [0.3, 0.5),
@@ -28,6 +34,7 @@
 //!   its first identification within 0.1 of the new road (`-` without a change; `never`
 //!   counts the changes after which the wheel was excited but never right).
 
+use roadid_core::sliding::LOCK_SLIP;
 use roadid_core::{identify_log, Config, SampleFlags, WheelEstimate};
 use roadid_io::log::log_from_table;
 use roadid_sim::tyre::{Surface, Track, TyreModel};
@@ -43,6 +50,11 @@ struct Tally {
     in_band: usize,
     excited: usize,
     hits: usize,
+    /// The excited samples whose wheel is not truly locked (braked at a true slip of
+    /// [`LOCK_SLIP`] or more), and of those the hits: a locked wheel's torque is the
+    /// brake's, so no μmax can come of it.
+    excited_rolling: usize,
+    hits_rolling: usize,
     locked: usize,
     balance: usize,
     outliers: usize,
@@ -51,7 +63,24 @@ struct Tally {
     missed: usize,
     /// Per confidence bin of [`CONFIDENCE_BINS`]: (shown, right).
     calibration: [(usize, usize); 4],
+    /// The excited samples not identified right, by why: [`MISS_REASONS`].
+    misses: [usize; MISS_REASONS.len()],
 }
+
+/// Why an excited sample was not identified right: shown but wrong, or the first of
+/// these flags it carries, or `other` (another flag, or none: not yet identified, or
+/// the held identification dropped).
+const MISS_REASONS: [(SampleFlags, &str); 9] = [
+    (SampleFlags::empty(), "wrong"),
+    (SampleFlags::WHEEL_LOCKED, "locked"),
+    (SampleFlags::LOW_SPEED, "slow"),
+    (SampleFlags::LOW_EXCITATION, "lowexc"),
+    (SampleFlags::FORCE_BALANCE, "balance"),
+    (SampleFlags::STALE_INPUT, "stale"),
+    (SampleFlags::LOW_RATE, "rate"),
+    (SampleFlags::TORQUE_SCALED, "scaled"),
+    (SampleFlags::empty(), "other"),
+];
 
 /// The calibration curve's confidence bins' lower edges.
 const CONFIDENCE_BINS: [f64; 4] = [0.3, 0.5, 0.7, 0.9];
@@ -97,6 +126,14 @@ impl Tally {
                     excited_since = true;
                     self.excited += 1;
                     self.hits += usize::from(right);
+                    let locked = truth.fx_n[i] < 0.0 && truth.slip[i] >= LOCK_SLIP;
+                    if !locked {
+                        self.excited_rolling += 1;
+                        self.hits_rolling += usize::from(right);
+                    }
+                    if !right {
+                        self.misses[miss_reason(e)] += 1;
+                    }
                 }
                 if let Some(since) = change.filter(|_| right && e.updated) {
                     let lat = t - since;
@@ -117,16 +154,32 @@ impl Tally {
             (&mut self.in_band, other.in_band),
             (&mut self.excited, other.excited),
             (&mut self.hits, other.hits),
+            (&mut self.excited_rolling, other.excited_rolling),
+            (&mut self.hits_rolling, other.hits_rolling),
             (&mut self.locked, other.locked),
             (&mut self.balance, other.balance),
             (&mut self.outliers, other.outliers),
         ] {
             *a += b;
         }
+        for (t, c) in self.misses.iter_mut().zip(other.misses) {
+            *t += c;
+        }
         for (t, c) in self.calibration.iter_mut().zip(other.calibration) {
             t.0 += c.0;
             t.1 += c.1;
         }
+    }
+
+    /// The excited samples' misses by reason, as shares of the excited samples.
+    fn miss_line(&self) -> String {
+        let parts: Vec<String> = MISS_REASONS
+            .iter()
+            .zip(&self.misses)
+            .filter(|(_, &n)| n > 0)
+            .map(|((_, name), &n)| format!("{name} {:.0}%", 100.0 * n as f64 / self.excited as f64))
+            .collect();
+        format!("missed {}", parts.join(", "))
     }
 
     /// The calibration curve: each bin's share right, and its count.
@@ -160,16 +213,28 @@ impl Tally {
             _ => "never".to_string(),
         };
         format!(
-            "shown {} wrong {} band {} hit {} lock {} fbal {} outl {} lat {latency}",
+            "shown {} wrong {} band {} hit {} rolling {} lock {} fbal {} outl {} lat {latency}",
             share(self.shown, self.samples),
             share(self.wrong, self.shown),
             share(self.in_band, self.shown),
             share(self.hits, self.excited),
+            share(self.hits_rolling, self.excited_rolling),
             share(self.locked, self.samples),
             share(self.balance, self.samples),
             share(self.outliers, self.samples),
         )
     }
+}
+
+/// The index in [`MISS_REASONS`] of why `e`, excited, was not identified right.
+fn miss_reason(e: &WheelEstimate) -> usize {
+    if e.identification.is_some() {
+        return 0;
+    }
+    MISS_REASONS[1..]
+        .iter()
+        .position(|&(flag, _)| e.flags.intersects(flag))
+        .map_or(MISS_REASONS.len() - 1, |i| i + 1)
 }
 
 fn mf(mu_max: f64, optimal_slip: f64, shape: f64) -> Surface {
@@ -257,6 +322,70 @@ fn held_out() -> Vec<Scenario> {
     ]
 }
 
+/// The second held-out set: seven scenarios of new tyres and sensors, defined on
+/// 2026-12-21 before their first run (after the forgetting time's choice), seeds
+/// 5001–5003. Never tuned on.
+fn held_out_b() -> Vec<Scenario> {
+    let bus = |rate_hz: f64, gain: f64| SensorModel {
+        can_rate_hz: Some(rate_hz),
+        torque_gain: gain,
+        ..SensorModel::IDEAL
+    };
+    vec![
+        with(
+            "heldb-abs-mf-c1.65",
+            "paper-braking",
+            Track::uniform(mf(1.0, 0.13, 1.65)),
+            bus(50.0, 1.07),
+        ),
+        with(
+            "heldb-abs-brush-can",
+            "snow-braking",
+            Track::uniform(brush(0.6, 18.0)),
+            bus(100.0, 1.0),
+        ),
+        with(
+            "heldb-dry-to-wet",
+            "paper-joint-braking",
+            Track::joint(vec![
+                (f64::NEG_INFINITY, mf(1.1, 0.16, 1.8)),
+                (25.0, mf(0.55, 0.09, 1.5)),
+            ]),
+            SensorModel {
+                accel_bias_m_s2: -0.08,
+                ..SensorModel::IDEAL
+            },
+        ),
+        with(
+            "heldb-rwd-mf",
+            "rwd-wet-traction",
+            Track::uniform(mf(0.5, 0.1, 1.5)),
+            SensorModel::IDEAL,
+        ),
+        with(
+            "heldb-locked-brush",
+            "locked-wheel-stop",
+            Track::uniform(brush(0.7, 20.0)),
+            SensorModel::IDEAL,
+        ),
+        with(
+            "heldb-production",
+            "production-abs",
+            Track::uniform(mf(0.95, 0.12, 1.6)),
+            SensorModel {
+                torque_gain: 0.88,
+                ..SensorModel::PRODUCTION
+            },
+        ),
+        with(
+            "heldb-mild-mf",
+            "mild-wet-braking",
+            Track::uniform(mf(0.7, 0.11, 1.7)),
+            SensorModel::IDEAL,
+        ),
+    ]
+}
+
 /// The first held-out set, looked at once while the rules were made.
 fn held_out_v1() -> Vec<Scenario> {
     let gain = |g: f64| SensorModel {
@@ -315,6 +444,7 @@ fn held_out_v1() -> Vec<Scenario> {
 fn main() {
     let (set, seeds): (Vec<Scenario>, [u64; 3]) = match std::env::args().nth(1).as_deref() {
         Some("held-out") => (held_out(), [4001, 4002, 4003]),
+        Some("held-out-b") => (held_out_b(), [5001, 5002, 5003]),
         Some("held-out-v3") => (held_out(), [3001, 3002, 3003]),
         Some("held-out-v2") => (held_out(), [2001, 2002, 2003]),
         Some("held-out-v1") => (held_out_v1(), [1001, 1002, 1003]),
@@ -347,6 +477,9 @@ fn main() {
             }
             for ((name, _), (tally, total)) in configs.iter().zip(tallies.iter().zip(&mut totals)) {
                 println!("{:22} {name:8} {}", s.name, tally.line());
+                if tally.excited > tally.hits {
+                    println!("{:22} {name:8} {}", "", tally.miss_line());
+                }
                 total.add_counts(tally);
             }
         }
