@@ -122,9 +122,11 @@ pub struct EstimatorParams {
 /// slips of a parking-lot creep are mostly noise (`docs/method.md`).
 pub const DEFAULT_MIN_SPEED_M_S: f64 = 3.0;
 
-/// The default τ: λ = 0.95 at 1 kHz, the paper-method's measured λ, as a time:
-/// −1 ms / ln 0.95.
-pub const DEFAULT_FORGETTING_TIME_S: f64 = 0.019496;
+/// The default τ: λ = 0.9 at 1 kHz, as a time: −1 ms / ln 0.9. On clean logs λ 0.9 and
+/// 0.95 score alike; on ABS stops through a bus, on tyres unlike the table's, the
+/// shorter memory lags the force less and flattens its peaks less (`docs/method.md`,
+/// "The RLS's memory").
+pub const DEFAULT_FORGETTING_TIME_S: f64 = 0.009491;
 
 impl Default for EstimatorParams {
     /// roadid's best measured configuration (`docs/method.md`, "Defaults"): the paper's

@@ -81,6 +81,12 @@ pub const MIN_LOAD_FRACTION: f64 = 0.05;
 pub const BAND_SIGMAS: f64 = 2.0;
 pub const BAND_NOISE_FLOOR: f64 = 0.01;
 pub const BAND_NOISE_FLOOR_MU: f64 = 0.1;
+/// The least time over which the band takes μ's noise to be correlated \[s\]: the RLS's
+/// memory τ where that is longer. μ's error against the simulator's is correlated over
+/// 10–24 ms on most wheels of the development set with τ = 9.5 ms (its integrated
+/// autocorrelation time; `docs/method.md`, "The RLS's memory"): the sensors' bus
+/// frames and the wheel's own dynamics correlate it beyond the RLS's memory.
+pub const BAND_CORRELATION_TIME_S: f64 = 0.0195;
 /// The least half-width of a band: no μmax is claimed finer than this.
 pub const BAND_MIN_HALF_WIDTH: f64 = 0.02;
 /// A held identification is dropped once the window's largest |μ| exceeds its band's
@@ -226,7 +232,8 @@ pub struct WheelEstimator {
     wheel_radius_m: f64,
     params: EstimatorParams,
     peaks: Vec<RoadPeak>,
-    /// The samples over which μ's noise is correlated: the RLS memory, 1/(1 − λ) or τ/Δt.
+    /// The samples over which μ's noise is correlated: the RLS memory, 1/(1 − λ), or
+    /// τ/Δt with τ at least [`BAND_CORRELATION_TIME_S`].
     correlation_samples: f64,
     /// λ = exp(−Δt/τ) of the last interval.
     forgetting: Decay,
@@ -545,7 +552,7 @@ impl WheelEstimator {
         let tau = self.params.forgetting_time_s;
         let fx = if tau > 0.0 {
             let lambda = self.forgetting.at(start.dt_s, tau);
-            self.correlation_samples = (tau / start.dt_s).max(1.0);
+            self.correlation_samples = (tau.max(BAND_CORRELATION_TIME_S) / start.dt_s).max(1.0);
             self.rls.update_forgetting(phi, y, lambda)
         } else {
             self.rls.update(phi, y)

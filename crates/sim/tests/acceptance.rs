@@ -262,9 +262,10 @@ fn a_locked_wheel_reports_its_sliding_friction_not_mu_max() {
 /// start (the paper's method); the torque's timing found from the log takes its end. The
 /// RLS force's RMS error against the simulator's tyre force (the interval's mean of it),
 /// all wheels while above 5 m/s, seeds 1–3: at 100 Hz the timing must cut it by more
-/// than 1.6× (measured: 320 → 162 N; the wheel model's own interval force, before the
-/// RLS, 616 → 65 N on the front left); at 1 kHz, where the choice hardly matters, not
-/// raise it by 2 % (136 → 132 N).
+/// than 1.6× (measured: 392 → 103 N with the default τ of 9.5 ms, 320 → 162 N with 19.5
+/// ms; the wheel model's own interval force, before the RLS, 616 → 65 N on the front
+/// left); at 1 kHz, where the choice hardly matters, not raise it by 2 % (77 → 72 N;
+/// 136 → 132 N with 19.5 ms).
 #[test]
 fn the_torques_timing_found_from_the_log_keeps_the_force_at_100_hz() {
     let rms = |rate_hz: f64, adapt: bool| {
@@ -292,4 +293,40 @@ fn the_torques_timing_found_from_the_log_keeps_the_force_at_100_hz() {
     assert!(timed_100 < paper_100 / 1.6, "{paper_100} → {timed_100} N");
     let (paper_1k, timed_1k) = (rms(1000.0, false), rms(1000.0, true));
     assert!(timed_1k < 1.02 * paper_1k, "{paper_1k} → {timed_1k} N");
+}
+
+/// Issue 21, the RLS's memory: under an ABS that sweeps the slip through the peak in a
+/// cycle of about 0.1 s, behind 100 Hz CAN, the RLS's μ falls short of the tyre's where the
+/// true slip is near the peak (0.7–1.5 × s_op), by what its memory averages away. On
+/// `production-abs` (1 kHz, the rear wheels, seeds 1–3) the default τ of 9.5 ms must
+/// leave at most two thirds of the mean shortfall that 19.5 ms, the former default,
+/// leaves (measured: 0.175 → 0.096, on a tyre of peak 1.15).
+#[test]
+fn a_shorter_memory_follows_the_abs_cycles_peaks() {
+    let shortfall = |tau_s: f64| {
+        let (mut sum, mut n) = (0.0, 0usize);
+        let mut config = Config::default();
+        config.estimator.forgetting_time_s = tau_s;
+        for seed in SEEDS {
+            let (sim, out) = run("production-abs", seed, &config);
+            for (i, estimates) in out.iter().enumerate() {
+                for w in [Wheel::RearLeft, Wheel::RearRight] {
+                    let truth = &sim.truth[w as usize];
+                    let near_peak = (0.7..=1.5).contains(&(truth.slip[i] / truth.optimal_slip[i]));
+                    let flagged = estimates[w as usize].flags.intersects(SampleFlags::NO_MU);
+                    if let (Some(mu), true, false) = (estimates[w as usize].mu, near_peak, flagged)
+                    {
+                        sum += (truth.fx_n[i] / truth.fz_n[i]).abs() - mu.abs();
+                        n += 1;
+                    }
+                }
+            }
+        }
+        sum / n as f64
+    };
+    let (former, default) = (
+        shortfall(0.019496),
+        shortfall(Config::default().estimator.forgetting_time_s),
+    );
+    assert!(default < 2.0 / 3.0 * former, "{former} → {default}");
 }

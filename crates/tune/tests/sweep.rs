@@ -61,8 +61,8 @@ fn the_defaults_rank_where_direct_runs_put_them() {
     let grid = grid();
     let cells = grid.cells(&base).unwrap();
     assert_eq!(cells.len(), 9);
-    // The default (λ 0.95, T 0.2) is a cell of the grid: the 5th, λ slowest. A swept λ is
-    // per sample, so the cell has the forgetting time off (τ = 19.5 ms is λ 0.95 at 1 kHz).
+    // The base's own per-sample λ 0.95 and T 0.2 are a cell of the grid: the 5th, λ
+    // slowest. A swept λ is per sample, so the cell has the forgetting time off.
     let default_cell = 4;
     assert_eq!((cells[4].forgetting_factor, cells[4].window_s), (0.95, 0.2));
     let mut per_sample = base.clone();
