@@ -37,9 +37,10 @@
 //!   new identification (the RLS keeps tracking). A normal load below
 //!   [`MIN_LOAD_FRACTION`] of the static load gives no μ (lifted wheel).
 //! - The identification is updated only when the sample carries no flag of
-//!   [`SampleFlags::NO_IDENTIFICATION`], its slip is ≥ `min_slip`, the window's
-//!   confidence is ≥ `min_confidence`, with `require_full_window` the window is full
-//!   (samples without a break for T), and with `max_band_width` > 0 the window's μmax
+//!   [`SampleFlags::NO_IDENTIFICATION`], its slip is ≥ `min_slip`, with
+//!   `require_full_window` the window is full (samples without a break for T), the
+//!   window's confidence is ≥ `min_confidence` (else `ambiguous`: the two best roads fit
+//!   about as well), and with `max_band_width` > 0 the window's μmax
 //!   band ([`crate::window::RecognitionWindow::band`]) is at most that wide (else
 //!   `low_excitation`); otherwise the last one is held. Before the first,
 //!   `identification` is `None` and `target_slip` is the grippiest road's s_op (dry
@@ -561,7 +562,7 @@ impl WheelEstimator {
     }
 
     /// Window bookkeeping and the identification update: whether it was updated, and
-    /// `low_excitation` where the band was too wide to.
+    /// `ambiguous` below the ambiguity gate, `low_excitation` where the band was too wide.
     #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
     fn recognise(
         &mut self,
@@ -601,10 +602,11 @@ impl WheelEstimator {
         let Some(fit) = self.window.fit() else {
             return NOT;
         };
-        if fit.confidence < self.params.min_confidence
-            || (self.params.require_full_window && !fit.full)
-        {
+        if self.params.require_full_window && !fit.full {
             return NOT;
+        }
+        if fit.confidence < self.params.min_confidence {
+            return (false, SampleFlags::AMBIGUOUS);
         }
         let peak = self.peaks[fit.best_road];
         let excited = fit.max_slip >= self.params.continuous_min_excitation * peak.optimal_slip;

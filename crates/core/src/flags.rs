@@ -20,7 +20,9 @@
 //!   but leave its μ in the window: `low_speed` (below `min_speed_m_s`: no slip),
 //!   `stale_input` (the vehicle speed has not changed for longer than a sensor that
 //!   works would hold it), `low_rate` (too few samples per window), `low_excitation`
-//!   (the window cannot tell roads of different μmax apart: [`crate::window`]'s band).
+//!   (the window cannot tell roads of different μmax apart: [`crate::window`]'s band),
+//!   `ambiguous` (the window's two best roads fit within the ambiguity gate,
+//!   `min_confidence`: either could be the road).
 //! - `torque_scaled` says the wheels' torques were scaled by the force balance's fitted
 //!   gain ([`crate::checks`]); it informs and blocks nothing.
 //! - `held` means the identification shown was not updated at this sample.
@@ -62,11 +64,13 @@ bitflags! {
         /// The wheel model's force over the interval, the RLS's measurement, is beyond
         /// twice any tyre force: the RLS was not updated with it.
         const FORCE_OUTLIER = 1 << 12;
+        /// The window's two best roads fit within the ambiguity gate: no identification.
+        const AMBIGUOUS = 1 << 13;
     }
 }
 
 /// Each flag and its name, in the order [`SampleFlags::names`] gives them.
-pub const FLAG_NAMES: [(SampleFlags, &str); 13] = [
+pub const FLAG_NAMES: [(SampleFlags, &str); 14] = [
     (SampleFlags::MISSING_INPUT, "missing_input"),
     (SampleFlags::OUT_OF_RANGE, "out_of_range"),
     (SampleFlags::TIME_NOT_INCREASING, "time_not_increasing"),
@@ -80,6 +84,7 @@ pub const FLAG_NAMES: [(SampleFlags, &str); 13] = [
     (SampleFlags::LOW_EXCITATION, "low_excitation"),
     (SampleFlags::TORQUE_SCALED, "torque_scaled"),
     (SampleFlags::FORCE_OUTLIER, "force_outlier"),
+    (SampleFlags::AMBIGUOUS, "ambiguous"),
 ];
 
 /// The flags that are counted ([`FlagCounts`]): all but `held`, in [`FLAG_NAMES`] order.
@@ -114,7 +119,8 @@ impl SampleFlags {
         .union(SampleFlags::LOW_SPEED)
         .union(SampleFlags::STALE_INPUT)
         .union(SampleFlags::LOW_RATE)
-        .union(SampleFlags::LOW_EXCITATION);
+        .union(SampleFlags::LOW_EXCITATION)
+        .union(SampleFlags::AMBIGUOUS);
 
     /// The flags [`crate::checks::VehicleChecks`] raises for all four wheels.
     pub const VEHICLE: SampleFlags = SampleFlags::FORCE_BALANCE

@@ -92,7 +92,7 @@ fn each_road_is_recognised_and_its_force_found() {
         assert_eq!(id.road, road, "{}", config.roads[road].name);
         assert!((id.mu_max_table - peak.mu_max).abs() < 1e-12);
         // The default reports the continuous k·μmax. k is fitted to the RLS's μ, which lags
-        // the ramp by ≈ 1/(1 − λ) = 20 samples: within the 2 % the force check allows.
+        // the ramp by about τ/Δt ≈ 10 samples: within the 2 % the force check allows.
         assert!(
             (id.mu_max - peak.mu_max).abs() < 0.02 * peak.mu_max,
             "{}: {} vs {}",
@@ -308,6 +308,39 @@ fn irregular_sampling_uses_each_interval() {
     assert_eq!(last.identification.unwrap().road, 5);
     let want = -config.roads[5].mu(last.slip.unwrap()) * last.fz_n.unwrap();
     assert!((last.fx_n.unwrap() - want).abs() < 0.02 * want.abs());
+}
+
+/// A table with one road twice (the second a copy under another name): the two best
+/// roads fit exactly alike, so the confidence 1 − best/second is 0, under the default's
+/// ambiguity gate at every sample. No sample identifies, and each one that would have is
+/// flagged `ambiguous`; without the gate (the paper's method) the same log identifies.
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
+fn two_roads_alike_are_ambiguous_not_identified() {
+    let mut config = Config::default();
+    let mut twin = config.roads[2].clone();
+    twin.name = format!("{} (copy)", twin.name);
+    config.roads.push(twin);
+    let peak = config.roads[2].peak();
+    let log = braking_log(&config, 2, 0.02, peak.optimal_slip * 1.5, 2000, |_| 1e-3);
+    let out = run(&log, &config);
+    assert!(out.iter().all(|e| e[0].identification.is_none()));
+    let ambiguous = out
+        .iter()
+        .filter(|e| e[0].flags.contains(SampleFlags::AMBIGUOUS))
+        .count();
+    // The slip passes min_slip 0.03 within the first 120 samples and the window is full
+    // after T = 0.2 s: from the 200th sample on, every one reaches the gate.
+    assert!(ambiguous >= 1700, "{ambiguous} of {}", out.len());
+    let paper = Config {
+        roads: config.roads.clone(),
+        ..Config::paper()
+    };
+    let out = run(&log, &paper);
+    let last = out.last().unwrap()[0];
+    assert!(last.identification.is_some());
+    assert!(out
+        .iter()
+        .all(|e| !e[0].flags.contains(SampleFlags::AMBIGUOUS)));
 }
 
 #[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]

@@ -70,7 +70,7 @@ struct Tally {
 /// Why an excited sample was not identified right: shown but wrong, or the first of
 /// these flags it carries, or `other` (another flag, or none: not yet identified, or
 /// the held identification dropped).
-const MISS_REASONS: [(SampleFlags, &str); 9] = [
+const MISS_REASONS: [(SampleFlags, &str); 10] = [
     (SampleFlags::empty(), "wrong"),
     (SampleFlags::WHEEL_LOCKED, "locked"),
     (SampleFlags::LOW_SPEED, "slow"),
@@ -78,6 +78,7 @@ const MISS_REASONS: [(SampleFlags, &str); 9] = [
     (SampleFlags::FORCE_BALANCE, "balance"),
     (SampleFlags::STALE_INPUT, "stale"),
     (SampleFlags::LOW_RATE, "rate"),
+    (SampleFlags::AMBIGUOUS, "ambiguous"),
     (SampleFlags::TORQUE_SCALED, "scaled"),
     (SampleFlags::empty(), "other"),
 ];
