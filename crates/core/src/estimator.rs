@@ -49,7 +49,10 @@
 //!   from the same torque, mass and radius the balance has found wrong. So does a |μ|,
 //!   entering the window after the identification was made, above its band's top by
 //!   [`CONTRADICTION_MARGIN`]: the road gives more friction than it allows.
-//! - A band is at least ±[`BAND_MIN_HALF_WIDTH`] about its μmax.
+//! - A band is at least ±[`BAND_MIN_HALF_WIDTH`] about its μmax, and with
+//!   `plausibility_rules` the band reported is at least 2 × [`BAND_SHAPE_FLOOR`] of it
+//!   wide, about its middle: the shape error of the table's curves, which
+//!   `max_band_width` does not count.
 //! - With `max_band_width` > 0, the window must also reach
 //!   `continuous_min_excitation` × the largest s_op among the band's roads and the
 //!   recognised one: below, some road the samples fit has not shown its peak, so its
@@ -88,6 +91,12 @@ pub const BAND_NOISE_FLOOR_MU: f64 = 0.1;
 /// autocorrelation time; `docs/method.md`, "The RLS's memory"): the sensors' bus
 /// frames and the wheel's own dynamics correlate it beyond the RLS's memory.
 pub const BAND_CORRELATION_TIME_S: f64 = 0.0195;
+/// The least half-width of a reported band as a share of its μmax: the table's scaled
+/// curves put μmax on a tyre of another shape no closer than this for 90 % of Magic
+/// Formula tyres swept past their peak, before any noise (`scripts/analysis/
+/// shape_error.py`: p90 8.3 %; `docs/method.md`, "The table's shapes"). More excitation
+/// cannot narrow it, so `max_band_width` does not count it.
+pub const BAND_SHAPE_FLOOR: f64 = 0.08;
 /// The least half-width of a band: no μmax is claimed finer than this.
 pub const BAND_MIN_HALF_WIDTH: f64 = 0.02;
 /// A held identification is dropped once the window's largest |μ| exceeds its band's
@@ -637,6 +646,11 @@ impl WheelEstimator {
         if limit > 0.0 && !(band.width() <= limit && every_peak_shown) {
             return (false, SampleFlags::LOW_EXCITATION);
         }
+        let band = if rules {
+            band.at_least(BAND_SHAPE_FLOOR * mu_max)
+        } else {
+            band
+        };
         self.seen_since_update = 0.0;
         self.identification = Some(Identification {
             road: fit.best_road,

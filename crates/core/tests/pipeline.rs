@@ -310,6 +310,40 @@ fn irregular_sampling_uses_each_interval() {
     assert!((last.fx_n.unwrap() - want).abs() < 0.02 * want.abs());
 }
 
+/// The reported band carries the table's shape error: on clean braking on each table
+/// road, at least 2 × 8 % of μmax wide (`BAND_SHAPE_FLOOR`), and 2 × 0.02 at the least
+/// (`BAND_MIN_HALF_WIDTH`), holding μmax. The paper's method, without the plausibility
+/// rules, reports the window's noise band alone: on such a log narrower wherever 8 % of
+/// μmax is above 0.02.
+#[wasm_bindgen_test::wasm_bindgen_test(unsupported = test)]
+fn the_band_carries_the_tables_shape_error() {
+    let config = Config::default();
+    let paper = Config::paper();
+    for road in 0..config.roads.len() {
+        let peak = config.roads[road].peak();
+        let log = braking_log(&config, road, 0.02, peak.optimal_slip * 1.5, 2000, |_| 1e-3);
+        let id = run(&log, &config).last().unwrap()[0]
+            .identification
+            .unwrap();
+        let width = id.mu_max_hi - id.mu_max_lo;
+        let name = &config.roads[road].name;
+        let floor = (2.0 * 0.08 * id.mu_max).max(0.04);
+        assert!(width >= floor - 1e-12, "{name}: {width}");
+        assert!(
+            id.mu_max_lo <= id.mu_max && id.mu_max <= id.mu_max_hi,
+            "{name}"
+        );
+        let paper_id = run(&log, &paper).last().unwrap()[0].identification.unwrap();
+        let paper_width = paper_id.mu_max_hi - paper_id.mu_max_lo;
+        if 0.08 * id.mu_max > 0.02 {
+            assert!(
+                paper_width < width,
+                "{name}: paper {paper_width}, default {width}"
+            );
+        }
+    }
+}
+
 /// A table with one road twice (the second a copy under another name): the two best
 /// roads fit exactly alike, so the confidence 1 − best/second is 0, under the default's
 /// ambiguity gate at every sample. No sample identifies, and each one that would have is
