@@ -91,11 +91,12 @@ pub const BAND_NOISE_FLOOR_MU: f64 = 0.1;
 /// autocorrelation time; `docs/method.md`, "The RLS's memory"): the sensors' bus
 /// frames and the wheel's own dynamics correlate it beyond the RLS's memory.
 pub const BAND_CORRELATION_TIME_S: f64 = 0.0195;
-/// The least half-width of a reported band as a share of its μmax: the table's scaled
-/// curves put μmax on a tyre of another shape no closer than this for 90 % of Magic
-/// Formula tyres swept past their peak, before any noise (`scripts/analysis/
-/// shape_error.py`: p90 8.3 %; `docs/method.md`, "The table's shapes"). More excitation
-/// cannot narrow it, so `max_band_width` does not count it.
+/// The least half-width of a reported band as a share of its μmax: the shape error of
+/// the table's scaled curves on tyres of other shapes, before any noise. Over Magic
+/// Formula tyres swept to 2 × s_op, 90 % of their μmax fall within 8.3 % of the truth
+/// (`scripts/analysis/shape_error.py`; `docs/method.md`, "The table's shapes"), shorter
+/// sweeps 11–14 %. More excitation cannot narrow it, so `max_band_width` does not count
+/// it.
 pub const BAND_SHAPE_FLOOR: f64 = 0.08;
 /// The least half-width of a band: no μmax is claimed finer than this.
 pub const BAND_MIN_HALF_WIDTH: f64 = 0.02;
