@@ -128,36 +128,17 @@ pub fn quantile(sorted: &[f64], q: f64) -> Option<f64> {
     Some(sorted[below] + w * (sorted[above] - sorted[below]))
 }
 
-/// The summary's header: `log,wheel,status,result,samples,duration_s,identified_share,
-/// updated_share,mu_max_p5,mu_max_median,mu_max_p95,mu_sliding_median,torque_timing`,
-/// then `time_on:ROAD` for each road, `flags:NAME` for each flag, and `error`.
+/// The summary's header: `log,wheel,status,result`, then [`summary_fields`]' names
+/// (`samples` to `torque_timing`, `time_on:ROAD` for each road, `flags:NAME` for each
+/// flag), and `error`.
 pub fn summary_header(roads: &[String]) -> String {
-    let mut names: Vec<String> = [
-        "log",
-        "wheel",
-        "status",
-        "result",
-        "samples",
-        "duration_s",
-        "identified_share",
-        "updated_share",
-        "mu_max_p5",
-        "mu_max_median",
-        "mu_max_p95",
-        "mu_sliding_median",
-        "torque_timing",
-    ]
-    .map(String::from)
-    .to_vec();
+    let mut names: Vec<String> = ["log", "wheel", "status", "result"]
+        .map(String::from)
+        .to_vec();
     names.extend(
-        roads
-            .iter()
-            .map(|r| csv_field(&format!("time_on:{r}")).into_owned()),
-    );
-    names.extend(
-        FlagCounts::default()
-            .named()
-            .map(|(name, _)| format!("flags:{name}")),
+        summary_fields(&WheelSummary::empty(roads.len()), roads)
+            .into_iter()
+            .map(|(name, _)| csv_field(&name).into_owned()),
     );
     names.push("error".into());
     names.join(",") + "\n"
